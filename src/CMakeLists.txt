@@ -64,3 +64,40 @@ if(TRANSPORT_SRCS)
   target_link_libraries(cybercue_transport
     PUBLIC cybercue::core cybercue_lcm_types cybercue_dds_types Threads::Threads)
 endif()
+
+# --- host: the real-time host loop and its one state machine (no process, no
+#     flags: apps/cybercue/host.cpp only parses flags and wires transports) ---
+cybercue_area_sources(HOST_SRCS host)
+if(HOST_SRCS)
+  add_library(cybercue_host ${HOST_SRCS})
+  add_library(cybercue::host ALIAS cybercue_host)
+  target_compile_options(cybercue_host PRIVATE ${CYBERCUE_WARNINGS})
+  target_link_libraries(cybercue_host PUBLIC cybercue::core cybercue::rt cybercue::transport Threads::Threads)
+endif()
+
+# --- session: the experiment operator's protocol, Latin square, manifest ---
+cybercue_area_sources(SESSION_SRCS session)
+if(SESSION_SRCS)
+  add_library(cybercue_session ${SESSION_SRCS})
+  add_library(cybercue::session ALIAS cybercue_session)
+  target_compile_options(cybercue_session PRIVATE ${CYBERCUE_WARNINGS})
+  target_link_libraries(cybercue_session PUBLIC cybercue::core cybercue::host cybercue::transport Threads::Threads)
+endif()
+
+# --- display: the pilot's compensatory display (Fig. 5), drawn with SDL2 ---
+cybercue_area_sources(DISPLAY_SRCS display)
+if(DISPLAY_SRCS)
+  add_library(cybercue_display ${DISPLAY_SRCS})
+  add_library(cybercue::display ALIAS cybercue_display)
+  target_compile_options(cybercue_display PRIVATE ${CYBERCUE_WARNINGS})
+  target_link_libraries(cybercue_display PUBLIC cybercue::core SDL2::SDL2)
+endif()
+
+# --- stick: joystick profiles and the SDL2 device reader of the cockpit ---
+cybercue_area_sources(STICK_SRCS stick)
+if(STICK_SRCS)
+  add_library(cybercue_stick ${STICK_SRCS})
+  add_library(cybercue::stick ALIAS cybercue_stick)
+  target_compile_options(cybercue_stick PRIVATE ${CYBERCUE_WARNINGS})
+  target_link_libraries(cybercue_stick PUBLIC cybercue::core cybercue::rt SDL2::SDL2 Threads::Threads)
+endif()

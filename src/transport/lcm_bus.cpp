@@ -8,6 +8,7 @@
 #include "cybercue/error.h"
 #include "cybercue/actuator_setpoints_t.hpp"
 #include "cybercue/loop_timing_t.hpp"
+#include "cybercue/session_t.hpp"
 #include "cybercue/stick_t.hpp"
 #include "cybercue/tracking_state_t.hpp"
 
@@ -23,13 +24,56 @@ static_assert(status::kStickRejected == cybercue::actuator_setpoints_t::STATUS_S
 static_assert(status::kOverrun == cybercue::actuator_setpoints_t::STATUS_OVERRUN);
 static_assert(status::kParked == cybercue::actuator_setpoints_t::STATUS_PARKED);
 static_assert(status::kNoPlatform == cybercue::actuator_setpoints_t::STATUS_NO_PLATFORM);
+static_assert(stick_flags::kInvalid == cybercue::stick_t::FLAG_INVALID);
+static_assert(session_phase::kIdle == cybercue::session_t::PHASE_IDLE);
+static_assert(session_phase::kWaiting == cybercue::session_t::PHASE_WAITING);
+static_assert(session_phase::kCountdown == cybercue::session_t::PHASE_COUNTDOWN);
+static_assert(session_phase::kRunning == cybercue::session_t::PHASE_RUNNING);
+static_assert(session_phase::kScore == cybercue::session_t::PHASE_SCORE);
+static_assert(session_phase::kBreak == cybercue::session_t::PHASE_BREAK);
+static_assert(session_phase::kPaused == cybercue::session_t::PHASE_PAUSED);
+static_assert(session_phase::kAborted == cybercue::session_t::PHASE_ABORTED);
+static_assert(session_phase::kDone == cybercue::session_t::PHASE_DONE);
+static_assert(session_kind::kTraining == cybercue::session_t::KIND_TRAINING);
+static_assert(session_kind::kMeasurement == cybercue::session_t::KIND_MEASUREMENT);
 
 cybercue::stick_t ToLcm(const StickMsg& m) {
   cybercue::stick_t o;
   o.utime = m.utime;
   o.seq = m.seq;
   o.u = m.u;
+  o.publisher_id = m.publisher_id;
+  o.session_nonce = m.session_nonce;
+  o.flags = m.flags;
   return o;
+}
+cybercue::session_t ToLcm(const SessionMsg& m) {
+  cybercue::session_t o;
+  o.utime = m.utime;
+  o.seq = m.seq;
+  o.phase = m.phase;
+  o.subject = m.subject;
+  o.condition = m.condition;
+  o.kind = m.kind;
+  o.run = m.run;
+  o.runs = m.runs;
+  o.countdown_s = m.countdown_s;
+  o.score = m.score;
+  o.text = m.text.substr(0, kSessionTextMax);
+  return o;
+}
+void FromLcm(const cybercue::session_t& o, SessionMsg& m) {
+  m.utime = o.utime;
+  m.seq = o.seq;
+  m.phase = o.phase;
+  m.subject = o.subject;
+  m.condition = o.condition;
+  m.kind = o.kind;
+  m.run = o.run;
+  m.runs = o.runs;
+  m.countdown_s = o.countdown_s;
+  m.score = o.score;
+  m.text = o.text;
 }
 cybercue::tracking_state_t ToLcm(const StateMsg& m) {
   cybercue::tracking_state_t o;
@@ -70,6 +114,9 @@ void FromLcm(const cybercue::stick_t& o, StickMsg& m) {
   m.utime = o.utime;
   m.seq = o.seq;
   m.u = o.u;
+  m.publisher_id = o.publisher_id;
+  m.session_nonce = o.session_nonce;
+  m.flags = o.flags;
 }
 void FromLcm(const cybercue::tracking_state_t& o, StateMsg& m) {
   m.utime = o.utime;
@@ -124,6 +171,8 @@ int Encode(const SetpointsMsg& m, void* b, int n) {
   return EncodeAs<cybercue::actuator_setpoints_t>(m, b, n);
 }
 int Encode(const TimingMsg& m, void* b, int n) { return EncodeAs<cybercue::loop_timing_t>(m, b, n); }
+int Encode(const SessionMsg& m, void* b, int n) { return EncodeAs<cybercue::session_t>(m, b, n); }
+bool Decode(const void* b, int n, SessionMsg& m) { return DecodeAs<cybercue::session_t>(b, n, m); }
 bool Decode(const void* b, int n, StickMsg& m) { return DecodeAs<cybercue::stick_t>(b, n, m); }
 bool Decode(const void* b, int n, StateMsg& m) { return DecodeAs<cybercue::tracking_state_t>(b, n, m); }
 bool Decode(const void* b, int n, SetpointsMsg& m) {
@@ -138,6 +187,7 @@ struct LcmBus::Impl {
   std::function<void(const StateMsg&)> on_state;
   std::function<void(const SetpointsMsg&)> on_setpoints;
   std::function<void(const TimingMsg&)> on_timing;
+  std::function<void(const SessionMsg&)> on_session;
 
   void Stick(const lcm::ReceiveBuffer* rb, const std::string&) {
     StickMsg m;
@@ -155,6 +205,10 @@ struct LcmBus::Impl {
   void Timing(const lcm::ReceiveBuffer* rb, const std::string&) {
     TimingMsg m;
     if (Decode(rb->data, static_cast<int>(rb->data_size), m)) on_timing(m);
+  }
+  void Session(const lcm::ReceiveBuffer* rb, const std::string&) {
+    SessionMsg m;
+    if (Decode(rb->data, static_cast<int>(rb->data_size), m)) on_session(m);
   }
 };
 
@@ -183,6 +237,7 @@ int LcmBus::Publish(const StickMsg& m) { return PublishMsg(impl_->lcm, kStickCha
 int LcmBus::Publish(const StateMsg& m) { return PublishMsg(impl_->lcm, kStateChannel, m); }
 int LcmBus::Publish(const SetpointsMsg& m) { return PublishMsg(impl_->lcm, kSetpointsChannel, m); }
 int LcmBus::Publish(const TimingMsg& m) { return PublishMsg(impl_->lcm, kTimingChannel, m); }
+int LcmBus::Publish(const SessionMsg& m) { return PublishMsg(impl_->lcm, kSessionChannel, m); }
 int LcmBus::PublishRaw(const char* channel, const void* data, int size) {
   return impl_->lcm.publish(channel, data, static_cast<unsigned int>(size));
 }
@@ -203,6 +258,11 @@ void LcmBus::SubscribeTiming(std::function<void(const TimingMsg&)> h) {
   impl_->on_timing = std::move(h);
   impl_->lcm.subscribe(kTimingChannel, &Impl::Timing, impl_.get());
 }
+void LcmBus::SubscribeSession(std::function<void(const SessionMsg&)> h) {
+  impl_->on_session = std::move(h);
+  impl_->lcm.subscribe(kSessionChannel, &Impl::Session, impl_.get());
+}
+int LcmBus::Fileno() { return impl_->lcm.getFileno(); }
 int LcmBus::Handle(int timeout_ms) { return impl_->lcm.handleTimeout(timeout_ms); }
 
 struct LcmLogWriter::Impl {

@@ -26,6 +26,7 @@ class LcmBus {
   int Publish(const StateMsg& m);
   int Publish(const SetpointsMsg& m);
   int Publish(const TimingMsg& m);
+  int Publish(const SessionMsg& m);  // on CYBERCUE_SESSION
   // Publishes already-encoded bytes.
   int PublishRaw(const char* channel, const void* data, int size);
 
@@ -37,6 +38,10 @@ class LcmBus {
   void SubscribeState(std::function<void(const StateMsg&)> h);
   void SubscribeSetpoints(std::function<void(const SetpointsMsg&)> h);
   void SubscribeTiming(std::function<void(const TimingMsg&)> h);
+  // The session's messages for the pilot station (cybercue cockpit).
+  void SubscribeSession(std::function<void(const SessionMsg&)> h);
+  // A descriptor that becomes readable when a message waits (for poll()).
+  int Fileno();
   // >0 handled a message, 0 timeout, <0 error (lcm::LCM::handleTimeout).
   int Handle(int timeout_ms);
 
@@ -52,10 +57,12 @@ int Encode(const StickMsg& m, void* buf, int size);
 int Encode(const StateMsg& m, void* buf, int size);
 int Encode(const SetpointsMsg& m, void* buf, int size);
 int Encode(const TimingMsg& m, void* buf, int size);
+int Encode(const SessionMsg& m, void* buf, int size);  // text cut at kSessionTextMax
 bool Decode(const void* buf, int size, StickMsg& m);
 bool Decode(const void* buf, int size, StateMsg& m);
 bool Decode(const void* buf, int size, SetpointsMsg& m);
 bool Decode(const void* buf, int size, TimingMsg& m);
+bool Decode(const void* buf, int size, SessionMsg& m);
 
 // An LCM event log (lcm::LogFile format: what lcm-logger writes and
 // lcm-logplayer and LCM's Python EventLog read).

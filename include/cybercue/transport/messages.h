@@ -1,4 +1,7 @@
 #pragma once
+#include <cstddef>
+#include <cstdint>
+#include <string>
 // Plain mirrors of the msg/*.lcm types, so code above transport never sees a
 // middleware header. Units as in the .lcm files (degrees, us since the Unix
 // epoch); status bits as in actuator_setpoints_t.lcm.
@@ -10,6 +13,7 @@ inline constexpr const char* kStickChannel = "CYBERCUE_STICK";
 inline constexpr const char* kStateChannel = "CYBERCUE_STATE";
 inline constexpr const char* kSetpointsChannel = "CYBERCUE_SETPOINTS";
 inline constexpr const char* kTimingChannel = "CYBERCUE_TIMING";
+inline constexpr const char* kSessionChannel = "CYBERCUE_SESSION";
 inline constexpr const char* kDdsStateTopic = "rt/cybercue/state";
 inline constexpr const char* kDdsSetpointsTopic = "rt/cybercue/setpoints";
 
@@ -27,9 +31,17 @@ inline constexpr int32_t kParked = 128;
 inline constexpr int32_t kNoPlatform = 256;
 }  // namespace status
 
+// stick_t.flags bits (msg/stick_t.lcm).
+namespace stick_flags {
+inline constexpr int32_t kInvalid = 1;
+}  // namespace stick_flags
+
 struct StickMsg {
   int64_t utime = 0, seq = 0;
   double u = 0;  // deg
+  int64_t publisher_id = 0;   // random per publishing process; 0: unidentified
+  int64_t session_nonce = 0;  // random per sample stream
+  int32_t flags = 0;          // stick_flags::*
 };
 struct StateMsg {
   int64_t utime = 0, seq = 0;
@@ -45,6 +57,37 @@ struct TimingMsg {
   int64_t utime = 0, ticks = 0, overruns = 0;
   double wake_latency_p50_us = 0, wake_latency_p99_us = 0, wake_latency_max_us = 0;
   double step_time_p99_us = 0;
+};
+
+// session_t (msg/session_t.lcm): the experiment session's view for the
+// pilot station.
+namespace session_phase {
+inline constexpr int32_t kIdle = 0;
+inline constexpr int32_t kWaiting = 1;
+inline constexpr int32_t kCountdown = 2;
+inline constexpr int32_t kRunning = 3;
+inline constexpr int32_t kScore = 4;
+inline constexpr int32_t kBreak = 5;
+inline constexpr int32_t kPaused = 6;
+inline constexpr int32_t kAborted = 7;
+inline constexpr int32_t kDone = 8;
+}  // namespace session_phase
+namespace session_kind {
+inline constexpr int32_t kNone = 0;
+inline constexpr int32_t kTraining = 1;
+inline constexpr int32_t kMeasurement = 2;
+}  // namespace session_kind
+inline constexpr size_t kSessionTextMax = 120;  // bytes of SessionMsg::text kept on the wire
+
+struct SessionMsg {
+  int64_t utime = 0, seq = 0;
+  int32_t phase = session_phase::kIdle;
+  std::string subject, condition;
+  int32_t kind = session_kind::kNone;
+  int32_t run = 0, runs = 0;
+  double countdown_s = 0;
+  double score = 0;  // deg RMS e; NaN: none yet
+  std::string text;
 };
 
 }  // namespace cybercue::transport
