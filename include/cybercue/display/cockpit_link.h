@@ -1,0 +1,89 @@
+#pragma once
+// What the cockpit knows about the host and the session, kept by the LCM
+// receiver thread and read by the render loop once per frame (lock-free,
+// newest value only: there is no queue of old states).
+//
+// A run is GOING from the first CYBERCUE_STATE (or setpoints with the RUNNING
+// bit) until the host reports the run's end (setpoints with PARKING or
+// PARKED) or the session reports a phase other than RUNNING. The state is
+// STALE when a run is going and no CYBERCUE_STATE arrived for more than
+// kStaleNs (200 ms) -- a host that dies or a network that drops mid-run --
+// or when a fresh session message says RUNNING and neither state nor
+// setpoints arrived for kStaleNs. A run that ends normally is not stale.
+// A FAULT is shown while the newest setpoints carry the fault bit.
+//
+// On* are called by one receiver thread; Read by any thread. No allocation,
+// no locks.
+#include <cstdint>
+
+#include "cybercue/display/compensatory_display.h"
+#include "cybercue/display/latest_value.h"
+#include "cybercue/transport/messages.h"
+
+namespace cybercue::display {
+
+// actuator_setpoints_t STATUS_FAULT, which the safety issue adds; the cockpit
+// already treats it as the host's fault report.
+inline constexpr int32_t kStatusFault = 512;
+inline constexpr int64_t kStaleNs = 200'000'000;
+// A session message older than this no longer makes the cockpit expect state.
+inline constexpr int64_t kSessionFreshNs = 1'000'000'000;
+
+struct StateSample {
+  int64_t arrival_ns = 0;  // CLOCK_MONOTONIC at the receiver
+  int64_t count = 0;       // state messages received so far
+  int64_t seq = 0, utime = 0;
+  double t = 0, e_deg = 0;  // s, deg (as on the wire)
+};
+
+struct SessionView {
+  int64_t arrival_ns = 0;
+  int32_t phase = transport::session_phase::kIdle;
+  int32_t kind = transport::session_kind::kNone;
+  int32_t run = 0, runs = 0;
+  double countdown_s = 0, score = 0;
+  char text[kModelTextMax] = {};
+  char condition[kModelTextMax] = {};
+};
+
+struct LinkSnapshot {
+  bool has_state = false;
+  StateSample state;
+  bool has_setpoints = false;
+  int64_t setpoints_arrival_ns = 0;
+  int32_t status = 0;  // newest setpoints status bits
+  bool running = false, stale = false, fault = false;
+  bool has_session = false;
+  SessionView session;
+};
+
+class CockpitLink {
+ public:
+  void OnState(const transport::StateMsg& m, int64_t arrival_ns) noexcept;
+  void OnSetpoints(const transport::SetpointsMsg& m, int64_t arrival_ns) noexcept;
+  void OnSession(const transport::SessionMsg& m, int64_t arrival_ns) noexcept;
+  LinkSnapshot Read(int64_t now_ns) const noexcept;
+
+ private:
+  struct Flags {
+    bool run_going = false;
+    int64_t run_start_ns = 0;
+    bool has_setpoints = false;
+    int64_t setpoints_arrival_ns = 0;
+    int32_t status = 0;
+    bool session_running = false;
+    int64_t session_running_since_ns = 0;
+  };
+  void StartRun(int64_t arrival_ns) noexcept;
+  Flags f_;  // the receiver's own copy
+  int64_t state_count_ = 0;
+  LatestValue<StateSample> state_;
+  LatestValue<Flags> flags_;
+  LatestValue<SessionView> session_;
+};
+
+// Fills the model's state, run, stale, fault and session fields from a
+// snapshot (e converted to rad). Leaves the stick fields alone.
+void FillModel(const LinkSnapshot& s, DisplayModel& m) noexcept;
+
+}  // namespace cybercue::display
