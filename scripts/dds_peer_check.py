@@ -50,6 +50,8 @@ class TrackingState(IdlStruct, typename="cybercue::msg::dds_::TrackingState_"):
     e: t.float64
     phi_w: t.float64
     u: t.float64
+    status: t.int32
+    fault: t.int32
 
 
 @dataclass
@@ -59,6 +61,7 @@ class ActuatorSetpoints(IdlStruct, typename="cybercue::msg::dds_::ActuatorSetpoi
     pose: t.array[t.float64, 6]
     length: t.array[t.float64, 6]
     status: t.int32
+    fault: t.int32
 
 
 def main() -> int:

@@ -8,6 +8,7 @@
 
 #include <memory>
 
+#include "cybercue/host/run_setup.h"
 #include "cybercue/io/experiment_config.h"
 #include "cybercue/pilot/simulated_pilot.h"
 
@@ -29,19 +30,12 @@ struct RunInputs {
   }
 };
 
-// Everything a run needs, loaded and validated before the first tick.
-struct ResolvedRun {
-  io::ExperimentConfig cfg;
-  washout::Condition condition;
-  task::MotionSetup motion;
-};
+// Everything a run needs, loaded and validated before the first tick
+// (host/run_setup.h: the library's one resolver, shared with `session`).
+using ResolvedRun = host::RunSetup;
 
 inline ResolvedRun Resolve(const RunInputs& in) {
-  ResolvedRun r;
-  r.cfg = io::LoadExperimentConfig(in.config.empty() ? io::DefaultExperimentFile() : in.config);
-  r.condition = io::ResolveCondition(r.cfg, in.condition);
-  r.motion = io::LoadMotionSetup(r.cfg, in.platform, in.washout);
-  return r;
+  return host::ResolveRun(in.config, in.condition, in.platform, in.washout);
 }
 
 // The simulated pilot's options (simulate, host --stick pilot), and the one
@@ -64,9 +58,7 @@ struct PilotInputs {
   }
 
   std::unique_ptr<pilot::SimulatedPilot> Make(const ResolvedRun& r) const {
-    const std::string f = file.empty() ? io::DefaultPilotFile(r.cfg, r.condition) : file;
-    return std::make_unique<pilot::SimulatedPilot>(pilot::LoadPilotFile(f), r.cfg.task.dt, seed,
-                                                   remnant == "on");
+    return host::MakePilot(r, file, seed, remnant == "on");
   }
 };
 

@@ -101,6 +101,16 @@ bool MotionSystem::Park() noexcept {
   return true;
 }
 
+bool MotionSystem::ParkFrom(const Pose& last_good) noexcept {
+  if (phase_ == Phase::kParked) return false;
+  if (!last_good.allFinite()) return false;
+  const Legs legs = sp_.InverseKinematics(last_good);
+  if (!legs.allFinite() || !sp_.InRange(legs)) return false;
+  limiter_.Reset(last_good);
+  phase_ = Phase::kRunning;  // Park() plans from the limiter's current setpoint
+  return Park();
+}
+
 const MotionOutput& MotionSystem::Step(const washout::AircraftMotion& in) noexcept {
   const Legs prev_legs = out_.legs;
   ++out_.k;

@@ -63,6 +63,8 @@ void Fill(const StateMsg& m, cybercue::msg::TrackingState& d) {
   d.e(m.e);
   d.phi_w(m.phi_w);
   d.u(m.u);
+  d.status(m.status);
+  d.fault(m.fault);
 }
 void Fill(const SetpointsMsg& m, cybercue::msg::ActuatorSetpoints& d) {
   d.utime(m.utime);
@@ -72,6 +74,7 @@ void Fill(const SetpointsMsg& m, cybercue::msg::ActuatorSetpoints& d) {
     d.length()[static_cast<size_t>(i)] = m.length[i];
   }
   d.status(m.status);
+  d.fault(m.fault);
 }
 void Read(const cybercue::msg::TrackingState& d, StateMsg& m) {
   m.utime = d.utime();
@@ -83,6 +86,8 @@ void Read(const cybercue::msg::TrackingState& d, StateMsg& m) {
   m.e = d.e();
   m.phi_w = d.phi_w();
   m.u = d.u();
+  m.status = d.status();
+  m.fault = d.fault();
 }
 void Read(const cybercue::msg::ActuatorSetpoints& d, SetpointsMsg& m) {
   m.utime = d.utime();
@@ -92,6 +97,7 @@ void Read(const cybercue::msg::ActuatorSetpoints& d, SetpointsMsg& m) {
     m.length[i] = d.length()[static_cast<size_t>(i)];
   }
   m.status = d.status();
+  m.fault = d.fault();
 }
 
 // Participant, both types and topics: shared by the publisher and subscriber.

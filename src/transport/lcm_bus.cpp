@@ -24,6 +24,10 @@ static_assert(status::kStickRejected == cybercue::actuator_setpoints_t::STATUS_S
 static_assert(status::kOverrun == cybercue::actuator_setpoints_t::STATUS_OVERRUN);
 static_assert(status::kParked == cybercue::actuator_setpoints_t::STATUS_PARKED);
 static_assert(status::kNoPlatform == cybercue::actuator_setpoints_t::STATUS_NO_PLATFORM);
+static_assert(status::kFault == cybercue::actuator_setpoints_t::STATUS_FAULT);
+static_assert(status::kFaulted == cybercue::actuator_setpoints_t::STATUS_FAULTED);
+static_assert(status::kStickInvalid == cybercue::actuator_setpoints_t::STATUS_STICK_INVALID);
+static_assert(status::kStickForeign == cybercue::actuator_setpoints_t::STATUS_STICK_FOREIGN);
 static_assert(stick_flags::kInvalid == cybercue::stick_t::FLAG_INVALID);
 static_assert(session_phase::kIdle == cybercue::session_t::PHASE_IDLE);
 static_assert(session_phase::kWaiting == cybercue::session_t::PHASE_WAITING);
@@ -86,6 +90,8 @@ cybercue::tracking_state_t ToLcm(const StateMsg& m) {
   o.e = m.e;
   o.phi_w = m.phi_w;
   o.u = m.u;
+  o.status = m.status;
+  o.fault = m.fault;
   return o;
 }
 cybercue::actuator_setpoints_t ToLcm(const SetpointsMsg& m) {
@@ -97,6 +103,7 @@ cybercue::actuator_setpoints_t ToLcm(const SetpointsMsg& m) {
     o.length[i] = m.length[i];
   }
   o.status = m.status;
+  o.fault = m.fault;
   return o;
 }
 cybercue::loop_timing_t ToLcm(const TimingMsg& m) {
@@ -128,6 +135,8 @@ void FromLcm(const cybercue::tracking_state_t& o, StateMsg& m) {
   m.e = o.e;
   m.phi_w = o.phi_w;
   m.u = o.u;
+  m.status = o.status;
+  m.fault = o.fault;
 }
 void FromLcm(const cybercue::actuator_setpoints_t& o, SetpointsMsg& m) {
   m.utime = o.utime;
@@ -137,6 +146,7 @@ void FromLcm(const cybercue::actuator_setpoints_t& o, SetpointsMsg& m) {
     m.length[i] = o.length[i];
   }
   m.status = o.status;
+  m.fault = o.fault;
 }
 void FromLcm(const cybercue::loop_timing_t& o, TimingMsg& m) {
   m.utime = o.utime;
@@ -221,6 +231,7 @@ LcmBus::LcmBus(const std::string& url, const std::string& flag) {
       throw InputError(flag + " " + url +
                        ": not an LCM URL (expected udpm://, memq://, file:// or tcpq://)");
   }
+  private_ = url.rfind("memq://", 0) == 0 || url.rfind("file://", 0) == 0;
   impl_ = std::make_unique<Impl>(url);
   if (!impl_->lcm.good())
     throw InputError(flag + " " + (url.empty() ? std::string("(default)") : url) +

@@ -3,6 +3,8 @@
 // namespace; single-process runs use memq:// and send nothing anywhere.
 #include <gtest/gtest.h>
 
+#include <csignal>
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -165,7 +167,8 @@ TEST(Host, LiveStickOverLcm) {
   EXPECT_EQ(Slurp(d / "stdout"), j);
 }
 
-// SIGTERM mid-run: parks, flushes the log, CSV and timing JSON, exits 0 fast.
+// SIGTERM mid-run: parks, flushes the log, CSV and timing JSON, exits fast
+// with 128 + SIGTERM (a signal's code, distinct from a fault's and bad input's).
 TEST(Host, SigtermParksAndFlushes) {
   ScratchDir d("host_sigterm");
   const int rc = RunLocal(
@@ -177,7 +180,7 @@ TEST(Host, SigtermParksAndFlushes) {
       "echo $(( (T1 - T0) / 1000000 )) > " + d / "ms" + "\n"
       "exit $RC\n",
       d / "run.sh");
-  ASSERT_EQ(rc, 0) << Slurp(d / "stderr");
+  ASSERT_EQ(rc, 128 + SIGTERM) << Slurp(d / "stderr");
   EXPECT_LT(std::stoi(Slurp(d / "ms")), 5000);
   const auto log = DecodeLog(d / "h.lcm");
   ASSERT_GT(log.state.size(), 50u);

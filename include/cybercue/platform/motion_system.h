@@ -85,6 +85,13 @@ class MotionSystem {
   // Runs in the tick, like Engage(): no allocation, no locks, bounded work
   // (two segments) on this tick only.
   bool Park() noexcept;
+  // The safe path: parks (current -> neutral -> settled) starting from
+  // `last_good`, a setpoint that was in range (the last one published), in
+  // any phase but parked; a park already under way is re-planned from there.
+  // False (and nothing changes) when `last_good` is not a valid setpoint (IK
+  // fails or a leg is out of range): the caller then holds it.
+  // Runs in the tick: no allocation, no locks; bounded work like Park().
+  bool ParkFrom(const Pose& last_good) noexcept;
 
   // One tick. The reference stays valid until the next Step() or Reset().
   // Runs in the tick: no allocation, no locks, no exceptions.

@@ -40,6 +40,9 @@ class LcmBus {
   void SubscribeTiming(std::function<void(const TimingMsg&)> h);
   // The session's messages for the pilot station (cybercue cockpit).
   void SubscribeSession(std::function<void(const SessionMsg&)> h);
+  // True when nothing published here can leave this process or file
+  // (memq://, file://): no platform can be listening.
+  bool is_private() const { return private_; }
   // A descriptor that becomes readable when a message waits (for poll()).
   int Fileno();
   // >0 handled a message, 0 timeout, <0 error (lcm::LCM::handleTimeout).
@@ -48,6 +51,7 @@ class LcmBus {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  bool private_ = false;
 };
 
 // Fixed-size encoders, for the log writer. Each returns the encoded size or

@@ -29,6 +29,10 @@ inline constexpr int32_t kStickRejected = 32;
 inline constexpr int32_t kOverrun = 64;
 inline constexpr int32_t kParked = 128;
 inline constexpr int32_t kNoPlatform = 256;
+inline constexpr int32_t kFault = 512;     // a fault was detected: safe park under way
+inline constexpr int32_t kFaulted = 1024;  // safe park done (or setpoint held): latched
+inline constexpr int32_t kStickInvalid = 2048;  // the stick publisher reports no device
+inline constexpr int32_t kStickForeign = 4096;  // samples of another publisher were rejected this tick
 }  // namespace status
 
 // stick_t.flags bits (msg/stick_t.lcm).
@@ -46,12 +50,14 @@ struct StickMsg {
 struct StateMsg {
   int64_t utime = 0, seq = 0;
   double t = 0, ft = 0, fd = 0, phi = 0, e = 0, phi_w = 0, u = 0;  // s, deg
+  int32_t status = 0, fault = 0;  // as in SetpointsMsg
 };
 struct SetpointsMsg {
   int64_t utime = 0, seq = 0;
   double pose[6] = {0, 0, 0, 0, 0, 0};    // m, deg
   double length[6] = {0, 0, 0, 0, 0, 0};  // m
   int32_t status = 0;
+  int32_t fault = 0;  // host::FaultCode, 0 = none
 };
 struct TimingMsg {
   int64_t utime = 0, ticks = 0, overruns = 0;

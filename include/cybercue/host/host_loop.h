@@ -1,0 +1,157 @@
+#pragma once
+// The real-time host loop, as a library: `cybercue host` parses flags and
+// wires transports; `cybercue session` runs it once per run; tests run it
+// in-process with a fast clock and memq:// LCM, no process and no network.
+//
+// One state machine (HostState) is the only record of where the platform is.
+// Its states, and what each tick does in them:
+//
+//   parked ──► engaging ──► running ──► parking ──► parked        (normal path)
+//      │           │           │           │
+//      │           └───────────┴───────────┴──fault──► fault ──► faulted
+//      │                                               (safe park) (latched)
+//   parked:   nothing moves; the first tick plans the engage ramp.
+//   engaging: the platform ramps from settled to neutral (minimum-jerk, within
+//             leg speed), the task is held at rest.
+//   running:  one task tick per loop tick: stick -> task -> washout ->
+//             limiter -> IK -> setpoints; state and setpoints published.
+//   parking:  the normal park ramp from the current setpoint to settled (end
+//             of run, signal, operator abort).
+//   fault:    a detected fault (FaultCode) started a safe park from the LAST
+//             GOOD setpoint along the platform's park ramp; the run is over.
+//             If the ramp cannot be planned the setpoint is held.
+//   faulted:  settled (or held), latched until the process restarts: the loop
+//             ends and RunHost returns the fault.
+// A fault during a park (normal or safe) keeps parking; the first fault code
+// is the one reported.
+//
+// Every published setpoint passes a final check (legs within [leg_min,
+// leg_max], |Δleg| <= leg_speed_max·dt, finite); one that fails is never
+// published: the previous setpoint is re-published and the safe park begins
+// from it.
+//
+// Threads: the loop (the tick: no allocation, no locks, no blocking), a
+// writer (encodes, publishes LCM/DDS, writes the LCM log; fed by an SPSC
+// queue), and, with a live stick, a receiver (CYBERCUE_STICK -> seqlock).
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "cybercue/host/run_setup.h"
+#include "cybercue/rt/rt_loop.h"
+#include "cybercue/rt/stick_guard.h"
+#include "cybercue/rt/timing_stats.h"
+#include "cybercue/task/roll_tracking_task.h"
+#include "cybercue/task/stick_source.h"
+
+namespace cybercue::transport {
+class LcmBus;
+class LcmLogWriter;
+class DdsPublisher;
+}  // namespace cybercue::transport
+
+namespace cybercue::host {
+
+enum class HostState : int32_t { kParked, kEngaging, kRunning, kParking, kFault, kFaulted };
+const char* StateName(HostState s);
+
+// Why the host faulted. The numeric values are the wire `fault` codes
+// (setpoints and state messages, timing JSON); keep them stable.
+enum class FaultCode : int32_t {
+  kNone = 0,
+  kTaskNonFinite = 1,   // a non-finite value in the task (aircraft, washout, pilot)
+  kIntegrator = 2,      // the aircraft integrator failed a step
+  kKinematics = 3,      // IK/FK failure in the motion system
+  kLimiterGate = 4,     // the limiter's final gate held the setpoint
+  kSetpointRange = 5,   // a setpoint out of stroke or speed about to be published
+  kStickLost = 6,       // stick invalid/stale/unplugged beyond the configured time
+  kSecondStick = 7,     // another stick publisher persisted
+  kOverruns = 8,        // N consecutive overruns
+  kWriterQueue = 9,     // the writer queue was full
+  kPublish = 10,        // LCM/DDS publish errors for longer than the allowed time
+  kParkRamp = 11,       // the safe park ramp could not be planned: setpoint held
+};
+const char* FaultName(FaultCode f);
+
+// The exit code `cybercue host` (and `session`) use for a fault: distinct from
+// bad input (1) and from a signal (128 + signal number).
+inline constexpr int kFaultExitCode = 3;
+
+enum class StickLossAction { kPark, kHoldZero };
+
+// Constant parameters, checked once by Validate() (InputError naming the
+// field).
+struct HostParams {
+  int64_t run_ticks = 0;        // ticks of tracking run, >= 1
+  bool platform_on = true;      // false: no ramps, setpoints published as zero + no-platform bit
+  bool fast_clock = false;      // no sleeping between ticks: tests and dry runs only; with
+                                // platform_on only when no setpoint can reach a platform
+                                // (no DDS, LCM bus absent or memq:// / file://)
+  rt::StickGuardParams stick_guard;       // live stick: stale timeout and fade
+  StickLossAction stick_loss = StickLossAction::kPark;
+  double stick_loss_s = 2.0;    // s stale/invalid after the fade before stick_loss acts
+  double second_stick_s = 0.5;  // s a foreign stick stream may persist before it faults
+  int overrun_fault_count = 10; // consecutive overruns that fault (>= 1)
+  double publish_error_s = 0.1; // s of continuous publish errors that fault
+  bool keep_rows = true;        // keep every run row in the result (run CSV)
+  // Scheduling of the loop thread (SCHED_FIFO, mlock, CPU) and, one priority
+  // below, of the writer and receiver; null: leave the scheduling alone.
+  const rt::RtSettings* rt = nullptr;
+  void Validate() const;
+};
+
+// The edges. Everything may be null except a stick: `source` (a file, the
+// simulated pilot, a test's fake) or `live_stick` (CYBERCUE_STICK on `bus`).
+struct HostIo {
+  transport::LcmBus* bus = nullptr;
+  transport::LcmLogWriter* log = nullptr;
+  transport::DdsPublisher* dds = nullptr;
+  task::StickSource* source = nullptr;
+  bool live_stick = false;
+  // Nonzero: park now (a signal number, or any value for an operator abort).
+  // Read once per tick.
+  const std::atomic<int>* stop = nullptr;
+  // Test hook: called in the tick, after the task produced the row and
+  // before the setpoint check, to corrupt it (fault injection). Must follow
+  // the tick's rules.
+  void (*inject)(void* ctx, int64_t run_k, task::RunRow& row) noexcept = nullptr;
+  void* inject_ctx = nullptr;
+};
+
+struct StickCounts {
+  int64_t received = 0, nonfinite = 0, undecodable = 0, invalid = 0;
+  int64_t foreign = 0;  // samples of another publisher or a second seq stream, rejected
+  rt::StickGuardCounts guard;
+};
+
+struct HostResult {
+  int64_t run_ticks = 0;        // run ticks stepped
+  bool completed = false;       // every run tick ran
+  bool interrupted = false;     // *stop ended the run
+  int stop_value = 0;           // the value *stop had
+  FaultCode fault = FaultCode::kNone;
+  int64_t fault_tick = -1;      // host tick at which the fault was detected
+  HostState final_state = HostState::kParked;
+  std::vector<task::RunRow> rows;  // run rows (keep_rows), tick 0 .. run_ticks-1
+  double rms_e = 0.0;           // rad, RMS of e over the run rows stepped
+  rt::TimingSummary timing;
+  std::string timing_extra;     // further JSON members for rt::TimingJson
+  StickCounts stick;
+  int64_t dropped = 0, publish_errors = 0, dds_errors = 0;
+  bool fifo = false;
+  std::vector<std::string> warnings;  // scheduling settings refused (one line each)
+  // Live stick latencies (see docs/realtime.md): arrival at the host ->
+  // setpoints published, split into the wait for the tick and the processing;
+  // and sender stamp -> published.
+  rt::Histogram arrival_to_publish, arrival_wait, arrival_processing, sender_to_publish;
+  int64_t arrival_over_bound = 0;
+  int64_t period_ns = 0;
+};
+
+// Runs one host session: engage, the run, park (or a safe park on a fault).
+// Throws InputError for bad parameters before anything moves; never throws
+// once the loop started.
+HostResult RunHost(const RunSetup& setup, const HostParams& p, const HostIo& io);
+
+}  // namespace cybercue::host

@@ -1,0 +1,712 @@
+// The real-time host loop (host_loop.h): the tick, the writer thread and the
+// stick receiver. Moved here from apps/cybercue/host.cpp so the loop can be
+// run in-process (session, tests) with the same code as `cybercue host`.
+#include "cybercue/host/host_loop.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <numbers>
+#include <thread>
+
+#include "cybercue/error.h"
+#include "cybercue/platform/motion_system.h"
+#include "cybercue/rt/latest_sample.h"
+#include "cybercue/rt/rt_loop.h"
+#include "cybercue/rt/spsc_queue.h"
+#include "cybercue/transport/dds_publisher.h"
+#include "cybercue/transport/lcm_bus.h"
+#include "cybercue/transport/messages.h"
+
+namespace cybercue::host {
+namespace {
+
+namespace st = transport::status;
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+// Slack of the final setpoint check: the limiter's own gate is exact, this
+// only absorbs the rounding of |a - b| <= v dt.
+constexpr double kLegTol = 1e-12;      // m
+constexpr double kSpeedRelTol = 1e-9;  // relative
+// Foreign stick samples closer together than this belong to one persisting
+// stream.
+constexpr int64_t kForeignGapNs = 250'000'000;
+
+// One tick's output, handed from the loop to the writer.
+struct TickRecord {
+  int64_t seq = 0;    // host tick counter (setpoints seq)
+  int64_t utime = 0;  // us since the Unix epoch at wake
+  int32_t status = 0;
+  int32_t fault = 0;
+  bool has_state = false;  // a run tick (publish CYBERCUE_STATE)
+  bool prev_overrun = false;
+  int64_t wake_latency_ns = 0;
+  int64_t prev_step_ns = 0;
+  int64_t stick_utime = -1;       // sender utime of a fresh stick used this tick
+  int64_t stick_arrival_ns = -1;  // CLOCK_MONOTONIC arrival of that stick at the receiver
+  int64_t wake_ns = 0;            // CLOCK_MONOTONIC wake of this tick
+  int64_t pushed_ns = 0;          // CLOCK_MONOTONIC just before the hand-off to the writer
+  task::RunRow row;
+};
+
+// A received stick message, raw, for the log.
+struct StickLogRecord {
+  int64_t utime = 0;
+  int32_t size = 0;
+  uint8_t data[transport::kMaxEncoded] = {};
+};
+
+// The writer thread: everything that may block or allocate.
+class Writer {
+ public:
+  Writer(const HostIo& io, double rate_hz)
+      : bus_(io.bus),
+        log_(io.log),
+        dds_(io.dds),
+        timing_every_(std::max<int64_t>(1, std::llround(rate_hz))),
+        period_ns_(std::llround(1e9 / rate_hz)) {}
+
+  void Start() { thread_ = std::thread([this] { Loop(); }); }
+  unsigned long native_handle() { return thread_.native_handle(); }
+  void Stop() {
+    done_.store(true, std::memory_order_release);
+    Notify();
+    if (thread_.joinable()) thread_.join();
+  }
+
+  // Runs in the tick: no allocation, no locks, no blocking (a futex wake at
+  // most).
+  void Notify() noexcept {
+    wake_.fetch_add(1, std::memory_order_release);
+    wake_.notify_one();
+  }
+  rt::SpscQueue<TickRecord>& ticks() { return ticks_; }
+  rt::SpscQueue<StickLogRecord>& sticks() { return sticks_; }
+  // CLOCK_MONOTONIC of the first publish error of the current unbroken run
+  // of errors, -1 when the last publish succeeded. Read by the tick.
+  int64_t error_since_ns() const noexcept { return error_since_.load(std::memory_order_acquire); }
+
+  const rt::Histogram& stick_latency() const { return stick_latency_; }
+  const rt::Histogram& arrival_to_publish() const { return arrival_to_publish_; }
+  const rt::Histogram& arrival_wait() const { return arrival_wait_; }
+  const rt::Histogram& arrival_processing() const { return arrival_processing_; }
+  int64_t arrival_over_bound() const { return arrival_over_bound_; }
+  const rt::Histogram& wake_to_publish() const { return wake_to_publish_; }
+  const rt::Histogram& handoff() const { return handoff_; }
+  int64_t publish_errors() const { return publish_errors_; }
+  int64_t dds_errors() const { return dds_errors_; }
+
+ private:
+  void Loop() {
+    int64_t last_flush = rt::MonotonicNs();
+    for (;;) {
+      const uint32_t seen = wake_.load(std::memory_order_acquire);
+      const bool done = done_.load(std::memory_order_acquire);
+      StickLogRecord s;
+      while (sticks_.Pop(s))
+        if (log_) log_->Write(transport::kStickChannel, s.utime, s.data, s.size);
+      TickRecord r;
+      while (ticks_.Pop(r)) Handle(r);
+      const int64_t now = rt::MonotonicNs();
+      if (log_ && now - last_flush >= 20'000'000) {
+        log_->Flush();
+        last_flush = now;
+      }
+      if (done) break;
+      wake_.wait(seen, std::memory_order_acquire);
+    }
+    if (log_) log_->Flush();
+  }
+
+  void Result(bool ok) {
+    if (ok) {
+      error_since_.store(-1, std::memory_order_release);
+    } else {
+      ++publish_errors_;
+      if (error_since_.load(std::memory_order_relaxed) < 0)
+        error_since_.store(rt::MonotonicNs(), std::memory_order_release);
+    }
+  }
+
+  void Emit(const char* channel, int64_t utime, const void* buf, int n) {
+    if (n < 0) return;
+    if (bus_) Result(bus_->PublishRaw(channel, buf, n) == 0);
+    if (log_) log_->Write(channel, utime, buf, n);
+  }
+
+  void Handle(const TickRecord& r) {
+    handoff_.Record(rt::MonotonicNs() - r.pushed_ns);
+    uint8_t buf[transport::kMaxEncoded];
+    const auto& w = r.row;
+    // Setpoints first: they drive the platform, so nothing else is published
+    // before them.
+    transport::SetpointsMsg sp;
+    sp.utime = r.utime;
+    sp.seq = r.seq;
+    for (int i = 0; i < 3; ++i) {
+      sp.pose[i] = w.pose[i];
+      sp.pose[i + 3] = w.pose[i + 3] * kRadToDeg;
+    }
+    for (int i = 0; i < 6; ++i) sp.length[i] = w.legs[i];
+    sp.status = r.status;
+    sp.fault = r.fault;
+    const int sp_n = transport::Encode(sp, buf, sizeof buf);
+    if (sp_n >= 0 && bus_) Result(bus_->PublishRaw(transport::kSetpointsChannel, buf, sp_n) == 0);
+    const int64_t published = rt::MonotonicNs();
+    wake_to_publish_.Record(published - r.wake_ns);
+    if (r.stick_arrival_ns >= 0) {
+      const int64_t total = published - r.stick_arrival_ns;
+      const int64_t read_from = std::max(r.wake_ns, r.stick_arrival_ns);
+      arrival_to_publish_.Record(total);
+      arrival_wait_.Record(read_from - r.stick_arrival_ns);
+      arrival_processing_.Record(published - read_from);
+      if (total > period_ns_ + 1'000'000) ++arrival_over_bound_;
+    }
+    if (r.stick_utime >= 0) stick_latency_.Record((rt::RealtimeUs() - r.stick_utime) * 1000);
+    if (log_ && sp_n >= 0) log_->Write(transport::kSetpointsChannel, r.utime, buf, sp_n);
+    if (dds_ && !dds_->Publish(sp)) ++dds_errors_;
+    if (r.has_state) {
+      transport::StateMsg m;
+      m.utime = r.utime;
+      m.seq = w.k;
+      m.t = w.t;
+      m.ft = w.ft * kRadToDeg;
+      m.fd = w.fd * kRadToDeg;
+      m.phi = w.phi * kRadToDeg;
+      m.e = w.e * kRadToDeg;
+      m.phi_w = w.phi_w * kRadToDeg;
+      m.u = w.u * kRadToDeg;
+      m.status = r.status;
+      m.fault = r.fault;
+      Emit(transport::kStateChannel, r.utime, buf, transport::Encode(m, buf, sizeof buf));
+      if (dds_ && !dds_->Publish(m)) ++dds_errors_;
+    }
+
+    timing_.Record(r.wake_latency_ns, r.prev_step_ns, r.prev_overrun, 0);
+    if (++records_ % timing_every_ == 0) {
+      const auto s = timing_.Summary();
+      transport::TimingMsg t;
+      t.utime = rt::RealtimeUs();
+      t.ticks = s.ticks;
+      t.overruns = s.overruns;
+      t.wake_latency_p50_us = s.wake_p50_us;
+      t.wake_latency_p99_us = s.wake_p99_us;
+      t.wake_latency_max_us = s.wake_max_us;
+      t.step_time_p99_us = s.step_p99_us;
+      Emit(transport::kTimingChannel, t.utime, buf, transport::Encode(t, buf, sizeof buf));
+    }
+  }
+
+  transport::LcmBus* bus_;
+  transport::LcmLogWriter* log_;
+  transport::DdsPublisher* dds_;
+  const int64_t timing_every_;
+  const int64_t period_ns_;
+  rt::SpscQueue<TickRecord> ticks_{8192};
+  rt::SpscQueue<StickLogRecord> sticks_{4096};
+  std::atomic<uint32_t> wake_{0};
+  std::atomic<bool> done_{false};
+  std::atomic<int64_t> error_since_{-1};
+  std::thread thread_;
+  rt::TimingStats timing_;  // for the 1 Hz message (the exit summary is the loop's own)
+  rt::Histogram stick_latency_;
+  rt::Histogram arrival_to_publish_, arrival_wait_, arrival_processing_;
+  rt::Histogram wake_to_publish_, handoff_;
+  int64_t arrival_over_bound_ = 0;
+  int64_t records_ = 0;
+  int64_t publish_errors_ = 0, dds_errors_ = 0;
+};
+
+// The stick receiver's bookkeeping: it locks onto the first publisher
+// (publisher_id, session_nonce) and one increasing seq stream; everything
+// else is rejected and counted. Written by the receiver thread, read by the
+// tick through atomics.
+struct StickLock {
+  bool locked = false;
+  int64_t publisher_id = 0, nonce = 0, last_seq = 0;
+  std::atomic<int64_t> foreign{0};              // rejected samples
+  std::atomic<int64_t> foreign_run_start_ns{-1};  // start of the current foreign stream
+  std::atomic<int64_t> foreign_last_ns{-1};       // last foreign arrival
+  std::atomic<int64_t> invalid_last_ns{-1};       // last FLAG_INVALID arrival
+  int64_t received = 0, nonfinite = 0, undecodable = 0, invalid = 0;
+};
+
+// The tick's fixed-step loops: real time on absolute deadlines, or (tests,
+// dry runs) as fast as the work allows. Both feed one TimingStats.
+template <typename Tick>
+rt::TimingSummary RunTicks(bool fast, double rate, Tick&& tick) {
+  if (!fast) {
+    rt::RtLoop loop(rate);
+    loop.Run(tick);
+    return loop.stats().Summary();
+  }
+  rt::TimingStats stats;
+  int64_t prev_step = 0;
+  for (int64_t k = 0;; ++k) {
+    const int64_t wake = rt::MonotonicNs();
+    const bool go_on = tick(rt::TickInfo{k, wake, wake, false, prev_step});
+    prev_step = rt::MonotonicNs() - wake;
+    stats.Record(0, prev_step, false, 0);
+    if (!go_on) break;
+  }
+  return stats.Summary();
+}
+
+bool Finite(const task::RunRow& r) noexcept {
+  if (!(std::isfinite(r.ft) && std::isfinite(r.fd) && std::isfinite(r.phi) && std::isfinite(r.e) &&
+        std::isfinite(r.phi_w) && std::isfinite(r.u) && std::isfinite(r.p) && std::isfinite(r.p_dot)))
+    return false;
+  for (int i = 0; i < 6; ++i)
+    if (!std::isfinite(r.pose[i]) || !std::isfinite(r.legs[i])) return false;
+  return true;
+}
+
+}  // namespace
+
+const char* StateName(HostState s) {
+  switch (s) {
+    case HostState::kParked: return "parked";
+    case HostState::kEngaging: return "engaging";
+    case HostState::kRunning: return "running";
+    case HostState::kParking: return "parking";
+    case HostState::kFault: return "fault";
+    case HostState::kFaulted: return "faulted";
+  }
+  return "?";
+}
+
+const char* FaultName(FaultCode f) {
+  switch (f) {
+    case FaultCode::kNone: return "none";
+    case FaultCode::kTaskNonFinite: return "task_non_finite";
+    case FaultCode::kIntegrator: return "integrator_failed";
+    case FaultCode::kKinematics: return "kinematics_failed";
+    case FaultCode::kLimiterGate: return "limiter_gate";
+    case FaultCode::kSetpointRange: return "setpoint_out_of_range";
+    case FaultCode::kStickLost: return "stick_lost";
+    case FaultCode::kSecondStick: return "second_stick";
+    case FaultCode::kOverruns: return "overruns";
+    case FaultCode::kWriterQueue: return "writer_queue_full";
+    case FaultCode::kPublish: return "publish_errors";
+    case FaultCode::kParkRamp: return "park_ramp_failed";
+  }
+  return "?";
+}
+
+void HostParams::Validate() const {
+  if (run_ticks < 1) throw InputError("host: run length " + std::to_string(run_ticks) + " ticks: must be >= 1");
+  if (!(stick_guard.stale_timeout > 0.0)) throw InputError("--stick-timeout-ms: must be > 0");
+  if (!(stick_guard.fade_time >= 0.0)) throw InputError("--stick-fade-s: must be >= 0");
+  if (!(stick_loss_s >= 0.0 && std::isfinite(stick_loss_s)))
+    throw InputError("--stick-loss-s: must be >= 0 and finite");
+  if (!(second_stick_s >= 0.0 && std::isfinite(second_stick_s)))
+    throw InputError("--second-stick-s: must be >= 0 and finite");
+  if (overrun_fault_count < 1) throw InputError("--overrun-fault-count: must be >= 1");
+  if (!(publish_error_s > 0.0 && std::isfinite(publish_error_s)))
+    throw InputError("--publish-error-s: must be > 0 and finite");
+}
+
+HostResult RunHost(const RunSetup& setup, const HostParams& p, const HostIo& io) {
+  p.Validate();
+  if (!io.source && !io.live_stick) throw InputError("host: no stick (a source or the live stick)");
+  if (io.live_stick && !io.bus) throw InputError("host: a live stick needs an LCM bus");
+  // A platform may listen on any network bus: a faster-than-real-time clock
+  // is allowed only where no setpoint can reach one.
+  if (p.fast_clock && p.platform_on && (io.dds || (io.bus && !io.bus->is_private())))
+    throw InputError("host: a faster-than-real-time clock is for tests and dry runs only, never with a "
+                     "platform attached (use --no-platform)");
+  const double dt = setup.cfg.task.dt;
+  const double rate = 1.0 / dt;
+
+  task::RollTrackingTask task(setup.cfg.task, setup.condition, setup.motion);
+  platform::MotionSystem& motion = task.motion();
+  const platform::StewartGeometry& geo = motion.platform().geometry();
+  const double max_step = geo.leg_speed_max * dt * (1.0 + kSpeedRelTol) + kLegTol;
+
+  rt::LatestSample slot;
+  rt::LiveStick live_stick(slot, p.stick_guard);
+  task::StickSource& stick = io.live_stick ? static_cast<task::StickSource&>(live_stick) : *io.source;
+
+  HostResult res;
+  if (p.keep_rows) res.rows.reserve(static_cast<size_t>(p.run_ticks));  // the tick never grows it
+
+  Writer writer(io, rate);
+  writer.Start();
+
+  // ---- Stick receiver (live only). ----
+  StickLock lock;
+  std::atomic<bool> rx_stop{false};
+  std::thread rx;
+  if (io.live_stick) {
+    io.bus->SubscribeStick([&](const transport::StickMsg* m, const void* data, int size) {
+      const int64_t arrival = rt::MonotonicNs();
+      if (!m) {
+        ++lock.undecodable;
+      } else {
+        if (!lock.locked) {
+          lock.locked = true;
+          lock.publisher_id = m->publisher_id;
+          lock.nonce = m->session_nonce;
+          lock.last_seq = m->seq - 1;
+        }
+        if (m->publisher_id != lock.publisher_id || m->session_nonce != lock.nonce ||
+            m->seq <= lock.last_seq) {
+          // Another publisher, or a second seq stream under the same id.
+          lock.foreign.fetch_add(1, std::memory_order_relaxed);
+          const int64_t last = lock.foreign_last_ns.load(std::memory_order_relaxed);
+          if (last < 0 || arrival - last > kForeignGapNs)
+            lock.foreign_run_start_ns.store(arrival, std::memory_order_relaxed);
+          lock.foreign_last_ns.store(arrival, std::memory_order_release);
+        } else {
+          lock.last_seq = m->seq;
+          if (m->flags & transport::stick_flags::kInvalid) {
+            // No device behind it: not written, so the tick sees the stick
+            // go stale and fades it.
+            ++lock.invalid;
+            lock.invalid_last_ns.store(arrival, std::memory_order_release);
+          } else {
+            ++lock.received;
+            if (!std::isfinite(m->u)) ++lock.nonfinite;  // the tick rejects it, holding the last valid
+            slot.Write({m->seq, m->utime, arrival, m->u * kDegToRad, lock.received});
+          }
+        }
+      }
+      StickLogRecord r;
+      r.utime = rt::RealtimeUs();
+      r.size = std::min<int>(size, transport::kMaxEncoded);
+      std::memcpy(r.data, data, static_cast<size_t>(r.size));
+      writer.sticks().Push(r);
+      writer.Notify();
+    });
+    rx = std::thread([&] {
+      while (!rx_stop.load(std::memory_order_relaxed))
+        if (io.bus->Handle(50) < 0) break;
+    });
+  }
+
+  // ---- Scheduling. ----
+  if (p.rt) {
+    res.warnings = rt::ApplyRtSettings(*p.rt);
+    if (rt::IsFifo() && p.rt->fifo_priority > 1) {
+      // The writer and the receiver sit on the stick->setpoint path: run them
+      // SCHED_FIFO just below the loop, so a CPU hog cannot delay a publish.
+      for (unsigned long h : {writer.native_handle(), rx.joinable() ? static_cast<unsigned long>(rx.native_handle()) : 0UL})
+        if (h != 0)
+          if (const auto w = rt::SetThreadFifo(h, p.rt->fifo_priority - 1); !w.empty())
+            res.warnings.push_back(w);
+    }
+  }
+  res.fifo = rt::IsFifo();
+
+  // ---- The loop. ----
+  const bool platform_on = p.platform_on;
+  HostState state = HostState::kParked;
+  FaultCode fault = FaultCode::kNone;
+  int64_t fault_tick = -1;
+  int64_t run_k = 0;
+  int64_t dropped = 0;
+  bool interrupted = false;
+  int stop_value = 0;
+  int consecutive_overruns = 0;
+  int64_t stale_since_ns = -1;
+  int64_t seen_foreign = 0;
+  int64_t gate_holds = motion.gate_holds();
+  double sum_e2 = 0.0;
+  const int64_t stick_loss_ns =
+      std::llround((p.stick_guard.fade_time + p.stick_loss_s) * 1e9);
+  const int64_t second_stick_ns = std::llround(p.second_stick_s * 1e9);
+  const int64_t publish_error_ns = std::llround(p.publish_error_s * 1e9);
+  const int64_t stale_ns = std::llround(p.stick_guard.stale_timeout * 1e9);
+  const int32_t platform_bits = platform_on ? 0 : st::kNoPlatform;
+  // The last setpoint that passed the final check (and was published):
+  // where the safe park starts.
+  platform::Pose last_pose = platform::Pose::Zero();
+  platform::Legs last_legs = platform::Legs::Zero();
+  bool have_last = false;
+
+  // Engage from the settled position. The run itself starts with task.Reset()
+  // (neutral, washout at rest), exactly as replay and simulate start, so the
+  // run's rows equal theirs to the last bit.
+  if (platform_on) {
+    motion.Reset(platform::Phase::kParked);
+    last_pose = motion.output().pose;
+    last_legs = motion.output().legs;
+    have_last = true;
+  }
+  stick.Reset();
+
+  // Copies a ramp's setpoint into the record. Runs in the tick.
+  auto take_motion = [&](TickRecord& rec, const platform::MotionOutput& out) noexcept {
+    for (int i = 0; i < 6; ++i) {
+      rec.row.pose[i] = out.pose[i];
+      rec.row.legs[i] = out.legs[i];
+    }
+    rec.row.limited = out.limited;
+  };
+  // Holds the last good setpoint in the record. Runs in the tick.
+  auto hold_last = [&](TickRecord& rec) noexcept {
+    for (int i = 0; i < 6; ++i) {
+      rec.row.pose[i] = last_pose[i];
+      rec.row.legs[i] = last_legs[i];
+    }
+  };
+  // The fault transition: the first fault is latched and reported; the safe
+  // park starts from the last good setpoint. Runs in the tick: bounded work,
+  // no allocation.
+  auto enter_fault = [&](FaultCode f, int64_t tick) noexcept {
+    if (fault == FaultCode::kNone) {
+      fault = f;
+      fault_tick = tick;
+    }
+    if (state == HostState::kFault || state == HostState::kFaulted) return;
+    if (!platform_on) {
+      state = HostState::kFaulted;
+      return;
+    }
+    if (motion.phase() == platform::Phase::kParked || !have_last) {
+      state = HostState::kFaulted;
+      return;
+    }
+    if (motion.ParkFrom(last_pose)) {
+      state = HostState::kFault;
+    } else {
+      state = HostState::kFaulted;  // the ramp cannot be planned: hold and latch
+      if (fault == FaultCode::kNone) fault = FaultCode::kParkRamp;
+    }
+  };
+  // The normal park (end of run, signal, abort), from the last published
+  // setpoint: the task has already computed the next one, which was never
+  // published, and a ramp from there could step twice the leg speed.
+  auto park_from_last = [&]() noexcept {
+    if (!have_last || !motion.ParkFrom(last_pose)) enter_fault(FaultCode::kParkRamp, -1);
+  };
+  // The final check of a setpoint about to be published. Runs in the tick.
+  auto setpoint_ok = [&](const task::RunRow& r) noexcept {
+    for (int i = 0; i < 6; ++i) {
+      const double l = r.legs[i];
+      if (!std::isfinite(l) || !std::isfinite(r.pose[i])) return false;
+      if (l < geo.leg_min - kLegTol || l > geo.leg_max + kLegTol) return false;
+      if (have_last && std::abs(l - last_legs[i]) > max_step) return false;
+    }
+    return true;
+  };
+
+  if (platform_on) {
+    motion.Engage();
+    state = HostState::kEngaging;
+  } else {
+    state = HostState::kRunning;
+    task.Reset();
+  }
+
+  res.timing = RunTicks(p.fast_clock, rate, [&](const rt::TickInfo& ti) noexcept -> bool {
+    const int stop = io.stop ? io.stop->load(std::memory_order_relaxed) : 0;
+    if (stop != 0 && (state == HostState::kEngaging || state == HostState::kRunning)) {
+      interrupted = true;
+      stop_value = stop;
+      state = HostState::kParking;
+      if (platform_on) park_from_last();
+    }
+    TickRecord rec;
+    rec.seq = ti.k;
+    rec.utime = rt::RealtimeUs();
+    rec.wake_ns = ti.wake_ns;
+    rec.prev_overrun = ti.prev_overrun;
+    rec.wake_latency_ns = ti.wake_ns - ti.deadline_ns;
+    rec.prev_step_ns = ti.prev_step_ns;
+    int32_t status = platform_bits | (ti.prev_overrun ? st::kOverrun : 0);
+
+    // Faults of the loop itself, in any moving state.
+    consecutive_overruns = ti.prev_overrun ? consecutive_overruns + 1 : 0;
+    if (consecutive_overruns >= p.overrun_fault_count) enter_fault(FaultCode::kOverruns, ti.k);
+    const int64_t err_since = writer.error_since_ns();
+    if (err_since >= 0 && ti.wake_ns - err_since > publish_error_ns) enter_fault(FaultCode::kPublish, ti.k);
+    if (dropped > 0) enter_fault(FaultCode::kWriterQueue, ti.k);
+    if (io.live_stick) {
+      const int64_t foreign = lock.foreign.load(std::memory_order_relaxed);
+      if (foreign != seen_foreign) {
+        status |= st::kStickForeign;
+        seen_foreign = foreign;
+      }
+      const int64_t last = lock.foreign_last_ns.load(std::memory_order_acquire);
+      const int64_t start = lock.foreign_run_start_ns.load(std::memory_order_relaxed);
+      if (last >= 0 && start >= 0 && ti.wake_ns - last <= kForeignGapNs && last - start >= second_stick_ns &&
+          foreign > 1)
+        enter_fault(FaultCode::kSecondStick, ti.k);
+      const int64_t inv = lock.invalid_last_ns.load(std::memory_order_acquire);
+      if (inv >= 0 && ti.wake_ns - inv <= stale_ns) status |= st::kStickInvalid;
+    }
+
+    bool last_tick = false;
+    bool row_ok = true;
+    if (state == HostState::kEngaging) {
+      if (motion.phase() == platform::Phase::kEngaging) {
+        take_motion(rec, motion.Step(washout::AircraftMotion{}));
+        status |= st::kEngaging;
+      }
+      if (motion.phase() == platform::Phase::kRunning) {
+        state = HostState::kRunning;
+        task.Reset();  // noexcept, no allocation: back to rest at tick 0
+      }
+    } else if (state == HostState::kRunning) {
+      const double u = stick.Next(task.observation());
+      rec.row = task.Row(u);
+      if (io.inject) io.inject(io.inject_ctx, run_k, rec.row);
+      rec.has_state = true;
+      status |= st::kRunning | (rec.row.limited ? st::kLimited : 0);
+      if (io.live_stick) {
+        const auto& g = live_stick.guard();
+        if (g.stale()) {
+          status |= st::kStickStale;
+          if (stale_since_ns < 0) stale_since_ns = ti.wake_ns;
+        } else {
+          stale_since_ns = -1;
+        }
+        if (g.rejected_now()) status |= st::kStickRejected;
+        if (g.last_arrival_ns() >= 0) {  // a fresh valid sample, first used now
+          rec.stick_utime = g.last_utime();
+          rec.stick_arrival_ns = g.last_arrival_ns();
+        }
+        if (stale_since_ns >= 0 && ti.wake_ns - stale_since_ns >= stick_loss_ns &&
+            p.stick_loss == StickLossAction::kPark)
+          enter_fault(FaultCode::kStickLost, ti.k);
+      }
+      // The row's setpoint is checked first: when it is good it is this
+      // tick's published setpoint, and any fault found below parks from it.
+      const bool finite = Finite(rec.row);
+      row_ok = finite && (!platform_on || setpoint_ok(rec.row));
+      if (row_ok && platform_on) {
+        for (int i = 0; i < 6; ++i) {
+          last_pose[i] = rec.row.pose[i];
+          last_legs[i] = rec.row.legs[i];
+        }
+        have_last = true;
+      }
+      const int64_t holds = motion.gate_holds();
+      if (!finite) {
+        enter_fault(FaultCode::kTaskNonFinite, ti.k);
+      } else if (!row_ok) {
+        enter_fault(FaultCode::kSetpointRange, ti.k);
+      } else if (holds != gate_holds) {
+        gate_holds = holds;
+        enter_fault(FaultCode::kLimiterGate, ti.k);
+      } else if (motion.output().model_fault) {
+        enter_fault(FaultCode::kKinematics, ti.k);
+      }
+      if (row_ok) {
+        if (res.rows.capacity() > res.rows.size()) res.rows.push_back(rec.row);
+        sum_e2 += rec.row.e * rec.row.e;
+        ++run_k;
+      }
+      if (state == HostState::kRunning) {
+        task.Step(u);
+        if (task.failed()) {
+          enter_fault(FaultCode::kIntegrator, ti.k);
+        } else if (run_k >= p.run_ticks) {
+          state = HostState::kParking;
+          if (platform_on) park_from_last();
+        }
+      }
+      if (!platform_on)
+        for (int i = 0; i < 6; ++i) rec.row.pose[i] = rec.row.legs[i] = 0.0;
+    } else if (state == HostState::kParking || state == HostState::kFault) {
+      if (platform_on && motion.phase() == platform::Phase::kParking) {
+        take_motion(rec, motion.Step(washout::AircraftMotion{}));
+        status |= state == HostState::kFault ? st::kFault : st::kParking;
+        if (!setpoint_ok(rec.row)) {
+          row_ok = false;
+          state = HostState::kFaulted;  // the safe path itself failed: hold and latch
+          enter_fault(FaultCode::kParkRamp, ti.k);
+        }
+      }
+      if (state != HostState::kFaulted && (!platform_on || motion.phase() == platform::Phase::kParked)) {
+        state = state == HostState::kFault ? HostState::kFaulted : HostState::kParked;
+        status |= st::kParked;
+        last_tick = true;
+      }
+    }
+    if (state == HostState::kFault) status |= st::kFault;
+    if (state == HostState::kFaulted) {
+      status |= st::kFault | st::kFaulted | st::kParked;
+      last_tick = true;
+    }
+    if (platform_on && !rec.has_state) {  // ramp ticks (run ticks were checked above)
+      if (row_ok && setpoint_ok(rec.row)) {
+        for (int i = 0; i < 6; ++i) {
+          last_pose[i] = rec.row.pose[i];
+          last_legs[i] = rec.row.legs[i];
+        }
+        have_last = true;
+      } else {
+        row_ok = false;
+      }
+    }
+    if (platform_on && !row_ok) hold_last(rec);  // never publish a setpoint that fails the check
+    rec.status = status;
+    rec.fault = static_cast<int32_t>(fault);
+    rec.pushed_ns = rt::MonotonicNs();
+    if (!writer.ticks().Push(rec)) ++dropped;
+    writer.Notify();
+    return !last_tick;
+  });
+
+  // ---- Shutdown: stop the receiver, drain and flush the writer. ----
+  rx_stop.store(true);
+  if (rx.joinable()) rx.join();
+  writer.Stop();
+
+  res.run_ticks = run_k;
+  res.completed = run_k >= p.run_ticks && fault == FaultCode::kNone;
+  res.interrupted = interrupted;
+  res.stop_value = stop_value;
+  res.fault = fault;
+  res.fault_tick = fault_tick;
+  res.final_state = state;
+  res.rms_e = run_k > 0 ? std::sqrt(sum_e2 / static_cast<double>(run_k)) : 0.0;
+  res.dropped = dropped;
+  res.publish_errors = writer.publish_errors();
+  res.dds_errors = writer.dds_errors();
+  res.stick.received = lock.received;
+  res.stick.nonfinite = lock.nonfinite;
+  res.stick.undecodable = lock.undecodable;
+  res.stick.invalid = lock.invalid;
+  res.stick.foreign = lock.foreign.load();
+  res.stick.guard = live_stick.guard().counts();
+
+  // The issue's keys come from rt::TimingJson; these follow them: every
+  // tick's wake -> setpoints published, and with a live stick the arrival ->
+  // setpoints published latency (one period + 1 ms bound), split into the
+  // wait for the tick and the processing after it; then the fault.
+  const int64_t period_ns = std::llround(1e9 / rate);
+  std::string extra = rt::HistogramJsonMember("setpoint_publish_us", writer.wake_to_publish()) + ", " +
+                      rt::HistogramJsonMember("writer_handoff_us", writer.handoff());
+  if (io.live_stick) {
+    extra += ", " + rt::HistogramJsonMember("stick_to_setpoint_us", writer.arrival_to_publish()) + ", " +
+             rt::HistogramJsonMember("stick_wait_us", writer.arrival_wait()) + ", " +
+             rt::HistogramJsonMember("stick_processing_us", writer.arrival_processing()) + ", " +
+             "\"stick_to_setpoint_over_bound\": " + std::to_string(writer.arrival_over_bound()) + ", " +
+             "\"stick_to_setpoint_bound_us\": " + std::to_string((period_ns + 1'000'000) / 1000) + ", " +
+             rt::HistogramJsonMember("sender_to_setpoint_us", writer.stick_latency()) + ", " +
+             "\"stick_foreign_rejected\": " + std::to_string(res.stick.foreign) + ", " +
+             "\"stick_invalid\": " + std::to_string(res.stick.invalid);
+  }
+  extra += ", \"state\": \"" + std::string(StateName(state)) + "\", \"fault_code\": " +
+           std::to_string(static_cast<int>(fault)) + ", \"fault\": \"" + FaultName(fault) +
+           "\", \"fault_tick\": " + std::to_string(fault_tick) + ", \"run_ticks\": " + std::to_string(run_k) +
+           ", \"dropped\": " + std::to_string(dropped) + ", \"publish_errors\": " +
+           std::to_string(res.publish_errors) + ", \"dds_errors\": " + std::to_string(res.dds_errors);
+  res.timing_extra = extra;
+  // The latency histograms, for the app's report lines.
+  res.arrival_to_publish = writer.arrival_to_publish();
+  res.arrival_wait = writer.arrival_wait();
+  res.arrival_processing = writer.arrival_processing();
+  res.sender_to_publish = writer.stick_latency();
+  res.arrival_over_bound = writer.arrival_over_bound();
+  res.period_ns = period_ns;
+  return res;
+}
+
+}  // namespace cybercue::host
