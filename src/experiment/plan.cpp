@@ -26,9 +26,14 @@ std::string Join(const std::vector<std::string>& v) {
   return s;
 }
 
-// Run files of one folder, sorted: run CSVs or host LCM logs, not both (a
-// host run logged both ways would otherwise count twice); rejects an empty or
-// missing folder.
+// Run files of one folder, sorted: run CSVs or host LCM logs. A folder may
+// hold both only when they pair up, every .lcm beside a .csv of the same stem
+// and vice versa (what `cybercue session` writes: the run CSV plus the host's
+// log of the same run); each run then counts once, read from its CSV. An
+// unpaired mix is refused (a host run logged both ways would otherwise count
+// twice, or a run would silently be left out). Subfolders (a session's
+// training/ and aborted/) are not looked into. Rejects an empty or missing
+// folder.
 std::vector<std::string> RunFilesIn(const fs::path& dir, const std::string& where) {
   if (!fs::is_directory(dir)) throw InputError(where + ": missing folder " + dir.string());
   std::vector<std::string> csv, lcm;
@@ -38,12 +43,29 @@ std::vector<std::string> RunFilesIn(const fs::path& dir, const std::string& wher
     if (ext == ".csv") csv.push_back(e.path().string());
     if (ext == ".lcm") lcm.push_back(e.path().string());
   }
-  if (!csv.empty() && !lcm.empty())
-    throw InputError(where + ": " + dir.string() +
-                     " holds both run CSVs and .lcm host logs; keep one kind per folder");
+  std::sort(csv.begin(), csv.end());
+  std::sort(lcm.begin(), lcm.end());
+  if (!csv.empty() && !lcm.empty()) {
+    auto stems = [](const std::vector<std::string>& files) {
+      std::set<std::string> s;
+      for (const auto& f : files) s.insert(fs::path(f).stem().string());
+      return s;
+    };
+    const std::set<std::string> cs = stems(csv), ls = stems(lcm);
+    std::string unpaired;
+    for (const auto& s : ls)
+      if (!cs.count(s)) { unpaired = s + ".lcm has no " + s + ".csv"; break; }
+    if (unpaired.empty())
+      for (const auto& s : cs)
+        if (!ls.count(s)) { unpaired = s + ".csv has no " + s + ".lcm"; break; }
+    if (!unpaired.empty())
+      throw InputError(where + ": " + dir.string() +
+                       " holds both run CSVs and .lcm host logs that do not pair up (" + unpaired +
+                       "); keep one kind per folder, or a .csv beside every .lcm");
+    return csv;  // paired: each run once, from its CSV
+  }
   if (csv.empty()) csv = lcm;
   if (csv.empty()) throw InputError(where + ": no run files (*.csv or *.lcm) in " + dir.string());
-  std::sort(csv.begin(), csv.end());
   return csv;
 }
 

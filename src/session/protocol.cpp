@@ -1,0 +1,133 @@
+#include "cybercue/session/protocol.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+
+#include "cybercue/error.h"
+#include "cybercue/host/run_setup.h"
+#include "cybercue/io/experiment_config.h"
+#include "cybercue/io/yaml_reader.h"
+
+namespace cybercue::session {
+namespace {
+
+std::string Join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+std::string Num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+}  // namespace
+
+Protocol LoadProtocol(const std::string& file, const ProtocolOptions& o) {
+  io::YamlMap root = io::YamlMap::LoadFile(file);
+  Protocol p;
+  p.file = file;
+
+  // Files first: the conditions are resolved in the experiment config.
+  if (!o.config.empty()) {
+    p.config = o.config;
+    if (root.Has("config")) root.Raw("config");  // overridden by --config
+  } else if (root.Has("config")) {
+    p.config = io::ResolveRelative(root.String("config"), file);
+  }
+  if (!o.platform.empty()) {
+    p.platform = o.platform;
+    if (root.Has("platform")) root.Raw("platform");
+  } else if (root.Has("platform")) {
+    p.platform = io::ResolveRelative(root.String("platform"), file);
+  }
+  const io::ExperimentConfig cfg =
+      io::LoadExperimentConfig(p.config.empty() ? io::DefaultExperimentFile() : p.config);
+
+  p.conditions = root.Strings("conditions");
+  if (p.conditions.empty()) root.Fail("conditions", "empty list");
+  std::set<std::string> seen;
+  for (const auto& n : p.conditions) {
+    if (!seen.insert(n).second) root.Fail("conditions", "condition '" + n + "' listed twice");
+    try {
+      (void)io::ResolveCondition(cfg, n);
+    } catch (const InputError&) {
+      std::vector<std::string> known;
+      for (const auto& c : cfg.conditions) known.push_back(c.name);
+      root.Fail("conditions", "unknown condition '" + n + "' (configured in " + cfg.file + ": " +
+                                  Join(known) + "; or a pair k<K>-w<omega>)");
+    }
+  }
+  // The platform (and each condition's motion setup) must load before a run.
+  (void)host::ResolveRun(p.config, p.conditions.front(), p.platform);
+
+  if (root.Has("order")) {
+    p.order = root.Strings("order");
+    std::set<std::string> in_order;
+    for (const auto& n : p.order) {
+      if (!seen.count(n))
+        root.Fail("order", "'" + n + "' is not in conditions [" + Join(p.conditions) +
+                               "]; order must be a permutation of conditions");
+      if (!in_order.insert(n).second)
+        root.Fail("order", "'" + n + "' listed twice; order must be a permutation of conditions [" +
+                               Join(p.conditions) + "]");
+    }
+    if (p.order.size() != p.conditions.size()) {
+      std::vector<std::string> missing;
+      for (const auto& n : p.conditions)
+        if (!in_order.count(n)) missing.push_back(n);
+      root.Fail("order", "missing " + Join(missing) +
+                             "; order must be a permutation of conditions [" + Join(p.conditions) + "]");
+    }
+  }
+  if (root.Has("subject_index"))
+    p.subject_index = static_cast<int>(root.Integer("subject_index", {}, io::Range::Closed(0, 1e6)));
+
+  io::YamlMap tr = root.Map("training");
+  p.training.min_runs = static_cast<int>(tr.Integer("min_runs", {}, io::Range::Closed(1, 1000)));
+  p.training.max_runs = static_cast<int>(tr.Integer("max_runs", {}, io::Range::Closed(1, 1000)));
+  if (p.training.min_runs > p.training.max_runs)
+    tr.Fail("min_runs", "min_runs " + std::to_string(p.training.min_runs) + " is above max_runs " +
+                            std::to_string(p.training.max_runs));
+  io::YamlMap as = tr.Map("asymptote");
+  p.training.last = static_cast<int>(as.Integer("last", {}, io::Range::Closed(2, 1000)));
+  if (p.training.last > p.training.max_runs)
+    as.Fail("last", "last " + std::to_string(p.training.last) + " is above training.max_runs " +
+                        std::to_string(p.training.max_runs) + ", so the rule could never apply");
+  p.training.change_pct = as.Number("change_pct", {}, io::Range{0.0, 1000.0, true, false});
+  as.Finish();
+  tr.Finish();
+
+  p.measurement_runs = static_cast<int>(root.Integer("measurement_runs", {}, io::Range::Closed(1, 1000)));
+  p.run_length_s = root.Number("run_length_s", {}, io::Range{0.0, 3600.0, true, false});
+  const double dt = cfg.task.dt;
+  const double ticks = p.run_length_s / dt;
+  if (std::fabs(ticks - std::round(ticks)) > 1e-6)
+    root.Fail("run_length_s", Num(p.run_length_s) + " s is not a whole number of ticks of " + Num(dt) +
+                                  " s (" + cfg.file + ")");
+  if (p.run_length_s + 1e-9 < cfg.task.window)
+    root.Fail("run_length_s", Num(p.run_length_s) + " s is shorter than the measurement window (" +
+                                  Num(cfg.task.window) + " s, measurement_window_s in " + cfg.file +
+                                  "), which the identification needs");
+  p.break_s = root.Number("break_s", {}, io::Range::Closed(0.0, 3600.0));
+  p.countdown_s = root.Number("countdown_s", 5.0, io::Range::Closed(0.0, 600.0));
+  p.score_s = root.Number("score_s", 5.0, io::Range::Closed(0.0, 600.0));
+  p.seed = static_cast<uint64_t>(root.Integer("seed", 1, io::Range::NonNegative()));
+  if (root.Has("stick_profile")) {
+    p.stick_profile = io::ResolveRelative(root.String("stick_profile"), file);
+    if (!std::filesystem::is_regular_file(p.stick_profile))
+      root.Fail("stick_profile", "no such file " + p.stick_profile);
+  } else if (!o.pilot) {
+    root.Fail("stick_profile",
+              "missing: the cockpit's stick profile is required with a human subject (not needed "
+              "with --pilot)");
+  }
+  root.Finish();
+  return p;
+}
+
+}  // namespace cybercue::session
