@@ -16,6 +16,7 @@ namespace {
 
 struct Extremes {
   std::vector<int> lo, hi;
+  std::vector<int> at_enter;  // the position read when Enter came
   void Reset(int n) {
     lo.assign(static_cast<size_t>(n), kRawMax);
     hi.assign(static_cast<size_t>(n), kRawMin);
@@ -77,7 +78,8 @@ class Session {
     sampler.join();
     if (!got) throw InputError(std::string("calibration: input ended during ") + step + "; nothing written");
     if (unplugged) throw InputError("calibration: the joystick was unplugged; start again");
-    ex.Add(Read());
+    ex.at_enter = Read();
+    ex.Add(ex.at_enter);
     return ex;
   }
 
@@ -105,11 +107,6 @@ class Session {
   const CalibrationOptions& o_;
   int naxes_;
 };
-
-// The step's extreme farthest from the centre.
-int FarthestEnd(const Extremes& e, size_t a, int centre) {
-  return (e.hi[a] - centre >= centre - e.lo[a]) ? e.hi[a] : e.lo[a];
-}
 
 }  // namespace
 
@@ -169,8 +166,10 @@ StickProfile Calibrate(const CalibrationOptions& o, std::istream& in, std::FILE*
   if (rest.hi[a] - rest.lo[a] >= o.min_excursion)
     throw InputError("calibration: " + ax + " was not at rest in step 1 (it moved from " + std::to_string(rest.lo[a]) +
                      " to " + std::to_string(rest.hi[a]) + "); start again with hands off; nothing written");
-  const int r_end = FarthestEnd(right, a, centre);
-  const int l_end = FarthestEnd(left, a, centre);
+  // The direction from where the stick is held at Enter (step 3 starts with
+  // the stick still at the right-hand end, so its extremes hold both ends).
+  const int r_end = right.at_enter[a];
+  const int l_end = left.at_enter[a];
   const auto far_enough = [&](int end) { return std::abs(end - centre) >= o.min_excursion; };
   if (!far_enough(r_end) || !far_enough(l_end) || (r_end > centre) == (l_end > centre))
     throw InputError("calibration: " + ax + " moved only to " + std::to_string(r_end) + " (right) and " +

@@ -103,6 +103,7 @@ std::vector<std::string> StickReader::Start() {
   }
   nonce_.store(RandomNonzero(), std::memory_order_relaxed);
   polls_ = skipped_ = published_ = invalid_ = events_ = unplugs_ = replugs_ = 0;
+  first_deadline_ = last_deadline_ = 0;
   event_to_publish_.Clear();
   SetStatusDevice(StickState::kConnected, j);
   stop_.store(false, std::memory_order_relaxed);
@@ -132,6 +133,7 @@ void StickReader::Run(SDL_Joystick* j) {
   bool have_raw = false;  // forces an event on the first poll of a device
   int64_t last_publish_ns = 0;
   int64_t next_open_try_ns = 0;
+  int64_t pending_skip = 0;
   int64_t next = rt::MonotonicNs();
   transport::StickMsg m;
   m.publisher_id = publisher_id_;
@@ -141,7 +143,12 @@ void StickReader::Run(SDL_Joystick* j) {
     rt::RtLoop::SleepUntil(next);
     const int64_t t_poll = rt::MonotonicNs();
     SDL_JoystickUpdate();
-    polls_.fetch_add(1, std::memory_order_relaxed);
+    if (polls_.load(std::memory_order_relaxed) == 0) first_deadline_.store(next, std::memory_order_relaxed);
+    // The deadline before the count: a reader that sees the count sees this deadline or a later one.
+    last_deadline_.store(next, std::memory_order_relaxed);
+    if (pending_skip) skipped_.fetch_add(pending_skip, std::memory_order_relaxed);
+    pending_skip = 0;
+    polls_.fetch_add(1, std::memory_order_release);
     bool event = false;
 
     if (j && !SDL_JoystickGetAttached(j)) {  // unplugged
@@ -204,7 +211,7 @@ void StickReader::Run(SDL_Joystick* j) {
     if (now > next) {  // overran: skip to the first deadline still ahead, never burst
       const int64_t skipped = (now - next) / period + 1;
       next += skipped * period;
-      skipped_.fetch_add(skipped, std::memory_order_relaxed);
+      pending_skip = skipped;  // counted with the next poll, so the grid identity holds
     }
   }
   if (j) SDL_JoystickClose(j);
@@ -218,8 +225,10 @@ StickStatus StickReader::status() const {
     s.device_name = name_;
     s.guid = guid_;
   }
-  s.polls = polls_.load(std::memory_order_relaxed);
+  s.polls = polls_.load(std::memory_order_acquire);
   s.skipped_deadlines = skipped_.load(std::memory_order_relaxed);
+  s.first_deadline_ns = first_deadline_.load(std::memory_order_relaxed);
+  s.last_deadline_ns = last_deadline_.load(std::memory_order_relaxed);
   s.published = published_.load(std::memory_order_relaxed);
   s.invalid_published = invalid_.load(std::memory_order_relaxed);
   s.events = events_.load(std::memory_order_relaxed);

@@ -9,11 +9,11 @@
 //      (every sample_period) and keeps every axis's extremes; the position at
 //      Enter is read once more, so a value held when Enter comes always counts.
 // The axis is options.axis, or (axis < 0) the one with the largest excursion
-// over steps 2-3. min/max are that axis's extremes over both steps; the
-// right-hand extreme decides invert, so that full right gives u = +gain_deg
-// (positive u rolls the aircraft right wing down, as in the run files).
-// Each end must lie at least min_excursion raw units from centre, on opposite
-// sides: otherwise InputError ("calibration: axis 0 moved only ...") and
+// over steps 2-3. min/max are that axis's extremes over both steps; where the
+// stick is held when Enter comes in step 2 decides invert, so that full right
+// gives u = +gain_deg (positive u rolls the aircraft right wing down, as in the
+// run files). The positions held at the two Enters must each lie at least
+// min_excursion raw units from centre, on opposite sides: otherwise InputError ("calibration: axis 0 moved only ...") and
 // nothing is written. End of input (Ctrl-D) is an InputError too.
 // Not real-time: allocates, blocks on `in`.
 #include <cstdint>

@@ -72,6 +72,10 @@ struct StickStatus {
   std::string guid;
   int64_t polls = 0;              // polls done
   int64_t skipped_deadlines = 0;  // poll deadlines dropped after an overrun
+  // The poll grid: CLOCK_MONOTONIC deadlines of the first and the latest poll.
+  // Every deadline in between was either polled or counted as skipped, so
+  // last - first == (polls + skipped_deadlines - 1) * poll period.
+  int64_t first_deadline_ns = 0, last_deadline_ns = 0;
   int64_t published = 0;          // messages handed to the callback (= next seq)
   int64_t invalid_published = 0;  // of which with kInvalid
   int64_t events = 0;             // value changes, plugs and unplugs
@@ -129,6 +133,7 @@ class StickReader {
   std::atomic<bool> stop_{false}, running_{false};
   // Status: counters as relaxed atomics (per sample), strings under mu_ (per plug).
   std::atomic<int32_t> state_{static_cast<int32_t>(StickState::kStopped)};
+  std::atomic<int64_t> first_deadline_{0}, last_deadline_{0};
   std::atomic<int64_t> polls_{0}, skipped_{0}, published_{0}, invalid_{0}, events_{0},
       unplugs_{0}, replugs_{0};
   std::atomic<int> raw_{0};
