@@ -1,0 +1,138 @@
+// Protocol loading and the session's bad-input list (issue 9): each error is
+// one line naming the file, line and key, the exit code is 1, and nothing is
+// written in DIR.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "common/cli.h"
+#include "cybercue/error.h"
+#include "cybercue/session/protocol.h"
+
+namespace cybercue::session {
+namespace {
+
+using cybercue::testing::CountLines;
+using cybercue::testing::RunCybercue;
+using cybercue::testing::TempDir;
+using cybercue::testing::WriteFile;
+
+const std::string kPilot = std::string(CYBERCUE_CONFIG_DIR) + "/pilots/motion.yaml";
+
+// A valid protocol; each case replaces one line.
+std::string Valid() {
+  return "conditions: [no-motion, one-to-one]\n"                               // line 1
+         "training: {min_runs: 2, max_runs: 3, asymptote: {last: 2, change_pct: 5}}\n"  // 2
+         "measurement_runs: 2\n"                                                // 3
+         "run_length_s: 90\n"                                                   // 4
+         "break_s: 20\n";                                                       // 5
+}
+
+std::string Replace(std::string s, const std::string& from, const std::string& to) {
+  const size_t i = s.find(from);
+  EXPECT_NE(i, std::string::npos) << from;
+  return s.replace(i, from.size(), to);
+}
+
+TEST(Protocol, ShippedExampleIsTheSeedsDesign) {
+  ProtocolOptions o;
+  o.pilot = true;
+  const Protocol p = LoadProtocol(std::string(CYBERCUE_CONFIG_DIR) + "/protocols/seed-roll.yaml", o);
+  EXPECT_EQ(p.conditions, (std::vector<std::string>{"no-motion", "k0.5-w0.5", "k1-w0.5", "one-to-one"}));
+  EXPECT_TRUE(p.order.empty());
+  EXPECT_EQ(p.training.min_runs, 5);
+  EXPECT_EQ(p.training.max_runs, 8);
+  EXPECT_EQ(p.training.last, 3);
+  EXPECT_EQ(p.training.change_pct, 5.0);
+  EXPECT_EQ(p.measurement_runs, 5);  // the seed's five measurement runs
+  EXPECT_EQ(p.run_length_s, 90.0);   // and 90 s runs
+  EXPECT_EQ(p.break_s, 20.0);
+  EXPECT_EQ(p.countdown_s, 5.0);
+}
+
+TEST(Protocol, DefaultsAndPairConditions) {
+  TempDir t;
+  WriteFile(t / "p.yaml", Replace(Valid(), "[no-motion, one-to-one]", "[no-motion, k0.7-w0.3]") +
+                              "order: [k0.7-w0.3, no-motion]\nsubject_index: 4\nseed: 9\n");
+  ProtocolOptions o;
+  o.pilot = true;
+  const Protocol p = LoadProtocol(t / "p.yaml", o);
+  EXPECT_EQ(p.order, (std::vector<std::string>{"k0.7-w0.3", "no-motion"}));
+  EXPECT_EQ(*p.subject_index, 4);
+  EXPECT_EQ(p.countdown_s, 5.0);  // default
+  EXPECT_EQ(p.score_s, 5.0);
+  EXPECT_EQ(p.seed, 9u);
+  EXPECT_TRUE(p.stick_profile.empty());
+}
+
+struct Bad {
+  const char* name;
+  std::string protocol;  // file text
+  std::string flags;     // beyond --protocol/--subject/--data
+  std::string expect;    // substring of the one-line error
+  std::string subject = "S1";
+  std::string lcm = "memq://";
+};
+
+class BadInput : public ::testing::TestWithParam<Bad> {};
+
+TEST_P(BadInput, OneLineAndNothingWritten) {
+  const Bad& b = GetParam();
+  TempDir t;
+  WriteFile(t / "p.yaml", b.protocol);
+  const std::string data = t / "data";
+  const auto r = RunCybercue("session --protocol " + (t / "p.yaml") + " --subject " + b.subject + " --data " + data +
+                             " --lcm-url " + b.lcm + " --rt-priority 0 --no-mlock " + b.flags + " </dev/null");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_EQ(CountLines(r.out), 1) << r.out;
+  EXPECT_NE(r.out.find(b.expect), std::string::npos) << "wanted '" << b.expect << "' in: " << r.out;
+  EXPECT_FALSE(std::filesystem::exists(data)) << "wrote into DIR on bad input";
+}
+
+const std::string kPilotFlags = "--pilot " + kPilot + " --no-platform";
+
+INSTANTIATE_TEST_SUITE_P(
+    Session, BadInput,
+    ::testing::Values(
+        Bad{"UnknownKey", Valid() + "brake_s: 3\n", kPilotFlags, "p.yaml:6: key 'brake_s': unknown key"},
+        Bad{"UnknownNestedKey",
+            Replace(Valid(), "change_pct: 5}", "change_pct: 5, window: 3}"), kPilotFlags,
+            "key 'training.asymptote.window'"},
+        Bad{"UnknownCondition", Replace(Valid(), "one-to-one]", "one-to-two]"), kPilotFlags,
+            "p.yaml:1: key 'conditions': unknown condition 'one-to-two'"},
+        Bad{"OrderMissesACondition", Valid() + "order: [no-motion]\n", kPilotFlags,
+            "p.yaml:6: key 'order': missing one-to-one; order must be a permutation"},
+        Bad{"OrderHasAStranger", Valid() + "order: [no-motion, k1-w0.5]\n", kPilotFlags,
+            "key 'order': 'k1-w0.5' is not in conditions"},
+        Bad{"OrderRepeats", Valid() + "order: [no-motion, no-motion]\n", kPilotFlags,
+            "key 'order': 'no-motion' listed twice"},
+        Bad{"MinRunsZero", Replace(Valid(), "min_runs: 2", "min_runs: 0"), kPilotFlags,
+            "p.yaml:2: key 'training.min_runs': value 0 is outside"},
+        Bad{"MaxRunsZero", Replace(Valid(), "max_runs: 3", "max_runs: 0"), kPilotFlags,
+            "key 'training.max_runs': value 0 is outside"},
+        Bad{"MeasurementRunsZero", Replace(Valid(), "measurement_runs: 2", "measurement_runs: 0"), kPilotFlags,
+            "p.yaml:3: key 'measurement_runs': value 0 is outside"},
+        Bad{"MinAboveMax", Replace(Valid(), "min_runs: 2", "min_runs: 4"), kPilotFlags,
+            "key 'training.min_runs': min_runs 4 is above max_runs 3"},
+        Bad{"AsymptoteLongerThanTraining", Replace(Valid(), "last: 2", "last: 4"), kPilotFlags,
+            "key 'training.asymptote.last': last 4 is above training.max_runs 3"},
+        Bad{"StickProfileMissingWithAHuman", Valid(), "--no-platform",
+            "key 'stick_profile': missing"},
+        Bad{"StickProfileFileMissing", Valid() + "stick_profile: nope.yaml\n", "--no-platform",
+            "key 'stick_profile': no such file"},
+        Bad{"RunShorterThanTheWindow", Replace(Valid(), "run_length_s: 90", "run_length_s: 30"), kPilotFlags,
+            "p.yaml:4: key 'run_length_s': 30 s is shorter than the measurement window (81.92 s"},
+        Bad{"RunNotWholeTicks", Replace(Valid(), "run_length_s: 90", "run_length_s: 90.005"), kPilotFlags,
+            "key 'run_length_s': 90.005 s is not a whole number of ticks"},
+        Bad{"FastClockWithAPlatform", Valid(), "--pilot " + kPilot + " --fast-clock",
+            "--fast-clock: only with --pilot and --no-platform"},
+        Bad{"FastClockWithAHuman", Valid() + "stick_profile: p.yaml\n", "--no-platform --fast-clock",
+            "--fast-clock: only with --pilot and --no-platform"},
+        Bad{"BadPilotFile", Valid(), "--pilot /nonexistent/pilot.yaml --no-platform", "/nonexistent/pilot.yaml"},
+        Bad{"BadSubjectName", Valid(), kPilotFlags, "--subject '../S2'", "../S2"},
+        Bad{"BadLcmUrl", Valid(), kPilotFlags, "--lcm-url nosuch://x", "S1", "nosuch://x"}),
+    [](const ::testing::TestParamInfo<Bad>& i) { return std::string(i.param.name); });
+
+}  // namespace
+}  // namespace cybercue::session
