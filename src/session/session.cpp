@@ -476,6 +476,11 @@ void Session::Prepare() {
 }
 
 void Session::Recover() {
+  // Temporaries of a manifest write that a kill cut short (io::AtomicFile):
+  // the manifest itself is whole (rename), these are never needed.
+  for (const auto& e : fs::directory_iterator(subject_dir_))
+    if (e.is_regular_file() && e.path().filename().string().rfind(std::string(kManifestName) + ".tmp.", 0) == 0)
+      fs::remove(e.path());
   // A run that was flying when the process ended (kill, crash, power loss).
   if (m_.in_progress) {
     AbortRecord a;
