@@ -1,0 +1,237 @@
+// `cybercue cockpit` end to end, headless (SDL's offscreen video driver): fed
+// by a real `cybercue host` over udpm:// inside a private network namespace,
+// it must show the host's last e (recovered from its screenshot's pixels and
+// compared with the host's run CSV), write the timing keys, say "run ended"
+// (not stale) after a normal end, and show the stale warning when the host is
+// killed mid-run. Bad input: a display that cannot be opened, a display index
+// SDL does not have, a stick that is not there -- one line, exit 1, nothing
+// written.
+#include <gtest/gtest.h>
+
+#include <SDL.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "cybercue/display/compensatory_display.h"
+#include "cybercue/io/run_csv.h"
+#include "host/host_test_util.h"
+
+namespace cybercue::display {
+namespace {
+using cybercue::testing::RunInNetns;
+using cybercue::testing::RunLocal;
+using cybercue::testing::ScratchDir;
+using cybercue::testing::Slurp;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kAngleTolDeg = 0.5;
+const std::string kUrl = "'udpm://239.255.76.67:7667?ttl=0'";
+
+// A BMP screenshot's pixels of one exact colour.
+struct Picture {
+  int w = 0, h = 0;
+  std::vector<uint32_t> px;  // ARGB8888
+  explicit Picture(const std::string& path) {
+    SDL_Surface* s = SDL_LoadBMP(path.c_str());
+    if (!s) return;
+    SDL_Surface* c = SDL_ConvertSurfaceFormat(s, SDL_PIXELFORMAT_ARGB8888, 0);
+    SDL_FreeSurface(s);
+    if (!c) return;
+    w = c->w;
+    h = c->h;
+    px.resize(static_cast<size_t>(w) * h);
+    for (int y = 0; y < h; ++y) std::memcpy(&px[y * w], static_cast<uint8_t*>(c->pixels) + y * c->pitch, 4 * w);
+    SDL_FreeSurface(c);
+  }
+  std::vector<std::pair<int, int>> Find(Rgb col) const {
+    std::vector<std::pair<int, int>> out;
+    const uint32_t want = (uint32_t{col.r} << 16) | (uint32_t{col.g} << 8) | col.b;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if ((px[y * w + x] & 0xffffff) == want) out.emplace_back(x, y);
+    return out;
+  }
+};
+
+// Principal axis angle (rad, screen coordinates: positive = clockwise).
+double LineAngle(const std::vector<std::pair<int, int>>& p) {
+  double mx = 0, my = 0;
+  for (auto [x, y] : p) mx += x, my += y;
+  mx /= p.size();
+  my /= p.size();
+  double sxx = 0, syy = 0, sxy = 0;
+  for (auto [x, y] : p) {
+    sxx += (x - mx) * (x - mx);
+    syy += (y - my) * (y - my);
+    sxy += (x - mx) * (y - my);
+  }
+  return 0.5 * std::atan2(2 * sxy, sxx - syy);
+}
+
+bool Has(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
+
+int Lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+// A normal run: the display ends on the host's last e, says the run ended,
+// and shows no warning.
+TEST(CockpitCli, ShowsTheHostsStateAndANormalEnd) {
+  ScratchDir d("cockpit_e2e");
+  // A constant stick of -3 deg rolls the aircraft left, so e = ft - phi ends
+  // near +6.6 deg: far enough from 0 that a wrong sign or scale would show
+  // (the simulated pilot keeps |e| under about 1 deg in the first seconds).
+  {
+    std::ofstream f(d / "stick.csv");
+    f << "t,u\n";
+    for (int k = 0; k < 200; ++k) f << k * 0.01 << ",-3\n";
+  }
+  const int rc = RunInNetns(
+      "export SDL_VIDEODRIVER=offscreen\n"
+      "$BIN cockpit --no-stick --lcm-url " + kUrl + " --duration 4 --width 800 --height 600 --timing-out " +
+          d / "t.json" + " --screenshot " + d / "end.bmp" + " 2> " + d / "cockpit.err & C=$!\n"
+      "sleep 0.8\n"
+      "$BIN host --condition k1-w0.5 --stick " + d / "stick.csv" + " --no-platform --duration 2 --lcm-url " + kUrl +
+          " --csv " + d / "run.csv" + " > /dev/null 2> " + d / "host.err || exit 10\n"
+      "wait $C\n",
+      d / "run.sh");
+  const std::string err = Slurp(d / "cockpit.err");
+  ASSERT_EQ(rc, 0) << err << Slurp(d / "host.err");
+  EXPECT_TRUE(Has(err, "run started")) << err;
+  EXPECT_TRUE(Has(err, "run ended")) << err;
+  EXPECT_FALSE(Has(err, "STALE")) << err;
+  EXPECT_TRUE(Has(err, "timing:")) << err;
+
+  // The timing file has the keys, and it saw the run's states: 200
+  // ticks at 100 Hz (UDP on loopback; allow a few lost).
+  const std::string j = Slurp(d / "t.json");
+  for (const char* key : {"\"state_to_present_us\"", "\"frame_period_us\"", "\"missed_vsyncs\"",
+                          "\"render_cpu_us\"", "\"refresh_hz\"", "\"p50\"", "\"p99\"", "\"max\""})
+    EXPECT_TRUE(Has(j, key)) << key << "\n" << j;
+  const auto pos = j.find("\"states_received\": ");
+  ASSERT_NE(pos, std::string::npos);
+  const long received = std::stol(j.substr(pos + 19));
+  EXPECT_GE(received, 190);
+  EXPECT_LE(received, 200);
+
+  // The last frame shows the last state's e: its line angle equals the CSV's
+  // last e within the 0.5 deg; no warning box.
+  const auto run = io::ReadRunCsv(d / "run.csv");
+  ASSERT_EQ(run.size(), 200u);
+  ASSERT_GT(run.e.back() / kDeg, 3.0);  // positive e: the line's right end must be down
+  const Picture pic(d / "end.bmp");
+  ASSERT_EQ(pic.w, 800);
+  ASSERT_EQ(pic.h, 600);
+  const auto line = pic.Find(colour::kTargetLine);
+  ASSERT_GT(line.size(), 500u);
+  EXPECT_NEAR(LineAngle(line) / kDeg, run.e.back() / kDeg, kAngleTolDeg);
+  EXPECT_TRUE(pic.Find(colour::kWarningBox).empty());
+  EXPECT_FALSE(pic.Find(colour::kAircraft).empty());
+}
+
+// The host dies mid-run (kill -9): within 200 ms the display warns, the
+// console says so, and the last frame has the warning box.
+TEST(CockpitCli, StaleWarningWhenTheHostDies) {
+  ScratchDir d("cockpit_stale");
+  const int rc = RunInNetns(
+      "export SDL_VIDEODRIVER=offscreen\n"
+      "$BIN cockpit --no-stick --lcm-url " + kUrl + " --duration 3.5 --width 800 --height 600 --screenshot " +
+          d / "end.bmp" + " 2> " + d / "cockpit.err & C=$!\n"
+      "sleep 0.8\n"
+      "$BIN host --condition k1-w0.5 --stick pilot --no-platform --duration 30 --lcm-url " + kUrl +
+          " > /dev/null 2> " + d / "host.err & H=$!\n"
+      "sleep 1.2\n"
+      "kill -9 $H; wait $H 2>/dev/null\n"
+      "wait $C\n",
+      d / "run.sh");
+  const std::string err = Slurp(d / "cockpit.err");
+  ASSERT_EQ(rc, 0) << err;
+  EXPECT_TRUE(Has(err, "run started")) << err;
+  EXPECT_TRUE(Has(err, "WARNING: STATE STALE")) << err;
+  EXPECT_FALSE(Has(err, "run ended")) << err;
+  const Picture pic(d / "end.bmp");
+  ASSERT_EQ(pic.w, 800);
+  // A big red box with white text.
+  EXPECT_GT(pic.Find(colour::kWarningBox).size(), 800u * 600u / 10);
+  EXPECT_FALSE(pic.Find(colour::kWarningText).empty());
+  EXPECT_FALSE(pic.Find(colour::kRunCue).empty());  // the run had not ended
+}
+
+// A display that cannot be opened: exit 1, one line naming the display and
+// the driver, no timing file.
+TEST(CockpitCli, DisplayThatCannotBeOpened) {
+  ScratchDir d("cockpit_bad_display");
+  const int rc = RunLocal("SDL_VIDEODRIVER=nonexistent $BIN cockpit --no-stick --lcm-url memq:// --duration 1 "
+                          "--timing-out " + d / "t.json" + " --screenshot " + d / "s.bmp" + " 2> " + d / "err",
+                          d / "run.sh");
+  EXPECT_EQ(rc, 1);
+  const std::string err = Slurp(d / "err");
+  EXPECT_EQ(Lines(err), 1) << err;
+  EXPECT_TRUE(Has(err, "cannot open the display")) << err;
+  EXPECT_TRUE(Has(err, "nonexistent")) << err;
+  EXPECT_FALSE(std::filesystem::exists(d / "t.json"));
+  EXPECT_FALSE(std::filesystem::exists(d / "s.bmp"));
+}
+
+// --display N beyond what SDL sees (the offscreen driver has one).
+TEST(CockpitCli, DisplayIndexOutOfRange) {
+  ScratchDir d("cockpit_bad_index");
+  const int rc = RunLocal("SDL_VIDEODRIVER=offscreen $BIN cockpit --no-stick --lcm-url memq:// --duration 1 "
+                          "--display 7 --timing-out " + d / "t.json" + " 2> " + d / "err",
+                          d / "run.sh");
+  EXPECT_EQ(rc, 1);
+  const std::string err = Slurp(d / "err");
+  EXPECT_EQ(Lines(err), 1) << err;
+  EXPECT_TRUE(Has(err, "--display 7")) << err;
+  EXPECT_TRUE(Has(err, "sees 1 display")) << err;
+  EXPECT_FALSE(std::filesystem::exists(d / "t.json"));
+}
+
+// A stick profile naming a joystick that is not there (this machine has
+// none): one line saying what SDL does see, nothing written.
+TEST(CockpitCli, NoJoystick) {
+  ScratchDir d("cockpit_no_stick");
+  {
+    std::ofstream(d / "stick.yaml") << "device: \"Thrustmaster\"\ngain_deg: 10\n";
+  }
+  const int rc = RunLocal("SDL_VIDEODRIVER=offscreen $BIN cockpit --stick-profile " + d / "stick.yaml" +
+                          " --lcm-url memq:// --duration 1 --timing-out " + d / "t.json" + " 2> " + d / "err",
+                          d / "run.sh");
+  EXPECT_EQ(rc, 1);
+  const std::string err = Slurp(d / "err");
+  EXPECT_EQ(Lines(err), 1) << err;
+  EXPECT_TRUE(Has(err, "Thrustmaster")) << err;
+  EXPECT_TRUE(Has(err, "SDL sees")) << err;
+  EXPECT_FALSE(std::filesystem::exists(d / "t.json"));
+}
+
+// Flags that make no sense together or out of range.
+TEST(CockpitCli, BadFlags) {
+  ScratchDir d("cockpit_bad_flags");
+  struct Case {
+    std::string args, expect;
+  };
+  for (const Case& c : {Case{"--lcm-url memq:// --duration 1", "--stick-profile"},
+                        Case{"--no-stick --lcm-url memq:// --duration -2", "--duration"},
+                        Case{"--no-stick --lcm-url memq:// --frames 0", "--frames"},
+                        Case{"--no-stick --lcm-url memq:// --out x.yaml", "--out"},
+                        Case{"--no-stick --lcm-url memq:// --duration 1 --timing-out /nonexistent-dir/t.json",
+                             "--timing-out"}}) {
+    const int rc = RunLocal("SDL_VIDEODRIVER=offscreen $BIN cockpit " + c.args + " 2> " + d / "err", d / "run.sh");
+    EXPECT_EQ(rc, 1) << c.args;
+    const std::string err = Slurp(d / "err");
+    EXPECT_EQ(Lines(err), 1) << c.args << ": " << err;
+    EXPECT_TRUE(Has(err, c.expect)) << c.args << ": " << err;
+  }
+}
+
+}  // namespace
+}  // namespace cybercue::display
