@@ -74,7 +74,10 @@ void CheckSubjectName(const std::string& s) {
 }
 
 // ---------------------------------------------------------------------------
-// session_t publisher: 10 Hz and on every change, from its own thread.
+// session_t publisher: 10 Hz and on every change, from its own thread. Every
+// change is queued, so none is lost however fast phases follow each other
+// (a fast-clock dry run changes phase within microseconds); with nothing
+// queued the current state is repeated every 100 ms.
 class Publisher {
  public:
   explicit Publisher(transport::LcmBus& bus) : bus_(bus) {
@@ -94,7 +97,7 @@ class Publisher {
     {
       std::lock_guard<std::mutex> l(m_);
       f(msg_);
-      changed_ = true;
+      queue_.push_back(msg_);
     }
     cv_.notify_all();
   }
@@ -102,17 +105,23 @@ class Publisher {
  private:
   void Loop() {
     std::unique_lock<std::mutex> l(m_);
+    auto next = std::chrono::steady_clock::now();
     for (;;) {
-      cv_.wait_for(l, std::chrono::milliseconds(100), [this] { return changed_ || done_; });
-      transport::SessionMsg m = msg_;
+      cv_.wait_until(l, next, [this] { return !queue_.empty() || done_; });
+      std::deque<transport::SessionMsg> batch;
+      batch.swap(queue_);
       const bool done = done_;
-      changed_ = false;
+      const bool repeat = batch.empty();
+      if (repeat) batch.push_back(msg_);
       l.unlock();
-      m.utime = rt::RealtimeUs();
-      m.seq = seq_++;
-      bus_.Publish(m);  // a lost message is repaired by the next one, 100 ms later
+      for (auto& m : batch) {
+        m.utime = rt::RealtimeUs();
+        m.seq = seq_++;
+        bus_.Publish(m);  // a lost message is repaired by the next one, 100 ms later
+      }
       l.lock();
-      if (done) break;
+      if (done && queue_.empty()) break;
+      next = std::chrono::steady_clock::now() + std::chrono::milliseconds(100);
     }
   }
 
@@ -120,7 +129,7 @@ class Publisher {
   std::mutex m_;
   std::condition_variable cv_;
   transport::SessionMsg msg_;
-  bool changed_ = true;
+  std::deque<transport::SessionMsg> queue_;
   bool done_ = false;
   int64_t seq_ = 0;
   std::thread thread_;

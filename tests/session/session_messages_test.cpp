@@ -1,0 +1,136 @@
+// What the pilot station sees: session_t on CYBERCUE_SESSION, captured by
+// LCM's own lcm-logger (an independent peer) over udpm:// inside a private
+// network namespace. A fast-clock dry run must announce every run in order
+// (countdown -> running -> score -> break, done at the end) with the run
+// numbers, texts and scores of the manifest; a human session waiting for the
+// operator repeats its state (10 Hz) until the operator quits with q.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "common/cli.h"
+#include "host/host_test_util.h"
+#include "cybercue/session/latin_square.h"
+#include "cybercue/session/manifest.h"
+#include "cybercue/transport/lcm_bus.h"
+#include "cybercue/transport/messages.h"
+
+namespace cybercue::session {
+namespace {
+
+namespace ph = transport::session_phase;
+namespace kd = transport::session_kind;
+using cybercue::testing::ReadFile;
+using cybercue::testing::WriteFile;
+
+const std::string kPilot = std::string(CYBERCUE_CONFIG_DIR) + "/pilots/motion.yaml";
+
+struct Step {
+  int32_t phase, kind, run, runs;
+  std::string condition, text;
+  bool operator==(const Step& o) const {
+    return std::tie(phase, kind, run, runs, condition, text) ==
+           std::tie(o.phase, o.kind, o.run, o.runs, o.condition, o.text);
+  }
+};
+std::ostream& operator<<(std::ostream& os, const Step& s) {
+  return os << "{phase " << s.phase << ", kind " << s.kind << ", run " << s.run << "/" << s.runs << ", "
+            << s.condition << ", '" << s.text << "'}";
+}
+
+TEST(SessionMessages, PilotStationSeesEveryRunAndTheOperatorWait) {
+  cybercue::testing::ScratchDir t("session_msgs");
+  WriteFile(t / "p.yaml",
+            "conditions: [no-motion, one-to-one]\n"
+            "training: {min_runs: 2, max_runs: 2, asymptote: {last: 2, change_pct: 5}}\n"
+            "measurement_runs: 1\nrun_length_s: 90\nbreak_s: 20\n");
+  WriteFile(t / "stick.yaml", "# stands in for a stick profile: the session only hashes it\n");
+  WriteFile(t / "h.yaml", ReadFile(t / "p.yaml") + "stick_profile: stick.yaml\n");
+  const std::string url = "'udpm://239.255.76.67:7667?ttl=0'";
+  const std::string common = " --data " + (t / "data") + " --no-platform --lcm-url " + url +
+                             " --rt-priority 0 --no-mlock";
+  const std::string script =
+      "lcm-logger -q -c CYBERCUE_SESSION " + (t / "cap.lcm") + " &\n"  // LCM's default URL, = url
+      "L=$!\nsleep 1\n"
+      "$BIN session --protocol " + (t / "p.yaml") + " --subject S1 --pilot " + kPilot + " --fast-clock" + common +
+      " </dev/null >" + (t / "pilot.out") + " 2>&1; echo $? >" + (t / "pilot.rc") + "\n"
+      "(sleep 1.5; echo q) | $BIN session --protocol " + (t / "h.yaml") + " --subject H1" + common + " >" +
+      (t / "human.out") + " 2>&1; echo $? >" + (t / "human.rc") + "\n"
+      "sleep 0.5\nkill -INT $L\nwait $L\ntrue\n";
+  ASSERT_EQ(cybercue::testing::RunInNetns(script, t / "run.sh"), 0);
+  ASSERT_EQ(ReadFile(t / "pilot.rc"), "0\n") << ReadFile(t / "pilot.out");
+  ASSERT_EQ(ReadFile(t / "human.rc"), "0\n") << ReadFile(t / "human.out");
+
+  std::vector<transport::SessionMsg> pilot, human;
+  for (const auto& e : transport::ReadLcmLog(t / "cap.lcm")) {
+    if (e.channel != transport::kSessionChannel) continue;
+    transport::SessionMsg m;
+    ASSERT_TRUE(transport::Decode(e.data.data(), static_cast<int>(e.data.size()), m));
+    if (m.subject == "S1") pilot.push_back(m);
+    if (m.subject == "H1") human.push_back(m);
+  }
+  ASSERT_FALSE(pilot.empty());
+  ASSERT_FALSE(human.empty());
+
+  // Pilot: the expected announcements, built from the manifest.
+  const Manifest m = ReadManifest(t / "data/S1/session.json");
+  ASSERT_TRUE(m.complete);
+  std::vector<Step> want;
+  std::vector<double> scores;
+  for (size_t i = 0; i < m.runs.size(); ++i) {
+    const auto& r = m.runs[i];
+    const int32_t kind = r.kind == kTraining ? kd::kTraining : kd::kMeasurement;
+    const int runs = r.kind == kTraining ? 2 : 1;
+    const std::string label = r.kind + " run " + std::to_string(r.index) + " of " + std::to_string(runs);
+    char sc[64];
+    std::snprintf(sc, sizeof sc, "score %.3f deg", r.score);
+    want.push_back({ph::kCountdown, kind, r.index, runs, r.condition, label});
+    want.push_back({ph::kRunning, kind, r.index, runs, r.condition, label});
+    want.push_back({ph::kScore, kind, r.index, runs, r.condition, sc});
+    if (i + 1 < m.runs.size()) want.push_back({ph::kBreak, kind, r.index, runs, r.condition, "break"});
+    scores.push_back(r.score);
+  }
+  want.push_back({ph::kDone, kd::kNone, 0, 0, m.runs.back().condition, "session complete"});
+  std::vector<Step> got;
+  std::vector<double> got_scores;
+  for (size_t i = 0; i < pilot.size(); ++i) {
+    const auto& x = pilot[i];
+    if (i > 0) EXPECT_GT(x.seq, pilot[i - 1].seq);
+    const Step s{x.phase, x.kind, x.run, x.runs, x.condition, x.text};
+    if (got.empty() || !(got.back() == s)) {
+      got.push_back(s);
+      if (x.phase == ph::kScore) got_scores.push_back(x.score);
+    }
+  }
+  EXPECT_EQ(got, want);
+  EXPECT_EQ(got_scores, scores);  // the manifest's scores, bit for bit
+  EXPECT_TRUE(std::isnan(pilot.front().score));  // no score before the first run
+
+  // Human: the second subject in DIR gets Latin-square row 1, waits for the
+  // operator's Enter (the state repeated), and q ends the session, resumable.
+  const Manifest h = ReadManifest(t / "data/H1/session.json");
+  EXPECT_EQ(h.subject_index, 1);
+  std::vector<std::string> row1;
+  for (int i : WilliamsRow(2, 1)) row1.push_back(std::vector<std::string>{"no-motion", "one-to-one"}[i]);
+  EXPECT_EQ(h.order, row1);
+  EXPECT_TRUE(h.runs.empty());
+  EXPECT_FALSE(h.complete);
+  int waiting = 0;
+  for (const auto& x : human)
+    if (x.phase == ph::kWaiting) {
+      ++waiting;
+      EXPECT_EQ(x.condition, row1[0]);
+      EXPECT_EQ(x.text, "training run 1 of 2");
+      EXPECT_EQ(x.kind, kd::kTraining);
+    }
+  EXPECT_GE(waiting, 2) << "the waiting state was not repeated";
+  EXPECT_EQ(human.back().phase, ph::kIdle);
+  EXPECT_EQ(human.back().text, "session stopped");
+  EXPECT_NE(ReadFile(t / "human.out").find("press Enter to start"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace cybercue::session
