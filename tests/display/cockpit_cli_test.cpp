@@ -165,6 +165,24 @@ TEST(CockpitCli, StaleWarningWhenTheHostDies) {
   EXPECT_FALSE(pic.Find(colour::kRunCue).empty());  // the run had not ended
 }
 
+// SIGTERM and SIGINT end the loop cleanly: exit 0, the timing file and the
+// screenshot written.
+TEST(CockpitCli, SignalsEndCleanly) {
+  for (const char* sig : {"TERM", "INT"}) {
+    ScratchDir d(std::string("cockpit_sig") + sig);
+    const int rc = RunLocal("SDL_VIDEODRIVER=offscreen $BIN cockpit --no-stick --lcm-url memq:// --width 320 "
+                            "--height 240 --timing-out " + d / "t.json" + " --screenshot " + d / "s.bmp" +
+                            " 2> " + d / "err & C=$!\n"
+                            // The handlers are in place once it names its renderer.
+                            "for i in $(seq 200); do grep -q renderer " + d / "err" + " && break; sleep 0.05; done\n"
+                            "sleep 0.3; kill -" + sig + " $C; wait $C\n",
+                            d / "run.sh");
+    EXPECT_EQ(rc, 0) << sig << ": " << Slurp(d / "err");
+    EXPECT_TRUE(Has(Slurp(d / "t.json"), "\"frame_period_us\"")) << sig;
+    EXPECT_EQ(Picture(d / "s.bmp").w, 320) << sig;
+  }
+}
+
 // A display that cannot be opened: exit 1, one line naming the display and
 // the driver, no timing file.
 TEST(CockpitCli, DisplayThatCannotBeOpened) {
