@@ -96,9 +96,10 @@ TEST(CockpitCli, ShowsTheHostsStateAndANormalEnd) {
   }
   const int rc = RunInNetns(
       "export SDL_VIDEODRIVER=offscreen\n"
-      "$BIN cockpit --no-stick --lcm-url " + kUrl + " --duration 4 --width 800 --height 600 --timing-out " +
+      "$BIN cockpit --no-stick --lcm-url " + kUrl + " --duration 6 --width 800 --height 600 --timing-out " +
           d / "t.json" + " --screenshot " + d / "end.bmp" + " 2> " + d / "cockpit.err & C=$!\n"
-      "sleep 0.8\n"
+      // It listens once it names its renderer.
+      "for i in $(seq 200); do grep -q renderer " + d / "cockpit.err" + " && break; sleep 0.05; done\n"
       "$BIN host --condition k1-w0.5 --stick " + d / "stick.csv" + " --no-platform --duration 2 --lcm-url " + kUrl +
           " --csv " + d / "run.csv" + " > /dev/null 2> " + d / "host.err || exit 10\n"
       "wait $C\n",
@@ -143,12 +144,14 @@ TEST(CockpitCli, StaleWarningWhenTheHostDies) {
   ScratchDir d("cockpit_stale");
   const int rc = RunInNetns(
       "export SDL_VIDEODRIVER=offscreen\n"
-      "$BIN cockpit --no-stick --lcm-url " + kUrl + " --duration 3.5 --width 800 --height 600 --screenshot " +
+      "$BIN cockpit --no-stick --lcm-url " + kUrl + " --duration 6 --width 800 --height 600 --screenshot " +
           d / "end.bmp" + " 2> " + d / "cockpit.err & C=$!\n"
-      "sleep 0.8\n"
+      // It listens once it names its renderer.
+      "for i in $(seq 200); do grep -q renderer " + d / "cockpit.err" + " && break; sleep 0.05; done\n"
       "$BIN host --condition k1-w0.5 --stick pilot --no-platform --duration 30 --lcm-url " + kUrl +
           " > /dev/null 2> " + d / "host.err & H=$!\n"
-      "sleep 1.2\n"
+      "for i in $(seq 200); do grep -q 'run started' " + d / "cockpit.err" + " && break; sleep 0.05; done\n"
+      "sleep 0.5\n"
       "kill -9 $H; wait $H 2>/dev/null\n"
       "wait $C\n",
       d / "run.sh");
