@@ -10,7 +10,8 @@ namespace cybercue::display {
 namespace {
 
 // Each glyph: 7 rows of 5 columns, '#' set, '.' clear, rows separated by one
-// space. Index = character - 32.
+// space; the letters that descend below the baseline (g j p q y) have an 8th
+// row. Index = character - 32.
 constexpr const char* kGlyphArt[kLastGlyph - kFirstGlyph + 1] = {
     "..... ..... ..... ..... ..... ..... .....",  // ' '
     "..#.. ..#.. ..#.. ..#.. ..#.. ..... ..#..",  // !
@@ -83,17 +84,17 @@ constexpr const char* kGlyphArt[kLastGlyph - kFirstGlyph + 1] = {
     "....# ....# .##.# #..## #...# #...# .####",  // d
     "..... ..... .###. #...# ##### #.... .###.",  // e
     "..##. .#..# .#... ###.. .#... .#... .#...",  // f
-    "..... .#### #...# #...# .#### ....# .###.",  // g
+    "..... ..... .#### #...# #...# .#### ....# .###.",  // g (descender)
     "#.... #.... #.##. ##..# #...# #...# #...#",  // h
     "..#.. ..... .##.. ..#.. ..#.. ..#.. .###.",  // i
-    "...#. ..... ..##. ...#. ...#. #..#. .##..",  // j
+    "...#. ..... ..##. ...#. ...#. ...#. #..#. .##..",  // j (descender)
     "#.... #.... #..#. #.#.. ##... #.#.. #..#.",  // k
     ".##.. ..#.. ..#.. ..#.. ..#.. ..#.. .###.",  // l
     "..... ..... ##.#. #.#.# #.#.# #...# #...#",  // m
     "..... ..... #.##. ##..# #...# #...# #...#",  // n
     "..... ..... .###. #...# #...# #...# .###.",  // o
-    "..... ..... ####. #...# ####. #.... #....",  // p
-    "..... ..... .##.# #..## .#### ....# ....#",  // q
+    "..... ..... ####. #...# #...# ####. #.... #....",  // p (descender)
+    "..... ..... .#### #...# #...# .#### ....# ....#",  // q (descender)
     "..... ..... #.##. ##..# #.... #.... #....",  // r
     "..... ..... .###. #.... .###. ....# ####.",  // s
     ".#... .#... ###.. .#... .#... .#..# ..##.",  // t
@@ -101,7 +102,7 @@ constexpr const char* kGlyphArt[kLastGlyph - kFirstGlyph + 1] = {
     "..... ..... #...# #...# #...# .#.#. ..#..",  // v
     "..... ..... #...# #...# #.#.# #.#.# .#.#.",  // w
     "..... ..... #...# .#.#. ..#.. .#.#. #...#",  // x
-    "..... ..... #...# #...# .#### ....# .###.",  // y
+    "..... ..... #...# #...# #...# .#### ....# .###.",  // y (descender)
     "..... ..... ##### ...#. ..#.. .#... #####",  // z
     "...#. ..#.. ..#.. .#... ..#.. ..#.. ...#.",  // {
     "..#.. ..#.. ..#.. ..#.. ..#.. ..#.. ..#..",  // |
@@ -117,7 +118,11 @@ constexpr Table Parse() {
   Table t{};
   for (int g = 0; g < kGlyphs; ++g) {
     const char* s = kGlyphArt[g];
-    for (int r = 0; r < kGlyphH; ++r) {
+    int rows = 0;
+    while (s[rows * (kGlyphW + 1) + kGlyphW - 1] != '\0' && s[rows * (kGlyphW + 1) + kGlyphW] == ' ') ++rows;
+    ++rows;
+    if (rows != kGlyphH - 1 && rows != kGlyphH) throw "glyph art: 7 rows (8 with a descender)";
+    for (int r = 0; r < rows; ++r) {
       uint8_t bits = 0;
       for (int c = 0; c < kGlyphW; ++c) {
         const char ch = s[r * (kGlyphW + 1) + c];
@@ -125,7 +130,7 @@ constexpr Table Parse() {
         bits = static_cast<uint8_t>((bits << 1) | (ch == '#' ? 1 : 0));
       }
       const char sep = s[r * (kGlyphW + 1) + kGlyphW];
-      if (r + 1 < kGlyphH ? sep != ' ' : sep != '\0') throw "glyph art: 7 rows of 5, one space apart";
+      if (r + 1 < rows ? sep != ' ' : sep != '\0') throw "glyph art: rows of 5, one space apart";
       t[g][r] = bits;
     }
   }

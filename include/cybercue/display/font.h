@@ -1,9 +1,10 @@
 #pragma once
-// A 5x7 bitmap font for printable ASCII (32..126), drawn as filled squares
+// A 5x7 bitmap font for printable ASCII (32..126), with one row of descender
+// below the baseline for g j p q y (so a glyph box is 5x8), drawn as filled squares
 // with SDL_RenderFillRects, so the display needs no font library. The glyphs
 // were drawn for this project (HD44780-style shapes) and are placed in the
-// public domain. One text cell is 6x8 font pixels (5x7 glyph plus one column
-// and one row of spacing); `scale` screen pixels per font pixel.
+// public domain. One text cell is 6x9 font pixels (the 5x8 glyph box plus
+// one column and one row of spacing); `scale` screen pixels per font pixel.
 //
 // Drawing runs once per frame: no allocation, no locks (SDL's renderer may
 // grow its own command buffer during the first frames).
@@ -14,8 +15,8 @@ struct SDL_Renderer;
 
 namespace cybercue::display {
 
-inline constexpr int kGlyphW = 5, kGlyphH = 7;  // font pixels
-inline constexpr int kCellW = 6, kCellH = 8;    // advance per character / line
+inline constexpr int kGlyphW = 5, kGlyphH = 8;  // font pixels (row 7: descenders only)
+inline constexpr int kCellW = 6, kCellH = 9;    // advance per character / line
 inline constexpr int kFirstGlyph = 32, kLastGlyph = 126;
 
 // Row r (0 = top) of the glyph for `c`, bit 4 = leftmost column. Characters
