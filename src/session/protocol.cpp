@@ -95,7 +95,8 @@ Protocol LoadProtocol(const std::string& file, const ProtocolOptions& o) {
                             std::to_string(p.training.max_runs));
   io::YamlMap as = tr.Map("asymptote");
   p.training.last = static_cast<int>(as.Integer("last", {}, io::Range::Closed(2, 1000)));
-  if (p.training.last > p.training.max_runs)
+  // (With min_runs == max_runs the rule never decides anything.)
+  if (p.training.last > p.training.max_runs && p.training.min_runs < p.training.max_runs)
     as.Fail("last", "last " + std::to_string(p.training.last) + " is above training.max_runs " +
                         std::to_string(p.training.max_runs) + ", so the rule could never apply");
   p.training.change_pct = as.Number("change_pct", {}, io::Range{0.0, 1000.0, true, false});

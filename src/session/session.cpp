@@ -294,6 +294,10 @@ std::string InputFile(const std::vector<InputHash>& v, const std::string& role) 
 class Session {
  public:
   explicit Session(const SessionOptions& o) : o_(o) {}
+  ~Session() {
+    rx_stop_.store(true);
+    if (rx_.joinable()) rx_.join();
+  }
   int Run();
 
  private:
@@ -344,6 +348,11 @@ class Session {
   std::unique_ptr<transport::LcmBus> session_bus_;
   std::unique_ptr<Publisher> pub_;
   std::unique_ptr<OperatorInput> in_;
+  // Human sessions: the cockpit's stick, watched between runs (last valid
+  // sample, CLOCK_MONOTONIC ns; -1 none yet) by a receiver on session_bus_.
+  std::atomic<int64_t> last_stick_ns_{-1};
+  std::atomic<bool> rx_stop_{false};
+  std::thread rx_;
   bool pilot_ = false;
   double countdown_s_ = 0, score_s_ = 0, break_s_ = 0;
   bool paused_ = false;
@@ -637,6 +646,7 @@ Session::Wait Session::WaitForStart(const std::string& text) {
   }
   if (in_->eof()) return Wait::kStop;
   Say("%s %s: press Enter to start (p pause, a abort a run, q quit)", cur_condition_.c_str(), text.c_str());
+  bool warned_no_stick = false;
   Publish(ph::kWaiting, text);
   for (;;) {
     if (g_signal.load()) return Wait::kStop;
@@ -646,7 +656,18 @@ Session::Wait Session::WaitForStart(const std::string& text) {
       Say("operator input closed: nobody can start the next run");
       return Wait::kStop;
     }
-    if (*c == Cmd::kStart && !paused_) return Wait::kElapsed;
+    if (*c == Cmd::kStart && !paused_) {
+      // A run without the cockpit's stick would fade to zero and fault:
+      // warn once per run, a second Enter starts anyway.
+      const int64_t last = last_stick_ns_.load();
+      if (!warned_no_stick && (last < 0 || rt::MonotonicNs() - last > 1'000'000'000LL)) {
+        warned_no_stick = true;
+        Say("no valid stick on %s in the last second (is `cybercue cockpit` running with its stick?); "
+            "Enter again starts anyway", transport::kStickChannel);
+        continue;
+      }
+      return Wait::kElapsed;
+    }
     bool was_paused = paused_;
     const Wait w = HandleIdleCmd(*c, paused_);
     if (w == Wait::kStop) return w;
@@ -801,6 +822,16 @@ int Session::Run() {
   Recover();
   Save();
   pub_ = std::make_unique<Publisher>(*session_bus_);
+  if (!pilot_) {
+    session_bus_->SubscribeStick([this](const transport::StickMsg* m, const void*, int) {
+      if (m && !(m->flags & transport::stick_flags::kInvalid) && std::isfinite(m->u))
+        last_stick_ns_.store(rt::MonotonicNs());
+    });
+    rx_ = std::thread([this] {
+      while (!rx_stop_.load())
+        if (session_bus_->Handle(100) < 0) break;
+    });
+  }
   in_ = std::make_unique<OperatorInput>(o_.input_fd, o_.console);
 
   Say("subject %s (index %d), order %s (%s)%s%s", o_.subject.c_str(), m_.subject_index, Join(m_.order).c_str(),
@@ -834,6 +865,8 @@ int Session::Run() {
   } else {
     Say("session stopped by a fault; check the platform, then run the same command to resume");
   }
+  rx_stop_.store(true);
+  if (rx_.joinable()) rx_.join();
   pub_.reset();  // publishes the last state
   in_.reset();
   return code;

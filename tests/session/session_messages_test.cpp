@@ -13,6 +13,7 @@
 
 #include "common/cli.h"
 #include "host/host_test_util.h"
+#include "cybercue/io/run_csv.h"
 #include "cybercue/session/latin_square.h"
 #include "cybercue/session/manifest.h"
 #include "cybercue/transport/lcm_bus.h"
@@ -48,7 +49,7 @@ TEST(SessionMessages, PilotStationSeesEveryRunAndTheOperatorWait) {
             "training: {min_runs: 2, max_runs: 2, asymptote: {last: 2, change_pct: 5}}\n"
             "measurement_runs: 1\nrun_length_s: 90\nbreak_s: 20\n");
   WriteFile(t / "stick.yaml", "# stands in for a stick profile: the session only hashes it\n");
-  WriteFile(t / "h.yaml", ReadFile(t / "p.yaml") + "stick_profile: stick.yaml\n");
+  WriteFile(t / "h.yaml", ReadFile(t / "p.yaml") + "stick_profile: stick.yaml\ncountdown_s: 0.5\n");
   const std::string url = "'udpm://239.255.76.67:7667?ttl=0'";
   const std::string common = " --data " + (t / "data") + " --no-platform --lcm-url " + url +
                              " --rt-priority 0 --no-mlock";
@@ -59,6 +60,12 @@ TEST(SessionMessages, PilotStationSeesEveryRunAndTheOperatorWait) {
       " </dev/null >" + (t / "pilot.out") + " 2>&1; echo $? >" + (t / "pilot.rc") + "\n"
       "(sleep 1.5; echo q) | $BIN session --protocol " + (t / "h.yaml") + " --subject H1" + common + " >" +
       (t / "human.out") + " 2>&1; echo $? >" + (t / "human.rc") + "\n"
+      // A human with a stick on the bus (cybercue stick standing in for the
+      // cockpit): Enter starts at once, `a` aborts mid-run, q quits.
+      "$BIN stick --sine-amp 2 --sine-freq 0.5 --duration 20 --lcm-url " + url + " >/dev/null 2>&1 &\nS=$!\n"
+      "(sleep 1; echo; sleep 2; echo a; sleep 0.5; echo q) | $BIN session --protocol " + (t / "h.yaml") +
+      " --subject H2" + common + " >" + (t / "human2.out") + " 2>&1; echo $? >" + (t / "human2.rc") + "\n"
+      "kill $S; wait $S\n"
       "sleep 0.5\nkill -INT $L\nwait $L\ntrue\n";
   ASSERT_EQ(cybercue::testing::RunInNetns(script, t / "run.sh"), 0);
   ASSERT_EQ(ReadFile(t / "pilot.rc"), "0\n") << ReadFile(t / "pilot.out");
@@ -130,6 +137,24 @@ TEST(SessionMessages, PilotStationSeesEveryRunAndTheOperatorWait) {
   EXPECT_EQ(human.back().phase, ph::kIdle);
   EXPECT_EQ(human.back().text, "session stopped");
   EXPECT_NE(ReadFile(t / "human.out").find("press Enter to start"), std::string::npos);
+
+  // Human with a stick: no warning, one Enter started the run, the stick
+  // reached the host (u in the aborted run's CSV follows the sine), `a`
+  // aborted it.
+  ASSERT_EQ(ReadFile(t / "human2.rc"), "0\n") << ReadFile(t / "human2.out");
+  const std::string out2 = ReadFile(t / "human2.out");
+  EXPECT_EQ(out2.find("no valid stick"), std::string::npos) << out2;
+  const Manifest h2 = ReadManifest(t / "data/H2/session.json");
+  EXPECT_EQ(h2.subject_index, 2);
+  ASSERT_EQ(h2.aborted.size(), 1u) << out2;
+  EXPECT_EQ(h2.aborted[0].reason, "operator abort");
+  ASSERT_FALSE(h2.aborted[0].run.files.empty());
+  const io::RunData d = io::ReadRunCsv(t / ("data/H2/" + h2.aborted[0].run.files[0]));
+  ASSERT_GT(d.size(), 50u);
+  double umax = 0;
+  for (double u : d.u) umax = std::max(umax, std::fabs(u) * 180.0 / M_PI);
+  EXPECT_GT(umax, 1.0) << "the stick did not reach the run";  // the sine's 2 deg amplitude
+  EXPECT_LT(umax, 2.0 + 1e-6);
 }
 
 }  // namespace

@@ -12,7 +12,7 @@
 //   training:         {min_runs: N, max_runs: M, asymptote: {last: L, change_pct: X}}
 //                               per condition min..max runs (1 <= N <= M, M >= 1);
 //                               training stops early, after at least N runs, once
-//                               the last L scores (2 <= L <= M) spread by less
+//                               the last L scores (2 <= L, L <= M if N < M) spread by less
 //                               than X % of their mean (asymptote.h)
 //   measurement_runs: N         >= 1 (the seed: 5)
 //   run_length_s:     T         s of tracking per run; at least the experiment's
