@@ -84,10 +84,10 @@ std::string StickProfileYaml(const StickProfile& p);
 void WriteStickProfile(const std::string& path, const StickProfile& p);
 
 // The normalised deflection d' in [-1, 1] after clamp, deadband and invert.
-// Runs per stick sample: no allocation, no locks.
+// Runs in the tick (the reader's, per stick sample): no allocation, no locks.
 double Deflection(const StickProfile& p, int raw) noexcept;
-// u in degrees: gain_deg * Deflection(p, raw). Runs per stick sample: no
-// allocation, no locks.
+// u in degrees: gain_deg * Deflection(p, raw).
+// Runs in the tick (the reader's, per stick sample): no allocation, no locks.
 double MapAxis(const StickProfile& p, int raw) noexcept;
 
 }  // namespace cybercue::stick

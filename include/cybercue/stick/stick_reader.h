@@ -21,7 +21,8 @@
 // substring or GUID, with the profile's axis) is reopened and valid samples
 // resume. status() tells the display which of the two it is.
 //
-// Per-sample path (one poll): SDL_JoystickUpdate, SDL_JoystickGetAxis,
+// Runs in the tick (the reader's poll, per sample): no allocation, no locks
+// of its own. Per-sample path (one poll): SDL_JoystickUpdate, SDL_JoystickGetAxis,
 // MapAxis, the callback, one Histogram::Record. This code allocates nothing
 // and takes no lock of its own there (counters are relaxed atomics). SDL takes
 // its joystick mutex inside SDL_JoystickUpdate, uncontended because this
