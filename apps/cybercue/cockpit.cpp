@@ -162,7 +162,10 @@ int RunCockpit(const CockpitOptions& o) {
   std::atomic<bool> rx_stop{false};
   std::thread rx([&] {
     while (!rx_stop.load(std::memory_order_relaxed))
-      if (bus.Handle(50) < 0) break;
+      if (bus.Handle(50) < 0) {
+        Say("WARNING: LCM receive failed; no more state, setpoints or session messages");
+        break;
+      }
   });
 
   g_signal.store(0);
