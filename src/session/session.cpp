@@ -644,7 +644,10 @@ Session::Wait Session::WaitForStart(const std::string& text) {
     }
     return g_signal.load() ? Wait::kStop : Wait::kElapsed;
   }
-  if (in_->eof()) return Wait::kStop;
+  if (in_->eof()) {
+    Say("operator input closed: nobody can start the next run");
+    return Wait::kStop;
+  }
   Say("%s %s: press Enter to start (p pause, a abort a run, q quit)", cur_condition_.c_str(), text.c_str());
   bool warned_no_stick = false;
   Publish(ph::kWaiting, text);
@@ -668,11 +671,9 @@ Session::Wait Session::WaitForStart(const std::string& text) {
       }
       return Wait::kElapsed;
     }
-    bool was_paused = paused_;
     const Wait w = HandleIdleCmd(*c, paused_);
     if (w == Wait::kStop) return w;
     Publish(paused_ ? ph::kPaused : ph::kWaiting, paused_ ? "paused" : text);
-    (void)was_paused;
   }
 }
 
