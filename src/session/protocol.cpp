@@ -9,6 +9,7 @@
 #include "cybercue/host/run_setup.h"
 #include "cybercue/io/experiment_config.h"
 #include "cybercue/io/yaml_reader.h"
+#include "cybercue/stick/stick_profile.h"
 
 namespace cybercue::session {
 namespace {
@@ -122,6 +123,8 @@ Protocol LoadProtocol(const std::string& file, const ProtocolOptions& o) {
     p.stick_profile = io::ResolveRelative(root.String("stick_profile"), file);
     if (!std::filesystem::is_regular_file(p.stick_profile))
       root.Fail("stick_profile", "no such file " + p.stick_profile);
+    // The cockpit reads it; a bad value is found now, before the subject sits down.
+    (void)stick::LoadStickProfile(p.stick_profile);
   } else if (!o.pilot) {
     root.Fail("stick_profile",
               "missing: the cockpit's stick profile is required with a human subject (not needed "

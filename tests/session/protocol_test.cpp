@@ -37,7 +37,7 @@ std::string Replace(std::string s, const std::string& from, const std::string& t
 
 TEST(Protocol, ShippedExampleIsTheSeedsDesign) {
   ProtocolOptions o;
-  o.pilot = true;
+  o.pilot = false;  // a human: its stick profile must load too
   const Protocol p = LoadProtocol(std::string(CYBERCUE_CONFIG_DIR) + "/protocols/seed-roll.yaml", o);
   EXPECT_EQ(p.conditions, (std::vector<std::string>{"no-motion", "k0.5-w0.5", "k1-w0.5", "one-to-one"}));
   EXPECT_TRUE(p.order.empty());
@@ -49,6 +49,8 @@ TEST(Protocol, ShippedExampleIsTheSeedsDesign) {
   EXPECT_EQ(p.run_length_s, 90.0);   // and 90 s runs
   EXPECT_EQ(p.break_s, 20.0);
   EXPECT_EQ(p.countdown_s, 5.0);
+  EXPECT_EQ(std::filesystem::path(p.stick_profile).lexically_normal(),
+            std::filesystem::path(std::string(CYBERCUE_CONFIG_DIR) + "/sticks/example.yaml").lexically_normal());
 }
 
 TEST(Protocol, DefaultsAndPairConditions) {
@@ -81,6 +83,7 @@ TEST_P(BadInput, OneLineAndNothingWritten) {
   const Bad& b = GetParam();
   TempDir t;
   WriteFile(t / "p.yaml", b.protocol);
+  WriteFile(t / "s.yaml", "gain_deg: -3\n");  // a stick profile with a bad value
   const std::string data = t / "data";
   const auto r = RunCybercue("session --protocol " + (t / "p.yaml") + " --subject " + b.subject + " --data " + data +
                              " --lcm-url " + b.lcm + " --rt-priority 0 --no-mlock " + b.flags + " </dev/null");
@@ -121,6 +124,8 @@ INSTANTIATE_TEST_SUITE_P(
             "key 'stick_profile': missing"},
         Bad{"StickProfileFileMissing", Valid() + "stick_profile: nope.yaml\n", "--no-platform",
             "key 'stick_profile': no such file"},
+        Bad{"StickProfileBadValue", Valid() + "stick_profile: s.yaml\n", "--no-platform",
+            "s.yaml:1: key 'gain_deg'"},
         Bad{"RunShorterThanTheWindow", Replace(Valid(), "run_length_s: 90", "run_length_s: 30"), kPilotFlags,
             "p.yaml:4: key 'run_length_s': 30 s is shorter than the measurement window (81.92 s"},
         Bad{"RunNotWholeTicks", Replace(Valid(), "run_length_s: 90", "run_length_s: 90.005"), kPilotFlags,

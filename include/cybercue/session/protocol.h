@@ -18,7 +18,8 @@
 //   run_length_s:     T         s of tracking per run; at least the experiment's
 //                               measurement window, a whole number of ticks
 //   break_s:          T         s of rest after each run's score (>= 0)
-//   stick_profile:    FILE      the cockpit's stick profile (hashed into the
+//   stick_profile:    FILE      the cockpit's stick profile (checked with
+//                               stick::LoadStickProfile, hashed into the
 //                               manifest); required unless --pilot
 //   countdown_s:      T         s of countdown before each run (default 5)
 //   score_s:          T         s the score is shown before the break (default 5)
