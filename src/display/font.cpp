@@ -148,27 +148,36 @@ uint8_t GlyphRow(char c, int r) noexcept {
 }
 
 int DrawText(SDL_Renderer* ren, int x, int y, int scale, std::string_view text) noexcept {
-  // One batch of squares per call (35 per glyph at most); flushed when full.
-  constexpr int kBatch = 256;
+  // Each run of set pixels in a glyph row is one rectangle. SDL converts the
+  // rectangles of one SDL_RenderFillRects call to floats in a temporary that
+  // stays on its stack below 128 bytes and is malloc'ed above, so the calls
+  // carry at most 7 rectangles: drawing text allocates nothing.
+  constexpr int kBatch = 7;
   SDL_Rect rects[kBatch];
-  int n = 0, total = 0;
+  int n = 0, squares = 0;
   for (size_t i = 0; i < text.size(); ++i) {
     const int gx = x + static_cast<int>(i) * kCellW * scale;
     for (int r = 0; r < kGlyphH; ++r) {
       const uint8_t bits = GlyphRow(text[i], r);
-      for (int c = 0; c < kGlyphW; ++c) {
-        if (!(bits & (1u << (kGlyphW - 1 - c)))) continue;
-        rects[n++] = SDL_Rect{gx + c * scale, y + r * scale, scale, scale};
+      for (int c = 0; c < kGlyphW;) {
+        if (!(bits & (1u << (kGlyphW - 1 - c)))) {
+          ++c;
+          continue;
+        }
+        int c1 = c;
+        while (c1 < kGlyphW && (bits & (1u << (kGlyphW - 1 - c1)))) ++c1;
+        rects[n++] = SDL_Rect{gx + c * scale, y + r * scale, (c1 - c) * scale, scale};
+        squares += c1 - c;
+        c = c1;
         if (n == kBatch) {
           SDL_RenderFillRects(ren, rects, n);
-          total += n;
           n = 0;
         }
       }
     }
   }
   if (n > 0) SDL_RenderFillRects(ren, rects, n);
-  return total + n;
+  return squares;
 }
 
 int DrawTextCentred(SDL_Renderer* ren, int cx, int y, int scale, std::string_view text) noexcept {

@@ -107,7 +107,9 @@ void TargetLineQuad(const Layout& l, double e, Point (&corners)[4]) noexcept;
 // ---- Drawing. ----
 // Draws one complete frame (clears to the background first) into `r`, whose
 // output is width x height pixels. Does not present. Runs once per frame: no
-// allocation, no locks.
+// allocation, no locks (with SDL's software renderer not in SDL either, once
+// its command buffers have grown over the first frames:
+// tests/display/draw_alloc_test.cpp counts).
 void DrawFrame(SDL_Renderer* r, const DisplayModel& m, int width, int height) noexcept;
 
 }  // namespace cybercue::display

@@ -6,8 +6,9 @@
 // public domain. One text cell is 6x9 font pixels (the 5x8 glyph box plus
 // one column and one row of spacing); `scale` screen pixels per font pixel.
 //
-// Drawing runs once per frame: no allocation, no locks (SDL's renderer may
-// grow its own command buffer during the first frames).
+// Drawing runs once per frame: no allocation (in our code or in SDL, after
+// its command buffers have grown over the first frames; a test counts), no
+// locks.
 #include <cstdint>
 #include <string_view>
 
@@ -30,7 +31,8 @@ inline int TextWidth(std::string_view text, int scale) noexcept {
 inline int TextHeight(int scale) noexcept { return kGlyphH * scale; }
 
 // Draws `text` with its top-left corner at (x, y), in the renderer's current
-// draw colour. Returns the number of squares drawn.
+// draw colour. Returns the number of font pixels drawn (runs of them in a
+// row are drawn as one rectangle).
 int DrawText(SDL_Renderer* r, int x, int y, int scale, std::string_view text) noexcept;
 // Same, horizontally centred on cx.
 int DrawTextCentred(SDL_Renderer* r, int cx, int y, int scale, std::string_view text) noexcept;
