@@ -353,6 +353,7 @@ class Session {
   std::atomic<int64_t> last_stick_ns_{-1};
   std::atomic<bool> rx_stop_{false};
   std::thread rx_;
+  std::set<std::string> warned_;  // host warnings already printed
   bool pilot_ = false;
   double countdown_s_ = 0, score_s_ = 0, break_s_ = 0;
   bool paused_ = false;
@@ -740,7 +741,8 @@ int Session::FlyRun(size_t ci, const std::string& kind, int index, int runs) {
       in_->SetRunning(false);
     }  // the log is flushed and closed here
     rec.end_utc = UtcNow();
-    for (const auto& wmsg : res.warnings) Say("warning: %s", wmsg.c_str());
+    for (const auto& wmsg : res.warnings)
+      if (warned_.insert(wmsg).second) Say("warning: %s", wmsg.c_str());  // once per session
 
     if (res.completed && res.fault == host::FaultCode::kNone) {
       io::WriteRunCsv(rp.csv.string(), res.rows);
