@@ -34,6 +34,11 @@ constexpr double kSpeedRelTol = 1e-9;  // relative
 // Foreign stick samples closer together than this belong to one persisting
 // stream.
 constexpr int64_t kForeignGapNs = 250'000'000;
+constexpr double kMaxAngle = std::numbers::pi / 2;  // rad, see setpoint_ok
+constexpr double kIkTol = 1e-9;                     // m, legs against IK(pose)
+// A park ramp whose final gate holds this many ticks in a row cannot go on:
+// the setpoint is held and the fault latched.
+constexpr int kRampStallTicks = 10;
 
 // One tick's output, handed from the loop to the writer.
 struct TickRecord {
@@ -66,6 +71,8 @@ class Writer {
       : bus_(io.bus),
         log_(io.log),
         dds_(io.dds),
+        setpoints_sink_(io.setpoints_sink),
+        state_sink_(io.state_sink),
         timing_every_(std::max<int64_t>(1, std::llround(rate_hz))),
         period_ns_(std::llround(1e9 / rate_hz)) {}
 
@@ -155,6 +162,7 @@ class Writer {
     sp.fault = r.fault;
     const int sp_n = transport::Encode(sp, buf, sizeof buf);
     if (sp_n >= 0 && bus_) Result(bus_->PublishRaw(transport::kSetpointsChannel, buf, sp_n) == 0);
+    if (setpoints_sink_) Result(setpoints_sink_(sp));
     const int64_t published = rt::MonotonicNs();
     wake_to_publish_.Record(published - r.wake_ns);
     if (r.stick_arrival_ns >= 0) {
@@ -182,6 +190,7 @@ class Writer {
       m.status = r.status;
       m.fault = r.fault;
       Emit(transport::kStateChannel, r.utime, buf, transport::Encode(m, buf, sizeof buf));
+      if (state_sink_) Result(state_sink_(m));
       if (dds_ && !dds_->Publish(m)) ++dds_errors_;
     }
 
@@ -203,6 +212,8 @@ class Writer {
   transport::LcmBus* bus_;
   transport::LcmLogWriter* log_;
   transport::DdsPublisher* dds_;
+  std::function<bool(const transport::SetpointsMsg&)> setpoints_sink_;
+  std::function<bool(const transport::StateMsg&)> state_sink_;
   const int64_t timing_every_;
   const int64_t period_ns_;
   rt::SpscQueue<TickRecord> ticks_{8192};
@@ -411,6 +422,7 @@ HostResult RunHost(const RunSetup& setup, const HostParams& p, const HostIo& io)
   bool interrupted = false;
   int stop_value = 0;
   int consecutive_overruns = 0;
+  int ramp_stall = 0;
   int64_t stale_since_ns = -1;
   int64_t seen_foreign = 0;
   int64_t gate_holds = motion.gate_holds();
@@ -483,12 +495,31 @@ HostResult RunHost(const RunSetup& setup, const HostParams& p, const HostIo& io)
   auto park_from_last = [&]() noexcept {
     if (!have_last || !motion.ParkFrom(last_pose)) enter_fault(FaultCode::kParkRamp, -1);
   };
+  // Injected motion faults on a ramp tick. Runs in the tick.
+  auto ramp_faults = [&](TickRecord& rec, int64_t tick) noexcept {
+    if (!io.inject) return;
+    InjectedFaults f;
+    io.inject(io.inject_ctx, state, tick, -1, rec.row, f);
+    if (f.gate_hold) enter_fault(FaultCode::kLimiterGate, tick);
+    if (f.kinematics) enter_fault(FaultCode::kKinematics, tick);
+  };
   // The final check of a setpoint about to be published. Runs in the tick.
+  // Besides stroke and speed, the pose itself must be one a hexapod can
+  // hold (angles within +-90 deg, offsets within a leg length): legs of a
+  // wildly wrapped rotation can be in range while the pose is meaningless,
+  // and no park ramp could start from it. And legs = IK(pose), the
+  // limiter's guarantee, so the safe park starts where the legs are.
   auto setpoint_ok = [&](const task::RunRow& r) noexcept {
+    platform::Pose q;
+    for (int i = 0; i < 6; ++i) {
+      if (!std::isfinite(r.pose[i]) || std::abs(r.pose[i]) > (i < 3 ? geo.leg_max : kMaxAngle)) return false;
+      q[i] = r.pose[i];
+    }
+    const platform::Legs ik = motion.platform().InverseKinematics(q);
     for (int i = 0; i < 6; ++i) {
       const double l = r.legs[i];
-      if (!std::isfinite(l) || !std::isfinite(r.pose[i])) return false;
-      if (l < geo.leg_min - kLegTol || l > geo.leg_max + kLegTol) return false;
+      if (!std::isfinite(l) || !(std::abs(l - ik[i]) <= kIkTol)) return false;
+      if (!(l >= geo.leg_min && l <= geo.leg_max)) return false;  // exact, as the limiter and ParkFrom
       if (have_last && std::abs(l - last_legs[i]) > max_step) return false;
     }
     return true;
@@ -542,10 +573,12 @@ HostResult RunHost(const RunSetup& setup, const HostParams& p, const HostIo& io)
 
     bool last_tick = false;
     bool row_ok = true;
+    bool run_tick = false;
     if (state == HostState::kEngaging) {
       if (motion.phase() == platform::Phase::kEngaging) {
         take_motion(rec, motion.Step(washout::AircraftMotion{}));
         status |= st::kEngaging;
+        ramp_faults(rec, ti.k);
       }
       if (motion.phase() == platform::Phase::kRunning) {
         state = HostState::kRunning;
@@ -554,8 +587,9 @@ HostResult RunHost(const RunSetup& setup, const HostParams& p, const HostIo& io)
     } else if (state == HostState::kRunning) {
       const double u = stick.Next(task.observation());
       rec.row = task.Row(u);
-      if (io.inject) io.inject(io.inject_ctx, run_k, rec.row);
-      rec.has_state = true;
+      InjectedFaults injected;
+      if (io.inject) io.inject(io.inject_ctx, state, ti.k, run_k, rec.row, injected);
+      run_tick = true;
       status |= st::kRunning | (rec.row.limited ? st::kLimited : 0);
       if (io.live_stick) {
         const auto& g = live_stick.guard();
@@ -590,12 +624,15 @@ HostResult RunHost(const RunSetup& setup, const HostParams& p, const HostIo& io)
         enter_fault(FaultCode::kTaskNonFinite, ti.k);
       } else if (!row_ok) {
         enter_fault(FaultCode::kSetpointRange, ti.k);
-      } else if (holds != gate_holds) {
+      } else if (holds != gate_holds || injected.gate_hold) {
         gate_holds = holds;
         enter_fault(FaultCode::kLimiterGate, ti.k);
-      } else if (motion.output().model_fault) {
+      } else if (motion.output().model_fault || injected.kinematics) {
         enter_fault(FaultCode::kKinematics, ti.k);
       }
+      // A row that failed its checks is not part of the run: the CSV, the
+      // state messages and the log end with the last good tick.
+      rec.has_state = row_ok;
       if (row_ok) {
         if (res.rows.capacity() > res.rows.size()) res.rows.push_back(rec.row);
         sum_e2 += rec.row.e * rec.row.e;
@@ -616,7 +653,9 @@ HostResult RunHost(const RunSetup& setup, const HostParams& p, const HostIo& io)
       if (platform_on && motion.phase() == platform::Phase::kParking) {
         take_motion(rec, motion.Step(washout::AircraftMotion{}));
         status |= state == HostState::kFault ? st::kFault : st::kParking;
-        if (!setpoint_ok(rec.row)) {
+        ramp_faults(rec, ti.k);
+        ramp_stall = rec.row.limited ? ramp_stall + 1 : 0;
+        if (!setpoint_ok(rec.row) || ramp_stall >= kRampStallTicks) {
           row_ok = false;
           state = HostState::kFaulted;  // the safe path itself failed: hold and latch
           enter_fault(FaultCode::kParkRamp, ti.k);
@@ -630,10 +669,12 @@ HostResult RunHost(const RunSetup& setup, const HostParams& p, const HostIo& io)
     }
     if (state == HostState::kFault) status |= st::kFault;
     if (state == HostState::kFaulted) {
-      status |= st::kFault | st::kFaulted | st::kParked;
+      // Parked only when it is: a failed safe path holds the setpoint where it is.
+      status |= st::kFault | st::kFaulted |
+                (!platform_on || motion.phase() == platform::Phase::kParked ? st::kParked : 0);
       last_tick = true;
     }
-    if (platform_on && !rec.has_state) {  // ramp ticks (run ticks were checked above)
+    if (platform_on && !run_tick) {  // ramp ticks (run ticks were checked above)
       if (row_ok && setpoint_ok(rec.row)) {
         for (int i = 0; i < 6; ++i) {
           last_pose[i] = rec.row.pose[i];
@@ -642,6 +683,10 @@ HostResult RunHost(const RunSetup& setup, const HostParams& p, const HostIo& io)
         have_last = true;
       } else {
         row_ok = false;
+        if (state == HostState::kEngaging || state == HostState::kParking) {
+          enter_fault(FaultCode::kSetpointRange, ti.k);  // safe park from the last good one
+          if (state == HostState::kFault) status |= st::kFault;
+        }
       }
     }
     if (platform_on && !row_ok) hold_last(rec);  // never publish a setpoint that fails the check

@@ -35,6 +35,7 @@
 // queue), and, with a live stick, a receiver (CYBERCUE_STICK -> seqlock).
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,8 @@
 #include "cybercue/task/stick_source.h"
 
 namespace cybercue::transport {
+struct SetpointsMsg;
+struct StateMsg;
 class LcmBus;
 class LcmLogWriter;
 class DdsPublisher;
@@ -101,6 +104,11 @@ struct HostParams {
   void Validate() const;
 };
 
+struct InjectedFaults {
+  bool gate_hold = false;   // as if the limiter's final gate had held this tick
+  bool kinematics = false;  // as if IK/FK had failed this tick
+};
+
 // The edges. Everything may be null except a stick: `source` (a file, the
 // simulated pilot, a test's fake) or `live_stick` (CYBERCUE_STICK on `bus`).
 struct HostIo {
@@ -112,10 +120,17 @@ struct HostIo {
   // Nonzero: park now (a signal number, or any value for an operator abort).
   // Read once per tick.
   const std::atomic<int>* stop = nullptr;
-  // Test hook: called in the tick, after the task produced the row and
-  // before the setpoint check, to corrupt it (fault injection). Must follow
-  // the tick's rules.
-  void (*inject)(void* ctx, int64_t run_k, task::RunRow& row) noexcept = nullptr;
+  // Fake transports (tests): called on the writer thread for every message
+  // published, after LCM; returning false counts as a publish error.
+  std::function<bool(const transport::SetpointsMsg&)> setpoints_sink;
+  std::function<bool(const transport::StateMsg&)> state_sink;
+  // Test hook (fault injection): called in every tick after the row was
+  // produced (the task's row in running, the ramp's setpoint otherwise) and
+  // before any check, to corrupt the row or to report a limiter gate hold or
+  // a kinematics failure as if the motion system had. run_k is the run tick
+  // (-1 outside running). Must follow the tick's rules.
+  void (*inject)(void* ctx, HostState state, int64_t host_tick, int64_t run_k, task::RunRow& row,
+                 InjectedFaults& f) noexcept = nullptr;
   void* inject_ctx = nullptr;
 };
 
