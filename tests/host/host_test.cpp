@@ -219,6 +219,45 @@ TEST(Host, Kill9LeavesAReadableLog) {
     ASSERT_EQ(log.state[k].seq, log.state[0].seq + static_cast<int64_t>(k));
 }
 
+// A run that diverges (an unstable aircraft is legal config) is a fault, not
+// bad input: safe park, exit 3, a FAULT line, and the CSV and log keep every
+// tick up to the fault.
+TEST(Host, DivergingRunFaultsWithItsExitCode) {
+  ScratchDir d("host_fault");
+  std::string cfg = Slurp(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
+  const std::string conf = std::string(CYBERCUE_CONFIG_DIR);
+  auto replace = [&](const std::string& a, const std::string& b) {
+    const auto at = cfg.find(a);
+    ASSERT_NE(at, std::string::npos) << a;
+    cfg.replace(at, a.size(), b);
+  };
+  replace("den: [1, 4.646, 7.937, 0]", "den: [1, 4.646, 7.937, -1.6e7]");  // a real pole at ~+250 rad/s
+  replace("criterion: criteria/", "criterion: " + conf + "/criteria/");
+  replace("platform: platform/", "platform: " + conf + "/platform/");
+  replace("no-motion: pilots/", "no-motion: " + conf + "/pilots/");
+  replace("motion: pilots/motion", "motion: " + conf + "/pilots/motion");
+  std::ofstream(d / "unstable.yaml") << cfg;
+  const int rc = RunLocal("$BIN host --config " + d / "unstable.yaml" +
+                              " --condition one-to-one --stick pilot --remnant off --lcm-url memq:// --log " +
+                              d / "h.lcm" + " --csv " + d / "h.csv" + " --timing-out " + d / "t.json" +
+                              " > " + d / "stdout" + " 2> " + d / "stderr",
+                          d / "run.sh");
+  EXPECT_EQ(rc, 3) << Slurp(d / "stderr");
+  const std::string err = Slurp(d / "stderr");
+  EXPECT_NE(err.find("cybercue host: FAULT"), std::string::npos) << err;
+  const auto log = DecodeLog(d / "h.lcm");
+  ASSERT_GT(log.state.size(), 10u);
+  EXPECT_LT(log.state.size(), 9000u);
+  EXPECT_EQ(Lines(Slurp(d / "h.csv")).size(), log.state.size() + 1);  // every run tick up to the fault
+  ASSERT_FALSE(log.setpoints.empty());
+  EXPECT_TRUE(log.setpoints.back().status & st::kFaulted);
+  EXPECT_TRUE(log.setpoints.back().status & st::kParked);
+  EXPECT_NE(log.setpoints.back().fault, 0);
+  const std::string j = Slurp(d / "t.json");
+  EXPECT_NE(j.find("\"state\": \"faulted\""), std::string::npos) << j;
+  EXPECT_NE(j.find("\"fault_code\": " + std::to_string(log.setpoints.back().fault)), std::string::npos) << j;
+}
+
 // Bad input: one line naming the flag or file, exit 1, no output files.
 TEST(Host, BadInputFailsCleanly) {
   ScratchDir d("host_bad");
