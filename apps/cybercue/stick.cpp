@@ -6,6 +6,7 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <random>
 #include <string>
 
 #include "command.h"
@@ -25,6 +26,7 @@ struct StickOptions {
   double duration = -1.0;
   double nan_after = -1.0;
   std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
+  int64_t publisher_id = 0;  // 0: random
 };
 
 int RunStick(const StickOptions& o) {
@@ -49,6 +51,12 @@ int RunStick(const StickOptions& o) {
   if (duration < 0) duration = sine ? 10.0 : tf.back();
   if (!(duration > 0.0)) throw InputError("--duration: must be > 0 s");
   transport::LcmBus bus(o.lcm_url);
+  // Who publishes: a random id per process and a nonce per stream (the host
+  // locks a run onto the first one it hears), unless given (tests).
+  std::random_device rd;
+  auto rand64 = [&] { return static_cast<int64_t>((static_cast<uint64_t>(rd()) << 32) ^ rd()) | 1; };
+  const int64_t publisher_id = o.publisher_id != 0 ? o.publisher_id : rand64();
+  const int64_t nonce = rand64();
 
   // Files play sample by sample at their own times; the sine at --rate.
   const int64_t t0 = rt::MonotonicNs();
@@ -72,6 +80,8 @@ int RunStick(const StickOptions& o) {
     m.utime = rt::RealtimeUs();
     m.seq = seq++;
     m.u = u;
+    m.publisher_id = publisher_id;
+    m.session_nonce = nonce;
     if (bus.Publish(m) != 0) throw InputError("--lcm-url " + o.lcm_url + ": publish failed");
   }
   std::fprintf(stderr, "cybercue stick: published %lld samples\n", static_cast<long long>(seq));
@@ -87,6 +97,8 @@ Registrar reg{"stick", "Publish a stick (CSV t,u in degrees, or a sine) on CYBER
                 sub.add_option("--rate", o->rate, "Sine sample rate, Hz, up to 1000 (default 100)");
                 sub.add_option("--duration", o->duration, "Seconds to publish (default: the file's length, or 10 s)");
                 sub.add_option("--nan-after", o->nan_after, "Send NaN from this time on (fault injection)");
+                sub.add_option("--publisher-id", o->publisher_id,
+                               "stick_t publisher_id to send (default: random per process)");
                 sub.add_option("--lcm-url", o->lcm_url, "LCM provider URL (default udpm://239.255.76.67:7667?ttl=0)");
                 return [o] { return RunStick(*o); };
               }};

@@ -323,7 +323,8 @@ void HostParams::Validate() const {
 HostResult RunHost(const RunSetup& setup, const HostParams& p, const HostIo& io) {
   p.Validate();
   if (!io.source && !io.live_stick) throw InputError("host: no stick (a source or the live stick)");
-  if (io.live_stick && !io.bus) throw InputError("host: a live stick needs an LCM bus");
+  transport::StickInput* stick_in = io.stick_input ? io.stick_input : io.bus;
+  if (io.live_stick && !stick_in) throw InputError("host: a live stick needs an LCM bus or a stick input");
   // A platform may listen on any network bus: a faster-than-real-time clock
   // is allowed only where no setpoint can reach one.
   if (p.fast_clock && p.platform_on && (io.dds || (io.bus && !io.bus->is_private())))
@@ -352,7 +353,7 @@ HostResult RunHost(const RunSetup& setup, const HostParams& p, const HostIo& io)
   std::atomic<bool> rx_stop{false};
   std::thread rx;
   if (io.live_stick) {
-    io.bus->SubscribeStick([&](const transport::StickMsg* m, const void* data, int size) {
+    stick_in->SubscribeStick([&](const transport::StickMsg* m, const void* data, int size) {
       const int64_t arrival = rt::MonotonicNs();
       if (!m) {
         ++lock.undecodable;
@@ -394,7 +395,7 @@ HostResult RunHost(const RunSetup& setup, const HostParams& p, const HostIo& io)
     });
     rx = std::thread([&] {
       while (!rx_stop.load(std::memory_order_relaxed))
-        if (io.bus->Handle(50) < 0) break;
+        if (stick_in->Handle(50) < 0) break;
     });
   }
 

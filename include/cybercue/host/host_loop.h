@@ -50,6 +50,7 @@ namespace cybercue::transport {
 struct SetpointsMsg;
 struct StateMsg;
 class LcmBus;
+class StickInput;
 class LcmLogWriter;
 class DdsPublisher;
 }  // namespace cybercue::transport
@@ -117,6 +118,8 @@ struct HostIo {
   transport::DdsPublisher* dds = nullptr;
   task::StickSource* source = nullptr;
   bool live_stick = false;
+  // The live stick's source; null: CYBERCUE_STICK on `bus`.
+  transport::StickInput* stick_input = nullptr;
   // Nonzero: park now (a signal number, or any value for an operator abort).
   // Read once per tick.
   const std::atomic<int>* stop = nullptr;

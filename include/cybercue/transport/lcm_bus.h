@@ -13,7 +13,20 @@
 
 namespace cybercue::transport {
 
-class LcmBus {
+// Where a host's live stick comes from: CYBERCUE_STICK over LCM (LcmBus) or
+// rt/cybercue/stick over Fast DDS with DDS Security (dds_stick.h). The
+// handler gets the decoded sample (nullptr if undecodable) and its LCM
+// encoding for the host's log; Handle() dispatches (or waits) up to
+// timeout_ms and returns <0 on a fatal error.
+class StickInput {
+ public:
+  using StickHandler = std::function<void(const StickMsg* m, const void* data, int size)>;
+  virtual ~StickInput() = default;
+  virtual void SubscribeStick(StickHandler h) = 0;
+  virtual int Handle(int timeout_ms) = 0;
+};
+
+class LcmBus final : public StickInput {
  public:
   // Throws InputError "<flag> <url>: ..." when LCM cannot open the URL.
   explicit LcmBus(const std::string& url, const std::string& flag = "--lcm-url");
@@ -32,8 +45,7 @@ class LcmBus {
 
   // Called on the Handle() thread for each CYBERCUE_STICK message: the
   // decoded message (or nullptr if undecodable) and its raw bytes.
-  using StickHandler = std::function<void(const StickMsg* m, const void* data, int size)>;
-  void SubscribeStick(StickHandler h);
+  void SubscribeStick(StickHandler h) override;
   // Subscribes to the host's outputs (tests, tools).
   void SubscribeState(std::function<void(const StateMsg&)> h);
   void SubscribeSetpoints(std::function<void(const SetpointsMsg&)> h);
@@ -46,7 +58,7 @@ class LcmBus {
   // A descriptor that becomes readable when a message waits (for poll()).
   int Fileno();
   // >0 handled a message, 0 timeout, <0 error (lcm::LCM::handleTimeout).
-  int Handle(int timeout_ms);
+  int Handle(int timeout_ms) override;
 
  private:
   struct Impl;
