@@ -25,6 +25,13 @@ std::vector<std::string> Lines(const std::string& text) {
   return out;
 }
 
+std::vector<std::string> Split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
+  return out;
+}
+
 // Same stick file, same task code, same CSV writer: the host's run CSV equals
 // replay's first rows byte for byte (shortest round-trip doubles, so bitwise).
 TEST(Host, EqualsReplayBitwise) {
@@ -217,6 +224,48 @@ TEST(Host, Kill9LeavesAReadableLog) {
   // No gaps in the log.
   for (size_t k = 0; k < log.state.size(); ++k)
     ASSERT_EQ(log.state[k].seq, log.state[0].seq + static_cast<int64_t>(k));
+}
+
+// Security over LCM (issue 10): a run locks onto the first stick publisher. A
+// rogue `cybercue stick` started during the run, in another process, is
+// rejected and counted; a short burst is tolerated, a persisting one is the
+// "second stick" fault (exit 3, safe park). Nothing the rogue sends reaches u.
+TEST(Host, RogueLcmStickIsRejectedAndFaultsWhenItPersists) {
+  ScratchDir d("host_rogue");
+  for (const bool persist : {false, true}) {
+    const std::string tag = persist ? "persist" : "burst";
+    const int rc = RunInNetns(
+        "$BIN host --condition k1-w0.5 --stick lcm --no-platform --duration 4 --csv " + d / (tag + ".csv") +
+        " --timing-out " + d / (tag + ".json") + " > /dev/null 2> " + d / (tag + ".err") + " & H=$!\n"
+        "sleep 0.3\n"
+        "$BIN stick --sine-amp 5 --sine-freq 0.5 --duration 4.5 2> /dev/null & S=$!\n"
+        "sleep 1.0\n"
+        "$BIN stick --publisher-id 666 --sine-amp 20 --sine-freq 2 --duration " +
+        std::string(persist ? "2.0" : "0.2") + " 2> /dev/null\n"
+        "wait $H; HRC=$?; wait $S\n"
+        "exit $HRC\n",
+        d / "run.sh");
+    const std::string err = Slurp(d / (tag + ".err"));
+    const std::string json = Slurp(d / (tag + ".json"));
+    EXPECT_EQ(rc, persist ? 3 : 0) << tag << ": " << err;
+    const auto at = json.find("\"stick_foreign_rejected\": ");
+    ASSERT_NE(at, std::string::npos) << json;
+    const long rejected = std::stol(json.substr(at + 26));
+    EXPECT_GE(rejected, persist ? 50 : 10) << tag;  // 100 Hz rogue: 20 in 0.2 s, 200 in 2 s
+    if (persist) {
+      EXPECT_NE(err.find("second_stick"), std::string::npos) << err;
+    } else {
+      EXPECT_NE(json.find("\"fault\": \"none\""), std::string::npos) << json;
+    }
+    const auto lines = Lines(Slurp(d / (tag + ".csv")));
+    ASSERT_GT(lines.size(), 100u) << tag;
+    const auto header = Split(lines[0]);
+    const size_t ui = std::find(header.begin(), header.end(), "u") - header.begin();
+    for (size_t i = 1; i < lines.size(); ++i) {
+      const double u = std::stod(Split(lines[i])[ui]);
+      ASSERT_LE(std::abs(u), 5.0 + 1e-9) << tag << " row " << i;  // never the rogue's 20 deg sine
+    }
+  }
 }
 
 // A run that diverges (an unstable aircraft is legal config) is a fault, not
