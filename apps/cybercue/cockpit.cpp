@@ -37,6 +37,10 @@
 #include "cybercue/rt/timing_stats.h"
 #include "cybercue/transport/lcm_bus.h"
 #include "cybercue/transport/messages.h"
+#if defined(HAVE_CYBERCUE_HOST) && __has_include("cybercue/host/host_loop.h")
+#define CYBERCUE_COCKPIT_FAULT_NAMES 1
+#include "cybercue/host/host_loop.h"
+#endif
 #if defined(HAVE_CYBERCUE_STICK) && __has_include("cybercue/stick/stick_reader.h")
 #define CYBERCUE_COCKPIT_STICK 1
 #include "cybercue/stick/calibration.h"
@@ -71,6 +75,15 @@ struct CockpitOptions {
 
 std::atomic<int> g_signal{0};
 extern "C" void OnCockpitSignal(int sig) { g_signal.store(sig, std::memory_order_relaxed); }
+
+// Names the host's fault codes on the warning (host::FaultName).
+display::FaultNameFn FaultNames() {
+#ifdef CYBERCUE_COCKPIT_FAULT_NAMES
+  return [](int32_t code) { return host::FaultName(static_cast<host::FaultCode>(code)); };
+#else
+  return nullptr;
+#endif
+}
 
 int64_t ThreadCpuNs() noexcept {
   timespec ts;
@@ -194,6 +207,7 @@ int RunCockpit(const CockpitOptions& o) {
   int64_t missed = 0, frames = 0, states_shown = 0, last_count = 0;
   int64_t last_present = -1;
   display::DisplayModel model;
+  const display::FaultNameFn fault_names = FaultNames();
   const int64_t start_ns = rt::MonotonicNs();
   const int64_t end_ns = o.duration > 0 ? start_ns + std::llround(o.duration * 1e9) : INT64_MAX;
   int64_t next = start_ns;
@@ -238,11 +252,16 @@ int RunCockpit(const CockpitOptions& o) {
     const int64_t cpu0 = ThreadCpuNs();
     const int64_t t0 = rt::MonotonicNs();
     const display::LinkSnapshot snap = link.Read(t0);
-    display::FillModel(snap, model);
-    const bool host_stick_stale = snap.running && (snap.status & transport::status::kStickStale);
-    if (host_stick_stale) {
+    display::FillModel(snap, model, fault_names);
+    // What the host says about the stick it receives, while a run goes.
+    namespace hs = transport::status;
+    const bool host_stick_stale = snap.running && (snap.status & (hs::kStickStale | hs::kStickInvalid));
+    if (snap.running && (snap.status & hs::kStickInvalid))
+      display::SetText(model.status_text, "host: the stick reports no device -- u fading to 0");
+    else if (host_stick_stale)
       display::SetText(model.status_text, "host: no valid stick -- u fading to 0");
-    }
+    else if (snap.running && (snap.status & hs::kStickForeign))
+      display::SetText(model.status_text, "host: rejected samples of another stick publisher");
     int w = 0, h = 0;
     win.OutputSize(w, h);
     display::DrawFrame(ren, model, w, h);

@@ -25,7 +25,9 @@ void CockpitLink::OnState(const transport::StateMsg& m, int64_t arrival_ns) noex
   s.t = m.t;
   s.e_deg = m.e;
   state_.Write(s);
-  StartRun(arrival_ns);
+  // The state of the tick that faulted (published after that tick's
+  // setpoints) carries the fault bits: it does not start a new run.
+  if (!(m.status & (st::kParking | st::kParked | kFaultBits))) StartRun(arrival_ns);
   flags_.Write(f_);
 }
 
@@ -33,7 +35,10 @@ void CockpitLink::OnSetpoints(const transport::SetpointsMsg& m, int64_t arrival_
   f_.has_setpoints = true;
   f_.setpoints_arrival_ns = arrival_ns;
   f_.status = m.status;
-  if (m.status & (st::kParking | st::kParked)) {
+  f_.fault_code = m.fault;
+  // Parking, parked or a fault (the safe park): the run is over and no more
+  // state will come, so silence is not "stale".
+  if (m.status & (st::kParking | st::kParked | kFaultBits)) {
     f_.run_going = false;
   } else if (m.status & st::kRunning) {
     StartRun(arrival_ns);
@@ -73,7 +78,8 @@ LinkSnapshot CockpitLink::Read(int64_t now_ns) const noexcept {
   s.has_setpoints = f.has_setpoints;
   s.setpoints_arrival_ns = f.setpoints_arrival_ns;
   s.status = f.status;
-  s.fault = f.has_setpoints && (f.status & kStatusFault) != 0;
+  s.fault_code = f.fault_code;
+  s.fault = f.has_setpoints && ((f.status & kFaultBits) != 0 || f.fault_code != 0);
   const bool session_fresh = s.has_session && now_ns - s.session.arrival_ns <= kSessionFreshNs;
   const bool session_running = f.session_running && session_fresh;
   s.running = f.run_going || session_running;
@@ -92,7 +98,7 @@ LinkSnapshot CockpitLink::Read(int64_t now_ns) const noexcept {
   return s;
 }
 
-void FillModel(const LinkSnapshot& s, DisplayModel& m) noexcept {
+void FillModel(const LinkSnapshot& s, DisplayModel& m, FaultNameFn fault_name) noexcept {
   m.has_state = s.has_state;
   m.e = s.has_state ? s.state.e_deg * std::numbers::pi / 180.0 : 0.0;
   m.running = s.running;
@@ -100,7 +106,15 @@ void FillModel(const LinkSnapshot& s, DisplayModel& m) noexcept {
   m.fault = s.fault;
   if (s.fault) {
     char buf[kModelTextMax];
-    std::snprintf(buf, sizeof buf, "setpoints status 0x%x: the host reports a fault", static_cast<unsigned>(s.status));
+    const char* what = (s.status & transport::status::kFaulted) ? "platform parked, fault latched"
+                       : (s.status & transport::status::kFault)   ? "safe park under way"
+                                                                  : "the host reports a fault";
+    if (s.fault_code != 0 && fault_name)
+      std::snprintf(buf, sizeof buf, "fault %d (%s): %s", static_cast<int>(s.fault_code), fault_name(s.fault_code), what);
+    else if (s.fault_code != 0)
+      std::snprintf(buf, sizeof buf, "fault %d: %s", static_cast<int>(s.fault_code), what);
+    else
+      std::snprintf(buf, sizeof buf, "status 0x%x: %s", static_cast<unsigned>(s.status), what);
     SetText(m.fault_text, buf);
   } else {
     m.fault_text[0] = '\0';

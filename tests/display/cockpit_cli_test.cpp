@@ -168,6 +168,33 @@ TEST(CockpitCli, StaleWarningWhenTheHostDies) {
   EXPECT_FALSE(pic.Find(colour::kRunCue).empty());  // the run had not ended
 }
 
+// A host fault: `host --stick lcm` with nobody publishing a stick faults
+// (stick_lost) and parks. The cockpit names the fault and does not call the
+// silence after the safe park "stale".
+TEST(CockpitCli, HostFaultIsShown) {
+  ScratchDir d("cockpit_fault");
+  const int rc = RunInNetns(
+      "export SDL_VIDEODRIVER=offscreen\n"
+      "$BIN cockpit --no-stick --lcm-url " + kUrl + " --duration 5 --width 800 --height 600 --screenshot " +
+          d / "end.bmp" + " 2> " + d / "cockpit.err & C=$!\n"
+      "for i in $(seq 200); do grep -q renderer " + d / "cockpit.err" + " && break; sleep 0.05; done\n"
+      "$BIN host --condition k1-w0.5 --stick lcm --no-platform --duration 20 --stick-loss park --stick-loss-s 0.3 "
+      "--lcm-url " + kUrl + " > /dev/null 2> " + d / "host.err\n"
+      "HRC=$?\n"
+      "wait $C || exit 20\n"
+      "exit $HRC\n",
+      d / "run.sh");
+  const std::string err = Slurp(d / "cockpit.err");
+  EXPECT_EQ(rc, 3) << "the host's fault exit code\n" << Slurp(d / "host.err");
+  EXPECT_TRUE(Has(err, "WARNING: HOST FAULT: fault 6 (stick_lost)")) << err;
+  EXPECT_TRUE(Has(err, "the host sees no valid stick")) << err;
+  EXPECT_FALSE(Has(err, "STALE")) << err;
+  const Picture pic(d / "end.bmp");
+  ASSERT_EQ(pic.w, 800);
+  EXPECT_GT(pic.Find(colour::kWarningBox).size(), 800u * 600u / 10);
+  EXPECT_TRUE(pic.Find(colour::kRunCue).empty());  // the run is over
+}
+
 // SIGTERM and SIGINT end the loop cleanly: exit 0, the timing file and the
 // screenshot written.
 TEST(CockpitCli, SignalsEndCleanly) {

@@ -160,7 +160,7 @@ TEST(CockpitLink, LongSessionTextIsCut) {
 // message without it arrives.
 TEST(CockpitLink, FaultBit) {
   CockpitLink link;
-  link.OnSetpoints(Setpoints(st::kRunning | kStatusFault), 0);
+  link.OnSetpoints(Setpoints(st::kRunning | transport::status::kFault), 0);
   auto s = link.Read(1 * kMs);
   EXPECT_TRUE(s.fault);
   DisplayModel m;
@@ -171,6 +171,37 @@ TEST(CockpitLink, FaultBit) {
   FillModel(link.Read(3 * kMs), m);
   EXPECT_FALSE(m.fault);
   EXPECT_STREQ(m.fault_text, "");
+}
+
+// The latched bit alone, or a fault code alone, is a fault too; the code is
+// named through the function the cockpit passes.
+TEST(CockpitLink, FaultedBitAndFaultCode) {
+  CockpitLink link;
+  auto sp = Setpoints(st::kFaulted | st::kParked);
+  sp.fault = 6;
+  link.OnSetpoints(sp, 0);
+  const auto s = link.Read(1 * kMs);
+  EXPECT_TRUE(s.fault);
+  EXPECT_FALSE(s.running);  // the run ended (parked)
+  EXPECT_EQ(s.fault_code, 6);
+  DisplayModel m;
+  FillModel(s, m, [](int32_t c) { return c == 6 ? "stick_lost" : "?"; });
+  EXPECT_STREQ(m.fault_text, "fault 6 (stick_lost): platform parked, fault latched");
+  FillModel(s, m);
+  EXPECT_STREQ(m.fault_text, "fault 6: platform parked, fault latched");
+  // A fault ends the run: the state's silence after it is not "stale".
+  CockpitLink f;
+  f.OnState(State(1, 0), 0);
+  f.OnSetpoints(Setpoints(st::kFault | st::kNoPlatform), 10 * kMs);
+  auto last = State(1, 1);  // the faulting tick's own state, after its setpoints
+  last.status = st::kFault | st::kNoPlatform;
+  f.OnState(last, 11 * kMs);
+  EXPECT_FALSE(f.Read(5000 * kMs).stale);
+  EXPECT_TRUE(f.Read(5000 * kMs).fault);
+  auto code_only = Setpoints(st::kRunning);
+  code_only.fault = 3;
+  link.OnSetpoints(code_only, 2 * kMs);
+  EXPECT_TRUE(link.Read(3 * kMs).fault);
 }
 
 // A reader never sees a value torn between two writes: every field of the

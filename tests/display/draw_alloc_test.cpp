@@ -81,7 +81,7 @@ TEST(DrawFrame, AllocatesNothingAfterWarmUp) {
   st.e = 2;
   link.OnState(st, 1);
   transport::SetpointsMsg sp;
-  sp.status = transport::status::kRunning | kStatusFault;
+  sp.status = transport::status::kRunning | transport::status::kFault;
   link.OnSetpoints(sp, 2);
   DisplayModel m;
   const long new1 = g_new;

@@ -4,13 +4,14 @@
 // newest value only: there is no queue of old states).
 //
 // A run is GOING from the first CYBERCUE_STATE (or setpoints with the RUNNING
-// bit) until the host reports the run's end (setpoints with PARKING or
-// PARKED) or the session reports a phase other than RUNNING. The state is
+// bit) until the host reports the run's end (setpoints with PARKING, PARKED,
+// FAULT or FAULTED) or the session reports a phase other than RUNNING. The state is
 // STALE when a run is going and no CYBERCUE_STATE arrived for more than
 // kStaleNs (200 ms) -- a host that dies or a network that drops mid-run --
 // or when a fresh session message says RUNNING and neither state nor
 // setpoints arrived for kStaleNs. A run that ends normally is not stale.
-// A FAULT is shown while the newest setpoints carry the fault bit.
+// A FAULT is shown while the newest setpoints carry STATUS_FAULT (safe park
+// under way) or STATUS_FAULTED (latched), or a nonzero fault code.
 //
 // On* are called by one receiver thread; Read by any thread. No allocation,
 // no locks.
@@ -22,9 +23,8 @@
 
 namespace cybercue::display {
 
-// actuator_setpoints_t STATUS_FAULT, which the safety issue adds; the cockpit
-// already treats it as the host's fault report.
-inline constexpr int32_t kStatusFault = 512;
+// The setpoints status bits that mean "the host reports a fault".
+inline constexpr int32_t kFaultBits = transport::status::kFault | transport::status::kFaulted;
 inline constexpr int64_t kStaleNs = 200'000'000;
 // A session message older than this no longer makes the cockpit expect state.
 inline constexpr int64_t kSessionFreshNs = 1'000'000'000;
@@ -51,7 +51,8 @@ struct LinkSnapshot {
   StateSample state;
   bool has_setpoints = false;
   int64_t setpoints_arrival_ns = 0;
-  int32_t status = 0;  // newest setpoints status bits
+  int32_t status = 0;      // newest setpoints status bits
+  int32_t fault_code = 0;  // newest setpoints fault code (host::FaultCode; 0 none)
   bool running = false, stale = false, fault = false;
   bool has_session = false;
   SessionView session;
@@ -71,6 +72,7 @@ class CockpitLink {
     bool has_setpoints = false;
     int64_t setpoints_arrival_ns = 0;
     int32_t status = 0;
+    int32_t fault_code = 0;
     bool session_running = false;
     int64_t session_running_since_ns = 0;
   };
@@ -83,7 +85,10 @@ class CockpitLink {
 };
 
 // Fills the model's state, run, stale, fault and session fields from a
-// snapshot (e converted to rad). Leaves the stick fields alone.
-void FillModel(const LinkSnapshot& s, DisplayModel& m) noexcept;
+// snapshot (e converted to rad). Leaves the stick fields alone. `fault_name`,
+// when given, names a fault code for the warning's text (the cockpit passes
+// host::FaultName; this library does not depend on the host's).
+using FaultNameFn = const char* (*)(int32_t code);
+void FillModel(const LinkSnapshot& s, DisplayModel& m, FaultNameFn fault_name = nullptr) noexcept;
 
 }  // namespace cybercue::display
