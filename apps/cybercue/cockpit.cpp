@@ -300,8 +300,8 @@ int RunCockpit(const CockpitOptions& o) {
       Say(snap.stale ? "WARNING: STATE STALE: no CYBERCUE_STATE for %s during a run"
                      : "state no longer stale", "200 ms");
     if (snap.fault != was_fault) Say(snap.fault ? "WARNING: HOST FAULT: %s" : "host fault cleared", model.fault_text);
-    if (host_stick_stale != was_host_stick_stale)
-      Say(host_stick_stale ? "WARNING: the host sees no valid stick (u fading to 0)" : "the host has a valid stick again");
+    if (host_stick_stale && !was_host_stick_stale) Say("WARNING: the host sees no valid stick (u fading to 0)");
+    if (!host_stick_stale && was_host_stick_stale && snap.running) Say("the host has a valid stick again");
     was_running = snap.running;
     was_stale = snap.stale;
     was_fault = snap.fault;
