@@ -21,7 +21,8 @@ target_include_directories(cybercue_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_features(cybercue_core PUBLIC cxx_std_20)
 target_compile_options(cybercue_core PRIVATE ${CYBERCUE_WARNINGS})
 target_compile_definitions(cybercue_core PUBLIC
-  CYBERCUE_SOURCE_CONFIG_DIR="${CYBERCUE_SOURCE_CONFIG_DIR}")
+  CYBERCUE_SOURCE_CONFIG_DIR="${CYBERCUE_SOURCE_CONFIG_DIR}"
+  CYBERCUE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(cybercue_core
   PUBLIC Eigen3::Eigen yaml-cpp
   PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial
@@ -81,7 +82,7 @@ if(SESSION_SRCS)
   add_library(cybercue_session ${SESSION_SRCS})
   add_library(cybercue::session ALIAS cybercue_session)
   target_compile_options(cybercue_session PRIVATE ${CYBERCUE_WARNINGS})
-  target_link_libraries(cybercue_session PUBLIC cybercue::core cybercue::host cybercue::transport Threads::Threads)
+  target_link_libraries(cybercue_session PUBLIC cybercue::core cybercue::host cybercue::transport cybercue_stick Threads::Threads)
 endif()
 
 # --- display: the pilot's compensatory display (Fig. 5), drawn with SDL2 ---

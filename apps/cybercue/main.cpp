@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <exception>
 #include <memory>
+#include <string>
 
 #include "command.h"
 #include "cybercue/error.h"
@@ -18,7 +19,7 @@ int main(int argc, char** argv) {
   using namespace cybercue::app;
   CLI::App app{"cybercue: motion-cueing and tracking-task engine with an offline pilot-model identifier"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "cybercue 0.1.0");
+  app.set_version_flag("--version", std::string("cybercue ") + CYBERCUE_VERSION);
 
   auto& reg = Registry();
   std::sort(reg.begin(), reg.end(),

@@ -94,7 +94,11 @@ class Writer {
   rt::SpscQueue<StickLogRecord>& sticks() { return sticks_; }
   // CLOCK_MONOTONIC of the first publish error of the current unbroken run
   // of errors, -1 when the last publish succeeded. Read by the tick.
-  int64_t error_since_ns() const noexcept { return error_since_.load(std::memory_order_acquire); }
+  int64_t error_since_ns() const noexcept {
+    const int64_t a = error_since_.load(std::memory_order_acquire);
+    const int64_t b = dds_error_since_.load(std::memory_order_acquire);
+    return a < 0 ? b : b < 0 ? a : std::min(a, b);
+  }
 
   const rt::Histogram& stick_latency() const { return stick_latency_; }
   const rt::Histogram& arrival_to_publish() const { return arrival_to_publish_; }
@@ -138,6 +142,18 @@ class Writer {
     }
   }
 
+  // DDS write failures count apart and, like LCM's, fault when they last
+  // (their own unbroken run: a working LCM does not hide a failing DDS).
+  void DdsResult(bool ok) {
+    if (ok) {
+      dds_error_since_.store(-1, std::memory_order_release);
+    } else {
+      ++dds_errors_;
+      if (dds_error_since_.load(std::memory_order_relaxed) < 0)
+        dds_error_since_.store(rt::MonotonicNs(), std::memory_order_release);
+    }
+  }
+
   void Emit(const char* channel, int64_t utime, const void* buf, int n) {
     if (n < 0) return;
     if (bus_) Result(bus_->PublishRaw(channel, buf, n) == 0);
@@ -175,7 +191,7 @@ class Writer {
     }
     if (r.stick_utime >= 0) stick_latency_.Record((rt::RealtimeUs() - r.stick_utime) * 1000);
     if (log_ && sp_n >= 0) log_->Write(transport::kSetpointsChannel, r.utime, buf, sp_n);
-    if (dds_ && !dds_->Publish(sp)) ++dds_errors_;
+    if (dds_) DdsResult(dds_->Publish(sp));
     if (r.has_state) {
       transport::StateMsg m;
       m.utime = r.utime;
@@ -191,7 +207,7 @@ class Writer {
       m.fault = r.fault;
       Emit(transport::kStateChannel, r.utime, buf, transport::Encode(m, buf, sizeof buf));
       if (state_sink_) Result(state_sink_(m));
-      if (dds_ && !dds_->Publish(m)) ++dds_errors_;
+      if (dds_) DdsResult(dds_->Publish(m));
     }
 
     timing_.Record(r.wake_latency_ns, r.prev_step_ns, r.prev_overrun, 0);
@@ -220,7 +236,7 @@ class Writer {
   rt::SpscQueue<StickLogRecord> sticks_{4096};
   std::atomic<uint32_t> wake_{0};
   std::atomic<bool> done_{false};
-  std::atomic<int64_t> error_since_{-1};
+  std::atomic<int64_t> error_since_{-1}, dds_error_since_{-1};
   std::thread thread_;
   rt::TimingStats timing_;  // for the 1 Hz message (the exit summary is the loop's own)
   rt::Histogram stick_latency_;
