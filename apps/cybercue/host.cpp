@@ -60,7 +60,7 @@ struct HostOptions {
 };
 
 std::atomic<int> g_signal{0};
-extern "C" void OnStopSignal(int sig) { g_signal.store(sig, std::memory_order_relaxed); }
+extern "C" void HostOnStopSignal(int sig) { g_signal.store(sig, std::memory_order_relaxed); }
 
 // Fails early (before the run) if `path` cannot be written, without leaving
 // anything behind.
@@ -145,7 +145,7 @@ int RunHost(const HostOptions& o) {
   // ---- Signals. ----
   g_signal.store(0);
   struct sigaction sa {};
-  sa.sa_handler = OnStopSignal;
+  sa.sa_handler = HostOnStopSignal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
