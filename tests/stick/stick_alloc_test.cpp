@@ -65,9 +65,15 @@ namespace cybercue::stick {
 namespace {
 
 TEST(StickReaderAllocations, NoneInThePerSamplePath) {
-  // Before SDL allocates anything.
-  SDL_GetMemoryFunctions(&g_malloc, &g_calloc, &g_realloc, &g_free);
-  ASSERT_EQ(SDL_SetMemoryFunctions(CountingMalloc, CountingCalloc, CountingRealloc, PlainFree), 0);
+  // Before SDL allocates anything (once: a repeated run keeps the hooks).
+  static bool hooked = false;
+  if (!hooked) {
+    SDL_GetMemoryFunctions(&g_malloc, &g_calloc, &g_realloc, &g_free);
+    ASSERT_EQ(SDL_SetMemoryFunctions(CountingMalloc, CountingCalloc, CountingRealloc, PlainFree), 0);
+    hooked = true;
+  }
+  g_cxx_allocs = 0;
+  g_sdl_allocs = 0;
   setenv("SDL_VIDEODRIVER", "dummy", 1);
   ASSERT_EQ(SDL_Init(SDL_INIT_JOYSTICK), 0) << SDL_GetError();
   SDL_VirtualJoystickDesc d;
