@@ -90,6 +90,9 @@ struct StickStatus {
 
 class StickReader {
  public:
+  // Called on the reader thread for every message; must not throw (the
+  // thread would terminate the process) and should not block: its time is
+  // inside the measured latency and delays the next poll.
   using Publish = std::function<void(const transport::StickMsg&)>;
 
   // Validates options (InputError); initialises SDL's joystick subsystem.
