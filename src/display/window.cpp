@@ -52,7 +52,17 @@ Window::Window(const WindowOptions& o) {
   if (o.fullscreen) flags |= SDL_WINDOW_FULLSCREEN_DESKTOP;
   window_ = SDL_CreateWindow(o.title.c_str(), pos, pos, o.width, o.height, flags);
   if (!window_) fail("cannot open a window on display " + std::to_string(display_index_) + " (SDL video driver \"" + driver_ + "\"): ");
-  if (!o.software) renderer_ = SDL_CreateRenderer(window_, -1, SDL_RENDERER_ACCELERATED | SDL_RENDERER_PRESENTVSYNC);
+  if (!o.software) {
+    renderer_ = SDL_CreateRenderer(window_, -1, SDL_RENDERER_ACCELERATED | SDL_RENDERER_PRESENTVSYNC);
+  } else {
+    // Asked for software: draw into the window's own framebuffer, not SDL's
+    // emulation of one through an OpenGL texture (which adds an upload and,
+    // on some drivers, a wait for vsync inside every present). Drivers
+    // without a framebuffer of their own need the emulation: retry with it.
+    SDL_SetHint(SDL_HINT_FRAMEBUFFER_ACCELERATION, "0");
+    renderer_ = SDL_CreateRenderer(window_, -1, SDL_RENDERER_SOFTWARE);
+    SDL_SetHint(SDL_HINT_FRAMEBUFFER_ACCELERATION, nullptr);
+  }
   if (!renderer_) renderer_ = SDL_CreateRenderer(window_, -1, SDL_RENDERER_SOFTWARE);
   if (!renderer_) fail("cannot create a renderer (SDL video driver \"" + driver_ + "\"): ");
   SDL_RendererInfo info{};

@@ -14,7 +14,8 @@ struct WindowOptions {
   int display = -1;         // SDL display index; -1: SDL's default placement
   int width = 1280, height = 1024;  // windowed size, pixels
   std::string title = "cybercue cockpit";
-  bool software = false;    // skip the accelerated renderer (benchmarks, tests)
+  bool software = false;    // skip the accelerated renderer (benchmarks, tests) and
+                            // draw into the window's own framebuffer
 };
 
 class Window {
