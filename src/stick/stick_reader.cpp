@@ -99,7 +99,8 @@ std::vector<std::string> StickReader::Start() {
     const std::string name = SDL_JoystickName(j) ? SDL_JoystickName(j) : "?";
     SDL_JoystickClose(j);
     throw InputError(label + ": key 'axis': " + std::to_string(profile_.axis) + ", but '" + name + "' has " +
-                     std::to_string(naxes) + " axes (0.." + std::to_string(naxes - 1) + ")");
+                     (naxes > 0 ? std::to_string(naxes) + " axes (0.." + std::to_string(naxes - 1) + ")"
+                                : std::string("no axes")));
   }
   nonce_.store(RandomNonzero(), std::memory_order_relaxed);
   polls_ = skipped_ = published_ = invalid_ = events_ = unplugs_ = replugs_ = 0;
