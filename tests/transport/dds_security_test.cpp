@@ -1,0 +1,381 @@
+// The live stick over Fast DDS with DDS Security (rt/cybercue/stick): the
+// builtin plugins load and verify, the cockpit's identity gets its samples to
+// the host's reader field for field, and neither an unauthenticated
+// participant nor one with a valid identity but no (or forged) write permission
+// gets a single sample accepted. Each attack runs beside the authorised cockpit
+// on the same reader, so the reader is shown to be live while it refuses, and an
+// unsecured control reader shows the attacker really is publishing.
+// Everything runs in a private loopback-only network namespace, with the
+// security files made by scripts/make-dds-security.sh at the start of each test.
+#include "cybercue/transport/dds_stick.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <numbers>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cybercue/error.h"
+#include "cybercue/io/csv.h"
+#include "host/host_test_util.h"
+
+namespace cybercue::testing {
+namespace {
+
+using transport::DdsSecurity;
+using transport::DdsStickOptions;
+using transport::DdsStickReader;
+using transport::DdsStickWriter;
+using transport::StickMsg;
+using Clock = std::chrono::steady_clock;
+
+constexpr double kMatchTimeoutS = 20.0;  // discovery + PKI-DH handshake, generous for a loaded machine
+constexpr double kAttackS = 3.0;         // how long each attacker publishes
+constexpr int kRateHz = 100;             // stick samples per second, as a cockpit sends
+constexpr double kMinDeliveredFraction = 0.9;  // best effort on loopback: nearly all arrive
+
+// Enters the private network namespace once per process, before any thread
+// (gtest starts none; Fast DDS's start with the first participant).
+bool InPrivateNetns() {
+  static const bool ok = [] {
+    if (!std::getenv("SKIP_DEFAULT_XML_FILE")) setenv("SKIP_DEFAULT_XML_FILE", "1", 1);
+    return EnterPrivateNetns();
+  }();
+  return ok;
+}
+
+// Makes the lab's files (and the test peers) into dir; returns the script's
+// output for failure messages.
+bool MakeSecurity(const ScratchDir& d, const std::string& dir) {
+  const std::string cmd = ScriptsDir() + "/make-dds-security.sh " + dir + " --test-peers > " + d / "mk.out" + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) ADD_FAILURE() << cmd << "\n" << Slurp(d / "mk.out");
+  return rc == 0;
+}
+
+DdsStickOptions Secure(int domain, const std::string& dir, const std::string& name) {
+  DdsStickOptions o;
+  o.domain = domain;
+  o.loopback_only = true;
+  o.security = DdsSecurity::FromDir(dir, name);
+  return o;
+}
+DdsStickOptions Insecure(int domain) {
+  DdsStickOptions o;
+  o.domain = domain;
+  o.loopback_only = true;
+  o.insecure = true;
+  return o;
+}
+
+bool WaitFor(const std::function<bool()>& pred, double seconds) {
+  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  while (!pred()) {
+    if (Clock::now() > until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+// The sample writer `id` sends as number k: every field depends on both, so a
+// sample that arrives is checked field by field against what was sent.
+StickMsg SampleOf(int64_t id, int64_t k) {
+  StickMsg m;
+  m.seq = k;
+  m.utime = 1'700'000'000'000'000 + id * 1'000'000 + k;
+  m.u = 7.5 * std::sin(0.37 * static_cast<double>(k)) + 0.001 * static_cast<double>(id);
+  m.publisher_id = id;
+  m.session_nonce = id * 1000003 + 17;
+  m.flags = k % 5 == 0 ? transport::stick_flags::kInvalid : 0;
+  return m;
+}
+
+void ExpectSampleOf(const StickMsg& got, const std::string& where) {
+  const StickMsg want = SampleOf(got.publisher_id, got.seq);
+  EXPECT_EQ(got.utime, want.utime) << where;
+  EXPECT_EQ(got.u, want.u) << where;  // bit for bit: DDS carries the double as is
+  EXPECT_EQ(got.session_nonce, want.session_nonce) << where;
+  EXPECT_EQ(got.flags, want.flags) << where;
+}
+
+// Runs a reader's Handle() on a thread of its own, as the host does, and keeps
+// every sample per publisher_id. Each sample's LCM encoding (what the host
+// logs) must decode to the same message.
+class Collector {
+ public:
+  explicit Collector(DdsStickReader& r) : r_(r) {
+    r_.SubscribeStick([this](const StickMsg* m, const void* data, int size) {
+      std::lock_guard<std::mutex> l(mu_);
+      if (!m) {
+        ++undecodable_;
+        return;
+      }
+      StickMsg back;
+      if (!transport::Decode(data, size, back) || back.seq != m->seq || back.u != m->u ||
+          back.publisher_id != m->publisher_id || back.session_nonce != m->session_nonce ||
+          back.flags != m->flags || back.utime != m->utime)
+        ++bad_encoding_;
+      by_id_[m->publisher_id].push_back(*m);
+    });
+    t_ = std::thread([this] {
+      while (!stop_.load())
+        if (r_.Handle(20) < 0) ++errors_;
+    });
+  }
+  ~Collector() {
+    stop_.store(true);
+    t_.join();
+  }
+  std::vector<StickMsg> Of(int64_t id) {
+    std::lock_guard<std::mutex> l(mu_);
+    return by_id_[id];
+  }
+  size_t Count(int64_t id) { return Of(id).size(); }
+  std::map<int64_t, size_t> Counts() {
+    std::lock_guard<std::mutex> l(mu_);
+    std::map<int64_t, size_t> c;
+    for (auto& [id, v] : by_id_) c[id] = v.size();
+    return c;
+  }
+  int undecodable() {
+    std::lock_guard<std::mutex> l(mu_);
+    return undecodable_;
+  }
+  int bad_encoding() {
+    std::lock_guard<std::mutex> l(mu_);
+    return bad_encoding_;
+  }
+  int errors() const { return errors_.load(); }
+
+ private:
+  DdsStickReader& r_;
+  std::mutex mu_;
+  std::map<int64_t, std::vector<StickMsg>> by_id_;
+  int undecodable_ = 0, bad_encoding_ = 0;
+  std::atomic<int> errors_{0};
+  std::atomic<bool> stop_{false};
+  std::thread t_;
+};
+
+// Publishes from every writer at kRateHz for `seconds`, sample k of writer i
+// being SampleOf(ids[i], k). Returns how many each wrote successfully.
+std::vector<int> PublishAll(const std::vector<DdsStickWriter*>& ws, const std::vector<int64_t>& ids, double seconds) {
+  std::vector<int> ok(ws.size(), 0);
+  const int n = static_cast<int>(seconds * kRateHz);
+  const auto t0 = Clock::now();
+  for (int k = 0; k < n; ++k) {
+    std::this_thread::sleep_until(t0 + std::chrono::microseconds(k * (1'000'000 / kRateHz)));
+    for (size_t i = 0; i < ws.size(); ++i)
+      if (ws[i]->Publish(SampleOf(ids[i], k))) ++ok[i];
+  }
+  return ok;
+}
+
+std::string CountsText(Collector& c) {
+  std::string s;
+  for (auto& [id, n] : c.Counts()) s += " id " + std::to_string(id) + ": " + std::to_string(n);
+  return s.empty() ? " none" : s;
+}
+
+// The check that everything else rests on: Debian's libfastrtps has the
+// builtin security plugins, and they really verify. A secured participant with
+// the lab's files is created; the same participant with a governance document
+// altered by one byte after signing, or with a private key that does not
+// belong to its certificate, is refused. (Were the plugins absent, Fast DDS
+// would ignore the dds.sec.* properties and accept all three.)
+TEST(DdsSecurity, BuiltinPluginsLoadAndVerify) {
+  ASSERT_TRUE(InPrivateNetns());
+  ScratchDir d("dds_sec_plugins");
+  const std::string sec = d / "sec";
+  ASSERT_TRUE(MakeSecurity(d, sec));
+  EXPECT_NO_THROW({ DdsStickReader r(Secure(60, sec, "host")); });
+  EXPECT_NO_THROW({ DdsStickWriter w(Secure(60, sec, "cockpit")); });
+
+  // The governance, signed, then one letter of its body changed: ENCRYPT -> ENCRYPU.
+  std::string gov = Slurp(sec + "/governance.p7s");
+  const auto at = gov.find("<rtps_protection_kind>ENCRYPT<");
+  ASSERT_NE(at, std::string::npos);
+  gov[at + std::string("<rtps_protection_kind>ENCRYP").size()] = 'U';
+  std::ofstream(d / "tampered.p7s") << gov;
+  auto tampered = Secure(60, sec, "host");
+  tampered.security.governance = d / "tampered.p7s";
+  EXPECT_THROW({ DdsStickReader r(tampered); }, InputError);
+
+  auto wrong_key = Secure(60, sec, "host");
+  wrong_key.security.private_key = sec + "/cockpit_key.pem";
+  EXPECT_THROW({ DdsStickReader r(wrong_key); }, InputError);
+
+  // A missing file is named before Fast DDS is asked.
+  auto missing = Secure(60, sec, "host");
+  missing.security.permissions = sec + "/permissions_nobody.p7s";
+  try {
+    DdsStickReader r(missing);
+    ADD_FAILURE() << "a missing permissions file was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("permissions_nobody.p7s"), std::string::npos) << e.what();
+  }
+}
+
+// The authorised cockpit reaches the host's reader: every field of every
+// sample as sent, in order, nearly all of them (best effort).
+TEST(DdsSecurity, AuthorisedCockpitReachesHost) {
+  ASSERT_TRUE(InPrivateNetns());
+  ScratchDir d("dds_sec_cockpit");
+  const std::string sec = d / "sec";
+  ASSERT_TRUE(MakeSecurity(d, sec));
+  DdsStickReader reader(Secure(61, sec, "host"));
+  Collector got(reader);
+  DdsStickWriter cockpit(Secure(61, sec, "cockpit"));
+  ASSERT_TRUE(WaitFor([&] { return cockpit.matched() >= 1 && reader.matched() >= 1; }, kMatchTimeoutS))
+      << "the cockpit and the host did not match within " << kMatchTimeoutS << " s";
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // both sides' keys exchanged
+
+  constexpr int64_t kCockpit = 11;
+  constexpr double kSeconds = 1.0;
+  const auto sent = PublishAll({&cockpit}, {kCockpit}, kSeconds);
+  const int n = static_cast<int>(kSeconds * kRateHz);
+  ASSERT_EQ(sent[0], n);
+  WaitFor([&] { return got.Count(kCockpit) >= static_cast<size_t>(n); }, 2.0);
+  const auto v = got.Of(kCockpit);
+  EXPECT_GE(static_cast<double>(v.size()), kMinDeliveredFraction * n) << CountsText(got);
+  EXPECT_LE(v.size(), static_cast<size_t>(n));
+  for (size_t i = 0; i < v.size(); ++i) {
+    ExpectSampleOf(v[i], "sample " + std::to_string(i));
+    if (i > 0) EXPECT_GT(v[i].seq, v[i - 1].seq) << i;
+  }
+  EXPECT_EQ(got.Counts().size(), 1u) << CountsText(got);
+  EXPECT_EQ(got.undecodable(), 0);
+  EXPECT_EQ(got.bad_encoding(), 0);
+  EXPECT_EQ(got.errors(), 0);
+}
+
+// A participant without any security publishes rt/cybercue/stick on the
+// host's domain. An unsecured control reader on the same domain receives it
+// (so it really is on the wire); the host's secured reader, at the same time,
+// receives the authorised cockpit and not one sample of the intruder.
+TEST(DdsSecurity, UnauthenticatedParticipantNeverAccepted) {
+  ASSERT_TRUE(InPrivateNetns());
+  ScratchDir d("dds_sec_unauth");
+  const std::string sec = d / "sec";
+  ASSERT_TRUE(MakeSecurity(d, sec));
+  constexpr int kDomain = 62;
+  DdsStickReader reader(Secure(kDomain, sec, "host"));
+  Collector got(reader);
+  DdsStickReader control_reader(Insecure(kDomain));
+  Collector control(control_reader);
+  DdsStickWriter cockpit(Secure(kDomain, sec, "cockpit"));
+  DdsStickWriter intruder(Insecure(kDomain));
+  ASSERT_TRUE(WaitFor([&] { return cockpit.matched() >= 1 && reader.matched() >= 1; }, kMatchTimeoutS));
+  ASSERT_TRUE(WaitFor([&] { return intruder.matched() >= 1; }, kMatchTimeoutS))
+      << "the intruder did not even match the unsecured control reader";
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+
+  constexpr int64_t kCockpit = 21, kIntruder = 666;
+  const auto sent = PublishAll({&cockpit, &intruder}, {kCockpit, kIntruder}, kAttackS);
+  const int n = static_cast<int>(kAttackS * kRateHz);
+  EXPECT_EQ(sent[1], n) << "the intruder's writes failed locally";
+  WaitFor([&] { return got.Count(kCockpit) >= static_cast<size_t>(n) && control.Count(kIntruder) >= static_cast<size_t>(n); },
+          2.0);
+
+  EXPECT_EQ(got.Count(kIntruder), 0u) << "the secured reader accepted the unauthenticated writer:" << CountsText(got);
+  EXPECT_EQ(reader.matched(), 1) << "only the cockpit may match the host's reader";
+  EXPECT_GE(static_cast<double>(got.Count(kCockpit)), kMinDeliveredFraction * n) << CountsText(got);
+  for (const auto& m : got.Of(kCockpit)) ExpectSampleOf(m, "cockpit seq " + std::to_string(m.seq));
+  // The control: the intruder's samples were on the wire.
+  EXPECT_GE(static_cast<double>(control.Count(kIntruder)), kMinDeliveredFraction * n) << CountsText(control);
+  // Nor can the unsecured control reader see the cockpit: its data is encrypted
+  // and its participant never authenticates to it.
+  EXPECT_EQ(control.Count(kCockpit), 0u) << CountsText(control);
+  EXPECT_EQ(got.undecodable() + got.bad_encoding() + got.errors(), 0);
+}
+
+// A participant whose identity the lab CA signed, with a permissions document
+// the lab CA signed that grants it no write at all ("rogue"). Its Fast DDS
+// refuses it a stick writer: the builtin access control checks the local
+// permissions at create_datawriter. Its identity is valid: the same
+// participant may read the stick, which its permissions grant.
+TEST(DdsSecurity, ValidIdentityWithoutWritePermissionGetsNoWriter) {
+  ASSERT_TRUE(InPrivateNetns());
+  ScratchDir d("dds_sec_rogue");
+  const std::string sec = d / "sec";
+  ASSERT_TRUE(MakeSecurity(d, sec));
+  constexpr int kDomain = 63;
+  DdsStickReader reader(Secure(kDomain, sec, "host"));
+  Collector got(reader);
+  // Its identity authenticates: it gets a (permitted) reader of the stick.
+  EXPECT_NO_THROW({ DdsStickReader rogue_reader(Secure(kDomain, sec, "rogue")); });
+  bool writer_refused = false;
+  std::unique_ptr<DdsStickWriter> rogue;
+  try {
+    rogue = std::make_unique<DdsStickWriter>(Secure(kDomain, sec, "rogue"));
+  } catch (const InputError& e) {
+    writer_refused = true;
+    EXPECT_NE(std::string(e.what()).find("cannot create a writer"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(writer_refused) << "Fast DDS gave the rogue identity a stick writer";
+  // Whatever happened above, the host accepts nothing from the rogue while the
+  // cockpit flies.
+  DdsStickWriter cockpit(Secure(kDomain, sec, "cockpit"));
+  ASSERT_TRUE(WaitFor([&] { return cockpit.matched() >= 1 && reader.matched() >= 1; }, kMatchTimeoutS));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  constexpr int64_t kCockpit = 31, kRogue = 667;
+  std::vector<DdsStickWriter*> ws{&cockpit};
+  std::vector<int64_t> ids{kCockpit};
+  if (rogue) {
+    ws.push_back(rogue.get());
+    ids.push_back(kRogue);
+  }
+  PublishAll(ws, ids, kAttackS);
+  const int n = static_cast<int>(kAttackS * kRateHz);
+  WaitFor([&] { return got.Count(kCockpit) >= static_cast<size_t>(n); }, 2.0);
+  EXPECT_EQ(got.Count(kRogue), 0u) << CountsText(got);
+  EXPECT_GE(static_cast<double>(got.Count(kCockpit)), kMinDeliveredFraction * n) << CountsText(got);
+  EXPECT_EQ(reader.matched(), 1);
+}
+
+// A participant with a valid identity whose permissions grant it the stick,
+// but are signed by a CA of its own instead of the lab's ("forger"): the attack
+// that remains once the local check above is bypassed. Its own Fast DDS trusts
+// its own CA and so gives it a stick writer, which writes; the host's reader,
+// which validates the remote permissions against the lab CA during the
+// handshake, never matches it and accepts not one sample, while the cockpit's
+// arrive.
+TEST(DdsSecurity, ForgedPermissionsNeverAccepted) {
+  ASSERT_TRUE(InPrivateNetns());
+  ScratchDir d("dds_sec_forger");
+  const std::string sec = d / "sec";
+  ASSERT_TRUE(MakeSecurity(d, sec));
+  constexpr int kDomain = 64;
+  DdsStickReader reader(Secure(kDomain, sec, "host"));
+  Collector got(reader);
+  auto fo = Secure(kDomain, sec, "forger");
+  fo.security.permissions_ca = sec + "/forger_ca_cert.pem";  // it trusts its own CA for documents,
+  fo.security.governance = sec + "/governance_forger.p7s";     // so the governance is signed by it too
+  std::unique_ptr<DdsStickWriter> forger;
+  ASSERT_NO_THROW(forger = std::make_unique<DdsStickWriter>(fo))
+      << "the forger must get a writer locally, or this test shows nothing about the host's side";
+  DdsStickWriter cockpit(Secure(kDomain, sec, "cockpit"));
+  ASSERT_TRUE(WaitFor([&] { return cockpit.matched() >= 1 && reader.matched() >= 1; }, kMatchTimeoutS));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  constexpr int64_t kCockpit = 41, kForger = 668;
+  const auto sent = PublishAll({&cockpit, forger.get()}, {kCockpit, kForger}, kAttackS);
+  const int n = static_cast<int>(kAttackS * kRateHz);
+  EXPECT_EQ(sent[1], n) << "the forger's writes failed locally";
+  WaitFor([&] { return got.Count(kCockpit) >= static_cast<size_t>(n); }, 2.0);
+  EXPECT_EQ(got.Count(kForger), 0u) << CountsText(got);
+  EXPECT_EQ(forger->matched(), 0) << "the host's reader matched the forger";
+  EXPECT_EQ(reader.matched(), 1);
+  EXPECT_GE(static_cast<double>(got.Count(kCockpit)), kMinDeliveredFraction * n) << CountsText(got);
+}
+
+}  // namespace
+}  // namespace cybercue::testing
