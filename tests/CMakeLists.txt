@@ -1,4 +1,8 @@
-# One GoogleTest executable per tests/<area>/<thing>_test.cpp.
+# One GoogleTest executable per tests/<area>/<thing>_test.cpp, labelled with
+# its area (ctest -L host).
+set(CYBERCUE_SERIAL_TESTS host_host_test host_host_peers_test transport_dds_test
+    transport_dds_security_test session_session_messages_test session_operator_test
+    display_cockpit_cli_test display_cockpit_session_test stick_stick_host_e2e_test)
 file(GLOB_RECURSE TEST_SRCS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(src IN LISTS TEST_SRCS)
   get_filename_component(name ${src} NAME_WE)
@@ -20,6 +24,13 @@ foreach(src IN LISTS TEST_SRCS)
     CYBERCUE_VECTORS_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     CYBERCUE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   add_dependencies(${tgt} cybercue)
+  # Tests whose checks depend on wall-clock timing between processes (real
+  # 100 Hz hosts, sleeps in scripts, DDS discovery) run alone: under ctest -j
+  # on two cores they were seen to miss their windows.
+  set(props ENVIRONMENT "SKIP_DEFAULT_XML_FILE=1" LABELS ${area})
+  if(tgt IN_LIST CYBERCUE_SERIAL_TESTS)
+    list(APPEND props RUN_SERIAL TRUE)
+  endif()
   gtest_discover_tests(${tgt} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${area}." TEST_PREFIX "${tgt}."
-    PROPERTIES ENVIRONMENT "SKIP_DEFAULT_XML_FILE=1")
+    PROPERTIES ${props})
 endforeach()
