@@ -9,6 +9,7 @@
 #include "cybercue/ident/identifier.h"
 #include "cybercue/ident/runs.h"
 #include "cybercue/io/csv.h"
+#include "cybercue/io/experiment_config.h"
 #include "cybercue/io/run_csv.h"
 
 namespace cybercue::app {
@@ -16,7 +17,8 @@ namespace {
 
 struct IdentifyOptions {
   std::string model;
-  double window_start = 8.08;
+  double window_start = -1;  // < 0: not given, the config's duration - window
+  std::string config;
   std::string out;
   std::string frf;
   uint64_t seed = 1;
@@ -30,7 +32,15 @@ int RunIdentify(const IdentifyOptions& a) {
   o.model = a.model.empty() ? ident::ModelKind::kAuto : ident::ParseModelKind(a.model);
   if (o.model == ident::ModelKind::kAuto && !a.model.empty())
     throw InputError("--model: expected multimodal or visual");
-  o.window_start = a.window_start;
+  // The experiment config gives the run's length and the window (issue 12).
+  const io::ExperimentConfig cfg =
+      io::LoadExperimentConfig(a.config.empty() ? io::DefaultExperimentFile() : a.config);
+  o.window_start_explicit = a.window_start >= 0;
+  o.window_start = o.window_start_explicit ? a.window_start : cfg.task.duration - cfg.task.window;
+  o.run_ticks = static_cast<long>(cfg.task.ticks());
+  std::vector<double> omegas = cfg.task.target.omega;
+  omegas.insert(omegas.end(), cfg.task.disturbance.omega.begin(), cfg.task.disturbance.omega.end());
+  o.min_window_seconds = ident::ForcingCommonPeriod(omegas);
   o.seed = a.seed;
   if (a.noise_ar < 0 || a.noise_ar > 10) throw InputError("--noise-ar: expected 0..10");
   o.noise_ar_order = a.noise_ar;
@@ -55,7 +65,13 @@ Registrar reg{"identify",
                                "multimodal (7 parameters) or visual (K_m = 0, 5 parameters); default: "
                                "multimodal unless phi_w is zero throughout");
                 sub.add_option("--window-start", o->window_start,
-                               "Start of the measurement window, s (default 8.08 = 90 - 81.92)");
+                               "Start of the measurement window, s (default: the config's duration - "
+                               "window, 8.08 = 90 - 81.92). Given explicitly, runs shorter than the "
+                               "config's run are accepted if the window spans the forcing's common "
+                               "period (81.92 s)");
+                sub.add_option("--config", o->config,
+                               "Experiment file giving the run length, window and forcing (default: "
+                               "shipped config/roll-tracking.yaml)");
                 sub.add_option("--out", o->out, "Result JSON");
                 sub.add_option("--seed", o->seed, "Seed of the global search (default 1)");
                 sub.add_option("--noise-ar", o->noise_ar,

@@ -23,6 +23,7 @@
 #include "cybercue/ident/frf.h"
 #include "cybercue/ident/identifier.h"
 #include "cybercue/ident/runs.h"
+#include "cybercue/ident/washout_fit.h"
 #include "cybercue/io/csv.h"
 #include "cybercue/io/experiment_config.h"
 #include "cybercue/pilot/pilot_model.h"
@@ -353,9 +354,16 @@ UnitSummary RunUnit(const Context& ctx, const Unit& u) {
     runs.back().table = {};  // every column is in the vectors already
     if (!u.pilot) ctx.progress->Work(1);
   }
-  if (runs.front().size() < wb + 2)
-    throw InputError(files.front() + ": " + std::to_string(runs.front().size()) +
-                     " samples, the experiment config's run has " + std::to_string(task.ticks()));
+  // Every run has the config's length (a truncated run is an error, issue 12)
+  // and all were flown with one washout (Eq. (1) fitted to phi and phi_w).
+  std::vector<ident::WashoutEstimate> washouts;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    if (static_cast<int64_t>(runs[i].size()) < task.ticks())
+      throw InputError(files[i] + ": " + std::to_string(runs[i].size()) + " samples, fewer than the " +
+                       std::to_string(task.ticks()) + " of the experiment config's run (a truncated run?)");
+    washouts.push_back(ident::EstimateWashout(runs[i].phi, runs[i].phi_w, task.dt));
+  }
+  ident::CheckSameWashout(files, washouts);
 
   // 2. Average sample by sample.
   const io::RunData avg = AverageRuns(runs);

@@ -445,6 +445,26 @@ bool Data::motion_present() const {
   return false;
 }
 
+double ForcingCommonPeriod(const std::vector<double>& omega) {
+  double wmin = std::numeric_limits<double>::infinity();
+  for (double w : omega)
+    if (w > 0.0) wmin = std::min(wmin, w);
+  if (!std::isfinite(wmin)) return 0.0;
+  for (int k = 1; k <= 10000; ++k) {
+    const double w0 = wmin / k;
+    bool all = true;
+    for (double w : omega) {
+      const double r = w / w0;
+      if (std::abs(r - std::round(r)) > 1e-6 * std::max(1.0, r)) {
+        all = false;
+        break;
+      }
+    }
+    if (all) return 2.0 * std::numbers::pi / w0;
+  }
+  return 0.0;
+}
+
 Data PrepareData(const std::vector<RunSignals>& runs, const Options& o) {
   if (runs.empty()) throw InputError("identify: no runs given");
   Data d;
@@ -454,7 +474,8 @@ Data PrepareData(const std::vector<RunSignals>& runs, const Options& o) {
     d.files.push_back(r.name);
     const size_t n = r.t.size();
     if (r.e.size() != n || r.phi_w.size() != n || r.u.size() != n ||
-        (!r.ft.empty() && r.ft.size() != n) || (!r.fd.empty() && r.fd.size() != n))
+        (!r.ft.empty() && r.ft.size() != n) || (!r.fd.empty() && r.fd.size() != n) ||
+        (!r.phi.empty() && r.phi.size() != n))
       throw InputError(r.name + ": columns t, e, phi_w, u have different lengths");
     if (n < 4)
       throw InputError(r.name + ": too few samples: " + std::to_string(n) +
@@ -472,6 +493,7 @@ Data PrepareData(const std::vector<RunSignals>& runs, const Options& o) {
     check_finite(r.u, "u");
     check_finite(r.ft, "ft");
     check_finite(r.fd, "fd");
+    check_finite(r.phi, "phi");
     const double dt = r.t[1] - r.t[0];
     if (!(dt > 0.0)) throw InputError(r.name + ": time is not increasing at row 2");
     for (size_t k = 1; k < n; ++k) {
@@ -507,6 +529,14 @@ Data PrepareData(const std::vector<RunSignals>& runs, const Options& o) {
     same(r0.fd, r.fd, "fd");
   }
   d.dt = r0.t[1] - r0.t[0];
+  // Runs of different washouts must not be averaged (issue 12): Eq. (1)
+  // fitted to each run's phi and phi_w.
+  bool all_phi = true;
+  for (const auto& r : runs) all_phi = all_phi && !r.phi.empty();
+  if (all_phi) {
+    for (const auto& r : runs) d.washouts.push_back(EstimateWashout(r.phi, r.phi_w, d.dt));
+    CheckSameWashout(d.files, d.washouts);
+  }
   d.t0 = r0.t[0];
   d.ft = r0.ft;
   d.fd = r0.fd;
@@ -533,6 +563,26 @@ Data PrepareData(const std::vector<RunSignals>& runs, const Options& o) {
   const double idx = std::ceil((o.window_start - d.t0) / d.dt - 1e-6);
   d.window_begin = static_cast<size_t>(std::max(0.0, idx));
   const size_t nw = d.window_begin < n ? n - d.window_begin : 0;
+  // Runs that are too short (issue 12): every run has the config's length,
+  // unless the window start is given explicitly and the window still spans
+  // the forcing functions' common period (every forcing sine whole).
+  if (o.run_ticks > 0 && static_cast<long>(n) < o.run_ticks) {
+    const double wlen = static_cast<double>(nw) * d.dt;
+    const bool exempt =
+        o.window_start_explicit && wlen >= o.min_window_seconds - 0.5 * d.dt;
+    if (!exempt) {
+      if (o.window_start_explicit)
+        throw InputError(r0.name + ": " + std::to_string(n) + " samples, fewer than the " +
+                         std::to_string(o.run_ticks) + " of the experiment config's run, and the window from t = " +
+                         Num(o.window_start) + " s is " + Num(wlen) + " s, shorter than the forcing's period of " +
+                         Num(o.min_window_seconds) + " s");
+      throw InputError(r0.name + ": " + std::to_string(n) + " samples, fewer than the " +
+                       std::to_string(o.run_ticks) +
+                       " of the experiment config's run (a truncated run?); give --window-start explicitly "
+                       "to accept a shorter run whose window spans at least " +
+                       Num(o.min_window_seconds) + " s");
+    }
+  }
   if (nw < static_cast<size_t>(o.min_window_samples))
     throw InputError(r0.name + ": too few samples: " + std::to_string(n) + " rows (t = " +
                      Num(d.t0) + " .. " + Num(r0.t.back()) + " s) leave " + std::to_string(nw) +
@@ -719,6 +769,9 @@ Result Identify(const Data& data, const Options& o) {
   res.canal_state_estimated = canal;
   res.runs = data.runs;
   res.samples = ev.nw();
+  res.window_start = data.t0 + static_cast<double>(data.window_begin) * data.dt;
+  res.window_seconds = static_cast<double>(ev.nw()) * data.dt;
+  res.washouts = data.washouts;
   pilot::PilotParams& P = res.params;
   P.K_v = xf[0];
   P.T_L = xf[1];
@@ -877,6 +930,18 @@ std::string JsonString(const std::string& s) {
   return out + "\"";
 }
 
+// Eq. (1) fitted to the runs: the first run's K and omega (the runs agree
+// within SameWashout), null without phi.
+std::string WashoutJson(const std::vector<WashoutEstimate>& w) {
+  if (w.empty()) return "null";
+  std::ostringstream os;
+  os << "{\"K\": " << JsonNum(w[0].K) << ", \"omega\": " << JsonNum(w[0].omega) << ", \"per_run\": [";
+  for (size_t i = 0; i < w.size(); ++i)
+    os << (i ? ", " : "") << "{\"K\": " << JsonNum(w[i].K) << ", \"omega\": " << JsonNum(w[i].omega) << "}";
+  os << "]}";
+  return os.str();
+}
+
 std::array<double, kNumParams> ParamArray(const pilot::PilotParams& p) {
   return {p.K_v, p.T_L, p.tau_v, p.K_m, p.tau_m, p.omega_nm, p.zeta_nm};
 }
@@ -906,6 +971,9 @@ std::string ToJson(const Result& r) {
   for (size_t i = 0; i < r.at_bound.size(); ++i) os << (i ? ", " : "") << JsonString(r.at_bound[i]);
   os << "], \"evaluations\": " << r.evaluations << ", \"seconds\": " << JsonNum(r.seconds)
      << ", \"runs\": " << r.runs << ", \"samples\": " << r.samples
+     << ",\n \"window\": {\"start\": " << JsonNum(r.window_start) << ", \"seconds\": " << JsonNum(r.window_seconds)
+     << ", \"samples\": " << r.samples << "}"
+     << ",\n \"washout\": " << WashoutJson(r.washouts)
      // How the run-in was handled (issue 5): the model simulated from rest at
      // the first sample, or the semicircular canals' slow initial state
      // estimated alongside (recordings that do not start at t = 0).
@@ -916,9 +984,10 @@ std::string ToJson(const Result& r) {
 std::string FormatTable(const Result& r) {
   std::ostringstream os;
   char line[256];
-  std::snprintf(line, sizeof line, "model %s, %d run(s), %zu window samples\n",
-                ToString(r.model).c_str(), r.runs, r.samples);
+  std::snprintf(line, sizeof line, "model %s, %d run(s), %zu window samples (%.2f s from t = %.2f s)\n",
+                ToString(r.model).c_str(), r.runs, r.samples, r.window_seconds, r.window_start);
   os << line;
+  if (!r.washouts.empty()) os << "washout (Eq. (1) fitted to phi, phi_w): " << DescribeWashout(r.washouts[0]) << "\n";
   os << "parameter      estimate    std.error  (white-CRB)\n";
   const auto pv = ParamArray(r.params);
   const char* units[kNumParams] = {"-", "s", "s", "-", "s", "rad/s", "-"};

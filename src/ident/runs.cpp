@@ -18,6 +18,7 @@ std::vector<RunSignals> ToRunSignals(const std::vector<io::RunData>& runs) {
     s.e = r.e;
     s.phi_w = r.phi_w;
     s.u = r.u;
+    s.phi = r.phi;
     if (s.e.empty()) throw InputError(r.file + ": missing column 'e'");
     if (s.phi_w.empty()) throw InputError(r.file + ": missing column 'phi_w'");
     if (s.u.empty()) throw InputError(r.file + ": missing column 'u'");

@@ -227,5 +227,48 @@ TEST(Batch, ResumeDetectsStaleUnitsAndForceRedoes) {
   EXPECT_EQ(ReadFile(out + "/summary.csv"), summary);
 }
 
+// Issue 12, inside a unit: recorded runs of another washout, or truncated,
+// are refused with one line naming the files, before anything is identified.
+class RecordedUnitChecks : public ::testing::Test {
+ protected:
+  void Simulate(const std::string& condition, const std::string& file) {
+    fs::create_directories(fs::path(file).parent_path());
+    const auto r = RunCybercue("simulate --condition " + condition + " --out " + file);
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+  }
+  testing::CommandResult Experiment() {
+    const std::string plan = t_ / "plan.yaml";
+    WriteFile(plan, "conditions: [one-to-one]\ndata: runs\n");
+    return RunCybercue("experiment --plan " + plan + " --out " + (t_ / "out") + " --no-figures --progress 0");
+  }
+  std::string Unit() { return t_ / "runs/S1/one-to-one"; }
+  TempDir t_;
+};
+
+TEST_F(RecordedUnitChecks, MixedWashoutsRefused) {
+  Simulate("one-to-one", Unit() + "/a.csv");
+  Simulate("k1-w0.5", Unit() + "/b.csv");
+  const auto r = Experiment();
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("a.csv (K 1, omega 0 rad/s) and "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("b.csv (K 1, omega 0.5 rad/s) were flown with different washouts"), std::string::npos)
+      << r.out;
+  EXPECT_FALSE(fs::exists(t_ / "out/units/S1/one-to-one/ident.json"));
+}
+
+TEST_F(RecordedUnitChecks, TruncatedRunRefused) {
+  Simulate("one-to-one", Unit() + "/a.csv");
+  // b.csv: the first 20 s of a run (header + 2000 rows).
+  const std::string full = ReadFile(Unit() + "/a.csv");
+  size_t pos = 0;
+  for (int i = 0; i < 2001; ++i) pos = full.find('\n', pos) + 1;
+  WriteFile(Unit() + "/b.csv", full.substr(0, pos));
+  const auto r = Experiment();
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("b.csv: 2000 samples, fewer than the 9000 of the experiment config's run"),
+            std::string::npos)
+      << r.out;
+}
+
 }  // namespace
 }  // namespace cybercue::experiment

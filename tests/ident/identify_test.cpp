@@ -210,6 +210,16 @@ class Cli : public ::testing::Test {
     s = run;
     for (double& v : s.ft) v *= 1.1;
     test::WriteRun(Path("otherforcing.csv"), s);
+    // Issue 12: a run of another washout (same forcing functions), a run
+    // truncated at 20 s, and one of 85 s (a window of 81.92 s from 3.08 s).
+    test::WriteRun(Path("k1w05.csv"),
+                   test::SimulateRun(Cfg(), "k1-w0.5", p, 0.01, 1, 1, false));
+    s = run;
+    for (auto* v : {&s.t, &s.ft, &s.fd, &s.e, &s.phi_w, &s.u}) v->resize(2000);
+    test::WriteRun(Path("run20s.csv"), s);
+    s = run;
+    for (auto* v : {&s.t, &s.ft, &s.fd, &s.e, &s.phi_w, &s.u}) v->resize(8500);
+    test::WriteRun(Path("run85s.csv"), s);
     // A NaN in u on one row.
     std::ifstream in(Path("good.csv"));
     std::ofstream out(Path("nan.csv"));
@@ -255,7 +265,35 @@ class Cli : public ::testing::Test {
 };
 std::filesystem::path* Cli::dir_ = nullptr;
 
-TEST_F(Cli, TooFewSamples) { ExpectError(Path("short.csv"), "too few samples"); }
+TEST_F(Cli, TooFewSamples) {
+  ExpectError(Path("short.csv"), "500 samples, fewer than the 9000 of the experiment config's run");
+  // Given explicitly, a window start still needs enough samples after it.
+  ExpectError("--window-start 1 " + Path("short.csv"), "shorter than the forcing's period of 81.92 s");
+}
+// Issue 12: a run cut at 20 s is refused, naming both counts...
+TEST_F(Cli, TwentySecondRunRefused) {
+  ExpectError(Path("run20s.csv"), "run20s.csv: 2000 samples, fewer than the 9000 of the experiment config's run");
+  ExpectError("--window-start 0 " + Path("run20s.csv"), "window from t = 0 s is 20 s, shorter than");
+}
+// ...but a shorter run whose explicit window spans the forcing's common
+// period (every forcing sine whole) is identified, and the JSON says so.
+TEST_F(Cli, ShortRunWithExplicitWholePeriodWindowAccepted) {
+  std::string out, err;
+  const std::string json = Path("r85.json");
+  ASSERT_EQ(Run("identify --window-start 3.08 --out " + json + " " + Path("run85s.csv"), &out, &err), 0) << err;
+  const YAML::Node j = YAML::LoadFile(json);
+  EXPECT_NEAR(j["window"]["seconds"].as<double>(), 81.92, 1e-9);
+  EXPECT_NEAR(j["window"]["start"].as<double>(), 3.08, 1e-9);
+  EXPECT_EQ(j["window"]["samples"].as<int>(), 8192);
+  ExpectError("--window-start 3.1 " + Path("run85s.csv"), "shorter than the forcing's period");
+}
+// Runs of (1, 0.5) and one-to-one share the forcing functions; they must not
+// be averaged.
+TEST_F(Cli, MixedWashoutsRefused) {
+  ExpectError(Path("k1w05.csv") + " " + Path("good.csv"),
+              "k1w05.csv (K 1, omega 0.5 rad/s) and " + Path("good.csv") + " (K 1, omega 0 rad/s) were flown "
+              "with different washouts");
+}
 TEST_F(Cli, DifferentLengths) {
   ExpectError(Path("good.csv") + " " + Path("shorter.csv"), "different lengths");
 }
@@ -282,7 +320,14 @@ TEST_F(Cli, WritesResultJsonWithTheIssueKeys) {
   for (const auto& kv : j) keys.insert(kv.first.as<std::string>());
   EXPECT_EQ(keys, (std::set<std::string>{"model", "parameters", "std_errors", "vaf", "residual_variance",
                                          "log_likelihood", "aic", "bic", "at_bound", "evaluations",
-                                         "seconds", "runs", "samples", "initial_state"}));
+                                         "seconds", "runs", "samples", "initial_state", "window",
+                                         "washout"}));
+  // The window's length and the washout fitted to the runs (issue 12).
+  EXPECT_NEAR(j["window"]["seconds"].as<double>(), 81.92, 1e-9);
+  EXPECT_NEAR(j["window"]["start"].as<double>(), 8.08, 1e-9);
+  EXPECT_NEAR(j["washout"]["K"].as<double>(), 1.0, 1e-3);
+  EXPECT_NEAR(j["washout"]["omega"].as<double>(), 0.0, 1e-3);
+  EXPECT_EQ(j["washout"]["per_run"].size(), 2u);
   EXPECT_EQ(j["model"].as<std::string>(), "multimodal");
   EXPECT_EQ(j["initial_state"].as<std::string>(), "rest");  // runs start at t = 0
   EXPECT_EQ(j["runs"].as<int>(), 2);

@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "cybercue/ident/washout_fit.h"
 #include "cybercue/pilot/pilot_model.h"
 
 namespace cybercue::ident {
@@ -79,6 +80,14 @@ struct Options {
   // then u and the model are prewhitened by A(q) and the fit repeated (local
   // search from the white optimum): ML for coloured remnant.
   int noise_ar_order = 1;
+  // Runs that are too short (issue 12). run_ticks > 0: the experiment
+  // config's run length in samples; a shorter run is an error naming both
+  // counts, unless window_start_explicit and the window still spans at least
+  // min_window_seconds (the config's base period 2 pi/omega_m, the common
+  // period of every forcing sine: 81.92 s for Table 1).
+  long run_ticks = 0;
+  bool window_start_explicit = false;
+  double min_window_seconds = 0.0;  // s
 };
 
 // Validated, averaged input to the identifier. Build it with PrepareData().
@@ -90,6 +99,9 @@ struct Data {
   size_t window_begin = 0;                // first sample of the window
   int runs = 1;
   std::vector<std::string> files;         // for messages
+  // Eq. (1) washout fitted to each run's phi and phi_w (empty when the runs
+  // carry no phi); the runs agree within SameWashout().
+  std::vector<WashoutEstimate> washouts;
   bool motion_present() const;            // phi_w not identically zero
   size_t window_samples() const { return e.size() - window_begin; }
 };
@@ -98,12 +110,22 @@ struct Data {
 struct RunSignals {
   std::string name;  // file or label, used in error messages
   std::vector<double> t, ft, fd, e, phi_w, u;  // ft, fd may be empty
+  std::vector<double> phi;  // aircraft roll, rad; may be empty (no washout check)
 };
 
 // Checks and averages runs: equal length, sample times and forcing functions
-// (ft, fd), finite values, uniform sampling, enough samples in the window.
+// (ft, fd), the same washout (fitted from phi, phi_w; CheckSameWashout),
+// finite values, uniform sampling, the run length (Options::run_ticks) and
+// enough samples in the window.
 // Throws InputError with a one-line message naming the file.
 Data PrepareData(const std::vector<RunSignals>& runs, const Options& options);
+
+// The forcing functions' common period, s: 2 pi / omega_0 for the largest
+// omega_0 of which every omega (rad/s, > 0) is an integer multiple (to 1e-6):
+// the shortest window holding a whole number of periods of every forcing
+// sine (81.92 s for the seed's Table 1; the lowest sine alone, n = 5, has
+// 16.4 s). 0 if there is none with omega_min/omega_0 <= 10000.
+double ForcingCommonPeriod(const std::vector<double>& omega);
 
 struct Vaf {
   double total = 0, visual = 0, motion = 0;  // %, clipped at 0
@@ -127,6 +149,9 @@ struct Result {
   size_t samples = 0;            // window samples
   bool canal_state_estimated = false;
   uint64_t seed = 0;
+  double window_start = 0;       // s, time of the window's first sample
+  double window_seconds = 0;     // s, samples * dt
+  std::vector<WashoutEstimate> washouts;  // per run (Data::washouts)
   int hac_lag = 0;               // lags used in the coloured-residual correction
   std::vector<double> noise_ar;  // AR coefficients a_1..a_p of the noise model (empty: white)
 };
