@@ -4,7 +4,7 @@
 device: ""        # "": the first joystick SDL sees; or a name substring ("Thrustmaster"), or a 32-hex-digit SDL GUID
 axis: 0           # SDL axis index (0 is usually the roll / X axis)
 invert: false     # true when pushing right gives a negative raw value
-gain_deg: 10      # degrees of u per full deflection (a simulated pilot peaks near 4 deg)
+gain: 10      # degrees of u per full deflection (a simulated pilot peaks near 4 deg)
 deadband: 0       # fraction of the half-range treated as zero, rescaled outside
 centre: 0         # raw SDL value at rest
 min: -32768       # raw SDL value at full left

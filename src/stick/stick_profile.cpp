@@ -25,7 +25,7 @@ void CheckValues(const StickProfile& p, FailFn fail) {
   if (p.axis < 0 || p.axis > kMaxAxis)
     fail("axis", "value " + std::to_string(p.axis) + " is outside [0, " + std::to_string(kMaxAxis) + "]");
   if (!(std::isfinite(p.gain_deg) && p.gain_deg > 0.0))
-    fail("gain_deg", "value " + Num(p.gain_deg) + " must be finite and > 0 (degrees of u per full deflection)");
+    fail("gain", "value " + Num(p.gain_deg) + " must be finite and > 0 (degrees of u per full deflection)");
   if (!(p.deadband >= 0.0 && p.deadband < 1.0))
     fail("deadband", "value " + Num(p.deadband) + " is outside [0, 1) (a fraction of the half-range)");
   if (p.min < kRawMin || p.min > kRawMax)
@@ -50,7 +50,7 @@ StickProfile LoadStickProfile(const std::string& path) {
   p.device = m.String("device", std::string());
   p.axis = static_cast<int>(m.Integer("axis", 0, io::Range::Closed(0, kMaxAxis)));
   p.invert = m.Bool("invert", false);
-  p.gain_deg = m.Number("gain_deg", std::nullopt, io::Range::Positive());
+  p.gain_deg = m.Number("gain", std::nullopt, io::Range::Positive());
   p.deadband = m.Number("deadband", 0.0, io::Range{0.0, 1.0, false, true});
   p.centre = static_cast<int>(m.Integer("centre", 0, io::Range::Closed(kRawMin, kRawMax)));
   p.min = static_cast<int>(m.Integer("min", kRawMin, io::Range::Closed(kRawMin, kRawMax)));
@@ -70,12 +70,12 @@ std::string StickProfileYaml(const StickProfile& p) {
   YAML::Emitter dev;
   dev << YAML::DoubleQuoted << p.device;
   std::ostringstream os;
-  os << "# cybercue stick profile (docs/stick.md). u_deg = gain_deg * d', d' from the\n"
+  os << "# cybercue stick profile (docs/stick.md). u_deg = gain * d', d' from the\n"
         "# raw SDL axis value through centre/min/max, deadband and invert.\n";
   os << "device: " << dev.c_str() << "\n";
   os << "axis: " << p.axis << "\n";
   os << "invert: " << (p.invert ? "true" : "false") << "\n";
-  os << "gain_deg: " << Num(p.gain_deg) << "\n";
+  os << "gain: " << Num(p.gain_deg) << "\n";
   os << "deadband: " << Num(p.deadband) << "\n";
   os << "centre: " << p.centre << "\n";
   os << "min: " << p.min << "\n";

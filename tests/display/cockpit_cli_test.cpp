@@ -248,7 +248,7 @@ TEST(CockpitCli, DisplayIndexOutOfRange) {
 TEST(CockpitCli, NoJoystick) {
   ScratchDir d("cockpit_no_stick");
   {
-    std::ofstream(d / "stick.yaml") << "device: \"Thrustmaster\"\ngain_deg: 10\n";
+    std::ofstream(d / "stick.yaml") << "device: \"Thrustmaster\"\ngain: 10\n";
   }
   const int rc = RunLocal("SDL_VIDEODRIVER=offscreen $BIN cockpit --stick-profile " + d / "stick.yaml" +
                           " --lcm-url memq:// --duration 1 --timing-out " + d / "t.json" + " 2> " + d / "err",

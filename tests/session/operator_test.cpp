@@ -96,7 +96,7 @@ int WaitExit(const Child& c) {
 
 TEST(SessionOperator, AbortQuitAndStickFault) {
   TempDir t;
-  WriteFile(t / "stick.yaml", "gain_deg: 10  # the cockpit's stick profile (no cockpit runs here)\n");
+  WriteFile(t / "stick.yaml", "gain: 10  # the cockpit's stick profile (no cockpit runs here)\n");
   WriteFile(t / "p.yaml",
             "conditions: [one-to-one]\n"
             "training: {min_runs: 1, max_runs: 1, asymptote: {last: 2, change_pct: 5}}\n"

@@ -83,7 +83,7 @@ TEST_P(BadInput, OneLineAndNothingWritten) {
   const Bad& b = GetParam();
   TempDir t;
   WriteFile(t / "p.yaml", b.protocol);
-  WriteFile(t / "s.yaml", "gain_deg: -3\n");  // a stick profile with a bad value
+  WriteFile(t / "s.yaml", "gain: -3\n");  // a stick profile with a bad value
   const std::string data = t / "data";
   const auto r = RunCybercue("session --protocol " + (t / "p.yaml") + " --subject " + b.subject + " --data " + data +
                              " --lcm-url " + b.lcm + " --rt-priority 0 --no-mlock " + b.flags + " </dev/null");
@@ -125,7 +125,7 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"StickProfileFileMissing", Valid() + "stick_profile: nope.yaml\n", "--no-platform",
             "key 'stick_profile': no such file"},
         Bad{"StickProfileBadValue", Valid() + "stick_profile: s.yaml\n", "--no-platform",
-            "s.yaml:1: key 'gain_deg'"},
+            "s.yaml:1: key 'gain'"},
         Bad{"RunShorterThanTheWindow", Replace(Valid(), "run_length_s: 90", "run_length_s: 30"), kPilotFlags,
             "p.yaml:4: key 'run_length_s': 30 s is shorter than the measurement window (81.92 s"},
         Bad{"RunNotWholeTicks", Replace(Valid(), "run_length_s: 90", "run_length_s: 90.005"), kPilotFlags,

@@ -48,7 +48,7 @@ TEST(SessionMessages, PilotStationSeesEveryRunAndTheOperatorWait) {
             "conditions: [no-motion, one-to-one]\n"
             "training: {min_runs: 2, max_runs: 2, asymptote: {last: 2, change_pct: 5}}\n"
             "measurement_runs: 1\nrun_length_s: 90\nbreak_s: 20\n");
-  WriteFile(t / "stick.yaml", "gain_deg: 10  # the stick profile a cockpit would use\n");
+  WriteFile(t / "stick.yaml", "gain: 10  # the stick profile a cockpit would use\n");
   WriteFile(t / "h.yaml", ReadFile(t / "p.yaml") + "stick_profile: stick.yaml\ncountdown_s: 0.5\n");
   const std::string url = "'udpm://239.255.76.67:7667?ttl=0'";
   const std::string common = " --data " + (t / "data") + " --no-platform --lcm-url " + url +

@@ -104,7 +104,7 @@ TEST(LoadStickProfile, ReadsEveryKey) {
   TempDir dir;
   const std::string f = dir / "stick.yaml";
   WriteFile(f,
-            "device: \"Thrustmaster\"\naxis: 2\ninvert: true\ngain_deg: 12.5\ndeadband: 0.05\n"
+            "device: \"Thrustmaster\"\naxis: 2\ninvert: true\ngain: 12.5\ndeadband: 0.05\n"
             "centre: -120\nmin: -31000\nmax: 30500\n");
   const StickProfile p = LoadStickProfile(f);
   EXPECT_EQ(p.device, "Thrustmaster");
@@ -121,7 +121,7 @@ TEST(LoadStickProfile, ReadsEveryKey) {
 TEST(LoadStickProfile, DefaultsAreTheDocumentedOnes) {
   TempDir dir;
   const std::string f = dir / "stick.yaml";
-  WriteFile(f, "gain_deg: 10\n");
+  WriteFile(f, "gain: 10\n");
   const StickProfile p = LoadStickProfile(f);
   EXPECT_EQ(p.device, "");
   EXPECT_EQ(p.axis, 0);
@@ -168,22 +168,22 @@ TEST_P(BadProfileTest, OneLineErrorNamingFileLineAndKey) {
 INSTANTIATE_TEST_SUITE_P(
     Cases, BadProfileTest,
     ::testing::Values(
-        BadCase{"unknown_key", "gain_deg: 10\ngian_deg: 5\n", "gian_deg", 2, "unknown key"},
-        BadCase{"gain_zero", "axis: 0\ngain_deg: 0\n", "gain_deg", 2, "outside"},
-        BadCase{"gain_negative", "gain_deg: -3\n", "gain_deg", 1, "outside"},
-        BadCase{"gain_inf", "gain_deg: .inf\n", "gain_deg", 1, "finite"},
-        BadCase{"gain_missing", "axis: 1\n", "gain_deg", 0, "missing"},
-        BadCase{"gain_text", "gain_deg: lots\n", "gain_deg", 1, "expected a number"},
-        BadCase{"min_eq_centre", "gain_deg: 10\ncentre: 100\nmin: 100\n", "min", 3, "below centre"},
-        BadCase{"min_above_centre", "gain_deg: 10\nmin: 5000\ncentre: 100\n", "min", 2, "below centre"},
-        BadCase{"max_le_centre", "gain_deg: 10\ncentre: 100\nmax: -5\n", "max", 3, "above centre"},
-        BadCase{"deadband_one", "gain_deg: 10\ndeadband: 1\n", "deadband", 2, "outside"},
-        BadCase{"deadband_negative", "gain_deg: 10\ndeadband: -0.1\n", "deadband", 2, "outside"},
-        BadCase{"axis_negative", "gain_deg: 10\naxis: -1\n", "axis", 2, "outside"},
-        BadCase{"axis_fraction", "gain_deg: 10\naxis: 1.5\n", "axis", 2, "integer"},
-        BadCase{"invert_not_bool", "gain_deg: 10\ninvert: maybe\n", "invert", 2, "true or false"},
-        BadCase{"centre_out_of_range", "gain_deg: 10\ncentre: 40000\n", "centre", 2, "outside"},
-        BadCase{"device_not_string", "gain_deg: 10\ndevice: [a, b]\n", "device", 2, "string"}),
+        BadCase{"unknown_key", "gain: 10\ngian_deg: 5\n", "gian_deg", 2, "unknown key"},
+        BadCase{"gain_zero", "axis: 0\ngain: 0\n", "gain", 2, "outside"},
+        BadCase{"gain_negative", "gain: -3\n", "gain", 1, "outside"},
+        BadCase{"gain_inf", "gain: .inf\n", "gain", 1, "finite"},
+        BadCase{"gain_missing", "axis: 1\n", "gain", 0, "missing"},
+        BadCase{"gain_text", "gain: lots\n", "gain", 1, "expected a number"},
+        BadCase{"min_eq_centre", "gain: 10\ncentre: 100\nmin: 100\n", "min", 3, "below centre"},
+        BadCase{"min_above_centre", "gain: 10\nmin: 5000\ncentre: 100\n", "min", 2, "below centre"},
+        BadCase{"max_le_centre", "gain: 10\ncentre: 100\nmax: -5\n", "max", 3, "above centre"},
+        BadCase{"deadband_one", "gain: 10\ndeadband: 1\n", "deadband", 2, "outside"},
+        BadCase{"deadband_negative", "gain: 10\ndeadband: -0.1\n", "deadband", 2, "outside"},
+        BadCase{"axis_negative", "gain: 10\naxis: -1\n", "axis", 2, "outside"},
+        BadCase{"axis_fraction", "gain: 10\naxis: 1.5\n", "axis", 2, "integer"},
+        BadCase{"invert_not_bool", "gain: 10\ninvert: maybe\n", "invert", 2, "true or false"},
+        BadCase{"centre_out_of_range", "gain: 10\ncentre: 40000\n", "centre", 2, "outside"},
+        BadCase{"device_not_string", "gain: 10\ndevice: [a, b]\n", "device", 2, "string"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(LoadStickProfile, MissingFileNamesIt) {

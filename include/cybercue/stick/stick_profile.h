@@ -27,7 +27,7 @@
 //        -- rescaled, so d' is continuous at the deadband's edge and full
 //        deflection still reaches +-1
 //   d' = -d'                               when invert
-//   u  = gain_deg * d'
+//   u  = gain * d'
 // so raw = max gives +gain_deg and raw = min gives -gain_deg (the signs swap
 // with invert), and raw = centre gives exactly 0.
 #include <array>
@@ -65,7 +65,7 @@ inline constexpr std::array<ProfileKey, 8> kProfileKeys{{
      "\"\": first joystick; 32 hex digits: exact SDL GUID; else a case-insensitive name substring"},
     {"axis", "integer", "0", "[0, 255]", "SDL axis index on the device"},
     {"invert", "bool", "false", "-", "flips the sign of u"},
-    {"gain_deg", "number", "required", "(0, inf)", "degrees of u per full deflection"},
+    {"gain", "number", "required", "(0, inf)", "degrees of u per full deflection"},
     {"deadband", "number", "0", "[0, 1)", "fraction of the half-range; rescaled outside it"},
     {"centre", "integer", "0", "(min, max)", "raw SDL value at rest"},
     {"min", "integer", "-32768", "[-32768, centre)", "raw SDL value at full negative deflection"},
