@@ -322,9 +322,10 @@ int RunCockpit(const CockpitOptions& o) {
     stick_member = reader->TimingJsonMember();
     char buf[512];
     std::snprintf(buf, sizeof buf,
-                  "; stick event->publish us p50 %.1f p99 %.1f max %.1f over %lld messages (%lld invalid, %lld "
-                  "unplugs, %lld LCM errors)",
-                  h.PercentileUs(0.5), h.PercentileUs(0.99), h.max_us(), static_cast<long long>(s.published),
+                  "; stick event->publish us p50 %.1f p99 %.1f max %.1f over %lld events; %lld messages (%lld "
+                  "invalid), %lld unplugs, %lld LCM errors",
+                  h.PercentileUs(0.5), h.PercentileUs(0.99), h.max_us(), static_cast<long long>(h.count()),
+                  static_cast<long long>(s.published),
                   static_cast<long long>(s.invalid_published), static_cast<long long>(s.unplugs),
                   static_cast<long long>(stick_publish_errors.load()));
     stick_line = buf;
