@@ -1,6 +1,8 @@
 #include "cybercue/washout/chain.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -15,25 +17,26 @@ constexpr NamedInput kInputs[] = {
     {"fx", Input::kFx},       {"fy", Input::kFy},       {"fz", Input::kFz},
     {"p", Input::kP},         {"q", Input::kQ},         {"r", Input::kR},
     {"p_dot", Input::kPDot},  {"q_dot", Input::kQDot},  {"r_dot", Input::kRDot},
-    {"phi", Input::kPhi},     {"theta", Input::kTheta}, {"psi", Input::kPsi}};
+    {"phi", Input::kPhi},     {"theta", Input::kTheta}, {"psi", Input::kPsi},
+    {"fx_s", Input::kFxS},    {"fy_s", Input::kFyS},    {"fz_s", Input::kFzS},
+    {"p_s", Input::kPS},      {"q_s", Input::kQS},      {"r_s", Input::kRS},
+    {"phi_dot", Input::kPhiDot}, {"theta_dot", Input::kThetaDot}, {"psi_dot", Input::kPsiDot},
+    {"ax", Input::kAx},       {"ay", Input::kAy},       {"az", Input::kAz}};
+constexpr const char* kShaped[] = {"fx", "fy", "fz", "p", "q", "r"};
+constexpr int kFirstDerived = static_cast<int>(Input::kFxS);
+bool IsDerived(Input in) { return static_cast<int>(in) >= kFirstDerived; }
+bool IsAccel(Input in) { return in == Input::kAx || in == Input::kAy || in == Input::kAz; }
 constexpr const char* kOutputs[] = {"x", "y", "z", "roll", "pitch", "yaw"};
 
-double Read(const AircraftMotion& m, Input in) noexcept {
-  switch (in) {
-    case Input::kFx: return m.fx;
-    case Input::kFy: return m.fy;
-    case Input::kFz: return m.fz;
-    case Input::kP: return m.p;
-    case Input::kQ: return m.q;
-    case Input::kR: return m.r;
-    case Input::kPDot: return m.p_dot;
-    case Input::kQDot: return m.q_dot;
-    case Input::kRDot: return m.r_dot;
-    case Input::kPhi: return m.phi;
-    case Input::kTheta: return m.theta;
-    case Input::kPsi: return m.psi;
-  }
-  return 0.0;
+// R = Rz(yaw) Ry(pitch) Rx(roll), body to inertial (as platform::EulerToRotation).
+Eigen::Matrix3d Rotation(double roll, double pitch, double yaw) noexcept {
+  const double cr = std::cos(roll), sr = std::sin(roll), cp = std::cos(pitch), sp = std::sin(pitch);
+  const double cy = std::cos(yaw), sy = std::sin(yaw);
+  Eigen::Matrix3d R;
+  R << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
+       sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
+       -sp, cp * sr, cp * cr;
+  return R;
 }
 
 std::string JoinInputs() {
@@ -88,6 +91,28 @@ const char* InputName(Input in) {
 }
 const char* OutputName(PoseIndex out) { return kOutputs[static_cast<int>(out)]; }
 
+bool ParseInput(const std::string& name, Input* out) {
+  for (const auto& n : kInputs)
+    if (name == n.name) {
+      *out = n.input;
+      return true;
+    }
+  return false;
+}
+
+signal::TransferFunction ChannelTf(const ChannelSpec& ch) {
+  std::vector<BlockSpec> linear;
+  for (const auto& b : ch.blocks)
+    if (b.IsLinear()) linear.push_back(b);
+  signal::TransferFunction tf{{1.0}, {1.0}};
+  for (const auto& b : linear) tf = signal::Series(tf, b.Tf());
+  while (tf.num.size() > 1 && tf.den.size() > 1 && tf.num.back() == 0.0 && tf.den.back() == 0.0) {
+    tf.num.pop_back();
+    tf.den.pop_back();
+  }
+  return tf;
+}
+
 Block BlockSpec::Build(double dt) const {
   switch (type) {
     case Type::kGain: return Gain(k);
@@ -131,6 +156,31 @@ signal::TransferFunction Fuse(const std::vector<BlockSpec>& run) {
 ChainSpec ChainSpecFromYaml(io::YamlMap& map) {
   ChainSpec spec;
   spec.source = map.file();
+  if (map.Has("pilot_reference_point")) {
+    auto rp = map.Map("pilot_reference_point");
+    if (rp.Has("aircraft")) {
+      const auto v = rp.Numbers("aircraft", 3);
+      spec.aircraft_point = {v[0], v[1], v[2]};
+    }
+    if (rp.Has("cabin")) {
+      const auto v = rp.Numbers("cabin", 3);
+      spec.cabin_point = {v[0], v[1], v[2]};
+    }
+    rp.Finish();
+  }
+  if (map.Has("scale")) {
+    auto sc = map.Map("scale");
+    for (int i = 0; i < 6; ++i) spec.shaping.scale[static_cast<size_t>(i)] = sc.Number(kShaped[i], 1.0);
+    sc.Finish();
+  }
+  if (map.Has("limit")) {
+    auto li = map.Map("limit");
+    for (int i = 0; i < 6; ++i)
+      spec.shaping.limit[static_cast<size_t>(i)] =
+          li.Number(kShaped[i], InputShaping::kNoLimit,
+                    {0.0, std::numeric_limits<double>::infinity(), true, false, true});
+    li.Finish();
+  }
   auto channels = map.MapList("channels");
   if (channels.empty()) map.Fail("channels", "at least one channel is required");
   for (auto& c : channels) {
@@ -152,6 +202,10 @@ ChainSpec ChainSpecFromYaml(io::YamlMap& map) {
         found = true;
       }
     if (!found) c.Fail("output", "unknown output '" + out + "' (x, y, z, roll, pitch, yaw)");
+    if (IsRotational(ch.output) && IsAccel(ch.input))
+      c.Fail("input", "a rotational output (" + out + ") cannot read '" + in +
+                          "': the specific force is rotated with this tick's attitude, "
+                          "which the rotational channels produce");
     auto blocks = c.MapList("blocks");
     if (blocks.empty()) c.Fail("blocks", "a channel needs at least one block");
     for (auto& b : blocks) {
@@ -219,8 +273,19 @@ WashoutChain::WashoutChain(const ChainSpec& spec, double dt) : spec_(spec), dt_(
       throw InputError(spec.source + ": channel '" + ch.name + "' block " + std::to_string(i + 1) +
                        ": " + e.what());
     }
+    if (IsDerived(ch.input)) needs_derived_ = true;
+    if (IsAccel(ch.input)) needs_accel_ = true;
     channels_.push_back(std::move(c));
   }
+  for (size_t i = 0; i < 6; ++i) {
+    const double k = spec.shaping.scale[i], l = spec.shaping.limit[i];
+    if (!std::isfinite(k)) throw InputError(spec.source + ": scale." + kShaped[i] + " must be finite");
+    if (!(l > 0.0)) throw InputError(spec.source + ": limit." + kShaped[i] + " must be > 0");
+    if (k != 1.0 || std::isfinite(l)) shaping_ = true;
+  }
+  if (!spec.aircraft_point.allFinite() || !spec.cabin_point.allFinite())
+    throw InputError(spec.source + ": pilot_reference_point must be finite");
+  transfer_ = spec.aircraft_point.squaredNorm() > 0.0;
 }
 
 std::vector<size_t> WashoutChain::StagesPerChannel() const {
@@ -232,23 +297,90 @@ std::vector<size_t> WashoutChain::StagesPerChannel() const {
 void WashoutChain::Reset() noexcept {
   for (auto& c : channels_)
     for (auto& b : c.blocks) ResetBlock(b);
+  attitude_.setZero();
+  nonlinear_active_ = false;
+}
+
+void WashoutChain::Derive(const AircraftMotion& m) noexcept {
+  auto at = [this](Input in) -> double& { return v_[static_cast<size_t>(in)]; };
+  Eigen::Vector3d f(m.fx, m.fy, m.fz);
+  const Eigen::Vector3d w(m.p, m.q, m.r);
+  if (transfer_) {
+    // Rigid-body transfer from the c.g. to the reference point.
+    const Eigen::Vector3d w_dot(m.p_dot, m.q_dot, m.r_dot);
+    const Eigen::Vector3d& r = spec_.aircraft_point;
+    f += w_dot.cross(r) + w.cross(w.cross(r));
+  }
+  at(Input::kFx) = f[0];
+  at(Input::kFy) = f[1];
+  at(Input::kFz) = f[2];
+  at(Input::kP) = m.p;
+  at(Input::kQ) = m.q;
+  at(Input::kR) = m.r;
+  at(Input::kPDot) = m.p_dot;
+  at(Input::kQDot) = m.q_dot;
+  at(Input::kRDot) = m.r_dot;
+  at(Input::kPhi) = m.phi;
+  at(Input::kTheta) = m.theta;
+  at(Input::kPsi) = m.psi;
+  if (!needs_derived_) return;
+  const double raw[6] = {f[0], f[1], f[2], m.p, m.q, m.r};
+  double sh[6];
+  for (size_t i = 0; i < 6; ++i) {
+    const double u = spec_.shaping.scale[i] * raw[i];
+    const double l = spec_.shaping.limit[i];
+    if (u > l || u < -l) nonlinear_active_ = true;
+    sh[i] = std::clamp(u, -l, l);
+  }
+  for (int i = 0; i < 6; ++i) v_[static_cast<size_t>(kFirstDerived + i)] = sh[i];
+  // Euler-rate transform with last tick's attitude.
+  const double sphi = std::sin(attitude_[0]), cphi = std::cos(attitude_[0]);
+  const double cth = std::cos(attitude_[1]), tth = std::tan(attitude_[1]);
+  const double qr = sh[4] * sphi + sh[5] * cphi;
+  at(Input::kPhiDot) = sh[3] + qr * tth;
+  at(Input::kThetaDot) = sh[4] * cphi - sh[5] * sphi;
+  at(Input::kPsiDot) = qr / cth;
+}
+
+void WashoutChain::RunChannels(bool rotational, Pose* pose, bool* fed) noexcept {
+  for (auto& c : channels_) {
+    if (IsRotational(c.output) != rotational) continue;
+    double v = v_[static_cast<size_t>(c.input)];
+    for (auto& b : c.blocks) {
+      v = StepBlock(b, v);
+      if (BlockActive(b)) nonlinear_active_ = true;
+    }
+    // The first channel assigns (so a one-channel DOF is bit-identical to its
+    // channel, including the sign of zero); later ones add.
+    if (fed[c.output]) {
+      (*pose)[c.output] += v;
+    } else {
+      (*pose)[c.output] = v;
+      fed[c.output] = true;
+    }
+  }
 }
 
 Pose WashoutChain::Step(const AircraftMotion& in) noexcept {
   Pose pose = Pose::Zero();
   bool fed[6] = {false, false, false, false, false, false};
-  for (auto& c : channels_) {
-    double v = Read(in, c.input);
-    for (auto& b : c.blocks) v = StepBlock(b, v);
-    // The first channel assigns (so a one-channel DOF is bit-identical to its
-    // channel, including the sign of zero); later ones add.
-    if (fed[c.output]) {
-      pose[c.output] += v;
-    } else {
-      pose[c.output] = v;
-      fed[c.output] = true;
-    }
+  nonlinear_active_ = false;
+  Derive(in);
+  // Rotational channels first: the specific-force rotation needs this tick's
+  // attitude. Channels of one DOF keep their file order.
+  RunChannels(true, &pose, fed);
+  if (needs_accel_) {
+    const Eigen::Matrix3d R = Rotation(pose[kRoll], pose[kPitch], pose[kYaw]);
+    const Eigen::Vector3d fs(v_[static_cast<size_t>(Input::kFxS)], v_[static_cast<size_t>(Input::kFyS)],
+                             v_[static_cast<size_t>(Input::kFzS)] - kGravity);
+    Eigen::Vector3d a = R * fs;
+    a[2] += kGravity;
+    v_[static_cast<size_t>(Input::kAx)] = a[0];
+    v_[static_cast<size_t>(Input::kAy)] = a[1];
+    v_[static_cast<size_t>(Input::kAz)] = a[2];
   }
+  RunChannels(false, &pose, fed);
+  attitude_ = pose.tail<3>();
   return pose;
 }
 

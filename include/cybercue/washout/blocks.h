@@ -115,17 +115,25 @@ class Integrator {
 class RateLimit {
  public:
   RateLimit(double rate, double dt);
-  void Reset() noexcept { y_ = 0.0; }
+  void Reset() noexcept {
+    y_ = 0.0;
+    active_ = false;
+  }
   // Runs in the tick: no allocation, no locks.
   double Step(double u) noexcept {
-    y_ += std::clamp(u - y_, -step_, step_);
+    const double d = u - y_;
+    active_ = d > step_ || d < -step_;
+    y_ += std::clamp(d, -step_, step_);
     return y_;
   }
   double rate() const { return rate_; }
+  // The last Step() clipped its input's rate.
+  bool Active() const noexcept { return active_; }
 
  private:
   double rate_, step_;
   double y_ = 0.0;
+  bool active_ = false;
 };
 
 // Magnitude limit, limit L > 0 in [u]:  y[k] = clamp(u[k], -L, L).  [y] = [u].
@@ -135,13 +143,18 @@ class RateLimit {
 class MagnitudeLimit {
  public:
   explicit MagnitudeLimit(double limit);
-  void Reset() noexcept {}
+  void Reset() noexcept { active_ = false; }
   // Runs in the tick: no allocation, no locks.
-  double Step(double u) noexcept { return std::clamp(u, -limit_, limit_); }
+  double Step(double u) noexcept {
+    active_ = u > limit_ || u < -limit_;
+    return std::clamp(u, -limit_, limit_);
+  }
   double limit() const { return limit_; }
+  bool Active() const noexcept { return active_; }
 
  private:
   double limit_;
+  bool active_ = false;
 };
 
 // Any proper transfer function H(s), discretised like HighPass. The chain uses
@@ -166,6 +179,13 @@ using Block =
 // Runs in the tick: no allocation, no locks.
 inline double StepBlock(Block& b, double u) noexcept {
   return std::visit([u](auto& blk) noexcept { return blk.Step(u); }, b);
+}
+// Whether the last Step() of a nonlinear block changed its input (linear
+// blocks: never).
+inline bool BlockActive(const Block& b) noexcept {
+  if (const auto* r = std::get_if<RateLimit>(&b)) return r->Active();
+  if (const auto* m = std::get_if<MagnitudeLimit>(&b)) return m->Active();
+  return false;
 }
 inline void ResetBlock(Block& b) noexcept {
   std::visit([](auto& blk) noexcept { blk.Reset(); }, b);

@@ -30,8 +30,40 @@
 // The chain's units follow from its blocks: a channel must end in the unit of
 // its output (m or rad); the loader cannot check that, the shipped files say
 // it in comments.
+//
+// The complete classical chain (Reid & Nahon 1985) needs stages that mix
+// DOFs. They run before the channels, every tick, and give the channels
+// derived inputs (the raw inputs above are unchanged by them):
+//   pilot_reference_point:          # optional
+//     aircraft: [x, y, z]           # m, body axes, the point from the aircraft
+//                                   # c.g.: f_ref = f + w_dot x r + w x (w x r);
+//                                   # default 0 (inputs already at the point)
+//     cabin: [x, y, z]              # m, platform frame, the same point from the
+//                                   # platform origin (simulator side, cueing/)
+//   scale: {fx: k, ..., r: k}       # -, per input (default 1): f_s = k f_ref
+//   limit: {fx: L, ..., r: L}       # SI, |f_s|, |w_s| <= L (default none)
+// Derived inputs:
+//   fx_s fy_s fz_s  scaled, limited specific force (minus level 1 g), m/s^2
+//   p_s q_s r_s     scaled, limited body rates, rad/s
+//   phi_dot theta_dot psi_dot   Euler rates T_s(beta_S) w_s, rad/s, with the
+//                   chain's attitude beta_S of the previous tick:
+//     phi_dot = p + (q sin phi + r cos phi) tan theta
+//     theta_dot = q cos phi - r sin phi
+//     psi_dot = (q sin phi + r cos phi) / cos theta
+//   ax ay az        inertial acceleration a = L_IS(beta_S) (f_s - g e_z) + g e_z
+//                   (m/s^2, z down, a = f_s at level), with L_IS = Rz Ry Rx and
+//                   this tick's attitude beta_S. To use it the channels with
+//                   rotational outputs run first (in file order), then the
+//                   translational ones; a rotational channel may not read
+//                   ax/ay/az (load error: that would be an algebraic loop).
+// Linearised about level, a = f_s + (-g theta_S, g phi_S, 0): the tilt's
+// gravity component is removed from the translational channel.
+#include <array>
+#include <limits>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "cybercue/io/yaml_reader.h"
 #include "cybercue/washout/aircraft_motion.h"
@@ -40,7 +72,13 @@
 
 namespace cybercue::washout {
 
-enum class Input { kFx, kFy, kFz, kP, kQ, kR, kPDot, kQDot, kRDot, kPhi, kTheta, kPsi };
+enum class Input {
+  kFx, kFy, kFz, kP, kQ, kR, kPDot, kQDot, kRDot, kPhi, kTheta, kPsi,
+  // derived (see the header comment)
+  kFxS, kFyS, kFzS, kPS, kQS, kRS, kPhiDot, kThetaDot, kPsiDot, kAx, kAy, kAz
+};
+inline constexpr int kInputCount = 24;
+inline bool IsRotational(PoseIndex o) { return o >= kRoll; }
 
 struct BlockSpec {
   enum class Type { kGain, kHighPass, kLowPass, kIntegrator, kRateLimit, kMagnitudeLimit };
@@ -66,9 +104,19 @@ struct ChannelSpec {
   std::vector<BlockSpec> blocks;
 };
 
+// Scaling and limiting of (fx, fy, fz, p, q, r), in that order.
+struct InputShaping {
+  std::array<double, 6> scale{1, 1, 1, 1, 1, 1};  // -
+  std::array<double, 6> limit{kNoLimit, kNoLimit, kNoLimit, kNoLimit, kNoLimit, kNoLimit};  // SI
+  static constexpr double kNoLimit = std::numeric_limits<double>::infinity();
+};
+
 struct ChainSpec {
   std::string source;  // file name or a description, for messages
   std::vector<ChannelSpec> channels;
+  InputShaping shaping;
+  Eigen::Vector3d aircraft_point = Eigen::Vector3d::Zero();  // m, body axes from the c.g.
+  Eigen::Vector3d cabin_point = Eigen::Vector3d::Zero();     // m, platform frame
 };
 
 // Loads and validates a chain file (every block is built once with dt = 0.01
@@ -102,6 +150,10 @@ class WashoutChain {
 
   double dt() const { return dt_; }
   const ChainSpec& spec() const { return spec_; }
+  // True when, in the last Step(), a nonlinear element changed its input: an
+  // input limit, a rate limit or a magnitude limit (so the chain was not
+  // behaving as its linear transfer functions).
+  bool nonlinear_active() const { return nonlinear_active_; }
   // Number of filters each channel runs after fusion (for tests and docs).
   std::vector<size_t> StagesPerChannel() const;
 
@@ -111,12 +163,27 @@ class WashoutChain {
     PoseIndex output;
     std::vector<Block> blocks;
   };
+  void Derive(const AircraftMotion& in) noexcept;
+  void RunChannels(bool rotational, Pose* pose, bool* fed) noexcept;
+
   ChainSpec spec_;
   double dt_;
   std::vector<Channel> channels_;
+  bool shaping_ = false;      // any scale != 1 or finite limit
+  bool needs_derived_ = false;  // some channel reads a derived input
+  bool needs_accel_ = false;    // some channel reads ax/ay/az
+  bool transfer_ = false;     // aircraft_point != 0
+  std::array<double, kInputCount> v_{};  // this tick's inputs
+  Eigen::Vector3d attitude_ = Eigen::Vector3d::Zero();  // beta_S of the last tick, rad
+  bool nonlinear_active_ = false;
 };
 
 const char* InputName(Input in);
+// Parses an input name ("fx", "phi_dot", ...); false if unknown.
+bool ParseInput(const std::string& name, Input* out);
+// The transfer function of a channel's blocks with every limit idle
+// (rate and magnitude limits as 1): its linearised response.
+signal::TransferFunction ChannelTf(const ChannelSpec& ch);
 const char* OutputName(PoseIndex out);
 
 }  // namespace cybercue::washout
