@@ -102,3 +102,12 @@ if(STICK_SRCS)
   target_compile_options(cybercue_stick PRIVATE ${CYBERCUE_WARNINGS})
   target_link_libraries(cybercue_stick PUBLIC cybercue::core cybercue::rt SDL2::SDL2 Threads::Threads)
 endif()
+
+# --- cueing: the simulator pilot's cue, the chain's linear response, OMCT ---
+cybercue_area_sources(CUEING_SRCS cueing)
+if(CUEING_SRCS)
+  add_library(cybercue_cueing ${CUEING_SRCS})
+  add_library(cybercue::cueing ALIAS cybercue_cueing)
+  target_compile_options(cybercue_cueing PRIVATE ${CYBERCUE_WARNINGS})
+  target_link_libraries(cybercue_cueing PUBLIC cybercue::core)
+endif()

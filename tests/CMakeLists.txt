@@ -14,7 +14,7 @@ foreach(src IN LISTS TEST_SRCS)
   target_include_directories(${tgt} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${tgt} PRIVATE cybercue::core GTest::gtest_main GTest::gmock Threads::Threads)
   foreach(lib cybercue_ident cybercue_experiment cybercue_rt cybercue_transport
-                 cybercue_host cybercue_session cybercue_display cybercue_stick)
+                 cybercue_host cybercue_session cybercue_display cybercue_stick cybercue_cueing)
     if(TARGET ${lib})
       target_link_libraries(${tgt} PRIVATE ${lib})
     endif()

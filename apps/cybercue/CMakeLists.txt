@@ -6,7 +6,7 @@ target_compile_features(cybercue PRIVATE cxx_std_20)
 target_compile_options(cybercue PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(cybercue PRIVATE cybercue::core CLI11::CLI11 Threads::Threads)
 foreach(lib cybercue_ident cybercue_experiment cybercue_rt cybercue_transport
-                 cybercue_host cybercue_session cybercue_display cybercue_stick)
+                 cybercue_host cybercue_session cybercue_display cybercue_stick cybercue_cueing)
   if(TARGET ${lib})
     target_link_libraries(cybercue PRIVATE ${lib})
     string(TOUPPER ${lib} LIBU)
