@@ -27,6 +27,7 @@
 #include "cybercue/rt/stick_guard.h"
 #include "cybercue/rt/timing_stats.h"
 #include "cybercue/transport/dds_publisher.h"
+#include "cybercue/transport/dds_stick.h"
 #include "cybercue/transport/lcm_bus.h"
 #include "rt_flags.h"
 
@@ -44,6 +45,8 @@ struct HostOptions {
   bool dds = false;
   int dds_domain = 0;
   bool dds_loopback = false;
+  std::string dds_security;         // --stick dds: folder of scripts/make-dds-security.sh
+  std::string dds_identity = "host";  // its <name>_cert.pem, <name>_key.pem, permissions_<name>.p7s
   int dds_wait_readers = 0;  // wait (up to 10 s) for this many matched readers per topic
   std::string log;
   std::string csv;
@@ -97,7 +100,7 @@ int RunHost(const HostOptions& o) {
   hp.Validate();
 
   std::vector<double> recorded;
-  const bool live = o.stick == "lcm";
+  const bool live = o.stick == "lcm" || o.stick == "dds";
   const bool use_pilot = o.stick == "pilot";
   std::unique_ptr<pilot::SimulatedPilot> sim_pilot;
   if (use_pilot) {
@@ -110,6 +113,21 @@ int RunHost(const HostOptions& o) {
   for (const auto* p : {&o.csv, &o.timing_out})
     if (!p->empty()) CheckWritable(*p);
 
+  // --stick dds: rt/cybercue/stick over Fast DDS with DDS Security, never without.
+  std::unique_ptr<transport::DdsStickReader> dds_stick;
+  if (o.stick == "dds") {
+    if (o.dds_security.empty())
+      throw InputError("--stick dds: needs --dds-security DIR (made by scripts/make-dds-security.sh, docs/dds-security.md)");
+    transport::DdsStickOptions so;
+    so.domain = o.dds_domain;
+    so.loopback_only = o.dds_loopback;
+    so.security = transport::DdsSecurity::FromDir(o.dds_security, o.dds_identity);
+    dds_stick = std::make_unique<transport::DdsStickReader>(so);
+    if (o.dds)
+      std::fprintf(stderr, "cybercue host: warning: --dds publishes state and setpoints without DDS Security\n");
+  } else if (!o.dds_security.empty()) {
+    throw InputError("--dds-security: only with --stick dds");
+  }
   transport::LcmBus bus(o.lcm_url);
   std::unique_ptr<transport::LcmLogWriter> log;
   if (!o.log.empty()) log = std::make_unique<transport::LcmLogWriter>(o.log);
@@ -139,6 +157,7 @@ int RunHost(const HostOptions& o) {
   io.log = log.get();
   io.dds = dds.get();
   io.live_stick = live;
+  io.stick_input = dds_stick.get();  // null: CYBERCUE_STICK on the LCM bus
   io.source = live ? nullptr : use_pilot ? static_cast<task::StickSource*>(sim_pilot.get()) : &file_stick;
   io.stop = &g_signal;
 
@@ -152,6 +171,7 @@ int RunHost(const HostOptions& o) {
 
   const host::HostResult r = host::RunHost(resolved, hp, io);
   dds.reset();
+  dds_stick.reset();
   log.reset();
   for (const auto& w : r.warnings) std::fprintf(stderr, "cybercue host: warning: %s\n", w.c_str());
 
@@ -220,13 +240,17 @@ Registrar reg{
     [](CLI::App& sub) -> Action {
       auto o = std::make_shared<HostOptions>();
       o->run.AddOptions(sub);
-      sub.add_option("--stick", o->stick, "lcm (CYBERCUE_STICK), pilot, or a stick CSV (t,u)")->required();
+      sub.add_option("--stick", o->stick, "lcm (CYBERCUE_STICK), dds (rt/cybercue/stick, DDS Security), pilot, or a stick CSV (t,u)")->required();
       sub.add_option("--duration", o->duration, "Seconds of tracking run (default: the experiment's)");
       sub.add_option("--rate", o->rate, "Tick rate, Hz, up to 1000 (default: the experiment's sample_rate_hz)");
       sub.add_option("--lcm-url", o->lcm_url, std::string("LCM provider URL (default ") + kDefaultLcmUrl + ")");
       sub.add_flag("--dds", o->dds, "Also publish rt/cybercue/state and rt/cybercue/setpoints over Fast DDS");
       sub.add_option("--dds-domain", o->dds_domain, "DDS domain id (default 0)");
       sub.add_flag("--dds-loopback", o->dds_loopback, "Restrict DDS to UDPv4 on 127.0.0.1");
+      sub.add_option("--dds-security", o->dds_security,
+                     "With --stick dds: folder with ca_cert.pem, governance.p7s and this identity's files "
+                     "(scripts/make-dds-security.sh)");
+      sub.add_option("--dds-identity", o->dds_identity, "With --stick dds: identity name in --dds-security (default host)");
       sub.add_option("--dds-wait-readers", o->dds_wait_readers,
                      "Before the run, wait up to 10 s for this many DDS readers on each topic (default 0)");
       sub.add_option("--log", o->log, "LCM event log of every channel (lcm-logger format)");

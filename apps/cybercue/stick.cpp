@@ -1,4 +1,5 @@
-// cybercue stick: publishes a stick on CYBERCUE_STICK, from a CSV (t,u in
+// cybercue stick: publishes a stick on CYBERCUE_STICK (or, with --dds, on
+// rt/cybercue/stick over Fast DDS with DDS Security), from a CSV (t,u in
 // degrees, played in real time) or a sine. For tests and labs without stick
 // hardware.
 #include <cmath>
@@ -13,6 +14,7 @@
 #include "cybercue/error.h"
 #include "cybercue/io/csv.h"
 #include "cybercue/rt/rt_loop.h"
+#include "cybercue/transport/dds_stick.h"
 #include "cybercue/transport/lcm_bus.h"
 
 namespace cybercue::app {
@@ -27,6 +29,11 @@ struct StickOptions {
   double nan_after = -1.0;
   std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
   int64_t publisher_id = 0;  // 0: random
+  bool dds = false;          // rt/cybercue/stick over Fast DDS with DDS Security instead of LCM
+  std::string dds_security;  // folder of scripts/make-dds-security.sh
+  std::string dds_identity = "cockpit";
+  int dds_domain = 0;
+  bool dds_loopback = false;
 };
 
 int RunStick(const StickOptions& o) {
@@ -50,7 +57,20 @@ int RunStick(const StickOptions& o) {
   double duration = o.duration;
   if (duration < 0) duration = sine ? 10.0 : tf.back();
   if (!(duration > 0.0)) throw InputError("--duration: must be > 0 s");
-  transport::LcmBus bus(o.lcm_url);
+  std::unique_ptr<transport::LcmBus> bus;
+  std::unique_ptr<transport::DdsStickWriter> dds;
+  if (o.dds) {
+    if (o.dds_security.empty())
+      throw InputError("--dds: needs --dds-security DIR (made by scripts/make-dds-security.sh, docs/dds-security.md)");
+    transport::DdsStickOptions so;
+    so.domain = o.dds_domain;
+    so.loopback_only = o.dds_loopback;
+    so.security = transport::DdsSecurity::FromDir(o.dds_security, o.dds_identity);
+    dds = std::make_unique<transport::DdsStickWriter>(so);
+  } else {
+    if (!o.dds_security.empty()) throw InputError("--dds-security: only with --dds");
+    bus = std::make_unique<transport::LcmBus>(o.lcm_url);
+  }
   // Who publishes: a random id per process and a nonce per stream (the host
   // locks a run onto the first one it hears), unless given (tests).
   std::random_device rd;
@@ -82,7 +102,11 @@ int RunStick(const StickOptions& o) {
     m.u = u;
     m.publisher_id = publisher_id;
     m.session_nonce = nonce;
-    if (bus.Publish(m) != 0) throw InputError("--lcm-url " + o.lcm_url + ": publish failed");
+    if (dds) {
+      if (!dds->Publish(m)) throw InputError("--dds: Fast DDS write failed");
+    } else if (bus->Publish(m) != 0) {
+      throw InputError("--lcm-url " + o.lcm_url + ": publish failed");
+    }
   }
   std::fprintf(stderr, "cybercue stick: published %lld samples\n", static_cast<long long>(seq));
   return 0;
@@ -100,6 +124,14 @@ Registrar reg{"stick", "Publish a stick (CSV t,u in degrees, or a sine) on CYBER
                 sub.add_option("--publisher-id", o->publisher_id,
                                "stick_t publisher_id to send (default: random per process)");
                 sub.add_option("--lcm-url", o->lcm_url, "LCM provider URL (default udpm://239.255.76.67:7667?ttl=0)");
+                sub.add_flag("--dds", o->dds,
+                             "Publish rt/cybercue/stick over Fast DDS with DDS Security instead of LCM");
+                sub.add_option("--dds-security", o->dds_security,
+                               "With --dds: folder with ca_cert.pem, governance.p7s and this identity's files "
+                               "(scripts/make-dds-security.sh)");
+                sub.add_option("--dds-identity", o->dds_identity, "With --dds: identity name in --dds-security (default cockpit)");
+                sub.add_option("--dds-domain", o->dds_domain, "With --dds: DDS domain id (default 0)");
+                sub.add_flag("--dds-loopback", o->dds_loopback, "With --dds: restrict DDS to UDPv4 on 127.0.0.1");
                 return [o] { return RunStick(*o); };
               }};
 

@@ -14,12 +14,14 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <map>
 #include <mutex>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -375,6 +377,154 @@ TEST(DdsSecurity, ForgedPermissionsNeverAccepted) {
   EXPECT_EQ(forger->matched(), 0) << "the host's reader matched the forger";
   EXPECT_EQ(reader.matched(), 1);
   EXPECT_GE(static_cast<double>(got.Count(kCockpit)), kMinDeliveredFraction * n) << CountsText(got);
+}
+
+// End to end, two processes in a private network namespace: `cybercue stick
+// --dds` as the cockpit (a 5 deg, 0.5 Hz sine) and `cybercue host --stick dds`,
+// both secured with the lab's files. Every stick sample the host logs carries
+// the cockpit's publisher id and the sine's value for its seq; the run CSV's u
+// is the latest of those samples on every tick once the first has arrived, and
+// follows the sine (least-squares amplitude and residual).
+constexpr double kSineAmpDeg = 5.0;
+constexpr double kSineHz = 0.5;
+constexpr double kStickRateHz = 100.0;
+constexpr double kFieldTol = 1e-12;  // deg: the sine recomputed here vs. the cockpit's
+constexpr double kCsvTol = 1e-9;     // deg: u through the host's deg -> rad -> deg and the CSV
+constexpr double kAmpRelTol = 0.02;  // fitted amplitude vs. the sine's
+constexpr double kResidualRmsDeg = 0.25;  // one tick of sample-and-hold at 0.5 Hz is at most 0.16 deg
+constexpr int kRunTicks = 400;            // host --duration 4 at 100 Hz
+// The host ticks from its start; the cockpit's samples arrive once discovery
+// and the PKI-DH handshake are done (about 1 s, tick 97, measured here). Before the stick
+// loss would fault (0.1 + 0.5 + 2 s), and leaving 1.5 s of run to check.
+constexpr size_t kMaxTicksBeforeFirstSample = 250;
+
+double Sine(int64_t seq) {
+  const double t = static_cast<double>(seq) / kStickRateHz;
+  return kSineAmpDeg * std::sin(2.0 * std::numbers::pi * kSineHz * t);
+}
+
+std::string StickCmd(const std::string& sec, int domain, const std::string& extra) {
+  return "$BIN stick --dds --dds-security " + sec + " --dds-loopback --dds-domain " + std::to_string(domain) +
+         " --sine-amp 5 --sine-freq 0.5 --rate 100 " + extra;
+}
+std::string HostCmd(const ScratchDir& d, const std::string& sec, int domain, const std::string& extra) {
+  return "$BIN host --condition k1-w0.5 --stick dds --dds-security " + sec + " --dds-loopback --dds-domain " +
+         std::to_string(domain) + " --no-platform --duration 4 --lcm-url memq:// --csv " + d / "run.csv" +
+         " --log " + d / "run.lcm" + " " + extra + " > /dev/null 2> " + d / "host.err";
+}
+
+TEST(DdsSecurity, HostFollowsSecuredCockpitEndToEnd) {
+  ScratchDir d("dds_sec_e2e");
+  const std::string sec = d / "sec";
+  ASSERT_TRUE(MakeSecurity(d, sec));
+  constexpr int64_t kId = 4242;
+  const int rc = RunInNetns(StickCmd(sec, 70, "--duration 8 --publisher-id 4242 2> " + d / "stick.err") + " &\n" +
+                                "SP=$!\n" + HostCmd(d, sec, 70, "") + "\nH=$?\nwait $SP\nS=$?\n" +
+                                "echo \"host $H stick $S\" > " + d / "rc\n[ $H -eq 0 ] && [ $S -eq 0 ]",
+                            d / "run.sh");
+  ASSERT_EQ(rc, 0) << Slurp(d / "rc") << Slurp(d / "host.err") << Slurp(d / "stick.err");
+
+  const auto log = DecodeLog(d / "run.lcm");
+  ASSERT_GE(log.stick.size(), static_cast<size_t>(kRunTicks) - kMaxTicksBeforeFirstSample)
+      << "the host logged too few stick samples\n" << Slurp(d / "host.err");
+  for (size_t i = 0; i < log.stick.size(); ++i) {
+    const auto& m = log.stick[i];
+    EXPECT_EQ(m.publisher_id, kId) << i;
+    EXPECT_NEAR(m.u, Sine(m.seq), kFieldTol) << "seq " << m.seq;
+    EXPECT_EQ(m.flags, 0) << i;
+    EXPECT_NE(m.session_nonce, 0) << i;
+    EXPECT_EQ(m.session_nonce, log.stick.front().session_nonce) << i;
+    if (i > 0) EXPECT_GT(m.seq, log.stick[i - 1].seq) << i;
+  }
+
+  const auto csv = io::ReadCsv(d / "run.csv");
+  const auto t = csv.Column("t");
+  const auto u = csv.Column("u");
+  ASSERT_EQ(u.size(), static_cast<size_t>(kRunTicks));
+  // Rows before the first sample arrived (discovery and the PKI-DH handshake
+  // while the host is already ticking) hold u = 0; from the first nonzero row
+  // on, every row's u is one of the logged samples.
+  size_t first = 0;
+  while (first < u.size() && u[first] == 0.0) ++first;
+  ASSERT_LT(first, kMaxTicksBeforeFirstSample) << "the host's u stayed 0 for " << first << " ticks";
+  std::printf("first cockpit sample in the run CSV at tick %zu (discovery + handshake)\n", first);
+  size_t matched = 0;
+  for (size_t k = first; k < u.size(); ++k) {
+    bool found = false;
+    for (const auto& m : log.stick) found = found || std::abs(m.u - u[k]) <= kCsvTol;
+    if (found) ++matched;
+    else ADD_FAILURE() << "row " << k << " u " << u[k] << " is no sample of the cockpit";
+  }
+  EXPECT_EQ(matched, u.size() - first);
+  // u follows the sine: fit a sin(wt) + b cos(wt) + c over those rows.
+  const double w = 2.0 * std::numbers::pi * kSineHz;
+  double S[3][3] = {}, r[3] = {};
+  for (size_t k = first; k < u.size(); ++k) {
+    const double f[3] = {std::sin(w * t[k]), std::cos(w * t[k]), 1.0};
+    for (int i = 0; i < 3; ++i) {
+      r[i] += f[i] * u[k];
+      for (int j = 0; j < 3; ++j) S[i][j] += f[i] * f[j];
+    }
+  }
+  // Solve the 3x3 normal equations (Cramer).
+  auto det = [](double m[3][3]) {
+    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+  };
+  const double D = det(S);
+  ASSERT_GT(std::abs(D), 0.0);
+  double x[3];
+  for (int c = 0; c < 3; ++c) {
+    double M[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) M[i][j] = j == c ? r[i] : S[i][j];
+    x[c] = det(M) / D;
+  }
+  const double amp = std::hypot(x[0], x[1]);
+  EXPECT_NEAR(amp, kSineAmpDeg, kAmpRelTol * kSineAmpDeg);
+  double ss = 0;
+  for (size_t k = first; k < u.size(); ++k) {
+    const double e = u[k] - (x[0] * std::sin(w * t[k]) + x[1] * std::cos(w * t[k]) + x[2]);
+    ss += e * e;
+  }
+  EXPECT_LT(std::sqrt(ss / static_cast<double>(u.size() - first)), kResidualRmsDeg);
+  const std::string err = Slurp(d / "host.err");
+  EXPECT_NE(err.find("foreign rejected 0"), std::string::npos) << err;
+}
+
+// The same two processes, but the cockpit's files come from another lab's CA
+// (a second run of the script): a fully valid identity and signed documents,
+// just not this lab's. The host never authenticates it: it logs not one stick
+// sample, u stays 0 and the lost stick faults the run (exit 3). And a
+// "rogue" of this lab (valid identity, no write permission) cannot even start
+// `cybercue stick --dds`: exit 1 naming the refused writer.
+TEST(DdsSecurity, HostRefusesOtherLabsCockpitAndRogueEndToEnd) {
+  ScratchDir d("dds_sec_e2e_neg");
+  const std::string sec = d / "sec";
+  const std::string other = d / "other_lab";
+  ASSERT_TRUE(MakeSecurity(d, sec));
+  ASSERT_TRUE(MakeSecurity(d, other));
+  const int rc = RunInNetns(
+      StickCmd(sec, 71, "--dds-identity rogue --duration 1 2> " + d / "rogue.err") + "\nR=$?\n" +
+          StickCmd(other, 71, "--duration 4 --publisher-id 777 2> " + d / "stick.err") + " &\nSP=$!\n" +
+          HostCmd(d, sec, 71, "--stick-loss-s 0.5") + "\nH=$?\nwait $SP\nS=$?\n" + "echo \"$R $H $S\" > " + d / "rc",
+      d / "run.sh");
+  ASSERT_EQ(rc, 0);
+  int rogue_rc = -1, host_rc = -1, stick_rc = -1;
+  std::istringstream(Slurp(d / "rc")) >> rogue_rc >> host_rc >> stick_rc;
+  EXPECT_EQ(rogue_rc, 1) << Slurp(d / "rogue.err");
+  EXPECT_NE(Slurp(d / "rogue.err").find("cannot create a writer of rt/cybercue/stick"), std::string::npos)
+      << Slurp(d / "rogue.err");
+  EXPECT_EQ(stick_rc, 0) << "the other lab's cockpit must run (it is valid in its own lab)\n" << Slurp(d / "stick.err");
+  EXPECT_EQ(host_rc, 3) << "the host must fault on the lost stick\n" << Slurp(d / "host.err");
+  const auto log = DecodeLog(d / "run.lcm");
+  EXPECT_EQ(log.stick.size(), 0u) << "the host accepted the other lab's cockpit";
+  const auto u = io::ReadCsv(d / "run.csv").Column("u");
+  ASSERT_FALSE(u.empty());
+  for (size_t k = 0; k < u.size(); ++k) ASSERT_EQ(u[k], 0.0) << "row " << k;
+  const std::string err = Slurp(d / "host.err");
+  EXPECT_NE(err.find("stick: received 0,"), std::string::npos) << err;
+  EXPECT_NE(err.find("stick_lost"), std::string::npos) << err;
 }
 
 }  // namespace
