@@ -8,7 +8,8 @@ run on its own on a finished folder. Reads DIR/summary.csv, DIR/stats.json,
 DIR/criterion.json and DIR/units/<subject>/<condition>/{frf,model_bode}.csv and
 writes PNGs to DIR/figures/:
   fig6_schroeder.png      the Schroeder plane with the conditions and regions (seed Fig. 6)
-  fig7_parameters.png     (a)-(f) K_v, T_L, K_m, tau_v, tau_m, VAF per condition (seed Fig. 7)
+  fig7_parameters.png     (a)-(f) K_v, T_L, K_m, tau_v, tau_m, VAF per condition (seed Fig. 7);
+                          (f) total, channel-alone and partial channel VAFs
   frf_<condition>.png     describing-function estimates of Hpv, Hpm and the fitted models
 Needs matplotlib and numpy (Debian: python3-matplotlib, python3-numpy).
 """
@@ -132,9 +133,17 @@ def fig7(rows, stats, crit, path):
     axes[0].legend(fontsize=7.5, ncol=2, loc="lower right")
     # (f) VAF
     ax = axes[5]
-    for k, (key, name, mfc, dx) in enumerate([("vaf_total", "total", "k", -0.15),
-                                              ("vaf_visual", "visual", "white", 0.0),
-                                              ("vaf_motion", "motion", "0.6", 0.15)]):
+    # Total, each channel alone (the literal definition, near zero for the
+    # motion channel, which partly cancels the visual one) and each channel's
+    # partial VAF (what it adds to the other), definitions in the legend.
+    series = [("vaf_total", "total: 1 - var(u-û)/var(u)", "k", "o", -0.28),
+              ("vaf_visual", "visual alone: 1 - var(u-û$_v$)/var(u)", "white", "o", -0.14),
+              ("vaf_motion", "motion alone: 1 - var(u-û$_m$)/var(u)", "0.6", "o", 0.0),
+              ("vaf_visual_partial", "visual partial: 1 - var(u-û)/var(u-û$_m$)", "white", "^", 0.14),
+              ("vaf_motion_partial", "motion partial: 1 - var(u-û)/var(u-û$_v$)", "0.6", "^", 0.28)]
+    for k, (key, name, mfc, marker, dx) in enumerate(series):
+        if key not in stats["parameters"]:
+            continue  # an output folder written before the partial VAFs
         bc = stats["parameters"][key]["by_condition"]
         m = np.array([fnum(bc[c]["mean"]) for c in order])
         lo = np.array([fnum(bc[c]["ci95"][0]) for c in order])
@@ -144,16 +153,17 @@ def fig7(rows, stats, crit, path):
         # Each subject's value (small, subject colours), then mean and 95% CI.
         for i, s in enumerate(subjects):
             y = np.array([fnum(by.get((s, c), {}).get(key)) for c in order])
-            ax.plot(x + dx - 0.05, y, ".", color=cmap(i % 10), ms=4, alpha=0.8)
-        ax.errorbar(x + dx, m, yerr=[m - lo, hi - m], fmt="o", mfc=mfc, mec="k", ecolor="k",
-                    ms=7, capsize=3, label=name)
+            ax.plot(x + dx - 0.04, y, ".", color=cmap(i % 10), ms=3, alpha=0.8)
+        ax.errorbar(x + dx, m, yerr=[m - lo, hi - m], fmt=marker, mfc=mfc, mec="k", ecolor="k",
+                    ms=6, capsize=2, label=name)
     ax.set_xticks(x, labels, fontsize=8.5)
     ax.set_xlim(-0.5, len(order) - 0.5)
-    ax.set_ylim(0, 105)
+    ax.set_ylim(0, 150)
+    ax.set_yticks(range(0, 101, 20))
     ax.set_title("(f) Variance accounted for")
     ax.set_ylabel("VAF, %")
     ax.set_xlabel("motion condition (K$_\\phi$, ω$_\\phi$), increasing fidelity →")
-    ax.legend(fontsize=8, loc="lower left")
+    ax.legend(fontsize=6, loc="upper left", ncol=2, framealpha=0.9, borderaxespad=0.2)
     fig.suptitle("Effects of roll motion cueing on the identified pilot model (seed Fig. 7): "
                  "subjects (colours), mean and 95% CI (black)", fontsize=11)
     fig.tight_layout()

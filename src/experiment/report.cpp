@@ -45,7 +45,7 @@ std::string PEq(double p) {
 const std::map<std::string, std::string> kUnits = {
     {"K_v", "-"},       {"T_L", "s"},        {"tau_v", "s"},     {"K_m", "-"},
     {"tau_m", "s"},     {"omega_nm", "rad/s"}, {"zeta_nm", "-"}, {"vaf_total", "%"},
-    {"vaf_visual", "%"}, {"vaf_motion", "%"}, {"rms_e", "deg"},  {"rms_u", "deg"}};
+    {"vaf_visual", "%"}, {"vaf_motion", "%"}, {"vaf_visual_partial", "%"}, {"vaf_motion_partial", "%"}, {"rms_e", "deg"},  {"rms_u", "deg"}};
 
 }  // namespace
 

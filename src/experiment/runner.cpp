@@ -37,7 +37,7 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr const char* kUnitFormat = "cybercue-experiment-unit 2";
+constexpr const char* kUnitFormat = "cybercue-experiment-unit 3";
 
 using Clock = std::chrono::steady_clock;
 
@@ -395,7 +395,8 @@ UnitSummary RunUnit(const Context& ctx, const Unit& u) {
   s.model = ident::ToString(res.model);
   s.runs = static_cast<int>(runs.size());
   s.values = {p.K_v, p.T_L, p.tau_v, motion ? p.K_m : kNaN, motion ? p.tau_m : kNaN, p.omega_nm,
-              p.zeta_nm, res.vaf.total, res.vaf.visual, motion ? res.vaf.motion : kNaN, rms_e, rms_u};
+              p.zeta_nm, res.vaf.total, res.vaf.visual, motion ? res.vaf.motion : kNaN,
+              motion ? res.vaf.visual_partial : kNaN, motion ? res.vaf.motion_partial : kNaN, rms_e, rms_u};
   double tv = 0;
   for (double v : true_vaf) tv += v;
   s.true_vaf_single_run = true_vaf.empty() ? kNaN : tv / static_cast<double>(true_vaf.size());

@@ -314,25 +314,6 @@ class Evaluator {
   long evaluations_ = 0;
 };
 
-double VafRaw(const std::vector<double>& u, const std::vector<double>& y) {
-  const size_t n = u.size();
-  double mu = 0.0, mr = 0.0;
-  for (size_t k = 0; k < n; ++k) {
-    mu += u[k];
-    mr += u[k] - y[k];
-  }
-  mu /= static_cast<double>(n);
-  mr /= static_cast<double>(n);
-  double vu = 0.0, vr = 0.0;
-  for (size_t k = 0; k < n; ++k) {
-    vu += (u[k] - mu) * (u[k] - mu);
-    const double r = u[k] - y[k] - mr;
-    vr += r * r;
-  }
-  if (!(vu > 0.0)) return 0.0;
-  return (1.0 - vr / vu) * 100.0;
-}
-
 // Nonlinear parameter vector layout for the searches.
 struct Layout {
   bool motion;
@@ -437,6 +418,41 @@ ModelKind ParseModelKind(const std::string& s) {
   if (s == "visual") return ModelKind::kVisual;
   if (s == "auto") return ModelKind::kAuto;
   throw InputError("--model: unknown model '" + s + "' (expected multimodal or visual)");
+}
+
+namespace {
+// Variance of x - y (y may be null: of x), about its mean.
+double VarDiff(const std::vector<double>& x, const std::vector<double>* y) {
+  const size_t n = x.size();
+  double m = 0.0;
+  for (size_t k = 0; k < n; ++k) m += x[k] - (y ? (*y)[k] : 0.0);
+  m /= static_cast<double>(n);
+  double v = 0.0;
+  for (size_t k = 0; k < n; ++k) {
+    const double r = x[k] - (y ? (*y)[k] : 0.0) - m;
+    v += r * r;
+  }
+  return v / static_cast<double>(n);
+}
+double OneMinusRatio(double num, double den) { return den > 0.0 ? (1.0 - num / den) * 100.0 : 0.0; }
+}  // namespace
+
+Vaf ComputeVafs(const std::vector<double>& u, const std::vector<double>& visual,
+                const std::vector<double>& motion) {
+  Vaf v;
+  if (u.empty()) return v;
+  std::vector<double> total(u.size());
+  for (size_t k = 0; k < u.size(); ++k) total[k] = visual[k] + motion[k];
+  const double vu = VarDiff(u, nullptr), vr = VarDiff(u, &total);
+  const double vrv = VarDiff(u, &visual), vrm = VarDiff(u, &motion);
+  v.total = OneMinusRatio(vr, vu);
+  v.visual = OneMinusRatio(vrv, vu);
+  v.motion = OneMinusRatio(vrm, vu);
+  // Partial: the residual left by the other channel alone that this channel
+  // explains (a channel that is switched off explains 0).
+  v.motion_partial = OneMinusRatio(vr, vrv);
+  v.visual_partial = OneMinusRatio(vr, vrm);
+  return v;
 }
 
 bool Data::motion_present() const {
@@ -888,12 +904,12 @@ Result Identify(const Data& data, const Options& o) {
       if (canal) ym[k] += fctx.theta[3] * ev.col(3)[k];
       yt[k] = yv[k] + ym[k];
     }
-    res.vaf_unclipped.total = VafRaw(uw, yt);
-    res.vaf_unclipped.visual = VafRaw(uw, yv);
-    res.vaf_unclipped.motion = motion ? VafRaw(uw, ym) : 0.0;
+    res.vaf_unclipped = ComputeVafs(uw, yv, ym);
     res.vaf.total = std::max(0.0, res.vaf_unclipped.total);
     res.vaf.visual = std::max(0.0, res.vaf_unclipped.visual);
     res.vaf.motion = std::max(0.0, res.vaf_unclipped.motion);
+    res.vaf.visual_partial = std::max(0.0, res.vaf_unclipped.visual_partial);
+    res.vaf.motion_partial = std::max(0.0, res.vaf_unclipped.motion_partial);
   }
 
   // ---- Bounds -----------------------------------------------------------------
@@ -963,7 +979,8 @@ std::string ToJson(const Result& r) {
   os << ",\n \"std_errors\": ";
   obj(r.std_errors);
   os << ",\n \"vaf\": {\"total\": " << JsonNum(r.vaf.total) << ", \"visual\": " << JsonNum(r.vaf.visual)
-     << ", \"motion\": " << JsonNum(r.vaf.motion) << "},\n";
+     << ", \"motion\": " << JsonNum(r.vaf.motion) << ", \"visual_partial\": " << JsonNum(r.vaf.visual_partial)
+     << ", \"motion_partial\": " << JsonNum(r.vaf.motion_partial) << "},\n";
   os << " \"residual_variance\": " << JsonNum(r.residual_variance)
      << ", \"log_likelihood\": " << JsonNum(r.log_likelihood) << ", \"aic\": " << JsonNum(r.aic)
      << ", \"bic\": " << JsonNum(r.bic) << ",\n";
@@ -1002,9 +1019,14 @@ std::string FormatTable(const Result& r) {
     os << line;
   }
   std::snprintf(line, sizeof line,
-                "VAF total %.2f %%, visual %.2f %%, motion %.2f %% (clipped at 0; unclipped visual %.1f %%, "
-                "motion %.1f %%)\n",
+                "VAF total %.2f %%, visual %.2f %%, motion %.2f %% (channel alone, clipped at 0; unclipped "
+                "visual %.1f %%, motion %.1f %%)\n",
                 r.vaf.total, r.vaf.visual, r.vaf.motion, r.vaf_unclipped.visual, r.vaf_unclipped.motion);
+  os << line;
+  std::snprintf(line, sizeof line,
+                "VAF partial visual %.2f %%, motion %.2f %% (1 - var(u - u_hat)/var(u - u_hat of the other "
+                "channel))\n",
+                r.vaf.visual_partial, r.vaf.motion_partial);
   os << line;
   std::snprintf(line, sizeof line,
                 "residual variance %.6g rad^2, log-likelihood %.6g, AIC %.6g, BIC %.6g (%d parameters)\n",

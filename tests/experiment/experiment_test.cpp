@@ -80,7 +80,7 @@ TEST(ShippedPlan, OutputsAndIntermediateFiles) {
   const std::string summary = ReadFile((out / "summary.csv").string());
   EXPECT_EQ(summary.substr(0, summary.find('\n')),
             "subject,condition,K_v,T_L,tau_v,K_m,tau_m,omega_nm,zeta_nm,vaf_total,vaf_visual,"
-            "vaf_motion,rms_e,rms_u");
+            "vaf_motion,vaf_visual_partial,vaf_motion_partial,rms_e,rms_u");
   const auto rows = ReadSummaryCsv((out / "summary.csv").string());
   ASSERT_EQ(rows.size(), 24u);
   for (const auto& r : rows) {

@@ -335,7 +335,8 @@ TEST_F(Cli, WritesResultJsonWithTheIssueKeys) {
   std::set<std::string> pkeys;
   for (const auto& kv : j["parameters"]) pkeys.insert(kv.first.as<std::string>());
   EXPECT_EQ(pkeys, (std::set<std::string>{"K_v", "T_L", "tau_v", "K_m", "tau_m", "omega_nm", "zeta_nm"}));
-  for (const char* k : {"total", "visual", "motion"}) EXPECT_TRUE(j["vaf"][k]) << k;
+  for (const char* k : {"total", "visual", "motion", "visual_partial", "motion_partial"})
+    EXPECT_TRUE(j["vaf"][k]) << k;
   EXPECT_NEAR(j["parameters"]["K_v"].as<double>(), 1.80, 0.009);
   EXPECT_EQ(j["at_bound"].size(), 0u);
   // The frf side file: 20 forcing frequencies with the model beside them.

@@ -29,12 +29,15 @@ struct ExperimentOptions {
 };
 
 // Summary columns after subject and condition, in this order.
-inline constexpr std::array<const char*, 12> kSummaryColumns = {
+// vaf_visual, vaf_motion: the channel alone; *_partial: what the channel adds
+// to the other (ident::Vaf, docs/identification.md).
+inline constexpr std::array<const char*, 14> kSummaryColumns = {
     "K_v", "T_L", "tau_v", "K_m", "tau_m", "omega_nm", "zeta_nm",
-    "vaf_total", "vaf_visual", "vaf_motion", "rms_e", "rms_u"};
+    "vaf_total", "vaf_visual", "vaf_motion", "vaf_visual_partial", "vaf_motion_partial",
+    "rms_e", "rms_u"};
 
 // One row of summary.csv. Parameters the unit's model does not have (K_m,
-// tau_m, vaf_motion of the visual model) are NaN ("nan" in the file).
+// tau_m, vaf_motion, vaf_*_partial of the visual model) are NaN ("nan" in the file).
 struct UnitSummary {
   std::string subject, condition;
   std::array<double, kSummaryColumns.size()> values{};

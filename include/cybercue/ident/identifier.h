@@ -127,16 +127,26 @@ Data PrepareData(const std::vector<RunSignals>& runs, const Options& options);
 // 16.4 s). 0 if there is none with omega_min/omega_0 <= 10000.
 double ForcingCommonPeriod(const std::vector<double>& omega);
 
+// Variance accounted for, %, over the window (docs/identification.md, VAF):
+//   total          = 1 - var(u - u_hat)/var(u)
+//   visual, motion = 1 - var(u - u_hat_channel)/var(u)        ("the channel alone")
+//   visual_partial = 1 - var(u - u_hat)/var(u - u_hat_motion)  (what the visual
+//   motion_partial = 1 - var(u - u_hat)/var(u - u_hat_visual)   channel adds to the other)
 struct Vaf {
-  double total = 0, visual = 0, motion = 0;  // %, clipped at 0
+  double total = 0, visual = 0, motion = 0;  // %
+  double visual_partial = 0, motion_partial = 0;  // %
 };
+// The five VAFs above (unclipped) of u for channel outputs visual and motion
+// (u_hat = visual + motion; equal lengths).
+Vaf ComputeVafs(const std::vector<double>& u, const std::vector<double>& visual,
+                const std::vector<double>& motion);
 
 struct Result {
   ModelKind model = ModelKind::kMultimodal;
   pilot::PilotParams params;                      // K_m = tau_m = 0 for visual
   std::array<double, kNumParams> std_errors{};    // NaN: not estimated
   std::array<double, kNumParams> std_errors_white{};  // white-residual CRB
-  Vaf vaf;
+  Vaf vaf;                       // clipped at 0
   Vaf vaf_unclipped;             // the same before clipping at 0
   double residual_variance = 0;  // rad^2, RSS / N over the window
   double log_likelihood = 0;
