@@ -1,0 +1,163 @@
+// cybercue omct: an OMCT-style frequency-response test of the complete cueing
+// chain (washout -> limiter -> IK -> actuator model -> FK -> the pilot's
+// specific force and rates), cueing/omct.h.
+//   cybercue omct --platform P --washout W [--tests FILE] [--no-actuator] --out DIR
+// W is a washout chain file (config/washout/*.yaml) or a motion condition
+// name (no-motion, k0.5-w0.5, k1-w0.5, one-to-one, k<K>-w<omega>) for the
+// seed's Eq. (1) chain. Writes DIR/omct.csv, DIR/omct.json and, unless
+// --no-plots, DIR/figures/omct-<test>.png (scripts/plot_omct.py). Bad input:
+// one line, exit 1, nothing written.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include "command.h"
+#include "cybercue/cueing/omct.h"
+#include "cybercue/error.h"
+#include "cybercue/io/experiment_config.h"
+#include "cybercue/platform/platform_config.h"
+#include "cybercue/washout/chain.h"
+
+namespace cybercue::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct OmctOptions {
+  std::string platform, washout, tests, out;
+  bool no_actuator = false, no_plots = false;
+};
+
+std::string Num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+std::string Quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string JsonString(const std::string& s) {
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') q += '\\';
+    q += c;
+  }
+  return q + "\"";
+}
+
+washout::ChainSpec ResolveWashout(const std::string& w, std::string* label) {
+  if (fs::exists(w)) {
+    *label = w;
+    return washout::LoadChainSpec(w);
+  }
+  for (const auto& c : washout::SeedConditions())
+    if (c.name == w) {
+      *label = "Eq. (1) " + c.name;
+      return washout::Eq1ChainSpec(c);
+    }
+  washout::Condition c;
+  if (washout::ParseConditionName(w, &c)) {
+    *label = "Eq. (1) " + c.name;
+    return washout::Eq1ChainSpec(c);
+  }
+  throw InputError("--washout: '" + w + "' is neither a file nor a condition name (no-motion, k0.5-w0.5, k1-w0.5, one-to-one, k<K>-w<omega>)");
+}
+
+int RunOmctCommand(const OmctOptions& o) {
+  // Everything is loaded and checked before anything is written.
+  const std::string pfile = o.platform.empty() ? platform::DefaultPlatformFile() : o.platform;
+  const auto pcfg = platform::LoadPlatformConfig(pfile);
+  std::string wlabel;
+  const auto chain = ResolveWashout(o.washout, &wlabel);
+  const std::string tfile = o.tests.empty() ? cueing::DefaultOmctFile() : o.tests;
+  const auto def = cueing::LoadOmctDefinition(tfile);
+  const bool actuator = !o.no_actuator;
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto points = cueing::RunOmct(def, chain, pcfg, actuator);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  fs::create_directories(o.out);
+  const fs::path dir(o.out);
+  {
+    std::ofstream csv(dir / "omct.csv");
+    csv << "test,input,output,omega,gain,phase_deg,limited\n";
+    for (const auto& p : points)
+      csv << p.test << ',' << cueing::ChannelName(p.input) << ',' << cueing::SimOutputName(p.output) << ','
+          << Num(p.omega) << ',' << Num(p.gain) << ',' << Num(p.phase_deg) << ',' << (p.limited ? 1 : 0) << '\n';
+    if (!csv) throw InputError((dir / "omct.csv").string() + ": cannot write");
+  }
+  {
+    std::ofstream js(dir / "omct.json");
+    js << "{\n  \"platform\": " << JsonString(pfile) << ",\n  \"washout\": " << JsonString(wlabel)
+       << ",\n  \"tests_file\": " << JsonString(tfile) << ",\n  \"actuator\": " << (actuator ? "true" : "false");
+    if (actuator)
+      js << ",\n  \"actuator_model\": {\"bandwidth_hz\": " << Num(pcfg.motion_model.bandwidth_hz)
+         << ", \"damping\": " << Num(pcfg.motion_model.damping) << ", \"delay_s\": " << Num(pcfg.motion_model.delay_s)
+         << "}";
+    js << ",\n  \"cabin_point_m\": [" << Num(chain.cabin_point[0]) << ", " << Num(chain.cabin_point[1]) << ", "
+       << Num(chain.cabin_point[2]) << "],\n  \"seconds\": " << Num(secs) << ",\n  \"points\": [";
+    for (size_t i = 0; i < points.size(); ++i) {
+      const auto& p = points[i];
+      js << (i ? ",\n" : "\n") << "    {\"test\": " << JsonString(p.test) << ", \"input\": \""
+         << cueing::ChannelName(p.input) << "\", \"output\": \"" << cueing::SimOutputName(p.output)
+         << "\", \"main\": " << (p.main ? "true" : "false") << ", \"omega\": " << Num(p.omega)
+         << ", \"gain\": " << Num(p.gain) << ", \"phase_deg\": " << Num(p.phase_deg)
+         << ", \"limited\": " << (p.limited ? "true" : "false")
+         << ", \"analytic_gain\": " << Num(std::abs(p.analytic))
+         << ", \"analytic_phase_deg\": " << Num(std::arg(p.analytic) * 180.0 / M_PI) << "}";
+    }
+    js << "\n  ]\n}\n";
+    if (!js) throw InputError((dir / "omct.json").string() + ": cannot write");
+  }
+  int limited = 0, mains = 0;
+  for (const auto& p : points)
+    if (p.main) {
+      ++mains;
+      if (p.limited) ++limited;
+    }
+  std::printf("omct: %zu tests x %zu frequencies (%s, %s, actuator model %s) in %.2f s\n", def.tests.size(),
+              def.frequencies.size(), pfile.c_str(), wlabel.c_str(), actuator ? "on" : "off", secs);
+  std::printf("omct: %d of %d test points limited (marked in omct.csv)\n", limited, mains);
+  std::printf("omct: wrote %s and %s\n", (dir / "omct.csv").c_str(), (dir / "omct.json").c_str());
+  if (!o.no_plots) {
+    const char* py = std::getenv("CYBERCUE_PYTHON");
+    const std::string python = py && *py ? py : (fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3");
+    const std::string script =
+        (fs::path(CYBERCUE_SOURCE_CONFIG_DIR).parent_path() / "scripts" / "plot_omct.py").string();
+    const std::string cmd = Quote(python) + " " + Quote(script) + " " + Quote(o.out);
+    if (std::system(cmd.c_str()) != 0)
+      std::fprintf(stderr, "omct: warning: plotting failed (%s); the CSV and JSON are complete\n", cmd.c_str());
+  }
+  return 0;
+}
+
+Registrar reg{"omct",
+              "OMCT-style frequency response of the complete cueing chain (washout, limiter, actuator model, "
+              "pilot's specific force and rates)",
+              [](CLI::App& sub) -> Action {
+                auto o = std::make_shared<OmctOptions>();
+                sub.add_option("--platform", o->platform, "Platform file (default: config/platform/simona.yaml)");
+                sub.add_option("--washout", o->washout,
+                               "Washout chain file (config/washout/*.yaml) or a condition name for Eq. (1)")
+                    ->required();
+                sub.add_option("--tests", o->tests, "Test definitions (default: config/omct/icao-9625.yaml)");
+                sub.add_flag("--no-actuator", o->no_actuator,
+                             "Drive the platform by its setpoints (no actuator model); by default the platform "
+                             "file's motion_model parameters are used even if it is not enabled there");
+                sub.add_flag("--no-plots", o->no_plots, "Do not run scripts/plot_omct.py");
+                sub.add_option("--out", o->out, "Output directory")->required();
+                return [o] { return RunOmctCommand(*o); };
+              }};
+
+}  // namespace
+}  // namespace cybercue::app
