@@ -437,6 +437,47 @@ double VarDiff(const std::vector<double>& x, const std::vector<double>* y) {
 double OneMinusRatio(double num, double den) { return den > 0.0 ? (1.0 - num / den) * 100.0 : 0.0; }
 }  // namespace
 
+RemnantEstimate EstimateRemnant(const std::vector<double>& r, double dt, double var_u, int runs) {
+  RemnantEstimate est;
+  const size_t n = r.size();
+  if (n < 3 || !(dt > 0.0)) return est;
+  double m = 0.0;
+  for (double v : r) m += v;
+  m /= static_cast<double>(n);
+  double s01 = 0.0, s00 = 0.0;
+  for (size_t k = 1; k < n; ++k) {
+    s01 += (r[k] - m) * (r[k - 1] - m);
+    s00 += (r[k - 1] - m) * (r[k - 1] - m);
+  }
+  if (!(s00 > 0.0)) return est;
+  const double a = s01 / s00;
+  if (!(a > 0.0 && a < 1.0)) return est;  // no first-order lag to fit
+  double se2 = 0.0;
+  for (size_t k = 1; k < n; ++k) {
+    const double e = (r[k] - m) - a * (r[k - 1] - m);
+    se2 += e * e;
+  }
+  const double N = static_cast<double>(n - 1);
+  se2 /= N;
+  const double la = std::log(a);
+  est.T_n = -dt / la;
+  est.variance = se2 / (1.0 - a * a);
+  est.K_n = std::sqrt(est.variance * 2.0 * est.T_n);
+  // Delta method: d T/d a = dt/(a ln^2 a); ln K = (ln s2 - ln(1 - a^2) + ln(2 T))/2.
+  const double var_a = (1.0 - a * a) / N, var_ls2 = 2.0 / N;
+  const double dT = dt / (a * la * la);
+  const double dlnK_da = a / (1.0 - a * a) + 0.5 * dT / est.T_n;
+  est.se_T_n = std::abs(dT) * std::sqrt(var_a);
+  est.se_K_n = est.K_n * std::sqrt(0.25 * var_ls2 + dlnK_da * dlnK_da * var_a);
+  est.K_n_single_run = est.K_n * std::sqrt(static_cast<double>(std::max(runs, 1)));
+  // The share from the residual's sample variance over the window (the
+  // model's stationary variance scatters more, by the slow pole's few
+  // independent samples: ~7 % relative at T_n = 0.2 s and 81.92 s).
+  est.share_of_var_u = var_u > 0.0 ? 100.0 * (s00 + (r[0] - m) * (r[0] - m)) / static_cast<double>(n) / var_u : 0.0;
+  est.valid = true;
+  return est;
+}
+
 Vaf ComputeVafs(const std::vector<double>& u, const std::vector<double>& visual,
                 const std::vector<double>& motion) {
   Vaf v;
@@ -905,6 +946,9 @@ Result Identify(const Data& data, const Options& o) {
       yt[k] = yv[k] + ym[k];
     }
     res.vaf_unclipped = ComputeVafs(uw, yv, ym);
+    std::vector<double> rr(nw);
+    for (size_t k = 0; k < nw; ++k) rr[k] = uw[k] - yt[k];
+    res.remnant = EstimateRemnant(rr, data.dt, ev.var_u(), data.runs);
     res.vaf.total = std::max(0.0, res.vaf_unclipped.total);
     res.vaf.visual = std::max(0.0, res.vaf_unclipped.visual);
     res.vaf.motion = std::max(0.0, res.vaf_unclipped.motion);
@@ -958,6 +1002,16 @@ std::string WashoutJson(const std::vector<WashoutEstimate>& w) {
   return os.str();
 }
 
+std::string RemnantJson(const RemnantEstimate& e) {
+  if (!e.valid) return "null";
+  std::ostringstream os;
+  os << "{\"K_n\": " << JsonNum(e.K_n) << ", \"T_n\": " << JsonNum(e.T_n) << ", \"std_errors\": {\"K_n\": "
+     << JsonNum(e.se_K_n) << ", \"T_n\": " << JsonNum(e.se_T_n) << "}, \"K_n_single_run\": "
+     << JsonNum(e.K_n_single_run) << ", \"variance\": " << JsonNum(e.variance)
+     << ", \"share_of_var_u\": " << JsonNum(e.share_of_var_u) << "}";
+  return os.str();
+}
+
 std::array<double, kNumParams> ParamArray(const pilot::PilotParams& p) {
   return {p.K_v, p.T_L, p.tau_v, p.K_m, p.tau_m, p.omega_nm, p.zeta_nm};
 }
@@ -991,6 +1045,7 @@ std::string ToJson(const Result& r) {
      << ",\n \"window\": {\"start\": " << JsonNum(r.window_start) << ", \"seconds\": " << JsonNum(r.window_seconds)
      << ", \"samples\": " << r.samples << "}"
      << ",\n \"washout\": " << WashoutJson(r.washouts)
+     << ",\n \"remnant\": " << RemnantJson(r.remnant)
      // How the run-in was handled (issue 5): the model simulated from rest at
      // the first sample, or the semicircular canals' slow initial state
      // estimated alongside (recordings that do not start at t = 0).
@@ -1032,6 +1087,14 @@ std::string FormatTable(const Result& r) {
                 "residual variance %.6g rad^2, log-likelihood %.6g, AIC %.6g, BIC %.6g (%d parameters)\n",
                 r.residual_variance, r.log_likelihood, r.aic, r.bic, r.num_estimated);
   os << line;
+  if (r.remnant.valid) {
+    std::snprintf(line, sizeof line,
+                  "remnant K_n/(1 + T_n s) w: K_n %.4g +- %.2g rad s^0.5 (%.4g per run), T_n %.4g +- %.2g s, "
+                  "%.1f %% of var(u)\n",
+                  r.remnant.K_n, r.remnant.se_K_n, r.remnant.K_n_single_run, r.remnant.T_n, r.remnant.se_T_n,
+                  r.remnant.share_of_var_u);
+    os << line;
+  }
   if (r.noise_ar.empty()) {
     os << "noise model: white (output error); std.error: sandwich-corrected for coloured residuals (lag "
        << r.hac_lag << ")\n";

@@ -321,13 +321,18 @@ TEST_F(Cli, WritesResultJsonWithTheIssueKeys) {
   EXPECT_EQ(keys, (std::set<std::string>{"model", "parameters", "std_errors", "vaf", "residual_variance",
                                          "log_likelihood", "aic", "bic", "at_bound", "evaluations",
                                          "seconds", "runs", "samples", "initial_state", "window",
-                                         "washout"}));
+                                         "washout", "remnant"}));
   // The window's length and the washout fitted to the runs (issue 12).
   EXPECT_NEAR(j["window"]["seconds"].as<double>(), 81.92, 1e-9);
   EXPECT_NEAR(j["window"]["start"].as<double>(), 8.08, 1e-9);
   EXPECT_NEAR(j["washout"]["K"].as<double>(), 1.0, 1e-3);
   EXPECT_NEAR(j["washout"]["omega"].as<double>(), 0.0, 1e-3);
   EXPECT_EQ(j["washout"]["per_run"].size(), 2u);
+  // The remnant estimate (issue 12): good.csv is noise-free, so the residual
+  // is model error only, a tiny share of var(u).
+  for (const char* k : {"K_n", "T_n", "std_errors", "K_n_single_run", "variance", "share_of_var_u"})
+    EXPECT_TRUE(j["remnant"][k]) << k;
+  EXPECT_LT(j["remnant"]["share_of_var_u"].as<double>(), 0.1);
   EXPECT_EQ(j["model"].as<std::string>(), "multimodal");
   EXPECT_EQ(j["initial_state"].as<std::string>(), "rest");  // runs start at t = 0
   EXPECT_EQ(j["runs"].as<int>(), 2);

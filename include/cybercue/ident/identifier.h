@@ -141,6 +141,29 @@ struct Vaf {
 Vaf ComputeVafs(const std::vector<double>& u, const std::vector<double>& visual,
                 const std::vector<double>& motion);
 
+// The remnant as the simulated pilot models it (pilot/simulated_pilot.h),
+// n = K_n/(1 + T_n s) w, w unit white noise, fitted to the residual u - u_hat
+// over the window (issue 12; the seed's identification, Zaal 2009a, also
+// estimates the remnant). Sampled, that is exactly AR(1):
+//   n[k] = a n[k-1] + e[k],  a = exp(-dt/T_n),  var(n) = K_n^2/(2 T_n),
+// so a and var(e) are the conditional least-squares (Gaussian ML) fit of the
+// residual, var(a) = (1 - a^2)/N and var(var(e)) = 2 var(e)^2/N
+// (asymptotically independent), and K_n, T_n and their standard errors follow
+// by the delta method. The residual of averaged runs is the average of the
+// runs' remnants: K_n is that of the data identified; K_n_single_run =
+// K_n sqrt(runs) assumes independent remnants per run.
+struct RemnantEstimate {
+  double K_n = 0, T_n = 0;            // rad s^0.5, s (of the data identified)
+  double se_K_n = 0, se_T_n = 0;      // standard errors, same units
+  double K_n_single_run = 0;          // rad s^0.5, K_n sqrt(runs)
+  double variance = 0;                // rad^2, K_n^2/(2 T_n) (the model's stationary variance)
+  double share_of_var_u = 0;          // %, var(residual)/var(u) over the window
+  bool valid = false;                 // false: residual not positively correlated (no T_n)
+};
+// Fits the remnant model to a residual sampled at dt (s); var_u in rad^2.
+RemnantEstimate EstimateRemnant(const std::vector<double>& residual, double dt, double var_u,
+                                int runs = 1);
+
 struct Result {
   ModelKind model = ModelKind::kMultimodal;
   pilot::PilotParams params;                      // K_m = tau_m = 0 for visual
@@ -164,6 +187,7 @@ struct Result {
   std::vector<WashoutEstimate> washouts;  // per run (Data::washouts)
   int hac_lag = 0;               // lags used in the coloured-residual correction
   std::vector<double> noise_ar;  // AR coefficients a_1..a_p of the noise model (empty: white)
+  RemnantEstimate remnant;       // remnant model fitted to the final residual
 };
 
 // Identifies the model. Throws InputError for bad input (e.g. multimodal
