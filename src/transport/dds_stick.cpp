@@ -65,6 +65,11 @@ std::vector<std::pair<std::string, std::string>> SecurityProperties(const DdsSec
 namespace {
 
 constexpr int kDepth = 16;
+// Data sharing off on both sides: Fast DDS's default (AUTO) would hand the
+// samples of a writer and reader on one host through /dev/shm, past the
+// transport, and so past the crypto plugin. Every stick sample takes the same
+// authenticated, encrypted path, on one host or across machines
+// (tests/transport/dds_security_test.cpp captures it on the wire).
 
 void Fill(const StickMsg& m, cybercue::msg::Stick& d) {
   d.utime(m.utime);
@@ -163,6 +168,7 @@ struct DdsStickReader::Impl {
     rq.history().kind = dds::KEEP_LAST_HISTORY_QOS;
     rq.history().depth = kDepth;
     rq.durability().kind = dds::VOLATILE_DURABILITY_QOS;
+    rq.data_sharing().off();  // see the note by kDepth
     reader = sub->create_datareader(ep.topic, rq, &match, dds::StatusMask::subscription_matched());
     if (!reader) ep.Fail(std::string("cannot create a reader of ") + kDdsStickTopic + " (not permitted?)");
   }
@@ -212,6 +218,7 @@ struct DdsStickWriter::Impl {
     wq.history().kind = dds::KEEP_LAST_HISTORY_QOS;
     wq.history().depth = kDepth;
     wq.durability().kind = dds::VOLATILE_DURABILITY_QOS;
+    wq.data_sharing().off();  // see the note by kDepth
     writer = pub->create_datawriter(ep.topic, wq, &match, dds::StatusMask::publication_matched());
     if (!writer)
       ep.Fail(std::string("cannot create a writer of ") + kDdsStickTopic +

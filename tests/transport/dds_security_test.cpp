@@ -10,8 +10,16 @@
 #include "cybercue/transport/dds_stick.h"
 
 #include <gtest/gtest.h>
+#include <arpa/inet.h>
+#include <linux/if_ether.h>
+#include <linux/if_packet.h>
+#include <net/if.h>
+#include <sys/socket.h>
+#include <sys/time.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cstring>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -377,6 +385,106 @@ TEST(DdsSecurity, ForgedPermissionsNeverAccepted) {
   EXPECT_EQ(forger->matched(), 0) << "the host's reader matched the forger";
   EXPECT_EQ(reader.matched(), 1);
   EXPECT_GE(static_cast<double>(got.Count(kCockpit)), kMinDeliveredFraction * n) << CountsText(got);
+}
+
+// Every frame on the namespace's loopback, as seen by an AF_PACKET socket:
+// what anyone on the network would see of the DDS traffic.
+class LoopbackCapture {
+ public:
+  LoopbackCapture() {
+    fd_ = socket(AF_PACKET, SOCK_DGRAM, htons(ETH_P_ALL));
+    if (fd_ < 0) {
+      ADD_FAILURE() << "cannot open an AF_PACKET socket: " << std::strerror(errno);
+      return;
+    }
+    sockaddr_ll a{};
+    a.sll_family = AF_PACKET;
+    a.sll_protocol = htons(ETH_P_ALL);
+    a.sll_ifindex = static_cast<int>(if_nametoindex("lo"));
+    if (bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) ADD_FAILURE() << "bind lo: " << std::strerror(errno);
+    timeval tv{0, 50'000};
+    setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    t_ = std::thread([this] {
+      std::vector<uint8_t> buf(65536);
+      while (!stop_.load()) {
+        const ssize_t n = recv(fd_, buf.data(), buf.size(), 0);
+        if (n <= 0) continue;
+        std::lock_guard<std::mutex> l(mu_);
+        bytes_.insert(bytes_.end(), buf.begin(), buf.begin() + n);
+        ++frames_;
+      }
+    });
+  }
+  ~LoopbackCapture() {
+    stop_.store(true);
+    if (t_.joinable()) t_.join();
+    if (fd_ >= 0) close(fd_);
+  }
+  // How often the 8 bytes of v occur, little endian (as Fast DDS's CDR
+  // carries them here) or big endian (as LCM does).
+  int Occurrences(int64_t v, bool big_endian = false) {
+    uint8_t pat[8];
+    std::memcpy(pat, &v, 8);
+    if (big_endian) std::reverse(pat, pat + 8);
+    std::lock_guard<std::mutex> l(mu_);
+    int n = 0;
+    for (auto it = bytes_.begin(); (it = std::search(it, bytes_.end(), pat, pat + 8)) != bytes_.end(); ++it) ++n;
+    return n;
+  }
+  int64_t frames() {
+    std::lock_guard<std::mutex> l(mu_);
+    return frames_;
+  }
+
+ private:
+  int fd_ = -1;
+  std::mutex mu_;
+  std::vector<uint8_t> bytes_;
+  int64_t frames_ = 0;
+  std::atomic<bool> stop_{false};
+  std::thread t_;
+};
+
+// Encryption, seen from the wire: `cybercue stick --dds` (another process, so
+// the samples cross lo as UDP) sends the sine to the host's reader here, and
+// they arrive; no captured frame holds the plaintext bytes of the cockpit's
+// publisher id, sent in every sample. The control: the same capture of
+// `cybercue stick` over LCM (no encryption; big-endian integers) finds its id
+// in the frames.
+TEST(DdsSecurity, StickSamplesAreEncryptedOnTheWire) {
+  ASSERT_TRUE(InPrivateNetns());
+  ScratchDir d("dds_sec_wire");
+  const std::string sec = d / "sec";
+  ASSERT_TRUE(MakeSecurity(d, sec));
+  constexpr int64_t kCockpit = 0x5A17C0DE0B57AC1ELL;
+  constexpr int64_t kPlain = 0x6E0C1EA27E577E57LL;
+  constexpr size_t kSamples = 100;
+  LoopbackCapture wire;
+  {
+    DdsStickReader reader(Secure(65, sec, "host"));
+    Collector got(reader);
+    const std::string cmd = std::string(CYBERCUE_BIN) + " stick --dds --dds-security " + sec +
+                            " --dds-loopback --dds-domain 65 --sine-amp 5 --sine-freq 0.5 --duration 4 "
+                            "--publisher-id " + std::to_string(kCockpit) + " 2> " + d / "stick.err";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << Slurp(d / "stick.err");
+    EXPECT_GE(got.Count(kCockpit), kSamples) << "the cockpit's samples did not reach the host:" << CountsText(got);
+    for (const auto& m : got.Of(kCockpit)) {
+      const double want = 5.0 * std::sin(2.0 * std::numbers::pi * 0.5 * static_cast<double>(m.seq) / 100.0);
+      EXPECT_NEAR(m.u, want, 1e-12) << m.seq;
+    }
+  }
+  EXPECT_GE(wire.frames(), static_cast<int64_t>(kSamples)) << "the capture saw too little traffic";
+  EXPECT_EQ(wire.Occurrences(kCockpit), 0) << "the cockpit's publisher id is readable on the wire";
+  EXPECT_EQ(wire.Occurrences(kCockpit, true), 0) << "the cockpit's publisher id is readable on the wire";
+
+  LoopbackCapture control;
+  const std::string lcm = std::string(CYBERCUE_BIN) +
+                          " stick --lcm-url 'udpm://239.255.76.67:7667?ttl=1' --sine-amp 5 --sine-freq 0.5 "
+                          "--duration 1 --publisher-id " + std::to_string(kPlain) + " 2> " + d / "lcm.err";
+  ASSERT_EQ(std::system(lcm.c_str()), 0) << Slurp(d / "lcm.err");
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_GE(static_cast<size_t>(control.Occurrences(kPlain, true)), kSamples)
+      << "the control found no plaintext: the capture does not see the samples";
 }
 
 // End to end, two processes in a private network namespace: `cybercue stick
