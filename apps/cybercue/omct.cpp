@@ -135,6 +135,7 @@ int RunOmctCommand(const OmctOptions& o) {
     const std::string script =
         (fs::path(CYBERCUE_SOURCE_CONFIG_DIR).parent_path() / "scripts" / "plot_omct.py").string();
     const std::string cmd = Quote(python) + " " + Quote(script) + " " + Quote(o.out);
+    std::fflush(stdout);
     if (std::system(cmd.c_str()) != 0)
       std::fprintf(stderr, "omct: warning: plotting failed (%s); the CSV and JSON are complete\n", cmd.c_str());
   }
