@@ -15,32 +15,48 @@
 #             signed by a CA of its own (forger_ca_cert.pem), i.e. forged (with the
 #             governance signed by that CA too: governance_forger.p7s).
 #
-#   scripts/make-dds-security.sh OUT_DIR [--test-peers] [--days N]
+# With --identity NAME (repeatable) it also makes identity NAME, from the template
+# config/dds-security/permissions_NAME.xml.in that the lab writes (e.g. a monitor that
+# may only read: start from permissions_rogue.xml.in).
+#
+#   scripts/make-dds-security.sh OUT_DIR [--test-peers] [--identity NAME]... [--days N]
 #
 # Idempotent: an existing CA, key or certificate in OUT_DIR is kept (and checked against
 # the CA); the documents are rendered and signed again on every run. Which files a
 # machine needs (and which must stay on the admin's machine) is in docs/dds-security.md.
 set -euo pipefail
 
-usage() { echo "usage: $0 OUT_DIR [--test-peers] [--days N]" >&2; exit 2; }
+usage() { echo "usage: $0 OUT_DIR [--test-peers] [--identity NAME]... [--days N]" >&2; exit 2; }
 [ $# -ge 1 ] || usage
 OUT=$1; shift
 TEST_PEERS=0
+EXTRA=()
 DAYS=3650
 while [ $# -gt 0 ]; do
   case $1 in
     --test-peers) TEST_PEERS=1 ;;
     --days) [ $# -ge 2 ] || usage; DAYS=$2; shift ;;
+    --identity) [ $# -ge 2 ] || usage; EXTRA+=("$2"); shift ;;
     *) usage ;;
   esac
   shift
 done
 case $DAYS in ''|*[!0-9]*) echo "$0: --days $DAYS: must be a positive integer" >&2; exit 2 ;; esac
 [ "$DAYS" -ge 1 ] || { echo "$0: --days $DAYS: must be >= 1" >&2; exit 2; }
+for n in "${EXTRA[@]}"; do
+  case $n in ''|*[!a-z0-9_]*) echo "$0: --identity $n: use lower-case letters, digits and _" >&2; exit 2 ;; esac
+done
 command -v openssl >/dev/null || { echo "$0: openssl not found (apt-get install openssl)" >&2; exit 1; }
 
 REPO=$(cd "$(dirname "$0")/.." && pwd)
 TEMPLATES=$REPO/config/dds-security
+NAMES=(host cockpit)
+[ "$TEST_PEERS" -eq 1 ] && NAMES+=(rogue)
+NAMES+=("${EXTRA[@]}")
+for n in "${NAMES[@]}"; do
+  [ -f "$TEMPLATES/permissions_$n.xml.in" ] ||
+    { echo "$0: --identity $n: $TEMPLATES/permissions_$n.xml.in: no such template" >&2; exit 2; }
+done
 mkdir -p "$OUT"
 OUT=$(cd "$OUT" && pwd)
 umask 077  # private keys readable by their owner only
@@ -126,8 +142,6 @@ cp "$TEMPLATES/governance.xml" "$OUT/governance.xml"
 chmod 644 "$OUT/governance.xml"
 sign_doc "$OUT/governance.xml" "$OUT/governance.p7s" ca
 
-NAMES=(host cockpit)
-[ "$TEST_PEERS" -eq 1 ] && NAMES+=(rogue)
 for n in "${NAMES[@]}"; do
   make_identity "$n" ca
   chmod 644 "$OUT/${n}_cert.pem"
