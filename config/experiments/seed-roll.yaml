@@ -16,39 +16,44 @@
 #     S5: x1.06 x0.94 x1.08 -0.010 s -0.015 s  9.5 rad/s  0.22  K_n 0.0052
 #     S6: x0.97 x1.08 x0.95 +0.005 s +0.005 s  10.2 rad/s  0.26  K_n 0.0048
 #   plus a subject x condition interaction of up to +-3% on K_v and T_L (JITTER there).
-#   remnant T_n 0.2 s and K_n ~0.005 rad s^0.5 (motion.yaml): single-run VAF ~80%.
+#   remnant T_n 0.2 s; K_n = KN_SEED[condition] x KN_SEED_SUBJECT[subject] (the K_n
+#   column above is the low-remnant plan's), KN_SEED:
+#     no-motion 0.0134, k0.5-w0.5 0.0125, k1-w0.5 0.0121, one-to-one 0.0124 rad s^0.5,
+#   KN_SEED_SUBJECT: S1 0.968, S2 1.019, S3 1.016, S4 0.957, S5 1.063, S6 0.980,
+#   calibrated for an averaged-data (5 runs) VAF near 80% as in the seed's Fig. 7(f)
+#   (single-run VAF near 45%); seed-roll-low-remnant.yaml is the same plan at ~1/3 the K_n.
 # Every closed loop is stable (tests/experiment/experiment_test.cpp, pilot::AnalyzeLoop).
 conditions: [no-motion, k0.5-w0.5, k1-w0.5, one-to-one]
 repetitions: 5
 seed: 1
 subjects:
   S1:
-    no-motion:  {K_v: 1.469, T_L: 0.252, tau_v: 0.280, K_m: 0.000, tau_m: 0.180, omega_nm: 10.0, zeta_nm: 0.25, remnant: {K_n: 0.0050, T_n: 0.2}}   # g = 0.000
-    k0.5-w0.5:  {K_v: 1.585, T_L: 0.238, tau_v: 0.280, K_m: 2.000, tau_m: 0.180, omega_nm: 10.0, zeta_nm: 0.25, remnant: {K_n: 0.0050, T_n: 0.2}}   # g = 0.447
-    k1-w0.5:    {K_v: 1.815, T_L: 0.202, tau_v: 0.280, K_m: 2.000, tau_m: 0.180, omega_nm: 10.0, zeta_nm: 0.25, remnant: {K_n: 0.0050, T_n: 0.2}}   # g = 0.894
-    one-to-one: {K_v: 1.764, T_L: 0.202, tau_v: 0.280, K_m: 2.000, tau_m: 0.180, omega_nm: 10.0, zeta_nm: 0.25, remnant: {K_n: 0.0050, T_n: 0.2}}   # g = 1.000
+    no-motion:  {K_v: 1.469, T_L: 0.252, tau_v: 0.280, K_m: 0.000, tau_m: 0.180, omega_nm: 10.0, zeta_nm: 0.25, remnant: {K_n: 0.0130, T_n: 0.2}}   # g = 0.000
+    k0.5-w0.5:  {K_v: 1.585, T_L: 0.238, tau_v: 0.280, K_m: 2.000, tau_m: 0.180, omega_nm: 10.0, zeta_nm: 0.25, remnant: {K_n: 0.0121, T_n: 0.2}}   # g = 0.447
+    k1-w0.5:    {K_v: 1.815, T_L: 0.202, tau_v: 0.280, K_m: 2.000, tau_m: 0.180, omega_nm: 10.0, zeta_nm: 0.25, remnant: {K_n: 0.0117, T_n: 0.2}}   # g = 0.894
+    one-to-one: {K_v: 1.764, T_L: 0.202, tau_v: 0.280, K_m: 2.000, tau_m: 0.180, omega_nm: 10.0, zeta_nm: 0.25, remnant: {K_n: 0.0120, T_n: 0.2}}   # g = 1.000
   S2:
-    no-motion:  {K_v: 1.257, T_L: 0.297, tau_v: 0.300, K_m: 0.000, tau_m: 0.195, omega_nm: 9.0, zeta_nm: 0.30, remnant: {K_n: 0.0055, T_n: 0.2}}   # g = 0.000
-    k0.5-w0.5:  {K_v: 1.470, T_L: 0.259, tau_v: 0.300, K_m: 1.700, tau_m: 0.195, omega_nm: 9.0, zeta_nm: 0.30, remnant: {K_n: 0.0055, T_n: 0.2}}   # g = 0.447
-    k1-w0.5:    {K_v: 1.554, T_L: 0.238, tau_v: 0.300, K_m: 1.700, tau_m: 0.195, omega_nm: 9.0, zeta_nm: 0.30, remnant: {K_n: 0.0055, T_n: 0.2}}   # g = 0.894
-    one-to-one: {K_v: 1.636, T_L: 0.220, tau_v: 0.300, K_m: 1.700, tau_m: 0.195, omega_nm: 9.0, zeta_nm: 0.30, remnant: {K_n: 0.0055, T_n: 0.2}}   # g = 1.000
+    no-motion:  {K_v: 1.257, T_L: 0.297, tau_v: 0.300, K_m: 0.000, tau_m: 0.195, omega_nm: 9.0, zeta_nm: 0.30, remnant: {K_n: 0.0137, T_n: 0.2}}   # g = 0.000
+    k0.5-w0.5:  {K_v: 1.470, T_L: 0.259, tau_v: 0.300, K_m: 1.700, tau_m: 0.195, omega_nm: 9.0, zeta_nm: 0.30, remnant: {K_n: 0.0127, T_n: 0.2}}   # g = 0.447
+    k1-w0.5:    {K_v: 1.554, T_L: 0.238, tau_v: 0.300, K_m: 1.700, tau_m: 0.195, omega_nm: 9.0, zeta_nm: 0.30, remnant: {K_n: 0.0123, T_n: 0.2}}   # g = 0.894
+    one-to-one: {K_v: 1.636, T_L: 0.220, tau_v: 0.300, K_m: 1.700, tau_m: 0.195, omega_nm: 9.0, zeta_nm: 0.30, remnant: {K_n: 0.0126, T_n: 0.2}}   # g = 1.000
   S3:
-    no-motion:  {K_v: 1.600, T_L: 0.241, tau_v: 0.265, K_m: 0.000, tau_m: 0.170, omega_nm: 11.0, zeta_nm: 0.20, remnant: {K_n: 0.0045, T_n: 0.2}}   # g = 0.000
-    k0.5-w0.5:  {K_v: 1.708, T_L: 0.206, tau_v: 0.265, K_m: 2.300, tau_m: 0.170, omega_nm: 11.0, zeta_nm: 0.20, remnant: {K_n: 0.0045, T_n: 0.2}}   # g = 0.447
-    k1-w0.5:    {K_v: 1.958, T_L: 0.188, tau_v: 0.265, K_m: 2.300, tau_m: 0.170, omega_nm: 11.0, zeta_nm: 0.20, remnant: {K_n: 0.0045, T_n: 0.2}}   # g = 0.894
-    one-to-one: {K_v: 2.020, T_L: 0.175, tau_v: 0.265, K_m: 2.300, tau_m: 0.170, omega_nm: 11.0, zeta_nm: 0.20, remnant: {K_n: 0.0045, T_n: 0.2}}   # g = 1.000
+    no-motion:  {K_v: 1.600, T_L: 0.241, tau_v: 0.265, K_m: 0.000, tau_m: 0.170, omega_nm: 11.0, zeta_nm: 0.20, remnant: {K_n: 0.0136, T_n: 0.2}}   # g = 0.000
+    k0.5-w0.5:  {K_v: 1.708, T_L: 0.206, tau_v: 0.265, K_m: 2.300, tau_m: 0.170, omega_nm: 11.0, zeta_nm: 0.20, remnant: {K_n: 0.0127, T_n: 0.2}}   # g = 0.447
+    k1-w0.5:    {K_v: 1.958, T_L: 0.188, tau_v: 0.265, K_m: 2.300, tau_m: 0.170, omega_nm: 11.0, zeta_nm: 0.20, remnant: {K_n: 0.0123, T_n: 0.2}}   # g = 0.894
+    one-to-one: {K_v: 2.020, T_L: 0.175, tau_v: 0.265, K_m: 2.300, tau_m: 0.170, omega_nm: 11.0, zeta_nm: 0.20, remnant: {K_n: 0.0126, T_n: 0.2}}   # g = 1.000
   S4:
-    no-motion:  {K_v: 1.341, T_L: 0.270, tau_v: 0.290, K_m: 0.000, tau_m: 0.190, omega_nm: 10.5, zeta_nm: 0.28, remnant: {K_n: 0.0050, T_n: 0.2}}   # g = 0.000
-    k0.5-w0.5:  {K_v: 1.567, T_L: 0.252, tau_v: 0.290, K_m: 1.840, tau_m: 0.190, omega_nm: 10.5, zeta_nm: 0.28, remnant: {K_n: 0.0050, T_n: 0.2}}   # g = 0.447
-    k1-w0.5:    {K_v: 1.657, T_L: 0.210, tau_v: 0.290, K_m: 1.840, tau_m: 0.190, omega_nm: 10.5, zeta_nm: 0.28, remnant: {K_n: 0.0050, T_n: 0.2}}   # g = 0.894
-    one-to-one: {K_v: 1.710, T_L: 0.214, tau_v: 0.290, K_m: 1.840, tau_m: 0.190, omega_nm: 10.5, zeta_nm: 0.28, remnant: {K_n: 0.0050, T_n: 0.2}}   # g = 1.000
+    no-motion:  {K_v: 1.341, T_L: 0.270, tau_v: 0.290, K_m: 0.000, tau_m: 0.190, omega_nm: 10.5, zeta_nm: 0.28, remnant: {K_n: 0.0128, T_n: 0.2}}   # g = 0.000
+    k0.5-w0.5:  {K_v: 1.567, T_L: 0.252, tau_v: 0.290, K_m: 1.840, tau_m: 0.190, omega_nm: 10.5, zeta_nm: 0.28, remnant: {K_n: 0.0120, T_n: 0.2}}   # g = 0.447
+    k1-w0.5:    {K_v: 1.657, T_L: 0.210, tau_v: 0.290, K_m: 1.840, tau_m: 0.190, omega_nm: 10.5, zeta_nm: 0.28, remnant: {K_n: 0.0116, T_n: 0.2}}   # g = 0.894
+    one-to-one: {K_v: 1.710, T_L: 0.214, tau_v: 0.290, K_m: 1.840, tau_m: 0.190, omega_nm: 10.5, zeta_nm: 0.28, remnant: {K_n: 0.0119, T_n: 0.2}}   # g = 1.000
   S5:
-    no-motion:  {K_v: 1.572, T_L: 0.240, tau_v: 0.270, K_m: 0.000, tau_m: 0.165, omega_nm: 9.5, zeta_nm: 0.22, remnant: {K_n: 0.0052, T_n: 0.2}}   # g = 0.000
-    k0.5-w0.5:  {K_v: 1.714, T_L: 0.221, tau_v: 0.270, K_m: 2.160, tau_m: 0.165, omega_nm: 9.5, zeta_nm: 0.22, remnant: {K_n: 0.0052, T_n: 0.2}}   # g = 0.447
-    k1-w0.5:    {K_v: 1.812, T_L: 0.198, tau_v: 0.270, K_m: 2.160, tau_m: 0.165, omega_nm: 9.5, zeta_nm: 0.22, remnant: {K_n: 0.0052, T_n: 0.2}}   # g = 0.894
-    one-to-one: {K_v: 1.889, T_L: 0.186, tau_v: 0.270, K_m: 2.160, tau_m: 0.165, omega_nm: 9.5, zeta_nm: 0.22, remnant: {K_n: 0.0052, T_n: 0.2}}   # g = 1.000
+    no-motion:  {K_v: 1.572, T_L: 0.240, tau_v: 0.270, K_m: 0.000, tau_m: 0.165, omega_nm: 9.5, zeta_nm: 0.22, remnant: {K_n: 0.0142, T_n: 0.2}}   # g = 0.000
+    k0.5-w0.5:  {K_v: 1.714, T_L: 0.221, tau_v: 0.270, K_m: 2.160, tau_m: 0.165, omega_nm: 9.5, zeta_nm: 0.22, remnant: {K_n: 0.0133, T_n: 0.2}}   # g = 0.447
+    k1-w0.5:    {K_v: 1.812, T_L: 0.198, tau_v: 0.270, K_m: 2.160, tau_m: 0.165, omega_nm: 9.5, zeta_nm: 0.22, remnant: {K_n: 0.0129, T_n: 0.2}}   # g = 0.894
+    one-to-one: {K_v: 1.889, T_L: 0.186, tau_v: 0.270, K_m: 2.160, tau_m: 0.165, omega_nm: 9.5, zeta_nm: 0.22, remnant: {K_n: 0.0132, T_n: 0.2}}   # g = 1.000
   S6:
-    no-motion:  {K_v: 1.383, T_L: 0.284, tau_v: 0.285, K_m: 0.000, tau_m: 0.185, omega_nm: 10.2, zeta_nm: 0.26, remnant: {K_n: 0.0048, T_n: 0.2}}   # g = 0.000
-    k0.5-w0.5:  {K_v: 1.522, T_L: 0.244, tau_v: 0.285, K_m: 1.900, tau_m: 0.185, omega_nm: 10.2, zeta_nm: 0.26, remnant: {K_n: 0.0048, T_n: 0.2}}   # g = 0.447
-    k1-w0.5:    {K_v: 1.743, T_L: 0.221, tau_v: 0.285, K_m: 1.900, tau_m: 0.185, omega_nm: 10.2, zeta_nm: 0.26, remnant: {K_n: 0.0048, T_n: 0.2}}   # g = 0.894
-    one-to-one: {K_v: 1.798, T_L: 0.222, tau_v: 0.285, K_m: 1.900, tau_m: 0.185, omega_nm: 10.2, zeta_nm: 0.26, remnant: {K_n: 0.0048, T_n: 0.2}}   # g = 1.000
+    no-motion:  {K_v: 1.383, T_L: 0.284, tau_v: 0.285, K_m: 0.000, tau_m: 0.185, omega_nm: 10.2, zeta_nm: 0.26, remnant: {K_n: 0.0131, T_n: 0.2}}   # g = 0.000
+    k0.5-w0.5:  {K_v: 1.522, T_L: 0.244, tau_v: 0.285, K_m: 1.900, tau_m: 0.185, omega_nm: 10.2, zeta_nm: 0.26, remnant: {K_n: 0.0123, T_n: 0.2}}   # g = 0.447
+    k1-w0.5:    {K_v: 1.743, T_L: 0.221, tau_v: 0.285, K_m: 1.900, tau_m: 0.185, omega_nm: 10.2, zeta_nm: 0.26, remnant: {K_n: 0.0119, T_n: 0.2}}   # g = 0.894
+    one-to-one: {K_v: 1.798, T_L: 0.222, tau_v: 0.285, K_m: 1.900, tau_m: 0.185, omega_nm: 10.2, zeta_nm: 0.26, remnant: {K_n: 0.0122, T_n: 0.2}}   # g = 1.000

@@ -1,5 +1,7 @@
 // Acceptance of `cybercue experiment` on the shipped plan
-// (config/experiments/seed-roll.yaml) and batch mechanics on a small plan.
+// (config/experiments/seed-roll.yaml, the seed's difficulty: averaged-data
+// VAF near 80 %), on the low-remnant plan (seed-roll-low-remnant.yaml), and
+// batch mechanics on a small plan.
 //
 // The shipped plan runs once per build tree: its output folder lives under the
 // build directory and every test process resumes it (all units up to date
@@ -8,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -31,6 +34,7 @@ using testing::TempDir;
 using testing::WriteFile;
 
 const std::string kPlan = std::string(CYBERCUE_CONFIG_DIR) + "/experiments/seed-roll.yaml";
+const std::string kLowPlan = std::string(CYBERCUE_CONFIG_DIR) + "/experiments/seed-roll-low-remnant.yaml";
 const std::vector<std::string> kConditions = {"no-motion", "k0.5-w0.5", "k1-w0.5", "one-to-one"};
 
 fs::path SharedOut() { return fs::path(CYBERCUE_BIN).parent_path().parent_path() / "test-output" / "experiment"; }
@@ -41,6 +45,18 @@ const fs::path& ShippedRun() {
     const fs::path o = SharedOut() / "seed-roll";
     const auto r = RunCybercue("experiment --plan " + kPlan + " --out " + o.string() +
                                " --jobs 2 --no-figures --progress 1");
+    EXPECT_EQ(r.exit_code, 0) << r.out;
+    return o;
+  }();
+  return out;
+}
+
+// The low-remnant plan, run (or resumed) once per build tree the same way.
+const fs::path& LowRemnantRun() {
+  static const fs::path out = [] {
+    const fs::path o = SharedOut() / "seed-roll-low-remnant";
+    const auto r = RunCybercue("experiment --plan " + kLowPlan + " --out " + o.string() +
+                               " --jobs 2 --no-figures --progress 0");
     EXPECT_EQ(r.exit_code, 0) << r.out;
     return o;
   }();
@@ -86,7 +102,10 @@ TEST(ShippedPlan, OutputsAndIntermediateFiles) {
   for (const auto& r : rows) {
     const bool motion = r.condition != "no-motion";
     EXPECT_EQ(std::isnan(r.values[3]), !motion) << "K_m of " << r.subject << "/" << r.condition;
-    EXPECT_GT(r.values[7], 85.0) << "VAF of the 5-run average, " << r.subject << "/" << r.condition;
+    // The seed's Fig. 7(f): a total VAF of about 80 % for the model fitted to
+    // each subject's averaged runs (issue 12: 75-85 % per unit).
+    EXPECT_GT(r.values[7], 75.0) << "VAF of the 5-run average, " << r.subject << "/" << r.condition;
+    EXPECT_LT(r.values[7], 85.0) << "VAF of the 5-run average, " << r.subject << "/" << r.condition;
     const fs::path u = out / "units" / r.subject / r.condition;
     for (const char* f : {"pilot.yaml", "rep1.csv", "rep5.csv", "average.csv", "ident.json", "frf.csv",
                           "model_bode.csv", "unit.json"})
@@ -99,23 +118,28 @@ TEST(ShippedPlan, OutputsAndIntermediateFiles) {
   EXPECT_NE(report.find("Pairwise comparisons"), std::string::npos);
 }
 
-TEST(ShippedPlan, SingleRunVafNear80Percent) {
+// At the seed's difficulty one run is noisy: the VAF a perfect model would
+// reach on one run (1 - var(n)/var(u)) is near 45-60 % (the issue: "nearer 45 %").
+TEST(ShippedPlan, SingleRunVafAtTheSeedsDifficulty) {
   double sum = 0;
   int n = 0;
   for (const auto& e : fs::recursive_directory_iterator(ShippedRun() / "units"))
     if (e.path().filename() == "unit.json") {
       const double v = YAML::LoadFile(e.path().string())["true_vaf_single_run"].as<double>();
-      EXPECT_GT(v, 70.0) << e.path();
-      EXPECT_LT(v, 92.0) << e.path();
+      EXPECT_GT(v, 40.0) << e.path();
+      EXPECT_LT(v, 65.0) << e.path();
       sum += v;
       ++n;
     }
   ASSERT_EQ(n, 24);
-  EXPECT_NEAR(sum / n, 80.0, 5.0);
+  EXPECT_NEAR(sum / n, 55.0, 7.0);
 }
 
 // The seed's Fig. 7 order: K_v rises and T_L falls with motion fidelity;
-// (1,0) and (1,0.5) indistinguishable; (0.5,0.5) between them and no motion.
+// (1,0) and (1,0.5) indistinguishable; (0.5,0.5) shifted from them towards
+// no motion. At this remnant level and 6 subjects the pairwise differences
+// are not all significant after Bonferroni (the seed reports the ANOVA), so
+// only the ANOVA and the order are required.
 TEST(ShippedPlan, TrendsReproduceFig7) {
   const YAML::Node s = Stats();
   for (const std::string p : {"K_v", "T_L"}) {
@@ -126,16 +150,18 @@ TEST(ShippedPlan, TrendsReproduceFig7) {
     EXPECT_LT(half, std::min(w05, full)) << p;
     EXPECT_LT(nm, std::min(w05, full)) << p;
     // Across conditions: significant.
-    EXPECT_LT(s["parameters"][p]["anova"]["p"].as<double>(), 0.01) << p;
-    // (1,0.5) vs (1,0): not different after Bonferroni.
+    EXPECT_LT(s["parameters"][p]["anova"]["p"].as<double>(), 0.05) << p;
+    // (1,0.5) vs (1,0): not different after Bonferroni, and close.
     EXPECT_GT(Pair(s, p, "k1-w0.5", "one-to-one")["p_bonferroni"].as<double>(), 0.05) << p;
     EXPECT_LT(std::fabs(w05 - full) / std::fabs(full), 0.05) << p;
-    // Full motion differs from no motion.
-    EXPECT_LT(Pair(s, p, "no-motion", "one-to-one")["p_bonferroni"].as<double>(), 0.05) << p;
+    // (0.5,0.5) shifted towards no motion: between 20 % and 80 % of the way
+    // from the unity-gain conditions' mean to no motion (truth: 54 % for
+    // both K_v and T_L, from the plan's means).
+    const double unity = 0.5 * (w05 + full);
+    const double frac = (unity - half) / (unity - nm);
+    EXPECT_GT(frac, 0.2) << p;
+    EXPECT_LT(frac, 0.8) << p;
   }
-  // K_v of (0.5,0.5) also differs from both unity-gain conditions.
-  EXPECT_LT(Pair(s, "K_v", "k0.5-w0.5", "one-to-one")["p_bonferroni"].as<double>(), 0.05);
-  EXPECT_LT(Pair(s, "K_v", "k0.5-w0.5", "k1-w0.5")["p_bonferroni"].as<double>(), 0.05);
   // K_m exists only with motion: its ANOVA covers the three motion conditions.
   const auto km = s["parameters"]["K_m"];
   EXPECT_EQ(km["by_condition"]["no-motion"]["n"].as<int>(), 0);
@@ -145,6 +171,64 @@ TEST(ShippedPlan, TrendsReproduceFig7) {
   EXPECT_EQ(km["anova"]["df2"].as<double>(), 10.0);
   // tau_v does not change with motion (the seed's observation, built into the plan).
   EXPECT_GT(s["parameters"]["tau_v"]["anova"]["p"].as<double>(), 0.05);
+  // The partial motion VAF follows Fig. 7(f): lower for (0.5,0.5) than with K_phi = 1.
+  EXPECT_LT(Mean(s, "vaf_motion_partial", "k0.5-w0.5"), Mean(s, "vaf_motion_partial", "k1-w0.5"));
+  EXPECT_LT(Mean(s, "vaf_motion_partial", "k0.5-w0.5"), Mean(s, "vaf_motion_partial", "one-to-one"));
+}
+
+// The identifier's reported standard errors are honest at this remnant
+// level: at least 90 % of all 108 estimates of K_v, T_L, tau_v, K_m, tau_m lie
+// within 3 reported standard errors of the plan's truth (measured: all 108;
+// z = error/SE has mean 0.05-0.26 and SD 0.85-1.06 per parameter,
+// docs/experiment.md).
+TEST(ShippedPlan, EstimatesWithinThreeStandardErrors) {
+  constexpr double kSigmas = 3.0;
+  constexpr double kMinFraction = 0.90;
+  int total = 0, within = 0;
+  for (const auto& e : fs::directory_iterator(ShippedRun() / "units"))
+    for (const auto& c : fs::directory_iterator(e.path())) {
+      const YAML::Node id = YAML::LoadFile((c.path() / "ident.json").string());
+      const YAML::Node truth = YAML::LoadFile((c.path() / "pilot.yaml").string());
+      for (const char* p : {"K_v", "T_L", "tau_v", "K_m", "tau_m"}) {
+        if (id["std_errors"][p].IsNull()) continue;  // K_m, tau_m of the visual model
+        const double se = id["std_errors"][p].as<double>();
+        const double err = id["parameters"][p].as<double>() - truth[p].as<double>();
+        ++total;
+        if (std::fabs(err) < kSigmas * se) ++within;
+        else
+          std::printf("outside 3 SE: %s %s error %g = %.2f SE\n", c.path().string().c_str(), p, err, err / se);
+      }
+    }
+  ASSERT_EQ(total, 24 * 3 + 18 * 2);
+  std::printf("%d of %d estimates within 3 SE\n", within, total);
+  EXPECT_GE(within, kMinFraction * total) << within << " of " << total;
+}
+
+// The low-remnant plan (single-run VAF ~80 %, averaged 95-96 %): the same
+// pilots, so the trends are stronger there, and the pairwise differences
+// that the seed's difficulty blurs are significant.
+TEST(LowRemnantPlan, SamePilotsAndSignificantPairwiseTrends) {
+  const auto cfg = io::LoadExperimentConfig(io::DefaultExperimentFile());
+  const Plan seed = LoadPlan(kPlan, cfg), low = LoadPlan(kLowPlan, cfg);
+  ASSERT_EQ(seed.units.size(), low.units.size());
+  for (size_t i = 0; i < seed.units.size(); ++i) {
+    const auto &a = *seed.units[i].pilot, &b = *low.units[i].pilot;
+    EXPECT_EQ(a.K_v, b.K_v);
+    EXPECT_EQ(a.T_L, b.T_L);
+    EXPECT_EQ(a.K_m, b.K_m);
+    EXPECT_EQ(a.tau_v, b.tau_v);
+    EXPECT_GT(a.remnant.K_n, 2.0 * b.remnant.K_n);  // the seed's difficulty
+  }
+  const YAML::Node s = YAML::LoadFile((LowRemnantRun() / "stats.json").string());
+  for (const std::string p : {"K_v", "T_L"}) {
+    EXPECT_LT(s["parameters"][p]["anova"]["p"].as<double>(), 0.01) << p;
+    EXPECT_GT(Pair(s, p, "k1-w0.5", "one-to-one")["p_bonferroni"].as<double>(), 0.05) << p;
+    EXPECT_LT(Pair(s, p, "no-motion", "one-to-one")["p_bonferroni"].as<double>(), 0.05) << p;
+  }
+  EXPECT_LT(Pair(s, "K_v", "k0.5-w0.5", "one-to-one")["p_bonferroni"].as<double>(), 0.05);
+  EXPECT_LT(Pair(s, "K_v", "k0.5-w0.5", "k1-w0.5")["p_bonferroni"].as<double>(), 0.05);
+  for (const auto& r : ReadSummaryCsv((LowRemnantRun() / "summary.csv").string()))
+    EXPECT_GT(r.values[7], 90.0) << r.subject << "/" << r.condition;
 }
 
 TEST(ShippedPlan, RecordedRunsGiveTheSameSummary) {
