@@ -28,9 +28,9 @@ bool IsDerived(Input in) { return static_cast<int>(in) >= kFirstDerived; }
 bool IsAccel(Input in) { return in == Input::kAx || in == Input::kAy || in == Input::kAz; }
 constexpr const char* kOutputs[] = {"x", "y", "z", "roll", "pitch", "yaw"};
 
-// R = Rz(yaw) Ry(pitch) Rx(roll), body to inertial (as platform::EulerToRotation).
-Eigen::Matrix3d Rotation(double roll, double pitch, double yaw) noexcept {
-  const double cr = std::cos(roll), sr = std::sin(roll), cp = std::cos(pitch), sp = std::sin(pitch);
+// R = Rz(yaw) Ry(pitch) Rx(roll), body to inertial (as platform::EulerToRotation),
+// from the sines and cosines of the angles.
+Eigen::Matrix3d Rotation(double sr, double cr, double sp, double cp, double yaw) noexcept {
   const double cy = std::cos(yaw), sy = std::sin(yaw);
   Eigen::Matrix3d R;
   R << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
@@ -297,7 +297,8 @@ std::vector<size_t> WashoutChain::StagesPerChannel() const {
 void WashoutChain::Reset() noexcept {
   for (auto& c : channels_)
     for (auto& b : c.blocks) ResetBlock(b);
-  attitude_.setZero();
+  sphi_ = sth_ = 0.0;
+  cphi_ = cth_ = 1.0;
   nonlinear_active_ = false;
 }
 
@@ -334,12 +335,10 @@ void WashoutChain::Derive(const AircraftMotion& m) noexcept {
   }
   for (int i = 0; i < 6; ++i) v_[static_cast<size_t>(kFirstDerived + i)] = sh[i];
   // Euler-rate transform with last tick's attitude.
-  const double sphi = std::sin(attitude_[0]), cphi = std::cos(attitude_[0]);
-  const double cth = std::cos(attitude_[1]), tth = std::tan(attitude_[1]);
-  const double qr = sh[4] * sphi + sh[5] * cphi;
-  at(Input::kPhiDot) = sh[3] + qr * tth;
-  at(Input::kThetaDot) = sh[4] * cphi - sh[5] * sphi;
-  at(Input::kPsiDot) = qr / cth;
+  const double qr = sh[4] * sphi_ + sh[5] * cphi_;
+  at(Input::kPhiDot) = sh[3] + qr * sth_ / cth_;
+  at(Input::kThetaDot) = sh[4] * cphi_ - sh[5] * sphi_;
+  at(Input::kPsiDot) = qr / cth_;
 }
 
 void WashoutChain::RunChannels(bool rotational, Pose* pose, bool* fed) noexcept {
@@ -370,7 +369,11 @@ Pose WashoutChain::Step(const AircraftMotion& in) noexcept {
   // attitude. Channels of one DOF keep their file order.
   RunChannels(true, &pose, fed);
   if (needs_accel_) {
-    const Eigen::Matrix3d R = Rotation(pose[kRoll], pose[kPitch], pose[kYaw]);
+    sphi_ = std::sin(pose[kRoll]);
+    cphi_ = std::cos(pose[kRoll]);
+    sth_ = std::sin(pose[kPitch]);
+    cth_ = std::cos(pose[kPitch]);
+    const Eigen::Matrix3d R = Rotation(sphi_, cphi_, sth_, cth_, pose[kYaw]);
     const Eigen::Vector3d fs(v_[static_cast<size_t>(Input::kFxS)], v_[static_cast<size_t>(Input::kFyS)],
                              v_[static_cast<size_t>(Input::kFzS)] - kGravity);
     Eigen::Vector3d a = R * fs;
@@ -380,7 +383,12 @@ Pose WashoutChain::Step(const AircraftMotion& in) noexcept {
     v_[static_cast<size_t>(Input::kAz)] = a[2];
   }
   RunChannels(false, &pose, fed);
-  attitude_ = pose.tail<3>();
+  if (needs_derived_ && !needs_accel_) {  // else cached above
+    sphi_ = std::sin(pose[kRoll]);
+    cphi_ = std::cos(pose[kRoll]);
+    sth_ = std::sin(pose[kPitch]);
+    cth_ = std::cos(pose[kPitch]);
+  }
   return pose;
 }
 

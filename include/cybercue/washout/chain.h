@@ -174,7 +174,9 @@ class WashoutChain {
   bool needs_accel_ = false;    // some channel reads ax/ay/az
   bool transfer_ = false;     // aircraft_point != 0
   std::array<double, kInputCount> v_{};  // this tick's inputs
-  Eigen::Vector3d attitude_ = Eigen::Vector3d::Zero();  // beta_S of the last tick, rad
+  // sin and cos of the chain's roll and pitch of the last tick (Euler-rate
+  // transform; computed once per tick with the specific-force rotation).
+  double sphi_ = 0.0, cphi_ = 1.0, sth_ = 0.0, cth_ = 1.0;
   bool nonlinear_active_ = false;
 };
 
