@@ -258,8 +258,12 @@ void WriteReport(const std::string& path, const ExperimentOptions& options, cons
         "model of the seed's Fig. 4 identified from the average (visual model for no motion, "
         "multimodal otherwise). Means with t-based 95% confidence intervals over subjects; "
         "one-way repeated-measures ANOVA across conditions (sphericity assumed); pairwise paired "
-        "t-tests, Bonferroni-corrected. K_m, tau_m and the motion VAF do not exist without motion: "
-        "their statistics cover the motion conditions only. Details: docs/experiment.md.\n\n";
+        "t-tests, Bonferroni-corrected. K_m, tau_m and the motion VAFs do not exist without motion: "
+        "their statistics cover the motion conditions only. VAFs over the measurement window: "
+        "vaf_total = 1 - var(u - û)/var(u); vaf_visual, vaf_motion = the channel alone, "
+        "1 - var(u - û_channel)/var(u) (the motion one is near 0: the channels partly cancel); "
+        "vaf_visual_partial, vaf_motion_partial = what the channel adds to the other, "
+        "1 - var(u - û)/var(u - û_other) (docs/identification.md, VAF). Details: docs/experiment.md.\n\n";
 
   const std::vector<std::string> fig_order = {"fig6_schroeder.png", "fig7_parameters.png"};
   auto has_fig = [&](const std::string& f) {

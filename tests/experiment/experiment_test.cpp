@@ -233,8 +233,10 @@ TEST(LowRemnantPlan, SamePilotsAndSignificantPairwiseTrends) {
 
 TEST(ShippedPlan, RecordedRunsGiveTheSameSummary) {
   const fs::path sim = ShippedRun();
-  const fs::path base = SharedOut() / "recorded";
-  fs::remove_all(base);
+  // A private folder: two ctest invocations on one build tree (other
+  // engineers' and yours) must not remove each other's runs.
+  TempDir tmp;
+  const fs::path base = tmp.path();
   const fs::path data = base / "runs";
   // Write every run with `cybercue simulate`, from the pilot file and remnant
   // seeds the simulated path recorded.
