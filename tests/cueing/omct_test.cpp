@@ -235,6 +235,23 @@ TEST(OmctCliTest, RollAtOneRadPerSecondEqualsCybercueCriterion) {
   }
 }
 
+TEST(OmctCliTest, ConditionFilesEqualConditionNames) {
+  // config/washout/eq1-<condition>.yaml and the condition name give the same CSV.
+  TempDir d;
+  WriteFile(d / "roll.yaml",
+            "frequencies: [0.5, 1.0, 4.0]\ntests:\n  - {name: roll, input: p, output: p_sim, cross: [f_y_sim], amplitude: 0.0872665}\n");
+  for (const char* name : {"no-motion", "k0.5-w0.5", "k1-w0.5", "one-to-one"}) {
+    const std::string a = d / (std::string(name) + "-file"), b = d / (std::string(name) + "-name");
+    const auto ra = RunCybercue("omct --washout " + Cfg("washout/eq1-" + std::string(name) + ".yaml") + " --tests " +
+                                (d / "roll.yaml") + " --no-plots --out " + a);
+    const auto rb = RunCybercue(std::string("omct --washout ") + name + " --tests " + (d / "roll.yaml") +
+                                " --no-plots --out " + b);
+    ASSERT_EQ(ra.exit_code, 0) << ra.out;
+    ASSERT_EQ(rb.exit_code, 0) << rb.out;
+    EXPECT_EQ(ReadFile(a + "/omct.csv"), ReadFile(b + "/omct.csv")) << name;
+  }
+}
+
 struct BadFile {
   const char* name;
   const char* text;

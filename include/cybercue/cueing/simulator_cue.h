@@ -36,7 +36,8 @@ struct SimCue {
   double operator[](int i) const { return i == 0 ? fx : i == 1 ? fy : i == 2 ? fz : i == 3 ? p : i == 4 ? q : r; }
 };
 
-// The cue at the middle of three consecutive poses.
+// The cue at the middle of three consecutive poses. Runs in the tick: no
+// allocation, no locks.
 SimCue CueFromPoses(const washout::Pose& prev, const washout::Pose& now, const washout::Pose& next,
                     const Eigen::Vector3d& point, double dt) noexcept;
 
