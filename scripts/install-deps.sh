@@ -16,7 +16,7 @@ PKGS=(
   libfastrtps-dev fastddsgen
   libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev
   python3 python3-matplotlib python3-numpy python3-pip python3-venv
-  libsdl2-dev
+  libsdl2-dev openssl
   iproute2 util-linux
 )
 # Pinned PyPI packages for the venv (both ship manylinux wheels for CPython 3.11).

@@ -35,6 +35,7 @@
 #include "cybercue/io/csv.h"
 #include "cybercue/rt/rt_loop.h"
 #include "cybercue/rt/timing_stats.h"
+#include "cybercue/transport/dds_stick.h"
 #include "cybercue/transport/lcm_bus.h"
 #include "cybercue/transport/messages.h"
 #if defined(HAVE_CYBERCUE_HOST) && __has_include("cybercue/host/host_loop.h")
@@ -57,6 +58,11 @@ struct CockpitOptions {
   std::string lcm_url = kDefaultLcmUrl;
   std::string stick_profile;
   bool no_stick = false;
+  bool dds = false;
+  std::string dds_security;
+  std::string dds_identity = "cockpit";
+  int dds_domain = 0;
+  bool dds_loopback = false;
   bool fullscreen = false;
   int display = -1;
   int width = 1280, height = 1024;
@@ -158,9 +164,25 @@ int RunCockpit(const CockpitOptions& o) {
 #ifdef CYBERCUE_COCKPIT_STICK
   std::atomic<int64_t> stick_publish_errors{0};
   std::unique_ptr<stick::StickReader> reader;
+  // --dds: the stick goes out on rt/cybercue/stick over Fast DDS with DDS
+  // Security under the cockpit's identity (docs/dds-security.md), not on LCM.
+  std::unique_ptr<transport::DdsStickWriter> dds_stick;
+  if (o.dds) {
+    if (o.no_stick) throw InputError("--dds: publishes the stick; not with --no-stick");
+    if (o.dds_security.empty())
+      throw InputError("--dds: needs --dds-security DIR (made by scripts/make-dds-security.sh, docs/dds-security.md)");
+    transport::DdsStickOptions so;
+    so.domain = o.dds_domain;
+    so.loopback_only = o.dds_loopback;
+    so.security = transport::DdsSecurity::FromDir(o.dds_security, o.dds_identity);
+    dds_stick = std::make_unique<transport::DdsStickWriter>(so);
+  } else if (!o.dds_security.empty()) {
+    throw InputError("--dds-security: only with --dds");
+  }
   if (!o.no_stick) {
     reader = std::make_unique<stick::StickReader>(profile, [&](const transport::StickMsg& m) {
-      if (bus.Publish(m) != 0) stick_publish_errors.fetch_add(1, std::memory_order_relaxed);
+      const bool ok = dds_stick ? dds_stick->Publish(m) : bus.Publish(m) == 0;
+      if (!ok) stick_publish_errors.fetch_add(1, std::memory_order_relaxed);
     });
     for (const auto& w : reader->Start()) Say("warning: %s", w.c_str());  // InputError: no such joystick
     Say("%s", reader->status().Text().c_str());
@@ -398,6 +420,11 @@ Registrar reg{
       sub.add_option("--lcm-url", o->lcm_url, std::string("LCM provider URL (default ") + kDefaultLcmUrl + ", the host's)");
       sub.add_option("--stick-profile", o->stick_profile, "Stick profile YAML (device, axis, gain, calibration)");
       sub.add_flag("--no-stick", o->no_stick, "The display alone (an operator's screen, a second monitor)");
+      sub.add_flag("--dds", o->dds, "Publish the stick on rt/cybercue/stick over Fast DDS with DDS Security instead of LCM (host --stick dds)");
+      sub.add_option("--dds-security", o->dds_security, "With --dds: folder made by scripts/make-dds-security.sh");
+      sub.add_option("--dds-identity", o->dds_identity, "With --dds: identity name in --dds-security (default cockpit)");
+      sub.add_option("--dds-domain", o->dds_domain, "With --dds: DDS domain id (default 0)");
+      sub.add_flag("--dds-loopback", o->dds_loopback, "With --dds: UDPv4 on 127.0.0.1 only");
       sub.add_flag("--fullscreen", o->fullscreen, "Full screen (desktop resolution) on the chosen display");
       sub.add_option("--display", o->display, "SDL display index for the window (default: SDL's choice)");
       sub.add_option("--width", o->width, "Window width, pixels, when not full screen (default 1280)");

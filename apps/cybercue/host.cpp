@@ -123,16 +123,26 @@ int RunHost(const HostOptions& o) {
     so.loopback_only = o.dds_loopback;
     so.security = transport::DdsSecurity::FromDir(o.dds_security, o.dds_identity);
     dds_stick = std::make_unique<transport::DdsStickReader>(so);
-    if (o.dds)
-      std::fprintf(stderr, "cybercue host: warning: --dds publishes state and setpoints without DDS Security\n");
-  } else if (!o.dds_security.empty()) {
-    throw InputError("--dds-security: only with --stick dds");
+  } else if (!o.dds_security.empty() && !o.dds) {
+    throw InputError("--dds-security: only with --stick dds or --dds");
   }
   transport::LcmBus bus(o.lcm_url);
   std::unique_ptr<transport::LcmLogWriter> log;
   if (!o.log.empty()) log = std::make_unique<transport::LcmLogWriter>(o.log);
   std::unique_ptr<transport::DdsPublisher> dds;
-  if (o.dds) dds = std::make_unique<transport::DdsPublisher>(transport::DdsOptions{o.dds_domain, o.dds_loopback});
+  if (o.dds) {
+    // With --dds-security the state and setpoints go out under the host's
+    // identity too (only the host may write them: the lab's permissions).
+    transport::DdsOptions dopt{o.dds_domain, o.dds_loopback, {}};
+    if (!o.dds_security.empty()) {
+      const auto sec = transport::DdsSecurity::FromDir(o.dds_security, o.dds_identity);
+      transport::CheckSecurityFiles(sec);
+      dopt.properties = transport::SecurityProperties(sec);
+    } else {
+      std::fprintf(stderr, "cybercue host: note: --dds without --dds-security: state and setpoints unauthenticated\n");
+    }
+    dds = std::make_unique<transport::DdsPublisher>(dopt);
+  }
   if (o.dds_wait_readers < 0) throw InputError("--dds-wait-readers: must be >= 0");
   if (o.dds_wait_readers > 0 && !dds) throw InputError("--dds-wait-readers: only with --dds");
   if (dds && o.dds_wait_readers > 0) {

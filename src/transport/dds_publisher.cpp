@@ -30,6 +30,7 @@ dds::DomainParticipant* MakeParticipant(const DdsOptions& o, const char* name) {
     throw InputError("--dds-domain " + std::to_string(o.domain) + ": must be in 0..232");
   dds::DomainParticipantQos pqos = dds::PARTICIPANT_QOS_DEFAULT;
   pqos.name(name);
+  for (const auto& [k, v] : o.properties) pqos.properties().properties().emplace_back(k, v);
   if (o.loopback_only) {
     pqos.transport().use_builtin_transports = false;
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
@@ -151,6 +152,7 @@ struct DdsPublisher::Impl {
     wq.history().kind = dds::KEEP_LAST_HISTORY_QOS;
     wq.history().depth = 10;
     wq.durability().kind = dds::VOLATILE_DURABILITY_QOS;
+    if (!o.properties.empty()) wq.data_sharing().off();  // secured: every sample through the crypto plugin
     state_w = pub->create_datawriter(ep.state_topic, wq, &state_l);
     setpoints_w = pub->create_datawriter(ep.setpoints_topic, wq, &setpoints_l);
     if (!state_w || !setpoints_w) ep.Fail("cannot create the data writers");

@@ -7,6 +7,7 @@
 // unsecured control reader shows the attacker really is publishing.
 // Everything runs in a private loopback-only network namespace, with the
 // security files made by scripts/make-dds-security.sh at the start of each test.
+#include "cybercue/transport/dds_publisher.h"
 #include "cybercue/transport/dds_stick.h"
 
 #include <gtest/gtest.h>
@@ -633,6 +634,42 @@ TEST(DdsSecurity, HostRefusesOtherLabsCockpitAndRogueEndToEnd) {
   const std::string err = Slurp(d / "host.err");
   EXPECT_NE(err.find("stick: received 0,"), std::string::npos) << err;
   EXPECT_NE(err.find("stick_lost"), std::string::npos) << err;
+}
+
+}  // namespace
+}  // namespace cybercue::testing
+
+namespace cybercue::testing {
+namespace {
+
+// The host's own DDS output under DDS Security (host --dds --dds-security):
+// a participant with the cockpit's identity (allowed to read state and
+// setpoints) receives them; an unauthenticated one receives nothing.
+TEST(DdsSecurity, HostStateAndSetpointsOnlyToAuthenticatedReaders) {
+  ASSERT_TRUE(InPrivateNetns());
+  ScratchDir d("dds_sec_host_out");
+  const std::string sec = d / "sec";
+  ASSERT_TRUE(MakeSecurity(d, sec));
+  constexpr int kDomain = 57;
+  std::atomic<int> secure_state{0}, secure_sp{0}, open_state{0}, open_sp{0};
+  transport::DdsOptions so{kDomain, true, {}};
+  so.properties = transport::SecurityProperties(DdsSecurity::FromDir(sec, "cockpit"));
+  transport::DdsSubscriber secure(
+      so, [&](const transport::StateMsg&) { ++secure_state; }, [&](const transport::SetpointsMsg&) { ++secure_sp; });
+  transport::DdsSubscriber open(
+      transport::DdsOptions{kDomain, true, {}}, [&](const transport::StateMsg&) { ++open_state; },
+      [&](const transport::SetpointsMsg&) { ++open_sp; });
+  const std::string cmd = std::string(CYBERCUE_BIN) +
+                          " host --condition k1-w0.5 --stick pilot --no-platform --duration 4 --lcm-url memq:// "
+                          "--dds --dds-loopback --dds-domain " + std::to_string(kDomain) + " --dds-security " + sec +
+                          " > " + d / "host.out" + " 2> " + d / "host.err";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << Slurp(d / "host.err");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // 400 run ticks; the handshake takes ~1 s of them.
+  EXPECT_GT(secure_state.load(), 100) << Slurp(d / "host.err");
+  EXPECT_GT(secure_sp.load(), 100);
+  EXPECT_EQ(open_state.load(), 0);
+  EXPECT_EQ(open_sp.load(), 0);
 }
 
 }  // namespace

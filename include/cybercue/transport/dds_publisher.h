@@ -8,6 +8,8 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "cybercue/transport/messages.h"
 
@@ -18,6 +20,11 @@ struct DdsOptions {
   // Restrict the participant to UDPv4 on 127.0.0.1 (no shared memory, no
   // other interface). Tests always set it.
   bool loopback_only = false;
+  // Participant properties, e.g. SecurityProperties() of dds_stick.h for DDS
+  // Security (the host's state/setpoints then go out authenticated, access
+  // controlled and encrypted, and data sharing is switched off so same-host
+  // samples cannot bypass the crypto plugin).
+  std::vector<std::pair<std::string, std::string>> properties;
 };
 
 class DdsPublisher {
