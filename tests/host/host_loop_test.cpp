@@ -524,43 +524,36 @@ struct TwoSticks {
   }
 };
 
-TEST(HostLoop, RogueStickPersistingFaults) {
+// A run of run_ticks (no platform) with the cockpit's stream throughout and a
+// rogue stream over [from_ms, to_ms) after the start.
+HostResult RunWithRogue(int64_t run_ticks, int64_t from_ms, int64_t to_ms) {
   RunSetup s = LoadRun();
   transport::LcmBus bus("memq://");
   HostParams p;
-  p.run_ticks = 400;
+  p.run_ticks = run_ticks;
   p.platform_on = false;
   HostIo io;
   io.bus = &bus;
   io.live_stick = true;
   TwoSticks sticks{bus};
-  sticks.rogue_ms_from = 1000;
-  sticks.rogue_ms_to = 1000000;
+  sticks.rogue_ms_from = from_ms;
+  sticks.rogue_ms_to = to_ms;
   std::thread t([&] { sticks.Run(); });
-  const HostResult r = RunHost(s, p, io);
+  HostResult r = RunHost(s, p, io);
   sticks.done = true;
   t.join();
+  return r;
+}
+
+TEST(HostLoop, RogueStickPersistingFaults) {
+  const HostResult r = RunWithRogue(400, 1000, 1000000);
   EXPECT_EQ(r.fault, FaultCode::kSecondStick);
   EXPECT_GT(r.stick.foreign, 50);
   for (const auto& row : r.rows) EXPECT_NE(row.u, -5.0 * kDeg);
 }
 
 TEST(HostLoop, ShortRogueBurstIsRejectedNotFatal) {
-  RunSetup s = LoadRun();
-  transport::LcmBus bus("memq://");
-  HostParams p;
-  p.run_ticks = 300;
-  p.platform_on = false;
-  HostIo io;
-  io.bus = &bus;
-  io.live_stick = true;
-  TwoSticks sticks{bus};
-  sticks.rogue_ms_from = 1000;
-  sticks.rogue_ms_to = 1200;  // 0.2 s < second_stick_s
-  std::thread t([&] { sticks.Run(); });
-  const HostResult r = RunHost(s, p, io);
-  sticks.done = true;
-  t.join();
+  const HostResult r = RunWithRogue(300, 1000, 1200);  // 0.2 s < second_stick_s
   EXPECT_EQ(r.fault, FaultCode::kNone);
   EXPECT_TRUE(r.completed);
   EXPECT_GT(r.stick.foreign, 10);
