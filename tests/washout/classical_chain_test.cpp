@@ -124,6 +124,28 @@ TEST(FrameStageTest, RotationalChannelCannotReadTheRotatedForce) {
   }
 }
 
+TEST(FrameStageTest, BadShapingKeysAreOneLineErrorsNamingTheKey) {
+  struct Bad {
+    const char* text;
+    const char* key;
+  };
+  const std::string ch = "channels:\n  - {name: r, input: p_s, output: roll, blocks: [{type: gain, k: 1}]}\n";
+  for (const Bad& b : {Bad{"scale: {fw: 0.5}\n", "fw"}, Bad{"limit: {p: 0.0}\n", "limit.p"},
+                       Bad{"limit: {q: -1.0}\n", "limit.q"}, Bad{"scale: {r: .nan}\n", "scale.r"},
+                       Bad{"pilot_reference_point: {cabin: [0, 0]}\n", "cabin"},
+                       Bad{"pilot_reference_point: {seat: [0, 0, 0]}\n", "seat"}}) {
+    try {
+      (void)FromYaml(b.text + ch);
+      ADD_FAILURE() << "no error for " << b.text;
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("test.yaml"), std::string::npos) << what;
+      EXPECT_NE(what.find(b.key), std::string::npos) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+  }
+}
+
 using cueing::Complex;
 
 // Drives `chain` with `motion(t)` for settle + window seconds and returns the
