@@ -154,7 +154,8 @@ TEST(OmctLimitTest, ALargeInputIsMarkedLimited) {
   EXPECT_TRUE(run.limited);
   EXPECT_GT(run.platform_limited_ticks, 0);
   // ... and it is why the point is not the linear response (so the mark matters).
-  const auto lin = LinearCueResponse(washout::Eq1ChainSpec(c), &Simona().motion_model, Channel::kP, 0.1);
+  const auto simona = Simona();
+  const auto lin = LinearCueResponse(washout::Eq1ChainSpec(c), &simona.motion_model, Channel::kP, 0.1);
   EXPECT_GT(std::abs(Db(run.response[3], lin[3])), 1.0);
   // The classical chain's tilt rate limit (3 deg/s) on a large surge input.
   const auto chain = washout::LoadChainSpec(Cfg("washout/classical.yaml"));
