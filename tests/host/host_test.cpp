@@ -307,6 +307,35 @@ TEST(Host, DivergingRunFaultsWithItsExitCode) {
   EXPECT_NE(j.find("\"fault_code\": " + std::to_string(log.setpoints.back().fault)), std::string::npos) << j;
 }
 
+// A stick that never comes (nobody publishes): after the stale timeout, the
+// fade and --stick-loss-s, the stick_lost fault: exit 3, CSV and log up to it;
+// with --stick-loss hold_zero the run flies on with u = 0 and exits 0.
+TEST(Host, LostStickFaultsOrHoldsZero) {
+  ScratchDir d("host_stick_lost");
+  for (const std::string mode : {"park", "hold_zero"}) {
+    const int rc = RunLocal("$BIN host --condition k1-w0.5 --stick lcm --lcm-url memq:// --no-platform "
+                            "--duration 2 --stick-fade-s 0.1 --stick-loss-s 0.3 --stick-loss " + mode +
+                                " --csv " + d / (mode + ".csv") + " --log " + d / (mode + ".lcm") +
+                                " --timing-out " + d / (mode + ".json") + " > /dev/null 2> " + d / (mode + ".err"),
+                            d / "run.sh");
+    const auto log = DecodeLog(d / (mode + ".lcm"));
+    const auto rows = Lines(Slurp(d / (mode + ".csv")));
+    ASSERT_FALSE(log.setpoints.empty()) << mode;
+    EXPECT_EQ(rows.size(), log.state.size() + 1) << mode;
+    if (mode == "park") {
+      EXPECT_EQ(rc, 3) << Slurp(d / (mode + ".err"));
+      EXPECT_NE(Slurp(d / (mode + ".err")).find("stick_lost"), std::string::npos);
+      EXPECT_EQ(log.setpoints.back().fault, 6);
+      EXPECT_TRUE(log.setpoints.back().status & st::kFaulted);
+      EXPECT_LT(log.state.size(), 100u);  // ~0.5 s of 2 s
+    } else {
+      EXPECT_EQ(rc, 0) << Slurp(d / (mode + ".err"));
+      EXPECT_EQ(log.state.size(), 200u);
+      EXPECT_EQ(log.setpoints.back().fault, 0);
+    }
+  }
+}
+
 // Bad input: one line naming the flag or file, exit 1, no output files.
 TEST(Host, BadInputFailsCleanly) {
   ScratchDir d("host_bad");
