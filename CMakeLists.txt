@@ -31,6 +31,7 @@ set(CYBERCUE_SOURCE_CONFIG_DIR "${CMAKE_SOURCE_DIR}/config")
 add_subdirectory(msg)
 add_subdirectory(src)
 add_subdirectory(apps/cybercue)
+add_subdirectory(python)  # the Python module; skipped with a message when pybind11 is absent
 
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)

@@ -1,0 +1,81 @@
+# The Python module `cybercue` (issue 14): simulate, replay, ik, fk, criterion
+# and identify as functions returning numpy arrays and dicts, built from the
+# same library code as the CLI. Built when pybind11 is found (Debian:
+# pybind11-dev, python3-dev); the .so lands in ${CMAKE_BINARY_DIR}/python, so
+#   PYTHONPATH=build/python python3 -c "import cybercue"
+# works from the build tree (docs/python.md).
+option(CYBERCUE_BUILD_PYTHON "Build the Python module cybercue (needs pybind11)" ON)
+if(NOT CYBERCUE_BUILD_PYTHON)
+  return()
+endif()
+
+# The system interpreter by default: the Debian packages the module and its
+# tests use (python3-dev, python3-numpy, python3-pytest) belong to it, and a
+# pyenv or venv python3 earlier on PATH may lack them.
+if(NOT DEFINED PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter for the cybercue module")
+endif()
+find_package(pybind11 CONFIG QUIET)
+if(NOT pybind11_FOUND)
+  message(STATUS "pybind11 not found: the Python module cybercue is not built (apt-get install pybind11-dev python3-dev)")
+  return()
+endif()
+
+# The project's libraries are static and compiled as PIE (not PIC), which a
+# shared Python extension cannot link. Until the project builds them with
+# POSITION_INDEPENDENT_CODE, compile PIC copies of the ones the module needs
+# from the same source lists, flags and dependencies.
+function(cybercue_pic_copy lib)
+  set(copy ${lib}_pic)
+  get_target_property(pic ${lib} POSITION_INDEPENDENT_CODE)
+  if(pic OR CMAKE_POSITION_INDEPENDENT_CODE)
+    add_library(${copy} ALIAS ${lib})
+    return()
+  endif()
+  get_target_property(srcs ${lib} SOURCES)
+  add_library(${copy} STATIC EXCLUDE_FROM_ALL ${srcs})
+  set_target_properties(${copy} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(${copy} PUBLIC $<TARGET_PROPERTY:${lib},INCLUDE_DIRECTORIES>)
+  target_compile_definitions(${copy} PUBLIC $<TARGET_PROPERTY:${lib},COMPILE_DEFINITIONS>)
+  target_compile_options(${copy} PRIVATE $<TARGET_PROPERTY:${lib},COMPILE_OPTIONS>)
+  target_compile_features(${copy} PUBLIC cxx_std_20)
+  target_link_libraries(${copy} PUBLIC ${ARGN})
+endfunction()
+
+cybercue_pic_copy(cybercue_core Eigen3::Eigen yaml-cpp SUNDIALS::cvode SUNDIALS::arkode
+                  SUNDIALS::nvecserial SUNDIALS::sunnonlinsolfixedpoint)
+cybercue_pic_copy(cybercue_ident cybercue_core_pic NLopt::nlopt)
+
+# host::ResolveRun / MakePilot (src/host/run_setup.cpp) without the real-time
+# host loop, which would pull in the transports.
+add_library(cybercue_run_setup_pic STATIC EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/src/host/run_setup.cpp)
+set_target_properties(cybercue_run_setup_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(cybercue_run_setup_pic PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(cybercue_run_setup_pic PUBLIC cybercue_core_pic)
+
+pybind11_add_module(cybercue_python NO_EXTRAS module.cpp)
+set_target_properties(cybercue_python PROPERTIES
+  OUTPUT_NAME cybercue
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+target_compile_options(cybercue_python PRIVATE -Wall -Wextra)
+target_link_libraries(cybercue_python PRIVATE cybercue_run_setup_pic cybercue_ident_pic cybercue_core_pic)
+
+if(BUILD_TESTING)
+  # The tests compare each function with the CLI command it mirrors.
+  execute_process(COMMAND ${PYTHON_EXECUTABLE} -c "import numpy, pytest"
+                  RESULT_VARIABLE py_test_deps OUTPUT_QUIET ERROR_QUIET)
+  if(NOT py_test_deps EQUAL 0)
+    message(WARNING "${PYTHON_EXECUTABLE} lacks numpy or pytest (apt-get install python3-numpy "
+                    "python3-pytest): the Python module's tests are not added")
+  else()
+    file(GLOB py_tests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/python/test_*.py)
+    foreach(t IN LISTS py_tests)
+      get_filename_component(name ${t} NAME_WE)
+      string(REGEX REPLACE "^test_" "" name ${name})
+      add_test(NAME python.${name}
+               COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t})
+      set_tests_properties(python.${name} PROPERTIES
+        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;CYBERCUE_BIN=$<TARGET_FILE:cybercue>;CYBERCUE_CONFIG_DIR=${PROJECT_SOURCE_DIR}/config;CYBERCUE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    endforeach()
+  endif()
+endif()

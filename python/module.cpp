@@ -1,0 +1,435 @@
+// The Python module `cybercue` (issue 14): the CLI's offline commands as
+// functions. Each calls the same library code as its command (apps/cybercue/
+// simulate.cpp, replay.cpp, ik.cpp, criterion.cpp, identify.cpp) and returns
+// numbers in the units the command writes: run columns as numpy float64 arrays
+// with angles and u in degrees, positions and legs in m (io::WriteRunCsv), so
+// an array equals the CSV column the CLI writes bit for bit. Bad input raises
+// ValueError with the CLI's one-line message (cybercue::InputError). The runs
+// and the identification release the GIL.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <array>
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cybercue/error.h"
+#include "cybercue/fidelity/schroeder.h"
+#include "cybercue/host/run_setup.h"
+#include "cybercue/ident/identifier.h"
+#include "cybercue/ident/runs.h"
+#include "cybercue/io/csv.h"
+#include "cybercue/io/experiment_config.h"
+#include "cybercue/io/run_csv.h"
+#include "cybercue/platform/platform_config.h"
+#include "cybercue/platform/stewart.h"
+#include "cybercue/task/run_loop.h"
+
+namespace py = pybind11;
+
+namespace cybercue::python {
+namespace {
+
+// The same constants as io/run_csv.cpp and apps/cybercue/ik.cpp, so the
+// conversions round identically.
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// The run file's columns, in the order io::WriteRunCsv writes them.
+constexpr std::array<const char*, 20> kRunColumns = {
+    "t", "ft", "fd", "phi", "e", "phi_w", "u", "x", "y", "z", "roll", "pitch", "yaw",
+    "l1", "l2", "l3", "l4", "l5", "l6", "limited"};
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// "" for None, else str(os.fspath(x)): paths may be str or pathlib.Path.
+std::string PathArg(const py::object& o) {
+  if (o.is_none()) return {};
+  return py::str(py::module_::import("os").attr("fspath")(o));
+}
+
+// The rows as the run file's columns (io::WriteRunCsv's units and order).
+py::dict RunToDict(const std::vector<task::RunRow>& rows) {
+  const auto n = static_cast<py::ssize_t>(rows.size());
+  py::dict out;
+  std::array<double*, kRunColumns.size() - 1> col{};
+  std::vector<Array> arrays;
+  for (size_t c = 0; c + 1 < kRunColumns.size(); ++c) {
+    arrays.emplace_back(n);
+    col[c] = arrays.back().mutable_data();
+  }
+  py::array_t<bool> limited(n);
+  bool* lim = limited.mutable_data();
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const auto& r = rows[i];
+    col[0][i] = r.t;
+    col[1][i] = r.ft * kRadToDeg;
+    col[2][i] = r.fd * kRadToDeg;
+    col[3][i] = r.phi * kRadToDeg;
+    col[4][i] = r.e * kRadToDeg;
+    col[5][i] = r.phi_w * kRadToDeg;
+    col[6][i] = r.u * kRadToDeg;
+    for (int j = 0; j < 6; ++j) col[7 + j][i] = j < 3 ? r.pose[j] : r.pose[j] * kRadToDeg;
+    for (int j = 0; j < 6; ++j) col[13 + j][i] = r.legs[j];
+    lim[i] = r.limited;
+  }
+  for (size_t c = 0; c + 1 < kRunColumns.size(); ++c) out[kRunColumns[c]] = arrays[c];
+  out["limited"] = limited;
+  return out;
+}
+
+py::dict Simulate(const std::string& condition, const py::object& pilot, uint64_t seed, bool remnant,
+                  const py::object& config, const py::object& platform, const py::object& washout) {
+  const std::string cfg = PathArg(config), pil = PathArg(pilot), plat = PathArg(platform),
+                    wash = PathArg(washout);
+  std::vector<task::RunRow> rows;
+  {
+    py::gil_scoped_release free;
+    const host::RunSetup r = host::ResolveRun(cfg, condition, plat, wash);
+    const auto p = host::MakePilot(r, pil, seed, remnant);
+    task::RollTrackingTask task(r.cfg.task, r.condition, r.motion);
+    rows = task::RunOffline(task, *p, r.cfg.task.ticks());
+  }
+  return RunToDict(rows);
+}
+
+// A 1-D stick u in degrees of roll-equivalent, one sample per tick; the CLI's
+// checks of a stick file (io::LoadStickCsv) applied to the array.
+std::vector<double> StickFromArray(const py::object& stick, long long ticks) {
+  const Array a = Array::ensure(stick);
+  if (!a) throw InputError("stick: expected a path to a t,u CSV or a 1-D array of u (deg)");
+  if (a.ndim() != 1)
+    throw InputError("stick: expected a 1-D array of u (deg), got " + std::to_string(a.ndim()) +
+                     " dimensions");
+  if (a.size() < ticks)
+    throw InputError("stick: too short: " + std::to_string(a.size()) + " samples, need " +
+                     std::to_string(ticks) + " (one per tick)");
+  std::vector<double> u(a.data(), a.data() + ticks);
+  for (size_t i = 0; i < u.size(); ++i) {
+    if (!std::isfinite(u[i]))
+      throw InputError("stick: sample " + std::to_string(i) + " is not finite");
+    u[i] *= kDegToRad;
+  }
+  return u;
+}
+
+py::dict Replay(const std::string& condition, const py::object& stick, const py::object& config,
+                const py::object& platform, const py::object& washout) {
+  const std::string cfg = PathArg(config), plat = PathArg(platform), wash = PathArg(washout);
+  const bool is_path = py::isinstance<py::str>(stick) || py::hasattr(stick, "__fspath__");
+  const std::string stick_file = is_path ? PathArg(stick) : std::string();
+  std::vector<task::RunRow> rows;
+  std::optional<host::RunSetup> r;
+  {
+    py::gil_scoped_release free;
+    r = host::ResolveRun(cfg, condition, plat, wash);
+  }
+  const long long n = r->cfg.task.ticks();
+  std::vector<double> u;
+  if (!is_path) u = StickFromArray(stick, n);
+  {
+    py::gil_scoped_release free;
+    if (is_path) u = io::LoadStickCsv(stick_file, r->cfg.task.dt, n);
+    task::RollTrackingTask task(r->cfg.task, r->condition, r->motion);
+    task::RecordedStick src(std::move(u));
+    rows = task::RunOffline(task, src, n);
+  }
+  return RunToDict(rows);
+}
+
+// Rows of six finite numbers: an (N, 6) array, or one row of 6 (then the
+// result is one row too).
+struct Rows6 {
+  Array a;
+  bool single = false;
+  py::ssize_t n = 0;
+};
+Rows6 ToRows6(const py::object& o, const char* what) {
+  Rows6 r;
+  r.a = Array::ensure(o);
+  if (!r.a) throw InputError(std::string(what) + ": expected an array of 6 numbers per row");
+  if (r.a.ndim() == 1 && r.a.shape(0) == 6) {
+    r.single = true;
+    r.n = 1;
+  } else if (r.a.ndim() == 2 && r.a.shape(1) == 6) {
+    r.n = r.a.shape(0);
+  } else {
+    throw InputError(std::string(what) + ": expected shape (6,) or (N, 6)");
+  }
+  const double* d = r.a.data();
+  for (py::ssize_t i = 0; i < r.n * 6; ++i)
+    if (!std::isfinite(d[i]))
+      throw InputError(std::string(what) + ": row " + std::to_string(i / 6) + ", column " +
+                       std::to_string(i % 6) + " is not a finite number");
+  return r;
+}
+
+py::array Shaped(Array out, bool single) {
+  if (single) return out.reshape({6});
+  return out;
+}
+
+std::string Fmt(double v) {
+  char buf[64];
+  const int n = io::FormatDouble(buf, sizeof buf, v);
+  return std::string(buf, static_cast<size_t>(n > 0 ? n : 0));
+}
+
+py::array Ik(const py::object& poses, const py::object& platform) {
+  const Rows6 in = ToRows6(poses, "poses");
+  const std::string file = PathArg(platform);
+  const auto cfg = platform::LoadPlatformConfig(file.empty() ? platform::DefaultPlatformFile() : file);
+  const platform::StewartPlatform sp(cfg.geometry);
+  Array out({in.n, py::ssize_t{6}});
+  long outside = 0;
+  {
+    const double* v = in.a.data();
+    double* l = out.mutable_data();
+    py::gil_scoped_release free;
+    for (py::ssize_t r = 0; r < in.n; ++r) {
+      const double* p = v + r * 6;
+      platform::Pose q;
+      q << p[0], p[1], p[2], p[3] * kDeg, p[4] * kDeg, p[5] * kDeg;
+      const auto legs = sp.InverseKinematics(q);
+      if (!sp.InRange(legs)) ++outside;
+      for (int i = 0; i < 6; ++i) l[r * 6 + i] = legs[i];
+    }
+  }
+  if (outside)
+    PyErr_WarnEx(PyExc_UserWarning,
+                 (std::to_string(outside) + " of " + std::to_string(in.n) +
+                  " poses need legs outside leg_length")
+                     .c_str(),
+                 1);
+  return Shaped(out, in.single);
+}
+
+py::array Fk(const py::object& lengths, const py::object& platform) {
+  const Rows6 in = ToRows6(lengths, "lengths");
+  const std::string arg = PathArg(platform);
+  const std::string file = arg.empty() ? platform::DefaultPlatformFile() : arg;
+  const auto cfg = platform::LoadPlatformConfig(file);
+  const platform::StewartPlatform sp(cfg.geometry);
+  const auto& g = cfg.geometry;
+  const double* v = in.a.data();
+  // The CLI's checks, row by row, before anything is computed.
+  for (py::ssize_t r = 0; r < in.n; ++r)
+    for (int i = 0; i < 6; ++i) {
+      const double l = v[r * 6 + i];
+      if (!(l >= g.leg_min && l <= g.leg_max))
+        throw InputError("lengths: " + (in.single ? std::string() : "row " + std::to_string(r) + ": ") +
+                         "l" + std::to_string(i + 1) + " = " + Fmt(l) + " m is outside leg_length [" +
+                         Fmt(g.leg_min) + ", " + Fmt(g.leg_max) + "] m of " + file);
+    }
+  Array out({in.n, py::ssize_t{6}});
+  double* q = out.mutable_data();
+  py::ssize_t failed_row = -1;
+  platform::FkResult failed{};
+  {
+    py::gil_scoped_release free;
+    for (py::ssize_t r = 0; r < in.n; ++r) {
+      platform::Legs l;
+      for (int i = 0; i < 6; ++i) l[i] = v[r * 6 + i];
+      // From neutral for every row, as `cybercue fk` does: rows do not
+      // depend on each other or on their order.
+      const auto res = sp.ForwardKinematics(l, platform::Pose::Zero());
+      if (!res.ok()) {
+        failed_row = r;
+        failed = res;
+        break;
+      }
+      for (int i = 0; i < 6; ++i) q[r * 6 + i] = i < 3 ? res.pose[i] : res.pose[i] / kDeg;
+    }
+  }
+  if (failed_row >= 0)
+    throw InputError((in.single ? std::string() : "lengths: row " + std::to_string(failed_row) + ": ") +
+                     "forward kinematics from neutral failed: " +
+                     std::string(platform::FkStatusName(failed.status)) + " (residual " +
+                     Fmt(failed.residual) + " m after " + std::to_string(failed.iterations) +
+                     " iterations); these lengths have no nearby pose");
+  return Shaped(out, in.single);
+}
+
+// {"conditions": [{name, K, omega, gain, phase_deg, region}]}: `criterion
+// --json` with full doubles (the CLI prints 10 significant digits, and
+// "inf" for an infinite omega where Python gets float('inf')).
+py::dict Criterion(const py::object& config) {
+  const std::string file = PathArg(config);
+  const auto cfg = io::LoadExperimentConfig(file.empty() ? io::DefaultExperimentFile() : file);
+  const auto crit = fidelity::LoadSchroederCriterion(cfg.criterion_file);
+  py::list conds;
+  for (const auto& c : cfg.conditions) {
+    const auto p = fidelity::Evaluate(crit, c);
+    py::dict d;
+    d["name"] = c.name;
+    d["K"] = c.K;
+    d["omega"] = c.omega;
+    d["gain"] = p.gain;
+    d["phase_deg"] = p.phase_deg;
+    d["region"] = p.region;
+    conds.append(d);
+  }
+  py::dict out;
+  out["conditions"] = conds;
+  out["frequency"] = crit.frequency;
+  out["criterion_file"] = cfg.criterion_file;
+  return out;
+}
+
+// A run given as a dict of arrays in the run file's units (what simulate and
+// replay return): converted to rad as io::ReadRunCsv converts a file.
+io::RunData RunFromDict(const py::dict& d, const std::string& name) {
+  io::RunData r;
+  r.file = name;
+  size_t n = 0;
+  auto column = [&](const char* key, std::vector<double>& out, bool deg) {
+    if (!d.contains(key)) return;
+    const Array a = Array::ensure(d[key]);
+    if (!a || a.ndim() != 1) throw InputError(name + ": column '" + key + "' is not a 1-D array of numbers");
+    out.assign(a.data(), a.data() + a.size());
+    for (size_t i = 0; i < out.size(); ++i) {
+      if (!std::isfinite(out[i]))
+        throw InputError(name + ": column '" + key + "', row " + std::to_string(i) + " is not finite");
+      if (deg) out[i] *= kDegToRad;
+    }
+    if (std::string(key) == "t") n = out.size();
+    else if (out.size() != n)
+      throw InputError(name + ": column '" + key + "' has " + std::to_string(out.size()) + " rows, 't' has " +
+                       std::to_string(n));
+  };
+  if (!d.contains("t")) throw InputError(name + ": missing column 't'");
+  column("t", r.t, false);
+  column("ft", r.ft, true);
+  column("fd", r.fd, true);
+  column("phi", r.phi, true);
+  column("e", r.e, true);
+  column("phi_w", r.phi_w, true);
+  column("u", r.u, true);
+  return r;
+}
+
+// NLopt's random generator is process-global (ident/identifier.h): one
+// identification at a time keeps results reproducible across threads.
+std::mutex identify_mutex;
+
+py::dict Identify(const py::object& runs_arg, const std::optional<std::string>& model,
+                  std::optional<double> window_start, const py::object& config, uint64_t seed,
+                  int noise_ar) {
+  // The options as `cybercue identify` builds them (apps/cybercue/identify.cpp).
+  ident::Options o;
+  const std::string m = model.value_or("");
+  o.model = m.empty() ? ident::ModelKind::kAuto : ident::ParseModelKind(m);
+  if (o.model == ident::ModelKind::kAuto && !m.empty())
+    throw InputError("model: expected multimodal or visual");
+  const std::string cfg_file = PathArg(config);
+  const io::ExperimentConfig cfg =
+      io::LoadExperimentConfig(cfg_file.empty() ? io::DefaultExperimentFile() : cfg_file);
+  if (window_start && !(*window_start >= 0))
+    throw InputError("window_start: expected a time >= 0 s");
+  o.window_start_explicit = window_start.has_value();
+  o.window_start = window_start ? *window_start : cfg.task.duration - cfg.task.window;
+  o.run_ticks = static_cast<long>(cfg.task.ticks());
+  std::vector<double> omegas = cfg.task.target.omega;
+  omegas.insert(omegas.end(), cfg.task.disturbance.omega.begin(), cfg.task.disturbance.omega.end());
+  o.min_window_seconds = ident::ForcingCommonPeriod(omegas);
+  o.seed = seed;
+  if (noise_ar < 0 || noise_ar > 10) throw InputError("noise_ar: expected 0..10");
+  o.noise_ar_order = noise_ar;
+
+  // runs: one run or a list of runs; a run is a path or a dict of arrays.
+  py::list items;
+  if (py::isinstance<py::dict>(runs_arg) || py::isinstance<py::str>(runs_arg) ||
+      py::hasattr(runs_arg, "__fspath__"))
+    items.append(runs_arg);
+  else
+    items = py::list(runs_arg);
+  if (items.empty()) throw InputError("runs: no runs given");
+  std::vector<io::RunData> runs;
+  std::vector<std::string> files;  // read without the GIL
+  std::vector<int> slot;           // index into runs, or -1 - index into files
+  for (size_t i = 0; i < items.size(); ++i) {
+    const py::object it = items[i];
+    if (py::isinstance<py::dict>(it)) {
+      slot.push_back(static_cast<int>(runs.size()));
+      runs.push_back(RunFromDict(it.cast<py::dict>(), "runs[" + std::to_string(i) + "]"));
+    } else if (py::isinstance<py::str>(it) || py::hasattr(it, "__fspath__")) {
+      slot.push_back(-1 - static_cast<int>(files.size()));
+      files.push_back(PathArg(it));
+    } else {
+      throw InputError("runs[" + std::to_string(i) + "]: expected a run file path or a dict of arrays");
+    }
+  }
+  std::string json;
+  {
+    py::gil_scoped_release free;
+    std::vector<io::RunData> all;
+    for (int s : slot) all.push_back(s >= 0 ? runs[static_cast<size_t>(s)] : io::ReadRunCsv(files[static_cast<size_t>(-1 - s)]));
+    std::lock_guard<std::mutex> lock(identify_mutex);
+    const ident::Data data = ident::PrepareData(ident::ToRunSignals(all), o);
+    json = ident::ToJson(ident::Identify(data, o));
+  }
+  return py::module_::import("json").attr("loads")(json);
+}
+
+}  // namespace
+}  // namespace cybercue::python
+
+PYBIND11_MODULE(cybercue, m) {
+  using namespace cybercue::python;
+  m.doc() =
+      "cybercue: the roll-tracking task, simulated pilot, Stewart platform kinematics, Schroeder's "
+      "criterion and the pilot-model identifier (docs/python.md). Units as the CLI writes them: "
+      "angles and u in degrees, positions and legs in m, t in s.";
+  m.attr("__version__") = CYBERCUE_VERSION;
+  py::tuple cols(kRunColumns.size());
+  for (size_t i = 0; i < kRunColumns.size(); ++i) cols[i] = kRunColumns[i];
+  m.attr("RUN_COLUMNS") = cols;
+
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const cybercue::InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+
+  m.def("simulate", &Simulate, py::arg("condition"), py::arg("pilot") = py::none(), py::arg("seed") = 1,
+        py::arg("remnant") = true, py::arg("config") = py::none(), py::arg("platform") = py::none(),
+        py::arg("washout") = py::none(),
+        "The tracking loop closed by the simulated pilot, as `cybercue simulate`.\n\n"
+        "condition: a condition name of the config or k<K>-w<omega>; pilot: pilot YAML or identify\n"
+        "result JSON (None: the config's pilot for the condition); seed: remnant seed; remnant:\n"
+        "remnant noise on/off; config, platform, washout: files (None: the shipped defaults).\n"
+        "Returns {column: numpy array} with the run file's columns (RUN_COLUMNS) in its units:\n"
+        "t in s, angles and u in deg, x,y,z and l1..l6 in m, limited as bool.");
+  m.def("replay", &Replay, py::arg("condition"), py::arg("stick"), py::arg("config") = py::none(),
+        py::arg("platform") = py::none(), py::arg("washout") = py::none(),
+        "The tracking loop driven by a recorded stick, as `cybercue replay`.\n\n"
+        "stick: a t,u CSV path, or a 1-D array of u in deg with at least one sample per tick.\n"
+        "Returns the same dict as simulate().");
+  m.def("ik", &Ik, py::arg("poses"), py::arg("platform") = py::none(),
+        "Inverse kinematics, as `cybercue ik`: poses (N, 6) or (6,) of x,y,z (m), roll,pitch,yaw\n"
+        "(deg) -> leg lengths l1..l6 (m), same shape. Warns (UserWarning) when legs leave leg_length.");
+  m.def("fk", &Fk, py::arg("lengths"), py::arg("platform") = py::none(),
+        "Forward kinematics, as `cybercue fk`: lengths (N, 6) or (6,) in m -> poses x,y,z (m),\n"
+        "roll,pitch,yaw (deg), each row solved from the neutral pose. ValueError when a length is\n"
+        "outside leg_length or the solver fails.");
+  m.def("criterion", &Criterion, py::arg("config") = py::none(),
+        "Schroeder's rotational fidelity figures per condition, as `cybercue criterion --json`:\n"
+        "{'conditions': [{name, K, omega, gain, phase_deg, region}], 'frequency', 'criterion_file'}.");
+  m.def("identify", &Identify, py::arg("runs"), py::arg("model") = py::none(),
+        py::arg("window_start") = py::none(), py::arg("config") = py::none(), py::arg("seed") = 1,
+        py::arg("noise_ar") = 1,
+        "Identify the pilot model, as `cybercue identify RUN... --out result.json`.\n\n"
+        "runs: run CSV paths and/or dicts of arrays as simulate() returns (columns t, ft, fd, phi,\n"
+        "e, phi_w, u in the run file's units), averaged sample by sample; model: 'multimodal',\n"
+        "'visual' or None (auto); window_start (s), config, seed, noise_ar as the CLI's options.\n"
+        "Returns the result JSON's keys and values as a dict.");
+}
