@@ -28,6 +28,7 @@
 #include "cybercue/io/experiment_config.h"
 #include "cybercue/io/run_csv.h"
 #include "cybercue/platform/platform_config.h"
+#include "cybercue/pilot/simulated_pilot.h"
 #include "cybercue/platform/stewart.h"
 #include "cybercue/task/run_loop.h"
 
@@ -87,13 +88,22 @@ py::dict RunToDict(const std::vector<task::RunRow>& rows) {
 
 py::dict Simulate(const std::string& condition, const py::object& pilot, uint64_t seed, bool remnant,
                   const py::object& config, const py::object& platform, const py::object& washout) {
-  const std::string cfg = PathArg(config), pil = PathArg(pilot), plat = PathArg(platform),
-                    wash = PathArg(washout);
+  // pilot: a file, or a dict in either of its forms (a pilot's keys, or an
+  // identify() result), read as the JSON text of the dict (JSON is YAML, and
+  // json.dumps writes shortest round-trip floats, so the values are exact).
+  const bool pilot_dict = py::isinstance<py::dict>(pilot);
+  const std::string cfg = PathArg(config), plat = PathArg(platform), wash = PathArg(washout);
+  const std::string pil = pilot_dict ? std::string() : PathArg(pilot);
+  const std::string pilot_text =
+      pilot_dict ? py::str(py::module_::import("json").attr("dumps")(pilot)).cast<std::string>() : std::string();
   std::vector<task::RunRow> rows;
   {
     py::gil_scoped_release free;
     const host::RunSetup r = host::ResolveRun(cfg, condition, plat, wash);
-    const auto p = host::MakePilot(r, pil, seed, remnant);
+    // As host::MakePilot builds a pilot from a file.
+    const auto p = pilot_dict ? std::make_unique<pilot::SimulatedPilot>(pilot::ParsePilotText(pilot_text, "pilot"),
+                                                                        r.cfg.task.dt, seed, remnant)
+                              : host::MakePilot(r, pil, seed, remnant);
     task::RollTrackingTask task(r.cfg.task, r.condition, r.motion);
     rows = task::RunOffline(task, *p, r.cfg.task.ticks());
   }
@@ -405,7 +415,8 @@ PYBIND11_MODULE(cybercue, m) {
         py::arg("washout") = py::none(),
         "The tracking loop closed by the simulated pilot, as `cybercue simulate`.\n\n"
         "condition: a condition name of the config or k<K>-w<omega>; pilot: pilot YAML or identify\n"
-        "result JSON (None: the config's pilot for the condition); seed: remnant seed; remnant:\n"
+        "result JSON file, or a dict of either form (an identify() result flies its parameters with\n"
+        "the remnant off; None: the config's pilot for the condition); seed: remnant seed; remnant:\n"
         "remnant noise on/off; config, platform, washout: files (None: the shipped defaults).\n"
         "Returns {column: numpy array} with the run file's columns (RUN_COLUMNS) in its units:\n"
         "t in s, angles and u in deg, x,y,z and l1..l6 in m, limited as bool.");

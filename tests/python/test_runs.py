@@ -131,3 +131,28 @@ def test_bad_stick_file_is_value_error_with_cli_message(cybercue, tmp_path):
 def test_bad_stick_array_is_value_error(cybercue, stick, fragment):
     with pytest.raises(ValueError, match=fragment):
         cybercue.replay("k1-w0.5", stick)
+
+
+def test_simulate_with_pilot_dicts_matches_cli_pilot_files(cybercue, tmp_path):
+    # An identify() result flies as `simulate --pilot result.json` does.
+    runs = []
+    for s in (1, 2):
+        f = tmp_path / f"r{s}.csv"
+        run_cli("simulate", "--condition", "k1-w0.5", "--seed", s, "--out", f)
+        runs.append(f)
+    result = tmp_path / "result.json"
+    run_cli("identify", *runs, "--out", result)
+    out = tmp_path / "identified.csv"
+    run_cli("simulate", "--condition", "k1-w0.5", "--pilot", result, "--out", out)
+    assert_run_equals_csv(cybercue.simulate("k1-w0.5", pilot=cybercue.identify(runs)), out)
+    # A pilot's own keys, as a pilot YAML file flies.
+    pilot = {"K_v": 1.5, "T_L": 0.25, "tau_v": 0.3, "K_m": 1.0, "tau_m": 0.2, "omega_nm": 11.0,
+             "zeta_nm": 0.3, "remnant": {"K_n": 0.004, "T_n": 0.15}}
+    yaml = tmp_path / "pilot.yaml"
+    yaml.write_text("".join(f"{k}: {v!r}\n" for k, v in pilot.items() if k != "remnant") +
+                    "remnant: {K_n: 0.004, T_n: 0.15}\n")
+    out = tmp_path / "own.csv"
+    run_cli("simulate", "--condition", "k1-w0.5", "--pilot", yaml, "--seed", 9, "--out", out)
+    assert_run_equals_csv(cybercue.simulate("k1-w0.5", pilot=pilot, seed=9), out)
+    with pytest.raises(ValueError, match="K_v"):
+        cybercue.simulate("k1-w0.5", pilot=dict(pilot, K_v=-1.0))
