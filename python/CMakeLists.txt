@@ -75,7 +75,7 @@ if(BUILD_TESTING)
       add_test(NAME python.${name}
                COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t})
       set_tests_properties(python.${name} PROPERTIES
-        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;CYBERCUE_BIN=$<TARGET_FILE:cybercue>;CYBERCUE_CONFIG_DIR=${PROJECT_SOURCE_DIR}/config;CYBERCUE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;CYBERCUE_BIN=$<TARGET_FILE:cybercue>;CYBERCUE_CONFIG_DIR=${PROJECT_SOURCE_DIR}/config;CYBERCUE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
     endforeach()
   endif()
 endif()
