@@ -49,6 +49,9 @@ def test_simulate_seed_and_remnant(cybercue):
     c = cybercue.simulate("k1-w0.5", seed=1, remnant=False)
     d = cybercue.simulate("k1-w0.5", seed=2, remnant=False)
     assert_same_bits(c["u"], d["u"], "u without remnant")
+    # The config given explicitly (a pathlib.Path) is the default one.
+    e = cybercue.simulate("k1-w0.5", seed=1, config=CONFIG_DIR / "roll-tracking.yaml")
+    assert_same_bits(e["u"], a["u"], "u with config=")
     # t_k = k dt, 90 s at 100 Hz.
     assert len(a["t"]) == 9000
     assert np.allclose(a["t"], np.arange(9000) * 0.01, rtol=0, atol=1e-9)
@@ -71,9 +74,10 @@ def test_replay_matches_cli(cybercue, tmp_path):
         assert np.max(np.abs(from_array[name] - sim[name])) <= kReplayRelTol * scale, name
 
 
-def test_runs_release_the_gil_and_are_thread_safe(cybercue):
-    # Two threads flying at once give what one thread gives (the GIL is
-    # released during the run, so this also exercises concurrent runs).
+def test_concurrent_runs_give_what_one_thread_gives(cybercue):
+    # The GIL is released during a run, so two threads can fly at once; they
+    # must get what one thread gets. (Whether the runs overlapped in time is
+    # not asserted: no timing in unit tests.)
     expect = cybercue.simulate("k1-w0.5", seed=11)
     got = [None, None]
 
