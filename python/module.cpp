@@ -10,6 +10,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <memory>
@@ -325,6 +326,31 @@ io::RunData RunFromDict(const py::dict& d, const std::string& name) {
   return r;
 }
 
+// A run file as written: every column as a float64 array in file order,
+// `limited` as bool (as simulate() returns it). Errors as io::ReadRunCsv's.
+py::dict ReadRun(const py::object& path) {
+  const std::string file = PathArg(path);
+  io::CsvTable t;
+  {
+    py::gil_scoped_release free;
+    t = io::ReadRunCsv(file).table;
+  }
+  py::dict out;
+  for (size_t c = 0; c < t.header.size(); ++c) {
+    const auto& v = t.columns[c];
+    if (t.header[c] == "limited") {
+      py::array_t<bool> a(static_cast<py::ssize_t>(v.size()));
+      for (size_t i = 0; i < v.size(); ++i) a.mutable_data()[i] = v[i] != 0.0;
+      out[py::str(t.header[c])] = a;
+    } else {
+      Array a(static_cast<py::ssize_t>(v.size()));
+      std::copy(v.begin(), v.end(), a.mutable_data());
+      out[py::str(t.header[c])] = a;
+    }
+  }
+  return out;
+}
+
 // NLopt's random generator is process-global (ident/identifier.h): one
 // identification at a time keeps results reproducible across threads.
 std::mutex identify_mutex;
@@ -435,6 +461,9 @@ PYBIND11_MODULE(cybercue, m) {
   m.def("criterion", &Criterion, py::arg("config") = py::none(),
         "Schroeder's rotational fidelity figures per condition, as `cybercue criterion --json`:\n"
         "{'conditions': [{name, K, omega, gain, phase_deg, region}], 'frequency', 'criterion_file'}.");
+  m.def("read_run", &ReadRun, py::arg("path"),
+        "A run CSV (as simulate/replay/host --csv write it) as {column: numpy array}, every column in\n"
+        "file order and units; `limited` as bool. The dict simulate() returns for the same run.");
   m.def("identify", &Identify, py::arg("runs"), py::arg("model") = py::none(),
         py::arg("window_start") = py::none(), py::arg("config") = py::none(), py::arg("seed") = 1,
         py::arg("noise_ar") = 1,

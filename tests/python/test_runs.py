@@ -160,3 +160,17 @@ def test_simulate_with_pilot_dicts_matches_cli_pilot_files(cybercue, tmp_path):
     assert_run_equals_csv(cybercue.simulate("k1-w0.5", pilot=pilot, seed=9), out)
     with pytest.raises(ValueError, match="K_v"):
         cybercue.simulate("k1-w0.5", pilot=dict(pilot, K_v=-1.0))
+
+
+def test_read_run_gives_what_simulate_gives(cybercue, tmp_path):
+    out = tmp_path / "run.csv"
+    run_cli("simulate", "--condition", "k0.5-w0.5", "--seed", 4, "--out", out)
+    back = cybercue.read_run(out)
+    assert_run_equals_csv(back, out)  # the independent reader of conftest
+    sim = cybercue.simulate("k0.5-w0.5", seed=4)
+    assert list(back) == list(sim)
+    for name in sim:
+        assert_same_bits(back[name], sim[name], name)
+    with pytest.raises(ValueError) as e:
+        cybercue.read_run(tmp_path / "missing.csv")
+    assert str(e.value) == cli_error("identify", tmp_path / "missing.csv")
