@@ -7,6 +7,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# Position-independent code everywhere, so the Python module (python/) links
+# the same static libraries as the CLI instead of compiling copies.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(CYBERCUE_BUILD_BENCH "Build the Google Benchmark targets in bench/" ON)
 include(CTest)

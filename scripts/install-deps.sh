@@ -17,6 +17,7 @@ PKGS=(
   libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev
   python3 python3-matplotlib python3-numpy python3-pip python3-venv
   libsdl2-dev openssl
+  pybind11-dev python3-dev python3-pytest
   iproute2 util-linux
 )
 # Pinned PyPI packages for the venv (both ship manylinux wheels for CPython 3.11).

@@ -10,6 +10,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "cybercue/io/csv.h"
 #include "cybercue/platform/platform_config.h"
@@ -27,7 +28,7 @@ struct CliRun {
 };
 
 CliRun Cli(const std::string& args) {
-  const std::string err_file = ::testing::TempDir() + "/cli.err";
+  const std::string err_file = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "-cli.err";
   const std::string cmd = std::string(CYBERCUE_BIN) + " " + args + " 2>" + err_file;
   CliRun r{};
   FILE* p = popen(cmd.c_str(), "r");
@@ -79,7 +80,7 @@ TEST(CliTest, FkInvertsIk) {
 }
 
 TEST(CliTest, BatchIkWritesAllRows) {
-  const std::string in = ::testing::TempDir() + "/poses.csv", out = ::testing::TempDir() + "/legs.csv";
+  const std::string in = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "-poses.csv", out = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "-legs.csv";
   std::ofstream(in) << "x,y,z,roll,pitch,yaw\n0,0,0,0,0,0\n0.1,0,0,0,0,10\n0,0.05,-0.1,3,2,1\n";
   std::filesystem::remove(out);
   const CliRun r = Cli("ik --poses " + in + " --out " + out);
@@ -95,7 +96,7 @@ TEST(CliTest, BatchIkWritesAllRows) {
 }
 
 TEST(CliTest, BadInputIsOneLineNonZeroAndNoFile) {
-  const std::string in = ::testing::TempDir() + "/bad-poses.csv", out = ::testing::TempDir() + "/bad-legs.csv";
+  const std::string in = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "-bad-poses.csv", out = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "-bad-legs.csv";
   std::ofstream(in) << "x,y,z,roll,pitch\n0,0,0,0,0\n";
   std::filesystem::remove(out);
   for (const std::string& args :

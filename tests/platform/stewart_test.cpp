@@ -12,6 +12,7 @@
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "cybercue/platform/platform_config.h"
 
@@ -151,7 +152,7 @@ std::string SimonaText() {
 }
 
 std::string ErrorFor(const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/bad-platform.yaml";
+  const std::string path = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "-bad-platform.yaml";
   std::ofstream(path) << text;
   try {
     LoadPlatformConfig(path);
