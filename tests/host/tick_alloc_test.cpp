@@ -1,0 +1,122 @@
+// The host's tick allocates nothing: operator new is counted per thread, and
+// the count on the loop thread must not change from one tick to the next
+// (measured between consecutive calls of the fault-injection hook, which runs
+// inside every tick: so the window covers the whole loop apart from a few
+// instructions). Engage, run and park ticks, with the simulated pilot and with
+// a live stick over memq:// LCM, and through a fault's safe park. The writer thread may allocate; it is not
+// counted.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "cybercue/host/host_loop.h"
+#include "cybercue/host/run_setup.h"
+#include "cybercue/transport/lcm_bus.h"
+
+namespace {
+thread_local long long t_allocs = 0;
+}  // namespace
+
+void* operator new(std::size_t n) {
+  ++t_allocs;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  ++t_allocs;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace cybercue::host {
+namespace {
+
+struct Counter {
+  int64_t nan_at = -1;  // run tick at which to inject a NaN (a fault and its safe park)
+  long long last = -1;
+  long long ticks = 0;
+  long long allocating_ticks = 0;
+  long long states_seen[6] = {0, 0, 0, 0, 0, 0};
+};
+
+void Count(void* c, HostState state, int64_t, int64_t run_k, task::RunRow& row, InjectedFaults&) noexcept {
+  auto* x = static_cast<Counter*>(c);
+  if (run_k == x->nan_at) row.phi = __builtin_nan("");
+  if (x->last >= 0 && t_allocs != x->last) ++x->allocating_ticks;
+  x->last = t_allocs;
+  ++x->ticks;
+  ++x->states_seen[static_cast<int>(state)];
+}
+
+// The counter itself must see an allocation on this thread (else the test
+// could not fail).
+TEST(TickAlloc, CounterSeesAllocations) {
+  const long long before = t_allocs;
+  auto* p = new int(3);
+  delete p;
+  EXPECT_EQ(t_allocs, before + 1);
+}
+
+TEST(TickAlloc, PilotRunEngageAndParkAllocateNothing) {
+  RunSetup s = ResolveRun("", "k1-w0.5");
+  auto pilot = MakePilot(s, "", 5, true);
+  HostParams p;
+  p.run_ticks = 500;
+  p.fast_clock = true;  // no bus: nothing can reach a platform
+  HostIo io;
+  io.source = pilot.get();
+  Counter c;
+  io.inject = Count;
+  io.inject_ctx = &c;
+  const HostResult r = RunHost(s, p, io);
+  ASSERT_TRUE(r.completed);
+  EXPECT_GT(c.states_seen[static_cast<int>(HostState::kEngaging)], 10);
+  EXPECT_EQ(c.states_seen[static_cast<int>(HostState::kRunning)], 500);
+  EXPECT_GT(c.states_seen[static_cast<int>(HostState::kParking)], 10);
+  EXPECT_EQ(c.allocating_ticks, 0) << "of " << c.ticks << " ticks";
+}
+
+TEST(TickAlloc, FaultAndSafeParkAllocateNothing) {
+  RunSetup s = ResolveRun("", "one-to-one");
+  auto pilot = MakePilot(s, "", 5, true);
+  HostParams p;
+  p.run_ticks = 500;
+  p.fast_clock = true;
+  HostIo io;
+  io.source = pilot.get();
+  Counter c;
+  c.nan_at = 200;
+  io.inject = Count;
+  io.inject_ctx = &c;
+  const HostResult r = RunHost(s, p, io);
+  ASSERT_EQ(r.fault, FaultCode::kTaskNonFinite);
+  EXPECT_GT(c.states_seen[static_cast<int>(HostState::kFault)], 10);
+  EXPECT_EQ(c.allocating_ticks, 0) << "of " << c.ticks << " ticks";
+}
+
+TEST(TickAlloc, LiveStickAllocatesNothing) {
+  RunSetup s = ResolveRun("", "one-to-one");
+  transport::LcmBus bus("memq://");
+  HostParams p;
+  p.run_ticks = 400;
+  p.fast_clock = true;  // memq://: private to this process
+  HostIo io;
+  io.bus = &bus;
+  io.live_stick = true;  // nobody publishes: stale, faded, then (wall clock) maybe lost
+  p.stick_loss = StickLossAction::kHoldZero;
+  Counter c;
+  io.inject = Count;
+  io.inject_ctx = &c;
+  const HostResult r = RunHost(s, p, io);
+  EXPECT_EQ(r.fault, FaultCode::kNone);
+  EXPECT_EQ(c.allocating_ticks, 0) << "of " << c.ticks << " ticks";
+}
+
+}  // namespace
+}  // namespace cybercue::host
