@@ -157,7 +157,14 @@ struct DdsPublisher::Impl {
     setpoints_w = pub->create_datawriter(ep.setpoints_topic, wq, &setpoints_l);
     if (!state_w || !setpoints_w) ep.Fail("cannot create the data writers");
   }
-  ~Impl() { ep.Teardown(); }  // writers go before their listeners
+  ~Impl() {
+    // Reliable: let matched readers acknowledge the last samples (the final
+    // PARKED setpoint) before the writers go, or a reader can miss them.
+    const eprosima::fastrtps::Duration_t wait(1, 0);
+    for (dds::DataWriter* w : {state_w, setpoints_w})
+      if (w) (void)w->wait_for_acknowledgments(wait);
+    ep.Teardown();  // writers go before their listeners
+  }
   Endpoint ep;
   dds::Publisher* pub = nullptr;
   dds::DataWriter* state_w = nullptr;
