@@ -5,10 +5,9 @@
 #include <string>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
 #include "command.h"
 #include "cybercue/ident/frf.h"
+#include "cybercue/ident/result_io.h"
 #include "cybercue/ident/runs.h"
 #include "cybercue/io/csv.h"
 #include "cybercue/io/experiment_config.h"
@@ -24,35 +23,6 @@ struct FrfOptions {
   std::string out;
   std::vector<std::string> runs;
 };
-
-// The top-level `parameters` of an identify result JSON.
-pilot::PilotParams LoadResultParameters(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const std::exception& e) {
-    throw InputError(path + ": cannot read: " + e.what());
-  }
-  const YAML::Node p = root["parameters"];
-  if (!p || !p.IsMap()) throw InputError(path + ": no top-level 'parameters' map");
-  auto num = [&](const char* key) {
-    if (!p[key]) throw InputError(path + ": parameters." + key + ": missing");
-    try {
-      return p[key].as<double>();
-    } catch (const std::exception&) {
-      throw InputError(path + ": parameters." + key + ": not a number");
-    }
-  };
-  pilot::PilotParams r;
-  r.K_v = num("K_v");
-  r.T_L = num("T_L");
-  r.tau_v = num("tau_v");
-  r.K_m = num("K_m");
-  r.tau_m = num("tau_m");
-  r.omega_nm = num("omega_nm");
-  r.zeta_nm = num("zeta_nm");
-  return r;
-}
 
 int RunFrf(const FrfOptions& a) {
   ident::Options o;
@@ -70,7 +40,8 @@ int RunFrf(const FrfOptions& a) {
   const auto pts = ident::EstimateFrf(data, wt, wd);
   std::string text;
   if (!a.pilot.empty()) {
-    const auto p = LoadResultParameters(a.pilot);
+    // The one strict reader of identifier results (ident/result_io.h).
+    const auto p = ident::LoadResultFile(a.pilot).params;
     text = ident::FrfCsv(pts, &p, p.K_m != 0.0);
   } else {
     text = ident::FrfCsv(pts);

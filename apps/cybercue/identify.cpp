@@ -7,6 +7,7 @@
 #include "command.h"
 #include "cybercue/ident/frf.h"
 #include "cybercue/ident/identifier.h"
+#include "cybercue/ident/result_io.h"
 #include "cybercue/ident/runs.h"
 #include "cybercue/io/csv.h"
 #include "cybercue/io/experiment_config.h"

@@ -13,6 +13,8 @@
 
 #include "cybercue/error.h"
 #include "cybercue/ident/channel.h"
+#include "cybercue/ident/param_layout.h"
+#include "cybercue/ident/stages.h"
 
 namespace cybercue::ident {
 namespace {
@@ -314,66 +316,11 @@ class Evaluator {
   long evaluations_ = 0;
 };
 
-// Nonlinear parameter vector layout for the searches.
-struct Layout {
-  bool motion;
-  // VP space: [tau_v, (tau_m), omega, zeta]
-  int nvp() const { return motion ? 4 : 3; }
-  // Full space: [K_v, T_L, tau_v, (K_m, tau_m), omega, zeta]
-  int nfull() const { return motion ? 7 : 5; }
-  std::vector<int> full_index() const {
-    if (motion) return {kKv, kTL, kTauV, kKm, kTauM, kOmegaNm, kZetaNm};
-    return {kKv, kTL, kTauV, kOmegaNm, kZetaNm};
-  }
-  std::vector<int> vp_index() const {
-    if (motion) return {kTauV, kTauM, kOmegaNm, kZetaNm};
-    return {kTauV, kOmegaNm, kZetaNm};
-  }
-};
-
-struct VpContext {
-  Evaluator* ev;
-  Layout lay;
-  double scale;  // 1/uu
-  double theta[4];
-};
-
-double VpObjective(const std::vector<double>& x, std::vector<double>& grad, void* data) {
+// NLopt calls an Objective through this trampoline (no gradients: the
+// searches are derivative-free).
+double CallObjective(const std::vector<double>& x, std::vector<double>& grad, void* data) {
   (void)grad;
-  auto* c = static_cast<VpContext*>(data);
-  if (c->lay.motion)
-    c->ev->Compute(x[0], x[1], x[2], x[3]);
-  else
-    c->ev->Compute(x[0], 0.0, x[1], x[2]);
-  return c->ev->Project(c->theta) * c->scale;
-}
-
-struct FullContext {
-  Evaluator* ev;
-  Layout lay;
-  double scale;
-  double theta[4];
-};
-
-// x = full-space vector; fills theta (linear coefficients) from it.
-void ComputeFull(FullContext* c, const std::vector<double>& x) {
-  if (c->lay.motion) {
-    c->ev->Compute(x[2], x[4], x[5], x[6]);
-    c->theta[0] = x[0];
-    c->theta[1] = x[0] * x[1];
-    c->theta[2] = x[3];
-  } else {
-    c->ev->Compute(x[2], 0.0, x[3], x[4]);
-    c->theta[0] = x[0];
-    c->theta[1] = x[0] * x[1];
-  }
-}
-
-double FullObjective(const std::vector<double>& x, std::vector<double>& grad, void* data) {
-  (void)grad;
-  auto* c = static_cast<FullContext*>(data);
-  ComputeFull(c, x);
-  return c->ev->RssFixed(c->theta) * c->scale;
+  return (*static_cast<const Objective*>(data))(x);
 }
 
 double RunOpt(nlopt::opt& o, std::vector<double>& x) {
@@ -387,22 +334,48 @@ double RunOpt(nlopt::opt& o, std::vector<double>& x) {
   return o.last_optimum_value();
 }
 
-// A bounded BOBYQA polish to tight tolerances from x with the given initial
-// steps: the local stage of every search below.
-void Polish(nlopt::vfunc f, void* data, const std::vector<double>& lo, const std::vector<double>& hi,
-            const std::vector<double>& step, int maxeval, std::vector<double>& x) {
-  nlopt::opt loc(nlopt::LN_BOBYQA, static_cast<unsigned>(x.size()));
-  loc.set_lower_bounds(lo);
-  loc.set_upper_bounds(hi);
-  loc.set_min_objective(f, data);
-  loc.set_xtol_rel(1e-9);
-  loc.set_ftol_rel(1e-13);
-  loc.set_maxeval(maxeval);
-  loc.set_initial_step(step);
-  RunOpt(loc, x);
-}
+// The costs the stages minimise, over one Evaluator and a parameter layout.
+//   nonlinear space: the variable-projection RSS (gains by least squares) at
+//                    (tau_v, (tau_m), omega_nm, zeta_nm), gains into vp_theta;
+//   full space:      the RSS at all free parameters (the canal nuisance
+//                    coefficient, if any, projected out), gains into theta.
+// Both scaled by `scale` (1/u'u of the current, possibly prewhitened, u).
+struct Fit {
+  Fit(Evaluator& e, const ParamLayout& l) : ev(e), lay(l), scale(1.0 / std::max(e.uu(), 1e-300)) {}
+
+  double VpCost(const std::vector<double>& x) {
+    ev.Compute(lay.GetNonlinear(x, kTauV), lay.GetNonlinear(x, kTauM), lay.GetNonlinear(x, kOmegaNm),
+               lay.GetNonlinear(x, kZetaNm));
+    return ev.Project(vp_theta) * scale;
+  }
+  // Fills the columns and the linear coefficients theta = (K_v, K_v T_L, K_m)
+  // of the full vector x.
+  void ComputeFull(const std::vector<double>& x) {
+    ev.Compute(lay.Get(x, kTauV), lay.Get(x, kTauM), lay.Get(x, kOmegaNm), lay.Get(x, kZetaNm));
+    theta[0] = lay.Get(x, kKv);
+    theta[1] = lay.Get(x, kKv) * lay.Get(x, kTL);
+    if (lay.motion()) theta[2] = lay.Get(x, kKm);
+  }
+  double FullCost(const std::vector<double>& x) {
+    ComputeFull(x);
+    return ev.RssFixed(theta) * scale;
+  }
+  Objective VpObjective() {
+    return [this](const std::vector<double>& x) { return VpCost(x); };
+  }
+  Objective FullObjective() {
+    return [this](const std::vector<double>& x) { return FullCost(x); };
+  }
+
+  Evaluator& ev;
+  const ParamLayout& lay;
+  double scale;
+  double vp_theta[4] = {0, 0, 0, 0};
+  double theta[4] = {0, 0, 0, 0};
+};
 
 }  // namespace
+
 
 std::string ToString(ModelKind k) {
   switch (k) {
@@ -522,6 +495,72 @@ double ForcingCommonPeriod(const std::vector<double>& omega) {
   return 0.0;
 }
 
+void CheckRunsMatch(const std::vector<RunSignals>& runs) {
+  if (runs.empty()) throw InputError("identify: no runs given");
+  const RunSignals& r0 = runs[0];
+  const size_t n = r0.t.size();
+  for (const auto& r : runs) {
+    const size_t m = r.t.size();
+    if (r.e.size() != m || r.phi_w.size() != m || r.u.size() != m || (!r.ft.empty() && r.ft.size() != m) ||
+        (!r.fd.empty() && r.fd.size() != m) || (!r.phi.empty() && r.phi.size() != m))
+      throw InputError(r.name + ": columns t, e, phi_w, u have different lengths");
+  }
+  for (size_t i = 1; i < runs.size(); ++i) {
+    const auto& r = runs[i];
+    if (r.t.size() != n)
+      throw InputError("runs " + r0.name + " (" + std::to_string(n) + " samples) and " + r.name +
+                       " (" + std::to_string(r.t.size()) +
+                       " samples) have different lengths; average runs of one condition only");
+    for (size_t k = 0; k < n; ++k)
+      if (std::abs(r.t[k] - r0.t[k]) > kSampleTimeTolRel * std::max(1.0, std::abs(r0.t[k])))
+        throw InputError("runs " + r0.name + " and " + r.name + " have different sample times (row " +
+                         std::to_string(k + 1) + ": t = " + Num(r0.t[k]) + " vs " + Num(r.t[k]) + ")");
+    auto same = [&](const std::vector<double>& a, const std::vector<double>& b, const char* col) {
+      if (a.empty() || b.empty()) return;
+      for (size_t k = 0; k < n; ++k)
+        if (std::abs(a[k] - b[k]) > kForcingTol)
+          throw InputError("runs " + r0.name + " and " + r.name +
+                           " have different forcing functions (" + col + " differs at t = " +
+                           Num(r0.t[k]) + " s); average runs of one condition only");
+    };
+    same(r0.ft, r.ft, "ft");
+    same(r0.fd, r.fd, "fd");
+  }
+}
+
+RunSignals AverageRunSignals(const std::vector<RunSignals>& runs) {
+  CheckRunsMatch(runs);
+  const RunSignals& r0 = runs[0];
+  const size_t n = r0.t.size();
+  RunSignals a;
+  a.name = r0.name;
+  a.t = r0.t;
+  a.ft = r0.ft;
+  a.fd = r0.fd;
+  bool all_phi = true;
+  for (const auto& r : runs) all_phi = all_phi && !r.phi.empty();
+  a.e.assign(n, 0.0);
+  a.phi_w.assign(n, 0.0);
+  a.u.assign(n, 0.0);
+  if (all_phi) a.phi.assign(n, 0.0);
+  // Summed in run order, then scaled by 1/runs (one run: bit for bit itself).
+  for (const auto& r : runs)
+    for (size_t k = 0; k < n; ++k) {
+      if (all_phi) a.phi[k] += r.phi[k];
+      a.e[k] += r.e[k];
+      a.phi_w[k] += r.phi_w[k];
+      a.u[k] += r.u[k];
+    }
+  const double inv = 1.0 / static_cast<double>(runs.size());
+  for (size_t k = 0; k < n; ++k) {
+    if (all_phi) a.phi[k] *= inv;
+    a.e[k] *= inv;
+    a.phi_w[k] *= inv;
+    a.u[k] *= inv;
+  }
+  return a;
+}
+
 Data PrepareData(const std::vector<RunSignals>& runs, const Options& o) {
   if (runs.empty()) throw InputError("identify: no runs given");
   Data d;
@@ -560,31 +599,8 @@ Data PrepareData(const std::vector<RunSignals>& runs, const Options& o) {
                          ": t = " + Num(r.t[k]) + " s, expected " + Num(expect) + " s");
     }
   }
+  CheckRunsMatch(runs);
   const size_t n = r0.t.size();
-  for (size_t i = 1; i < runs.size(); ++i) {
-    const auto& r = runs[i];
-    if (r.t.size() != n)
-      throw InputError("runs " + r0.name + " (" + std::to_string(n) + " samples) and " + r.name +
-                       " (" + std::to_string(r.t.size()) +
-                       " samples) have different lengths; average runs of one condition only");
-    for (size_t k = 0; k < n; ++k)
-      if (std::abs(r.t[k] - r0.t[k]) > 1e-6)
-        throw InputError("runs " + r0.name + " and " + r.name + " have different sample times (row " +
-                         std::to_string(k + 1) + ": t = " + Num(r0.t[k]) + " vs " + Num(r.t[k]) + ")");
-    auto same = [&](const std::vector<double>& a, const std::vector<double>& b, const char* col) {
-      if (a.empty() || b.empty()) return;
-      double amp = 0.0;
-      for (double v : a) amp = std::max(amp, std::abs(v));
-      const double tol = 1e-6 * amp + 1e-9;
-      for (size_t k = 0; k < n; ++k)
-        if (std::abs(a[k] - b[k]) > tol)
-          throw InputError("runs " + r0.name + " and " + r.name +
-                           " have different forcing functions (" + col + " differs at t = " +
-                           Num(r0.t[k]) + " s); average runs of one condition only");
-    };
-    same(r0.ft, r.ft, "ft");
-    same(r0.fd, r.fd, "fd");
-  }
   d.dt = r0.t[1] - r0.t[0];
   // Runs of different washouts must not be averaged (issue 12): Eq. (1)
   // fitted to each run's phi and phi_w.
@@ -595,22 +611,13 @@ Data PrepareData(const std::vector<RunSignals>& runs, const Options& o) {
     CheckSameWashout(d.files, d.washouts);
   }
   d.t0 = r0.t[0];
-  d.ft = r0.ft;
-  d.fd = r0.fd;
-  d.e.assign(n, 0.0);
-  d.phi_w.assign(n, 0.0);
-  d.u.assign(n, 0.0);
-  for (const auto& r : runs)
-    for (size_t k = 0; k < n; ++k) {
-      d.e[k] += r.e[k];
-      d.phi_w[k] += r.phi_w[k];
-      d.u[k] += r.u[k];
-    }
-  const double inv = 1.0 / static_cast<double>(runs.size());
-  for (size_t k = 0; k < n; ++k) {
-    d.e[k] *= inv;
-    d.phi_w[k] *= inv;
-    d.u[k] *= inv;
+  {
+    RunSignals avg = AverageRunSignals(runs);
+    d.ft = std::move(avg.ft);
+    d.fd = std::move(avg.fd);
+    d.e = std::move(avg.e);
+    d.phi_w = std::move(avg.phi_w);
+    d.u = std::move(avg.u);
   }
   if (!std::isfinite(o.window_start))
     throw InputError("--window-start: must be a finite time in s, got " + Num(o.window_start));
@@ -648,6 +655,7 @@ Data PrepareData(const std::vector<RunSignals>& runs, const Options& o) {
   return d;
 }
 
+
 ModelOutput SimulateModel(const Data& data, const pilot::PilotParams& p) {
   const bool motion = data.motion_present() && p.K_m != 0.0;
   Evaluator ev(data, motion, false);
@@ -666,162 +674,324 @@ ModelOutput SimulateModel(const Data& data, const pilot::PilotParams& p) {
   return out;
 }
 
+// ---------------------------------------------------------------- stages
+
+std::vector<double> GlobalSearch(const Objective& f, const SearchBox& box, const GlobalSearchOptions& go) {
+  const unsigned n = static_cast<unsigned>(box.lo.size());
+  nlopt::srand(go.seed);
+  const nlopt::algorithm alg = go.method == GlobalMethod::kMlslLds ? nlopt::G_MLSL_LDS
+                               : go.method == GlobalMethod::kMlsl  ? nlopt::G_MLSL
+                                                                   : nlopt::GN_CRS2_LM;
+  nlopt::opt glob(alg, n);
+  nlopt::opt loc(nlopt::LN_BOBYQA, n);
+  loc.set_xtol_rel(1e-4);
+  loc.set_ftol_rel(1e-7);
+  loc.set_maxeval(400);
+  if (go.method != GlobalMethod::kCrs2) glob.set_local_optimizer(loc);
+  else glob.set_ftol_rel(1e-9);
+  glob.set_lower_bounds(box.lo);
+  glob.set_upper_bounds(box.hi);
+  glob.set_min_objective(CallObjective, const_cast<Objective*>(&f));
+  glob.set_maxeval(go.max_evaluations);
+  std::vector<double> x(n);
+  for (unsigned i = 0; i < n; ++i) x[i] = 0.5 * (box.lo[i] + box.hi[i]);
+  RunOpt(glob, x);
+  return x;
+}
+
+std::vector<double> Polish(const Objective& f, const SearchBox& box, std::vector<double> x,
+                           const std::vector<double>& step, int max_evaluations) {
+  nlopt::opt loc(nlopt::LN_BOBYQA, static_cast<unsigned>(x.size()));
+  loc.set_lower_bounds(box.lo);
+  loc.set_upper_bounds(box.hi);
+  loc.set_min_objective(CallObjective, const_cast<Objective*>(&f));
+  loc.set_xtol_rel(1e-9);
+  loc.set_ftol_rel(1e-13);
+  loc.set_maxeval(max_evaluations);
+  loc.set_initial_step(step);
+  RunOpt(loc, x);
+  return x;
+}
+
+std::vector<double> EstimateArNoise(const std::vector<double>& rr, int q) {
+  std::vector<double> g(static_cast<size_t>(q) + 1, 0.0);
+  for (int l = 0; l <= q; ++l)
+    for (size_t k = 0; k + static_cast<size_t>(l) < rr.size(); ++k)
+      g[static_cast<size_t>(l)] += rr[k] * rr[k + l];
+  Eigen::MatrixXd R(q, q);
+  Eigen::VectorXd rhs(q);
+  for (int i = 0; i < q; ++i) {
+    rhs(i) = g[static_cast<size_t>(i) + 1];
+    for (int j = 0; j < q; ++j) R(i, j) = g[static_cast<size_t>(std::abs(i - j))];
+  }
+  const Eigen::VectorXd an = R.ldlt().solve(rhs);
+  return std::vector<double>(an.data(), an.data() + q);
+}
+
+Covariance EstimateCovariance(const Eigen::MatrixXd& J, const std::vector<double>& resid,
+                              double residual_variance) {
+  Covariance c;
+  const size_t nw = resid.size();
+  const double N = static_cast<double>(nw);
+  const Eigen::MatrixXd JtJ = J.transpose() * J;
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(JtJ);
+  if (!lu.isInvertible()) return c;
+  const Eigen::MatrixXd inv = lu.inverse();
+  c.white = residual_variance * inv;
+  // Residual autocovariance and the lag window.
+  const int lmax = static_cast<int>(std::min<size_t>(400, nw / 8));
+  std::vector<double> gam(static_cast<size_t>(lmax) + 1, 0.0);
+  for (int l = 0; l <= lmax; ++l) {
+    double acc = 0.0;
+    for (size_t k = 0; k + static_cast<size_t>(l) < nw; ++k) acc += resid[k] * resid[k + l];
+    gam[static_cast<size_t>(l)] = acc / N;
+  }
+  const double thr = 2.0 / std::sqrt(N);
+  int l0 = lmax;
+  for (int l = 1; l <= lmax; ++l)
+    if (gam[static_cast<size_t>(l)] < thr * gam[0]) {
+      l0 = l;
+      break;
+    }
+  const int L = std::clamp(3 * l0, 1, lmax);
+  c.hac_lag = L;
+  Eigen::MatrixXd S = gam[0] * JtJ;
+  for (int l = 1; l <= L; ++l) {
+    const double wgt = (1.0 - static_cast<double>(l) / (L + 1)) * gam[static_cast<size_t>(l)];
+    const long m = static_cast<long>(nw) - l;
+    const Eigen::MatrixXd Ml = J.topRows(m).transpose() * J.bottomRows(m);
+    S += wgt * (Ml + Ml.transpose());
+  }
+  c.sandwich = inv * S * inv;
+  c.valid = true;
+  return c;
+}
+
+Vaf ClipAtZero(const Vaf& v) {
+  Vaf c;
+  c.total = std::max(0.0, v.total);
+  c.visual = std::max(0.0, v.visual);
+  c.motion = std::max(0.0, v.motion);
+  c.visual_partial = std::max(0.0, v.visual_partial);
+  c.motion_partial = std::max(0.0, v.motion_partial);
+  return c;
+}
+
 Result Identify(const std::vector<RunSignals>& runs, const Options& options) {
   return Identify(PrepareData(runs, options), options);
 }
 
-Result Identify(const Data& data, const Options& o) {
-  const auto t_start = std::chrono::steady_clock::now();
+namespace {
+
+// The model Identify() fits, and whether the canal initial state is a
+// nuisance parameter; refuses what cannot be identified.
+struct ModelChoice {
+  ModelKind kind = ModelKind::kMultimodal;
+  bool motion = true;
+  bool canal = false;
+};
+
+ModelChoice ChooseModel(const Data& data, const Options& o) {
   const bool has_motion = data.motion_present();
-  ModelKind kind = o.model;
-  if (kind == ModelKind::kAuto) kind = has_motion ? ModelKind::kMultimodal : ModelKind::kVisual;
+  ModelChoice c;
+  c.kind = o.model;
+  if (c.kind == ModelKind::kAuto) c.kind = has_motion ? ModelKind::kMultimodal : ModelKind::kVisual;
   const std::string label = data.files.empty() ? std::string("identify") : data.files[0];
-  if (kind == ModelKind::kMultimodal && !has_motion)
+  if (c.kind == ModelKind::kMultimodal && !has_motion)
     throw InputError(label + ": phi_w is zero throughout, so the motion channel (K_m, tau_m) "
                              "cannot be identified; use --model visual");
-  const bool motion = kind == ModelKind::kMultimodal;
-  bool canal = false;
-  if (motion) {
+  c.motion = c.kind == ModelKind::kMultimodal;
+  if (c.motion) {
     InitialState is = o.initial_state;
     if (is == InitialState::kAuto)
       is = std::abs(data.t0) < 0.5 * data.dt ? InitialState::kRest : InitialState::kEstimate;
-    canal = is == InitialState::kEstimate;
+    c.canal = is == InitialState::kEstimate;
   }
-  if ((canal || (!motion && std::abs(data.t0) >= 0.5 * data.dt)) &&
+  if ((c.canal || (!c.motion && std::abs(data.t0) >= 0.5 * data.dt)) &&
       static_cast<double>(data.window_begin) * data.dt < kSettlingForEstimate - 1e-9)
     throw InputError(label + ": the run starts at t = " + Num(data.t0) +
                      " s, not from rest at 0; the model needs at least " +
                      Num(kSettlingForEstimate) + " s of settling before the window (window start >= " +
                      Num(data.t0 + kSettlingForEstimate) + " s)");
-
   for (int i = 0; i < kNumParams; ++i)
     if (!(o.bounds.lo[i] < o.bounds.hi[i]))
       throw InputError(std::string("identify: empty bounds for ") + kParamNames[i]);
+  return c;
+}
 
-  Evaluator ev(data, motion, canal);
-  const Layout lay{motion};
-  const double scale = 1.0 / std::max(ev.uu(), 1e-300);
-  nlopt::srand(o.seed);
+// Stages 1 and 2 in the nonlinear space: the global search (unless
+// global_search is off: then from `initial`), then a polish. Leaves the
+// columns and vp_theta at the optimum.
+std::vector<double> SearchNonlinear(Fit& fit, const Options& o) {
+  const ParamLayout& lay = fit.lay;
+  const SearchBox box{lay.NonlinearLower(o.bounds), lay.NonlinearUpper(o.bounds)};
+  const int n = lay.nonlinear_size();
+  const std::vector<double> init = lay.PackNonlinear(o.initial.value_or(pilot::PilotParams{}));
+  std::vector<double> x(n);
+  for (int i = 0; i < n; ++i) x[i] = std::clamp(init[i], box.lo[i], box.hi[i]);
+  const Objective f = fit.VpObjective();
+  if (o.global_search) x = GlobalSearch(f, box, {o.global_method, o.max_global_evaluations, o.seed});
+  std::vector<double> step(n);
+  for (int i = 0; i < n; ++i) step[i] = 0.02 * (box.hi[i] - box.lo[i]);
+  x = Polish(f, box, x, step, 2000);
+  fit.VpCost(x);  // refreshes the columns and the gains at the optimum
+  return x;
+}
 
-  // ---- Stage 1: global search over theta with variable projection ----------
-  const auto vpi = lay.vp_index();
-  const int nvp = lay.nvp();
-  std::vector<double> lo(nvp), hi(nvp), x(nvp);
-  for (int i = 0; i < nvp; ++i) {
-    lo[i] = o.bounds.lo[vpi[i]];
-    hi[i] = o.bounds.hi[vpi[i]];
-  }
-  VpContext vctx{&ev, lay, scale, {0, 0, 0, 0}};
-  pilot::PilotParams init = o.initial.value_or(pilot::PilotParams{});
-  auto param_of = [&](const pilot::PilotParams& p, int idx) {
-    switch (idx) {
-      case kKv: return p.K_v;
-      case kTL: return p.T_L;
-      case kTauV: return p.tau_v;
-      case kKm: return p.K_m;
-      case kTauM: return p.tau_m;
-      case kOmegaNm: return p.omega_nm;
-      default: return p.zeta_nm;
-    }
-  };
-  for (int i = 0; i < nvp; ++i) x[i] = std::clamp(param_of(init, vpi[i]), lo[i], hi[i]);
-
-  if (o.global_search) {
-    const nlopt::algorithm alg = o.global_method == GlobalMethod::kMlslLds ? nlopt::G_MLSL_LDS
-                                 : o.global_method == GlobalMethod::kMlsl  ? nlopt::G_MLSL
-                                                                           : nlopt::GN_CRS2_LM;
-    nlopt::opt glob(alg, static_cast<unsigned>(nvp));
-    nlopt::opt loc(nlopt::LN_BOBYQA, static_cast<unsigned>(nvp));
-    loc.set_xtol_rel(1e-4);
-    loc.set_ftol_rel(1e-7);
-    loc.set_maxeval(400);
-    if (o.global_method != GlobalMethod::kCrs2) glob.set_local_optimizer(loc);
-    else glob.set_ftol_rel(1e-9);
-    glob.set_lower_bounds(lo);
-    glob.set_upper_bounds(hi);
-    glob.set_min_objective(VpObjective, &vctx);
-    glob.set_maxeval(o.max_global_evaluations);
-    for (int i = 0; i < nvp; ++i) x[i] = 0.5 * (lo[i] + hi[i]);
-    RunOpt(glob, x);
-  }
-  {
-    std::vector<double> step(nvp);
-    for (int i = 0; i < nvp; ++i) step[i] = 0.02 * (hi[i] - lo[i]);
-    Polish(VpObjective, &vctx, lo, hi, step, 2000, x);
-  }
-  // Linear coefficients at the VP optimum.
-  VpObjective(x, x, &vctx);  // grad unused; refreshes columns and theta
-  // ---- Stage 2: polish all parameters within their bounds -------------------
-  const auto fi = lay.full_index();
-  const int nf = lay.nfull();
-  std::vector<double> flo(nf), fhi(nf), xf(nf);
+// Stage 2 over every free parameter, from the nonlinear optimum and its
+// least-squares gains (K_v, T_L = (K_v T_L)/K_v, K_m).
+std::vector<double> PolishAll(Fit& fit, const Options& o, const std::vector<double>& xn) {
+  const ParamLayout& lay = fit.lay;
+  const SearchBox box{lay.Lower(o.bounds), lay.Upper(o.bounds)};
+  const int nf = lay.size();
+  const double a = fit.vp_theta[0], b = fit.vp_theta[1];
+  const double kv = a;
+  const double tl = std::abs(a) > 1e-300 ? b / a : 0.0;
+  std::vector<double> xf(nf);
   for (int i = 0; i < nf; ++i) {
-    flo[i] = o.bounds.lo[fi[i]];
-    fhi[i] = o.bounds.hi[fi[i]];
+    const int p = lay.free()[static_cast<size_t>(i)];
+    const double v = p == kKv ? kv : p == kTL ? tl : p == kKm ? fit.vp_theta[2] : lay.GetNonlinear(xn, p);
+    xf[i] = std::clamp(v, box.lo[i], box.hi[i]);
   }
-  {
-    const double a = vctx.theta[0], b = vctx.theta[1];
-    const double kv = a;
-    const double tl = std::abs(a) > 1e-300 ? b / a : 0.0;
-    if (motion) {
-      xf = {kv, tl, x[0], vctx.theta[2], x[1], x[2], x[3]};
-    } else {
-      xf = {kv, tl, x[0], x[1], x[2]};
-    }
-    for (int i = 0; i < nf; ++i) xf[i] = std::clamp(xf[i], flo[i], fhi[i]);
-  }
-  FullContext fctx{&ev, lay, scale, {0, 0, 0, 0}};
-  {
-    std::vector<double> step(nf);
-    for (int i = 0; i < nf; ++i)
-      step[i] = std::max(1e-4 * (fhi[i] - flo[i]),
-                         std::min(1e-3 * std::max(std::abs(xf[i]), 1e-3), 0.1 * (fhi[i] - flo[i])));
-    Polish(FullObjective, &fctx, flo, fhi, step, 3000, xf);
-  }
+  std::vector<double> step(nf);
+  for (int i = 0; i < nf; ++i)
+    step[i] = std::max(1e-4 * (box.hi[i] - box.lo[i]),
+                       std::min(1e-3 * std::max(std::abs(xf[i]), 1e-3), 0.1 * (box.hi[i] - box.lo[i])));
+  return Polish(fit.FullObjective(), box, xf, step, 3000);
+}
 
-  // ---- Optional coloured-noise ML: AR(p) prewhitening, local refit ----------
+// Stage 3, coloured-noise ML (noise_ar_order > 0): AR(p) from the current
+// fit's residual, prewhitening, local refit, iterated until the coefficients
+// settle (a fixed point, so the result does not depend on which white-noise
+// optimum the search started from). Returns the AR coefficients (empty:
+// white) and leaves the evaluator prewhitened by them.
+std::vector<double> FitNoiseModel(Fit& fit, const Options& o, std::vector<double>* xf) {
   std::vector<double> ar;
-  if (o.noise_ar_order > 0) {
-    // Iterated: estimate A(q) from the current fit's residual, refit, until
-    // the coefficients settle (a fixed point, so the result does not depend
-    // on which white-noise optimum the search started from).
-    const int q = std::min(o.noise_ar_order, 10);
-    for (int iter = 0; iter < 4; ++iter) {
-      // Yule-Walker on the unwhitened residual at the current parameters.
-      ev.SetWhitening({});
-      ComputeFull(&fctx, xf);
-      ev.RssFixed(fctx.theta);
-      std::vector<double> rr;
-      ev.Residual(fctx.theta, &rr);
-      std::vector<double> g(static_cast<size_t>(q) + 1, 0.0);
-      for (int l = 0; l <= q; ++l)
-        for (size_t k = 0; k + static_cast<size_t>(l) < rr.size(); ++k)
-          g[static_cast<size_t>(l)] += rr[k] * rr[k + l];
-      Eigen::MatrixXd R(q, q);
-      Eigen::VectorXd rhs(q);
-      for (int i = 0; i < q; ++i) {
-        rhs(i) = g[static_cast<size_t>(i) + 1];
-        for (int j = 0; j < q; ++j) R(i, j) = g[static_cast<size_t>(std::abs(i - j))];
-      }
-      const Eigen::VectorXd an = R.ldlt().solve(rhs);
-      std::vector<double> next(an.data(), an.data() + q);
-      double change = 0.0;
-      for (int i = 0; i < q; ++i)
-        change = std::max(change, std::abs(next[static_cast<size_t>(i)] - (ar.empty() ? 0.0 : ar[static_cast<size_t>(i)])));
-      ar = next;
-      ev.SetWhitening(ar);
-      fctx.scale = 1.0 / std::max(ev.uu(), 1e-300);
-      if (iter > 0 && change < 1e-5) break;
-      std::vector<double> step(nf);
-      for (int i = 0; i < nf; ++i) step[i] = (iter == 0 ? 0.01 : 0.001) * (fhi[i] - flo[i]);
-      Polish(FullObjective, &fctx, flo, fhi, step, 3000, xf);
-    }
+  if (o.noise_ar_order <= 0) return ar;
+  const ParamLayout& lay = fit.lay;
+  const SearchBox box{lay.Lower(o.bounds), lay.Upper(o.bounds)};
+  const int nf = lay.size();
+  const int q = std::min(o.noise_ar_order, 10);
+  for (int iter = 0; iter < 4; ++iter) {
+    // Yule-Walker on the unwhitened residual at the current parameters.
+    fit.ev.SetWhitening({});
+    fit.ComputeFull(*xf);
+    fit.ev.RssFixed(fit.theta);
+    std::vector<double> rr;
+    fit.ev.Residual(fit.theta, &rr);
+    const std::vector<double> next = EstimateArNoise(rr, q);
+    double change = 0.0;
+    for (int i = 0; i < q; ++i)
+      change = std::max(change, std::abs(next[static_cast<size_t>(i)] - (ar.empty() ? 0.0 : ar[static_cast<size_t>(i)])));
+    ar = next;
+    fit.ev.SetWhitening(ar);
+    fit.scale = 1.0 / std::max(fit.ev.uu(), 1e-300);
+    if (iter > 0 && change < 1e-5) break;
+    std::vector<double> step(nf);
+    for (int i = 0; i < nf; ++i) step[i] = (iter == 0 ? 0.01 : 0.001) * (box.hi[i] - box.lo[i]);
+    *xf = Polish(fit.FullObjective(), box, *xf, step, 3000);
   }
+  return ar;
+}
 
-  // ---- Final evaluation ------------------------------------------------------
+// Stage 4: the Jacobian at the optimum (analytic in the gains, central
+// differences in the nonlinear parameters, on the prewhitened signals when
+// there is a noise model) and the covariance from it.
+void Uncertainty(Fit& fit, bool canal, const std::vector<double>& xf, const std::vector<double>& resid,
+                 Result* res) {
+  const ParamLayout& lay = fit.lay;
+  Evaluator& ev = fit.ev;
+  const size_t nw = ev.nw();
+  const int nf = lay.size();
+  const int np = nf + (canal ? 1 : 0);
+  Eigen::MatrixXd J(static_cast<long>(nw), np);
+  // Linear-parameter sensitivities at the optimum.
+  const double kv = lay.Get(xf, kKv), tl = lay.Get(xf, kTL);
+  const int ikv = lay.Position(kKv), itl = lay.Position(kTL), ikm = lay.Position(kKm);
+  for (size_t k = 0; k < nw; ++k) {
+    J(static_cast<long>(k), ikv) = ev.col(0)[k] + tl * ev.col(1)[k];
+    J(static_cast<long>(k), itl) = kv * ev.col(1)[k];
+    if (lay.motion()) J(static_cast<long>(k), ikm) = ev.col(2)[k];
+    if (canal) J(static_cast<long>(k), np - 1) = ev.col(3)[k];
+  }
+  const double alpha = canal ? fit.theta[3] : 0.0;
+  auto model_out = [&](const std::vector<double>& xx, std::vector<double>* y) {
+    fit.ComputeFull(xx);
+    if (canal) fit.theta[3] = alpha;
+    y->assign(nw, 0.0);
+    for (int i = 0; i < ev.p(); ++i)
+      for (size_t k = 0; k < nw; ++k) (*y)[k] += fit.theta[i] * ev.col(i)[k];
+  };
+  std::vector<double> yp, ym;
+  for (int p : lay.nonlinear()) {
+    const int i = lay.Position(p);
+    // Delays in absolute steps (s), the neuromuscular parameters relative.
+    const double h = (p == kTauV || p == kTauM) ? 1e-5 : 1e-5 * std::max(std::abs(xf[i]), 0.1);
+    std::vector<double> xp = xf, xm = xf;
+    xp[i] += h;
+    xm[i] -= h;
+    model_out(xp, &yp);
+    model_out(xm, &ym);
+    for (size_t k = 0; k < nw; ++k) J(static_cast<long>(k), i) = (yp[k] - ym[k]) / (2.0 * h);
+  }
+  const Covariance cov = EstimateCovariance(J, resid, res->residual_variance);
+  res->hac_lag = cov.hac_lag;
+  res->std_errors.fill(std::numeric_limits<double>::quiet_NaN());
+  res->std_errors_white.fill(std::numeric_limits<double>::quiet_NaN());
+  if (cov.valid)
+    for (int i = 0; i < nf; ++i) {
+      const auto p = static_cast<size_t>(lay.free()[static_cast<size_t>(i)]);
+      res->std_errors_white[p] = std::sqrt(std::max(0.0, cov.white(i, i)));
+      res->std_errors[p] = std::sqrt(std::max(0.0, cov.sandwich(i, i)));
+    }
+}
+
+// Stage 5: the VAFs over the window on the unwhitened signals, and the
+// remnant model fitted to the residual. Uses the evaluator's columns and
+// theta as the previous stage left them (recomputed at xf when a noise model
+// prewhitened them).
+void VafsAndRemnant(Fit& fit, bool canal, bool prewhitened, const std::vector<double>& xf, const Data& data,
+                    Result* res) {
+  Evaluator& ev = fit.ev;
+  if (prewhitened) {
+    ev.SetWhitening({});
+    fit.ComputeFull(xf);
+    ev.RssFixed(fit.theta);
+  }
+  const size_t nw = ev.nw();
+  std::vector<double> yv(nw), ym(nw, 0.0), yt(nw);
+  const auto& uw = ev.uw();
+  for (size_t k = 0; k < nw; ++k) {
+    yv[k] = fit.theta[0] * ev.col(0)[k] + fit.theta[1] * ev.col(1)[k];
+    if (fit.lay.motion()) ym[k] = fit.theta[2] * ev.col(2)[k];
+    if (canal) ym[k] += fit.theta[3] * ev.col(3)[k];
+    yt[k] = yv[k] + ym[k];
+  }
+  res->vaf_unclipped = ComputeVafs(uw, yv, ym);
+  std::vector<double> rr(nw);
+  for (size_t k = 0; k < nw; ++k) rr[k] = uw[k] - yt[k];
+  res->remnant = EstimateRemnant(rr, data.dt, ev.var_u(), data.runs);
+  res->vaf = ClipAtZero(res->vaf_unclipped);
+}
+
+}  // namespace
+
+Result Identify(const Data& data, const Options& o) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const ModelChoice model = ChooseModel(data, o);
+  const bool canal = model.canal;
+  Evaluator ev(data, model.motion, canal);
+  const ParamLayout lay(model.motion);
+  Fit fit(ev, lay);
+
+  const std::vector<double> xn = SearchNonlinear(fit, o);
+  std::vector<double> xf = PolishAll(fit, o, xn);
+  const std::vector<double> ar = FitNoiseModel(fit, o, &xf);
+
+  // The fit at the optimum, and its likelihood.
   Result res;
   res.noise_ar = ar;
-  res.model = kind;
+  res.model = model.kind;
   res.seed = o.seed;
   res.canal_state_estimated = canal;
   res.runs = data.runs;
@@ -829,285 +999,32 @@ Result Identify(const Data& data, const Options& o) {
   res.window_start = data.t0 + static_cast<double>(data.window_begin) * data.dt;
   res.window_seconds = static_cast<double>(ev.nw()) * data.dt;
   res.washouts = data.washouts;
-  pilot::PilotParams& P = res.params;
-  P.K_v = xf[0];
-  P.T_L = xf[1];
-  P.tau_v = xf[2];
-  if (motion) {
-    P.K_m = xf[3];
-    P.tau_m = xf[4];
-    P.omega_nm = xf[5];
-    P.zeta_nm = xf[6];
-  } else {
-    P.K_m = 0.0;
-    P.tau_m = 0.0;
-    P.omega_nm = xf[3];
-    P.zeta_nm = xf[4];
-  }
-  ComputeFull(&fctx, xf);
-  const double rss_fixed = ev.RssFixed(fctx.theta);
-  (void)rss_fixed;
+  res.params = lay.Unpack(xf);
+  fit.ComputeFull(xf);
+  ev.RssFixed(fit.theta);  // the canal coefficient, if any
   std::vector<double> resid;
-  const double rss = ev.Residual(fctx.theta, &resid);
-  const size_t nw = ev.nw();
-  const double N = static_cast<double>(nw);
+  const double rss = ev.Residual(fit.theta, &resid);
+  const double N = static_cast<double>(ev.nw());
+  const int nf = lay.size();
   res.residual_variance = rss / N;
-  res.log_likelihood =
-      -0.5 * N * (std::log(2.0 * std::numbers::pi * res.residual_variance) + 1.0);
+  res.log_likelihood = -0.5 * N * (std::log(2.0 * std::numbers::pi * res.residual_variance) + 1.0);
   res.num_estimated = nf + 1 + (canal ? 1 : 0) + static_cast<int>(ar.size());
   res.aic = 2.0 * res.num_estimated - 2.0 * res.log_likelihood;
   res.bic = res.num_estimated * std::log(N) - 2.0 * res.log_likelihood;
 
-  // ---- Uncertainty: Cramer-Rao bound, sandwich-corrected --------------------
-  {
-    const int np = nf + (canal ? 1 : 0);
-    Eigen::MatrixXd J(static_cast<long>(nw), np);
-    // Linear-parameter sensitivities at the optimum.
-    const double kv = xf[0], tl = xf[1];
-    for (size_t k = 0; k < nw; ++k) {
-      J(static_cast<long>(k), 0) = ev.col(0)[k] + tl * ev.col(1)[k];
-      J(static_cast<long>(k), 1) = kv * ev.col(1)[k];
-      if (motion) J(static_cast<long>(k), 3) = ev.col(2)[k];
-      if (canal) J(static_cast<long>(k), np - 1) = ev.col(3)[k];
-    }
-    const double alpha = canal ? fctx.theta[3] : 0.0;
-    auto model_out = [&](const std::vector<double>& xx, std::vector<double>* y) {
-      ComputeFull(&fctx, xx);
-      if (canal) fctx.theta[3] = alpha;
-      y->assign(nw, 0.0);
-      for (int i = 0; i < ev.p(); ++i)
-        for (size_t k = 0; k < nw; ++k) (*y)[k] += fctx.theta[i] * ev.col(i)[k];
-    };
-    std::vector<int> nonlin = motion ? std::vector<int>{2, 4, 5, 6} : std::vector<int>{2, 3, 4};
-    std::vector<double> yp, ym;
-    for (int i : nonlin) {
-      const double h = (i == 2 || (motion && i == 4)) ? 1e-5 : 1e-5 * std::max(std::abs(xf[i]), 0.1);
-      std::vector<double> xp = xf, xm = xf;
-      xp[i] += h;
-      xm[i] -= h;
-      model_out(xp, &yp);
-      model_out(xm, &ym);
-      for (size_t k = 0; k < nw; ++k) J(static_cast<long>(k), i) = (yp[k] - ym[k]) / (2.0 * h);
-    }
-    const Eigen::MatrixXd JtJ = J.transpose() * J;
-    Eigen::FullPivLU<Eigen::MatrixXd> lu(JtJ);
-    Eigen::MatrixXd Cw, Cs;
-    if (lu.isInvertible()) {
-      const Eigen::MatrixXd inv = lu.inverse();
-      Cw = res.residual_variance * inv;
-      // Residual autocovariance and the lag window.
-      const int lmax = static_cast<int>(std::min<size_t>(400, nw / 8));
-      std::vector<double> gam(static_cast<size_t>(lmax) + 1, 0.0);
-      for (int l = 0; l <= lmax; ++l) {
-        double acc = 0.0;
-        for (size_t k = 0; k + static_cast<size_t>(l) < nw; ++k) acc += resid[k] * resid[k + l];
-        gam[static_cast<size_t>(l)] = acc / N;
-      }
-      const double thr = 2.0 / std::sqrt(N);
-      int l0 = lmax;
-      for (int l = 1; l <= lmax; ++l)
-        if (gam[static_cast<size_t>(l)] < thr * gam[0]) {
-          l0 = l;
-          break;
-        }
-      const int L = std::clamp(3 * l0, 1, lmax);
-      res.hac_lag = L;
-      Eigen::MatrixXd S = gam[0] * JtJ;
-      for (int l = 1; l <= L; ++l) {
-        const double wgt = (1.0 - static_cast<double>(l) / (L + 1)) * gam[static_cast<size_t>(l)];
-        const long m = static_cast<long>(nw) - l;
-        const Eigen::MatrixXd Ml = J.topRows(m).transpose() * J.bottomRows(m);
-        S += wgt * (Ml + Ml.transpose());
-      }
-      Cs = inv * S * inv;
-    }
-    res.std_errors.fill(std::numeric_limits<double>::quiet_NaN());
-    res.std_errors_white.fill(std::numeric_limits<double>::quiet_NaN());
-    if (Cw.size() > 0)
-      for (int i = 0; i < nf; ++i) {
-        res.std_errors_white[static_cast<size_t>(fi[i])] = std::sqrt(std::max(0.0, Cw(i, i)));
-        res.std_errors[static_cast<size_t>(fi[i])] = std::sqrt(std::max(0.0, Cs(i, i)));
-      }
-  }
+  Uncertainty(fit, canal, xf, resid, &res);
+  VafsAndRemnant(fit, canal, !ar.empty(), xf, data, &res);
 
-  // VAFs over the window, on the unwhitened signals.
-  if (!ar.empty()) {
-    ev.SetWhitening({});
-    ComputeFull(&fctx, xf);
-    ev.RssFixed(fctx.theta);
-  }
-  {
-    std::vector<double> yv(nw), ym(nw, 0.0), yt(nw);
-    const auto& uw = ev.uw();
-    for (size_t k = 0; k < nw; ++k) {
-      yv[k] = fctx.theta[0] * ev.col(0)[k] + fctx.theta[1] * ev.col(1)[k];
-      if (motion) ym[k] = fctx.theta[2] * ev.col(2)[k];
-      if (canal) ym[k] += fctx.theta[3] * ev.col(3)[k];
-      yt[k] = yv[k] + ym[k];
-    }
-    res.vaf_unclipped = ComputeVafs(uw, yv, ym);
-    std::vector<double> rr(nw);
-    for (size_t k = 0; k < nw; ++k) rr[k] = uw[k] - yt[k];
-    res.remnant = EstimateRemnant(rr, data.dt, ev.var_u(), data.runs);
-    res.vaf.total = std::max(0.0, res.vaf_unclipped.total);
-    res.vaf.visual = std::max(0.0, res.vaf_unclipped.visual);
-    res.vaf.motion = std::max(0.0, res.vaf_unclipped.motion);
-    res.vaf.visual_partial = std::max(0.0, res.vaf_unclipped.visual_partial);
-    res.vaf.motion_partial = std::max(0.0, res.vaf_unclipped.motion_partial);
-  }
-
-  // ---- Bounds -----------------------------------------------------------------
+  // Estimates on a bound (within 1e-6 of its range).
+  const std::vector<double> flo = lay.Lower(o.bounds), fhi = lay.Upper(o.bounds);
   for (int i = 0; i < nf; ++i) {
     const double tol = 1e-6 * (fhi[i] - flo[i]);
-    if (xf[i] <= flo[i] + tol || xf[i] >= fhi[i] - tol) res.at_bound.push_back(kParamNames[fi[i]]);
+    if (xf[i] <= flo[i] + tol || xf[i] >= fhi[i] - tol)
+      res.at_bound.push_back(kParamNames[static_cast<size_t>(lay.free()[static_cast<size_t>(i)])]);
   }
   res.evaluations = ev.evaluations();
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return res;
-}
-
-namespace {
-
-std::string JsonNum(double v) {
-  if (!std::isfinite(v)) return "null";
-  return Num(v);
-}
-
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
-// Eq. (1) fitted to the runs: the first run's K and omega (the runs agree
-// within SameWashout), null without phi.
-std::string WashoutJson(const std::vector<WashoutEstimate>& w) {
-  if (w.empty()) return "null";
-  std::ostringstream os;
-  os << "{\"K\": " << JsonNum(w[0].K) << ", \"omega\": " << JsonNum(w[0].omega) << ", \"per_run\": [";
-  for (size_t i = 0; i < w.size(); ++i)
-    os << (i ? ", " : "") << "{\"K\": " << JsonNum(w[i].K) << ", \"omega\": " << JsonNum(w[i].omega) << "}";
-  os << "]}";
-  return os.str();
-}
-
-std::string RemnantJson(const RemnantEstimate& e) {
-  if (!e.valid) return "null";
-  std::ostringstream os;
-  os << "{\"K_n\": " << JsonNum(e.K_n) << ", \"T_n\": " << JsonNum(e.T_n) << ", \"std_errors\": {\"K_n\": "
-     << JsonNum(e.se_K_n) << ", \"T_n\": " << JsonNum(e.se_T_n) << "}, \"K_n_single_run\": "
-     << JsonNum(e.K_n_single_run) << ", \"variance\": " << JsonNum(e.variance)
-     << ", \"share_of_var_u\": " << JsonNum(e.share_of_var_u) << "}";
-  return os.str();
-}
-
-std::array<double, kNumParams> ParamArray(const pilot::PilotParams& p) {
-  return {p.K_v, p.T_L, p.tau_v, p.K_m, p.tau_m, p.omega_nm, p.zeta_nm};
-}
-
-}  // namespace
-
-std::string ToJson(const Result& r) {
-  std::ostringstream os;
-  const auto pv = ParamArray(r.params);
-  auto obj = [&](const std::array<double, kNumParams>& v) {
-    os << "{";
-    for (int i = 0; i < kNumParams; ++i)
-      os << (i ? ", " : "") << JsonString(kParamNames[i]) << ": " << JsonNum(v[i]);
-    os << "}";
-  };
-  os << "{\"model\": " << JsonString(ToString(r.model)) << ",\n";
-  os << " \"parameters\": ";
-  obj(pv);
-  os << ",\n \"std_errors\": ";
-  obj(r.std_errors);
-  os << ",\n \"vaf\": {\"total\": " << JsonNum(r.vaf.total) << ", \"visual\": " << JsonNum(r.vaf.visual)
-     << ", \"motion\": " << JsonNum(r.vaf.motion) << ", \"visual_partial\": " << JsonNum(r.vaf.visual_partial)
-     << ", \"motion_partial\": " << JsonNum(r.vaf.motion_partial) << "},\n";
-  os << " \"residual_variance\": " << JsonNum(r.residual_variance)
-     << ", \"log_likelihood\": " << JsonNum(r.log_likelihood) << ", \"aic\": " << JsonNum(r.aic)
-     << ", \"bic\": " << JsonNum(r.bic) << ",\n";
-  os << " \"at_bound\": [";
-  for (size_t i = 0; i < r.at_bound.size(); ++i) os << (i ? ", " : "") << JsonString(r.at_bound[i]);
-  os << "], \"evaluations\": " << r.evaluations << ", \"seconds\": " << JsonNum(r.seconds)
-     << ", \"runs\": " << r.runs << ", \"samples\": " << r.samples
-     << ",\n \"window\": {\"start\": " << JsonNum(r.window_start) << ", \"seconds\": " << JsonNum(r.window_seconds)
-     << ", \"samples\": " << r.samples << "}"
-     << ",\n \"washout\": " << WashoutJson(r.washouts)
-     << ",\n \"remnant\": " << RemnantJson(r.remnant)
-     // How the run-in was handled (issue 5): the model simulated from rest at
-     // the first sample, or the semicircular canals' slow initial state
-     // estimated alongside (recordings that do not start at t = 0).
-     << ",\n \"initial_state\": " << (r.canal_state_estimated ? "\"canal_estimated\"" : "\"rest\"") << "}\n";
-  return os.str();
-}
-
-std::string FormatTable(const Result& r) {
-  std::ostringstream os;
-  char line[256];
-  std::snprintf(line, sizeof line, "model %s, %d run(s), %zu window samples (%.2f s from t = %.2f s)\n",
-                ToString(r.model).c_str(), r.runs, r.samples, r.window_seconds, r.window_start);
-  os << line;
-  if (!r.washouts.empty()) os << "washout (Eq. (1) fitted to phi, phi_w): " << DescribeWashout(r.washouts[0]) << "\n";
-  os << "parameter      estimate    std.error  (white-CRB)\n";
-  const auto pv = ParamArray(r.params);
-  const char* units[kNumParams] = {"-", "s", "s", "-", "s", "rad/s", "-"};
-  for (int i = 0; i < kNumParams; ++i) {
-    if (r.model == ModelKind::kVisual && (i == kKm || i == kTauM)) {
-      std::snprintf(line, sizeof line, "%-9s %12s   (not in the visual model)\n", kParamNames[i], "-");
-    } else {
-      const bool b = std::find(r.at_bound.begin(), r.at_bound.end(), kParamNames[i]) != r.at_bound.end();
-      std::snprintf(line, sizeof line, "%-9s %12.5g %12.3g %12.3g  %-5s%s\n", kParamNames[i], pv[i],
-                    r.std_errors[i], r.std_errors_white[i], units[i], b ? "  AT BOUND" : "");
-    }
-    os << line;
-  }
-  std::snprintf(line, sizeof line,
-                "VAF total %.2f %%, visual %.2f %%, motion %.2f %% (channel alone, clipped at 0; unclipped "
-                "visual %.1f %%, motion %.1f %%)\n",
-                r.vaf.total, r.vaf.visual, r.vaf.motion, r.vaf_unclipped.visual, r.vaf_unclipped.motion);
-  os << line;
-  std::snprintf(line, sizeof line,
-                "VAF partial visual %.2f %%, motion %.2f %% (1 - var(u - u_hat)/var(u - u_hat of the other "
-                "channel))\n",
-                r.vaf.visual_partial, r.vaf.motion_partial);
-  os << line;
-  std::snprintf(line, sizeof line,
-                "residual variance %.6g rad^2, log-likelihood %.6g, AIC %.6g, BIC %.6g (%d parameters)\n",
-                r.residual_variance, r.log_likelihood, r.aic, r.bic, r.num_estimated);
-  os << line;
-  if (r.remnant.valid) {
-    std::snprintf(line, sizeof line,
-                  "remnant K_n/(1 + T_n s) w: K_n %.4g +- %.2g rad s^0.5 (%.4g per run), T_n %.4g +- %.2g s, "
-                  "%.1f %% of var(u)\n",
-                  r.remnant.K_n, r.remnant.se_K_n, r.remnant.K_n_single_run, r.remnant.T_n, r.remnant.se_T_n,
-                  r.remnant.share_of_var_u);
-    os << line;
-  }
-  if (r.noise_ar.empty()) {
-    os << "noise model: white (output error); std.error: sandwich-corrected for coloured residuals (lag "
-       << r.hac_lag << ")\n";
-  } else {
-    os << "noise model: AR(" << r.noise_ar.size() << "), a =";
-    for (double a : r.noise_ar) os << " " << a;
-    os << " (prewhitened ML); std.error: sandwich CRB on whitened residuals (lag " << r.hac_lag << ")\n";
-  }
-  std::snprintf(line, sizeof line, "%ld model evaluations, %.3f s, seed %llu%s\n", r.evaluations,
-                r.seconds, static_cast<unsigned long long>(r.seed),
-                r.canal_state_estimated ? ", canal initial state estimated" : "");
-  os << line;
-  return os.str();
 }
 
 }  // namespace cybercue::ident

@@ -1,8 +1,6 @@
 #include "cybercue/ident/runs.h"
 
-#include <cstdio>
-
-#include "cybercue/io/csv.h"
+#include "cybercue/error.h"
 
 namespace cybercue::ident {
 
@@ -31,6 +29,21 @@ Result Identify(const std::vector<io::RunData>& runs, const Options& options) {
   return Identify(ToRunSignals(runs), options);
 }
 
-void WriteResultJson(const std::string& path, const Result& r) { io::WriteTextFile(path, ToJson(r)); }
+io::RunData AverageRuns(const std::vector<io::RunData>& runs) {
+  if (runs.empty()) throw InputError("average: no runs");
+  for (const auto& r : runs)
+    if (r.phi.empty()) throw InputError(r.file + ": missing column 'phi'");
+  RunSignals avg = AverageRunSignals(ToRunSignals(runs));
+  io::RunData a;
+  a.file = runs.front().file;
+  a.t = std::move(avg.t);
+  a.ft = std::move(avg.ft);
+  a.fd = std::move(avg.fd);
+  a.phi = std::move(avg.phi);
+  a.e = std::move(avg.e);
+  a.phi_w = std::move(avg.phi_w);
+  a.u = std::move(avg.u);
+  return a;
+}
 
 }  // namespace cybercue::ident

@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "cybercue/ident/param_layout.h"
 #include "cybercue/ident/washout_fit.h"
 #include "cybercue/pilot/pilot_model.h"
 
@@ -37,17 +38,7 @@ enum class ModelKind { kAuto, kMultimodal, kVisual };
 std::string ToString(ModelKind k);
 ModelKind ParseModelKind(const std::string& s);  // "multimodal" | "visual" | "auto"
 
-// Parameter order everywhere: K_v, T_L, tau_v, K_m, tau_m, omega_nm, zeta_nm.
-inline constexpr int kNumParams = 7;
-inline constexpr std::array<const char*, kNumParams> kParamNames = {
-    "K_v", "T_L", "tau_v", "K_m", "tau_m", "omega_nm", "zeta_nm"};
-enum ParamIndex { kKv = 0, kTL, kTauV, kKm, kTauM, kOmegaNm, kZetaNm };
-
-struct Bounds {
-  // Physical ranges (units: -, s, s, -, s, rad/s, -); see docs/identification.md.
-  std::array<double, kNumParams> lo = {0.001, 0.0, 0.05, 0.0, 0.02, 4.0, 0.02};
-  std::array<double, kNumParams> hi = {20.0, 5.0, 0.60, 20.0, 0.60, 30.0, 1.5};
-};
+// Parameter names, order, bounds and the optimisers' vectors: param_layout.h.
 
 // How the model's initial state at the first sample is treated.
 enum class InitialState {
@@ -113,10 +104,29 @@ struct RunSignals {
   std::vector<double> phi;  // aircraft roll, rad; may be empty (no washout check)
 };
 
+// Runs of one condition that may be averaged (the one averaging of the
+// project: `identify` through PrepareData, `experiment` through
+// ident::AverageRuns in runs.h): every run's columns of one length, all runs
+// of one length, sample times within kSampleTimeTolRel max(1, |t|) s and
+// forcing functions ft, fd within kForcingTol rad of the first run's. The
+// runs of one condition are flown with the same forcing samples and written
+// at round-trip precision, so anything beyond rounding is a different
+// forcing (or a different clock), not noise. Throws InputError naming both
+// files and the sample.
+inline constexpr double kSampleTimeTolRel = 1e-9;  // relative to max(1 s, |t|)
+inline constexpr double kForcingTol = 1e-9;        // rad
+void CheckRunsMatch(const std::vector<RunSignals>& runs);
+// Sample-by-sample mean of runs that match (CheckRunsMatch): name, t, ft, fd
+// of the first run; e, phi_w, u averaged, and phi when every run has it
+// (else empty). Summed in run order and scaled by 1/runs, so one run
+// averages to itself bit for bit.
+RunSignals AverageRunSignals(const std::vector<RunSignals>& runs);
+
 // Checks and averages runs: equal length, sample times and forcing functions
-// (ft, fd), the same washout (fitted from phi, phi_w; CheckSameWashout),
-// finite values, uniform sampling, the run length (Options::run_ticks) and
-// enough samples in the window.
+// (ft, fd; CheckRunsMatch), the same washout (fitted from phi, phi_w;
+// CheckSameWashout), finite values, uniform sampling, the run length
+// (Options::run_ticks) and enough samples in the window; the average is
+// AverageRunSignals'.
 // Throws InputError with a one-line message naming the file.
 Data PrepareData(const std::vector<RunSignals>& runs, const Options& options);
 
@@ -203,8 +213,7 @@ struct ModelOutput {
 };
 ModelOutput SimulateModel(const Data& data, const pilot::PilotParams& p);
 
-// JSON text of the result (keys of issue 5), and a human-readable table.
-std::string ToJson(const Result& r);
-std::string FormatTable(const Result& r);
+// The stages Identify() runs, as functions of their own: stages.h. The
+// result's JSON text, table, writer and strict reader: result_io.h.
 
 }  // namespace cybercue::ident

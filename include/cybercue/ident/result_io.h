@@ -1,0 +1,35 @@
+#pragma once
+// The identifier's result as text and files: the JSON of `cybercue identify
+// --out` (keys of issue 5, docs/identification.md), the human-readable table,
+// the atomic writer, and the one strict reader of result files (issue 13:
+// `cybercue frf --pilot` and anything else that reads a result back).
+#include <string>
+
+#include "cybercue/ident/identifier.h"
+#include "cybercue/pilot/pilot_model.h"
+
+namespace cybercue::ident {
+
+// JSON text of the result (keys of issue 5), and a human-readable table.
+std::string ToJson(const Result& r);
+std::string FormatTable(const Result& r);
+
+// Writes ToJson(r) atomically (no partial file on failure).
+void WriteResultJson(const std::string& path, const Result& r);
+
+// A result file read back: the top-level `model` ("multimodal" | "visual")
+// and `parameters` (exactly K_v, T_L, tau_v, K_m, tau_m, omega_nm, zeta_nm,
+// each finite and in the pilot file's range: parsed by pilot::ParsePilotMap,
+// the same code as pilot::LoadPilotFile's result form, so the two cannot
+// disagree). The remnant is off (K_n = 0). Other top-level keys are the
+// result's own outputs (std_errors, vaf, ...) and are not read.
+// Throws InputError "<file>:<line>: key '<key>': <problem>".
+struct ResultFile {
+  ModelKind model = ModelKind::kMultimodal;
+  pilot::PilotParams params;
+};
+ResultFile LoadResultFile(const std::string& path);
+// The same from text (tests); `label` names the source in errors.
+ResultFile ParseResultText(const std::string& text, const std::string& label);
+
+}  // namespace cybercue::ident

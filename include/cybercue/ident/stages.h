@@ -1,0 +1,75 @@
+#pragma once
+// The identifier's stages as functions of their own (issue 13), in the order
+// Identify() (identifier.h) runs them:
+//   1. GlobalSearch   NLopt global search of a bounded box (the variable-
+//                     projection space of the nonlinear parameters);
+//   2. Polish         bounded BOBYQA to tight tolerances (after the search,
+//                     then over all free parameters, then after each
+//                     noise-model update);
+//   3. EstimateArNoise  the AR(p) noise model of a residual (Yule-Walker),
+//                     used to prewhiten the refit; EstimateRemnant
+//                     (identifier.h) fits the remnant model to the final one;
+//   4. EstimateCovariance  Cramer-Rao bound and its sandwich correction for
+//                     coloured residuals, from the Jacobian at the optimum;
+//   5. ComputeVafs (identifier.h) and ClipAtZero: the VAFs over the window.
+// Each works on plain vectors and matrices, so each can be tested alone.
+// Offline only (allocates).
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "cybercue/ident/identifier.h"
+
+namespace cybercue::ident {
+
+// A cost to minimise at x (x inside the search box; NLopt never leaves it).
+using Objective = std::function<double(const std::vector<double>& x)>;
+
+struct SearchBox {
+  std::vector<double> lo, hi;  // same size, lo < hi
+};
+
+struct GlobalSearchOptions {
+  GlobalMethod method = GlobalMethod::kMlsl;
+  int max_evaluations = 1000;
+  uint64_t seed = 1;  // NLopt's RNG (nlopt::srand; process-global, see identifier.h)
+};
+
+// Stage 1: the global search from the box's centre. kMlsl and kMlslLds run
+// BOBYQA local searches (xtol_rel 1e-4, ftol_rel 1e-7, 400 evaluations
+// each); kCrs2 stops at ftol_rel 1e-9. Returns the best point found.
+std::vector<double> GlobalSearch(const Objective& f, const SearchBox& box,
+                                 const GlobalSearchOptions& options);
+
+// Stage 2: a bounded BOBYQA from x with initial steps `step`, xtol_rel 1e-9,
+// ftol_rel 1e-13, at most max_evaluations cost evaluations. Returns the best
+// point found (a round-off-limited stop keeps it).
+std::vector<double> Polish(const Objective& f, const SearchBox& box, std::vector<double> x,
+                           const std::vector<double>& step, int max_evaluations);
+
+// Stage 3: AR(p) coefficients a_1..a_p of a residual r (Yule-Walker on the
+// raw lag products sum_k r[k] r[k+l], no mean removed), so that
+// r[k] - sum_i a_i r[k-i] is closest to white. order >= 1, r.size() > order.
+std::vector<double> EstimateArNoise(const std::vector<double>& residual, int order);
+
+// Stage 4: parameter covariance of a least-squares fit whose Jacobian (model
+// output per parameter, rows = samples) at the optimum is J and residual r:
+//   white    = sigma^2 (J'J)^-1                     (Cramer-Rao bound, white residual)
+//   sandwich = (J'J)^-1 S (J'J)^-1,  S = sum_{|l| <= L} w_l gamma_l J_{+l}' J   (Bartlett
+//              weights w_l = 1 - |l|/(L+1), gamma_l the residual autocovariance)
+// with L = 3 l0, l0 the first lag where gamma_l < 2/sqrt(N) gamma_0 (at most
+// min(400, N/8)). valid is false when J'J is singular.
+struct Covariance {
+  Eigen::MatrixXd white, sandwich;
+  int hac_lag = 0;  // L
+  bool valid = false;
+};
+Covariance EstimateCovariance(const Eigen::MatrixXd& J, const std::vector<double>& residual,
+                              double residual_variance);
+
+// Stage 5 (with ComputeVafs): every VAF clipped at 0 % from below.
+Vaf ClipAtZero(const Vaf& v);
+
+}  // namespace cybercue::ident

@@ -1,0 +1,191 @@
+#include "cybercue/ident/result_io.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "cybercue/error.h"
+#include "cybercue/io/csv.h"
+#include "cybercue/io/yaml_reader.h"
+#include "cybercue/pilot/simulated_pilot.h"
+
+namespace cybercue::ident {
+namespace {
+
+std::string Num(double v) {
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+}  // namespace
+
+namespace {
+
+std::string JsonNum(double v) {
+  if (!std::isfinite(v)) return "null";
+  return Num(v);
+}
+
+std::string JsonString(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+// Eq. (1) fitted to the runs: the first run's K and omega (the runs agree
+// within SameWashout), null without phi.
+std::string WashoutJson(const std::vector<WashoutEstimate>& w) {
+  if (w.empty()) return "null";
+  std::ostringstream os;
+  os << "{\"K\": " << JsonNum(w[0].K) << ", \"omega\": " << JsonNum(w[0].omega) << ", \"per_run\": [";
+  for (size_t i = 0; i < w.size(); ++i)
+    os << (i ? ", " : "") << "{\"K\": " << JsonNum(w[i].K) << ", \"omega\": " << JsonNum(w[i].omega) << "}";
+  os << "]}";
+  return os.str();
+}
+
+std::string RemnantJson(const RemnantEstimate& e) {
+  if (!e.valid) return "null";
+  std::ostringstream os;
+  os << "{\"K_n\": " << JsonNum(e.K_n) << ", \"T_n\": " << JsonNum(e.T_n) << ", \"std_errors\": {\"K_n\": "
+     << JsonNum(e.se_K_n) << ", \"T_n\": " << JsonNum(e.se_T_n) << "}, \"K_n_single_run\": "
+     << JsonNum(e.K_n_single_run) << ", \"variance\": " << JsonNum(e.variance)
+     << ", \"share_of_var_u\": " << JsonNum(e.share_of_var_u) << "}";
+  return os.str();
+}
+
+}  // namespace
+
+std::string ToJson(const Result& r) {
+  std::ostringstream os;
+  const auto pv = ToArray(r.params);
+  auto obj = [&](const std::array<double, kNumParams>& v) {
+    os << "{";
+    for (int i = 0; i < kNumParams; ++i)
+      os << (i ? ", " : "") << JsonString(kParamNames[i]) << ": " << JsonNum(v[i]);
+    os << "}";
+  };
+  os << "{\"model\": " << JsonString(ToString(r.model)) << ",\n";
+  os << " \"parameters\": ";
+  obj(pv);
+  os << ",\n \"std_errors\": ";
+  obj(r.std_errors);
+  os << ",\n \"vaf\": {\"total\": " << JsonNum(r.vaf.total) << ", \"visual\": " << JsonNum(r.vaf.visual)
+     << ", \"motion\": " << JsonNum(r.vaf.motion) << ", \"visual_partial\": " << JsonNum(r.vaf.visual_partial)
+     << ", \"motion_partial\": " << JsonNum(r.vaf.motion_partial) << "},\n";
+  os << " \"residual_variance\": " << JsonNum(r.residual_variance)
+     << ", \"log_likelihood\": " << JsonNum(r.log_likelihood) << ", \"aic\": " << JsonNum(r.aic)
+     << ", \"bic\": " << JsonNum(r.bic) << ",\n";
+  os << " \"at_bound\": [";
+  for (size_t i = 0; i < r.at_bound.size(); ++i) os << (i ? ", " : "") << JsonString(r.at_bound[i]);
+  os << "], \"evaluations\": " << r.evaluations << ", \"seconds\": " << JsonNum(r.seconds)
+     << ", \"runs\": " << r.runs << ", \"samples\": " << r.samples
+     << ",\n \"window\": {\"start\": " << JsonNum(r.window_start) << ", \"seconds\": " << JsonNum(r.window_seconds)
+     << ", \"samples\": " << r.samples << "}"
+     << ",\n \"washout\": " << WashoutJson(r.washouts)
+     << ",\n \"remnant\": " << RemnantJson(r.remnant)
+     // How the run-in was handled (issue 5): the model simulated from rest at
+     // the first sample, or the semicircular canals' slow initial state
+     // estimated alongside (recordings that do not start at t = 0).
+     << ",\n \"initial_state\": " << (r.canal_state_estimated ? "\"canal_estimated\"" : "\"rest\"") << "}\n";
+  return os.str();
+}
+
+std::string FormatTable(const Result& r) {
+  std::ostringstream os;
+  char line[256];
+  std::snprintf(line, sizeof line, "model %s, %d run(s), %zu window samples (%.2f s from t = %.2f s)\n",
+                ToString(r.model).c_str(), r.runs, r.samples, r.window_seconds, r.window_start);
+  os << line;
+  if (!r.washouts.empty()) os << "washout (Eq. (1) fitted to phi, phi_w): " << DescribeWashout(r.washouts[0]) << "\n";
+  os << "parameter      estimate    std.error  (white-CRB)\n";
+  const auto pv = ToArray(r.params);
+  for (int i = 0; i < kNumParams; ++i) {
+    if (r.model == ModelKind::kVisual && (i == kKm || i == kTauM)) {
+      std::snprintf(line, sizeof line, "%-9s %12s   (not in the visual model)\n", kParamNames[i], "-");
+    } else {
+      const bool b = std::find(r.at_bound.begin(), r.at_bound.end(), kParamNames[i]) != r.at_bound.end();
+      std::snprintf(line, sizeof line, "%-9s %12.5g %12.3g %12.3g  %-5s%s\n", kParamNames[i], pv[i],
+                    r.std_errors[i], r.std_errors_white[i], kParamUnits[i], b ? "  AT BOUND" : "");
+    }
+    os << line;
+  }
+  std::snprintf(line, sizeof line,
+                "VAF total %.2f %%, visual %.2f %%, motion %.2f %% (channel alone, clipped at 0; unclipped "
+                "visual %.1f %%, motion %.1f %%)\n",
+                r.vaf.total, r.vaf.visual, r.vaf.motion, r.vaf_unclipped.visual, r.vaf_unclipped.motion);
+  os << line;
+  std::snprintf(line, sizeof line,
+                "VAF partial visual %.2f %%, motion %.2f %% (1 - var(u - u_hat)/var(u - u_hat of the other "
+                "channel))\n",
+                r.vaf.visual_partial, r.vaf.motion_partial);
+  os << line;
+  std::snprintf(line, sizeof line,
+                "residual variance %.6g rad^2, log-likelihood %.6g, AIC %.6g, BIC %.6g (%d parameters)\n",
+                r.residual_variance, r.log_likelihood, r.aic, r.bic, r.num_estimated);
+  os << line;
+  if (r.remnant.valid) {
+    std::snprintf(line, sizeof line,
+                  "remnant K_n/(1 + T_n s) w: K_n %.4g +- %.2g rad s^0.5 (%.4g per run), T_n %.4g +- %.2g s, "
+                  "%.1f %% of var(u)\n",
+                  r.remnant.K_n, r.remnant.se_K_n, r.remnant.K_n_single_run, r.remnant.T_n, r.remnant.se_T_n,
+                  r.remnant.share_of_var_u);
+    os << line;
+  }
+  if (r.noise_ar.empty()) {
+    os << "noise model: white (output error); std.error: sandwich-corrected for coloured residuals (lag "
+       << r.hac_lag << ")\n";
+  } else {
+    os << "noise model: AR(" << r.noise_ar.size() << "), a =";
+    for (double a : r.noise_ar) os << " " << a;
+    os << " (prewhitened ML); std.error: sandwich CRB on whitened residuals (lag " << r.hac_lag << ")\n";
+  }
+  std::snprintf(line, sizeof line, "%ld model evaluations, %.3f s, seed %llu%s\n", r.evaluations,
+                r.seconds, static_cast<unsigned long long>(r.seed),
+                r.canal_state_estimated ? ", canal initial state estimated" : "");
+  os << line;
+  return os.str();
+}
+
+
+
+void WriteResultJson(const std::string& path, const Result& r) { io::WriteTextFile(path, ToJson(r)); }
+
+namespace {
+
+ResultFile ParseResult(io::YamlMap root) {
+  // Not a result (a pilot YAML, a run CSV, ...): say so at the key.
+  if (!root.Has("parameters"))
+    root.Fail("parameters", "missing required key (not a `cybercue identify --out` result)");
+  ResultFile r;
+  const std::string model = root.String("model");
+  if (model == "multimodal") r.model = ModelKind::kMultimodal;
+  else if (model == "visual") r.model = ModelKind::kVisual;
+  else root.Fail("model", "expected multimodal or visual, got '" + model + "'");
+  r.params = pilot::ParsePilotMap(root);
+  return r;
+}
+
+}  // namespace
+
+ResultFile LoadResultFile(const std::string& path) { return ParseResult(io::YamlMap::LoadFile(path)); }
+
+ResultFile ParseResultText(const std::string& text, const std::string& label) {
+  return ParseResult(io::YamlMap::FromString(text, label));
+}
+
+}  // namespace cybercue::ident
