@@ -1,9 +1,13 @@
-# The Python module `cybercue` (issue 14): simulate, replay, ik, fk, criterion
-# and identify as functions returning numpy arrays and dicts, built from the
-# same library code as the CLI. Built when pybind11 is found (Debian:
-# pybind11-dev, python3-dev); the .so lands in ${CMAKE_BINARY_DIR}/python, so
+# The Python package `cybercue` (issue 14): simulate, replay, ik, fk,
+# criterion, identify, frf and loop as functions returning numpy arrays and
+# dicts, and the config objects, built from the same library code as the CLI.
+# Built when pybind11 is found (Debian: pybind11-dev, python3-dev). The
+# package is python/cybercue/__init__.py plus the extension _cybercue; both
+# land in ${CMAKE_BINARY_DIR}/python/cybercue, so
 #   PYTHONPATH=build/python python3 -c "import cybercue"
-# works from the build tree (docs/python.md).
+# works from the build tree. `pip install .` (pyproject.toml,
+# scikit-build-core, SKBUILD set) installs the package with the shipped
+# config/ inside it (docs/python.md).
 option(CYBERCUE_BUILD_PYTHON "Build the Python module cybercue (needs pybind11)" ON)
 if(NOT CYBERCUE_BUILD_PYTHON)
   return()
@@ -55,10 +59,21 @@ target_link_libraries(cybercue_run_setup_pic PUBLIC cybercue_core_pic)
 
 pybind11_add_module(cybercue_python NO_EXTRAS module.cpp)
 set_target_properties(cybercue_python PROPERTIES
-  OUTPUT_NAME cybercue
-  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+  OUTPUT_NAME _cybercue
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/cybercue)
 target_compile_options(cybercue_python PRIVATE -Wall -Wextra)
 target_link_libraries(cybercue_python PRIVATE cybercue_run_setup_pic cybercue_ident_pic cybercue_core_pic)
+# The package's Python part beside the extension (re-copied when it changes).
+configure_file(cybercue/__init__.py ${CMAKE_BINARY_DIR}/python/cybercue/__init__.py COPYONLY)
+
+if(SKBUILD)
+  # The wheel (pip install .): the package, the extension, and the shipped
+  # config/ as cybercue/config, which the package uses for its defaults
+  # (__init__.py) unless $CYBERCUE_CONFIG_DIR is set. scikit-build-core
+  # copies python/cybercue/ itself (wheel.packages); the rest is installed here.
+  install(TARGETS cybercue_python LIBRARY DESTINATION cybercue COMPONENT python)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/ DESTINATION cybercue/config COMPONENT python)
+endif()
 
 if(BUILD_TESTING)
   # The tests compare each function with the CLI command it mirrors.

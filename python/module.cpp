@@ -1,11 +1,15 @@
-// The Python module `cybercue` (issue 14): the CLI's offline commands as
-// functions. Each calls the same library code as its command (apps/cybercue/
-// simulate.cpp, replay.cpp, ik.cpp, criterion.cpp, identify.cpp) and returns
-// numbers in the units the command writes: run columns as numpy float64 arrays
-// with angles and u in degrees, positions and legs in m (io::WriteRunCsv), so
-// an array equals the CSV column the CLI writes bit for bit. Bad input raises
-// ValueError with the CLI's one-line message (cybercue::InputError). The runs
-// and the identification release the GIL.
+// The extension `cybercue._cybercue` behind the Python package `cybercue`
+// (issue 14; python/cybercue/__init__.py re-exports it): the CLI's offline
+// commands as functions. Each calls the same library code as its command
+// (apps/cybercue/simulate.cpp, replay.cpp, ik.cpp, fk.cpp, criterion.cpp,
+// identify.cpp, frf.cpp, loop.cpp) and returns numbers in the units the
+// command writes: run columns as numpy float64 arrays with angles and u in
+// degrees, positions and legs in m (io::WriteRunCsv), so an array equals the
+// CSV column the CLI writes bit for bit. Config objects (Config, Platform,
+// Washout, Pilot) hold what the library's loaders read, in SI units, and are
+// accepted wherever a file is. Bad input raises ValueError with the CLI's
+// one-line message (cybercue::InputError). Every call that computes for more
+// than a few microseconds releases the GIL; nothing writes to stdout.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -13,6 +17,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <complex>
+#include <cstdlib>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <numbers>
@@ -23,15 +30,19 @@
 #include "cybercue/error.h"
 #include "cybercue/fidelity/schroeder.h"
 #include "cybercue/host/run_setup.h"
+#include "cybercue/ident/frf.h"
 #include "cybercue/ident/identifier.h"
 #include "cybercue/ident/runs.h"
 #include "cybercue/io/csv.h"
 #include "cybercue/io/experiment_config.h"
 #include "cybercue/io/run_csv.h"
 #include "cybercue/platform/platform_config.h"
+#include "cybercue/io/yaml_reader.h"
+#include "cybercue/pilot/loop_analysis.h"
 #include "cybercue/pilot/simulated_pilot.h"
 #include "cybercue/platform/stewart.h"
 #include "cybercue/task/run_loop.h"
+#include "cybercue/washout/chain.h"
 
 namespace py = pybind11;
 
@@ -55,6 +66,199 @@ using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 std::string PathArg(const py::object& o) {
   if (o.is_none()) return {};
   return py::str(py::module_::import("os").attr("fspath")(o));
+}
+
+// ---- The shipped config directory ------------------------------------------
+// $CYBERCUE_CONFIG_DIR if set; else the config/ folder an installed wheel
+// carries (python/cybercue/__init__.py sets it once at import, before any
+// call); else io::DefaultConfigDir(), the source tree the build was
+// configured from. Every default file of the module is taken from here.
+std::string bundled_config_dir;  // written once at import, read-only after
+
+std::string ConfigDir() {
+  if (const char* env = std::getenv("CYBERCUE_CONFIG_DIR"); env && *env) return env;
+  if (!bundled_config_dir.empty()) return bundled_config_dir;
+  return io::DefaultConfigDir();
+}
+std::string DefaultExperimentFile() { return ConfigDir() + "/roll-tracking.yaml"; }
+std::string DefaultPlatformFile() { return ConfigDir() + "/platform/simona.yaml"; }
+
+// ---- Config objects: what the library's loaders read, read-only -----------
+
+// The experiment file (io::LoadExperimentConfig).
+struct Config {
+  io::ExperimentConfig cfg;
+};
+// The platform file (platform::LoadPlatformConfig).
+struct Platform {
+  platform::PlatformConfig cfg;
+  std::string file;
+};
+// A washout chain file (washout::LoadChainSpec).
+struct Washout {
+  washout::ChainSpec spec;
+  std::string file;
+};
+// A pilot: a pilot YAML, an identify result (file or dict) or a dict of a
+// pilot's keys (pilot::LoadPilotFile / ParsePilotText).
+struct Pilot {
+  pilot::PilotParams p;
+  std::string file;  // "" when not from a file
+};
+
+bool IsPathLike(const py::handle& o) {
+  return py::isinstance<py::str>(o) || py::hasattr(o, "__fspath__");
+}
+
+std::shared_ptr<Config> LoadConfig(const py::object& path) {
+  const std::string f = PathArg(path);
+  return std::make_shared<Config>(Config{io::LoadExperimentConfig(f.empty() ? DefaultExperimentFile() : f)});
+}
+std::shared_ptr<Platform> LoadPlatform(const py::object& path) {
+  std::string f = PathArg(path);
+  if (f.empty()) f = DefaultPlatformFile();
+  return std::make_shared<Platform>(Platform{platform::LoadPlatformConfig(f), f});
+}
+// A name ("classical") is a file of the shipped config/washout/; anything
+// with a '/' or a .yaml/.yml suffix is a path.
+std::string WashoutFile(const std::string& s) {
+  const bool path = s.find('/') != std::string::npos || s.ends_with(".yaml") || s.ends_with(".yml");
+  return path ? s : ConfigDir() + "/washout/" + s + ".yaml";
+}
+std::shared_ptr<Washout> LoadWashout(const py::object& name_or_path) {
+  if (name_or_path.is_none()) throw InputError("washout: expected a chain name of config/washout/ or a file");
+  const std::string f = WashoutFile(PathArg(name_or_path));
+  return std::make_shared<Washout>(Washout{washout::LoadChainSpec(f), f});
+}
+// A dict is read as its JSON text (JSON is YAML; json.dumps writes shortest
+// round-trip floats, so the values are exact), in either form.
+std::shared_ptr<Pilot> LoadPilot(const py::object& o) {
+  if (py::isinstance<py::dict>(o)) {
+    const std::string text = py::str(py::module_::import("json").attr("dumps")(o));
+    return std::make_shared<Pilot>(Pilot{pilot::ParsePilotText(text, "pilot"), {}});
+  }
+  if (!IsPathLike(o))
+    throw InputError("pilot: expected a pilot YAML or identify result file, or a dict of either form");
+  const std::string f = PathArg(o);
+  return std::make_shared<Pilot>(Pilot{pilot::LoadPilotFile(f), f});
+}
+
+// Arguments that take a config object or a file (None: the default).
+io::ExperimentConfig ConfigArg(const py::object& o) {
+  if (py::isinstance<Config>(o)) return o.cast<const Config&>().cfg;
+  return LoadConfig(o)->cfg;
+}
+// None: the config's `platform` if given one, else the shipped platform.
+platform::PlatformConfig PlatformArg(const py::object& o, const io::ExperimentConfig* cfg = nullptr) {
+  if (py::isinstance<Platform>(o)) return o.cast<const Platform&>().cfg;
+  if (o.is_none() && cfg && !cfg->platform_file.empty()) return platform::LoadPlatformConfig(cfg->platform_file);
+  return LoadPlatform(o)->cfg;
+}
+std::string PlatformFileArg(const py::object& o) {
+  if (py::isinstance<Platform>(o)) return o.cast<const Platform&>().file;
+  const std::string f = PathArg(o);
+  return f.empty() ? DefaultPlatformFile() : f;
+}
+// None: no chain (the condition's Eq. (1)).
+std::optional<washout::ChainSpec> WashoutArg(const py::object& o) {
+  if (o.is_none()) return std::nullopt;
+  if (py::isinstance<Washout>(o)) return o.cast<const Washout&>().spec;
+  return LoadWashout(o)->spec;
+}
+// None: the config's pilot for the condition.
+Pilot PilotArg(const py::object& o, const io::ExperimentConfig& cfg, const washout::Condition& c) {
+  if (py::isinstance<Pilot>(o)) return o.cast<const Pilot&>();
+  if (o.is_none()) {
+    const std::string f = io::DefaultPilotFile(cfg, c);
+    return Pilot{pilot::LoadPilotFile(f), f};
+  }
+  return *LoadPilot(o);
+}
+
+// What one run flies, as host::ResolveRun resolves it from files (the same
+// loaders in the same order), from files or objects.
+host::RunSetup RunArgs(const py::object& config, const std::string& condition, const py::object& platform,
+                       const py::object& washout) {
+  host::RunSetup r;
+  r.cfg = ConfigArg(config);
+  r.condition = io::ResolveCondition(r.cfg, condition);
+  r.motion.platform = PlatformArg(platform, &r.cfg);
+  r.motion.chain = WashoutArg(washout);
+  return r;
+}
+
+py::array_t<double> Vec(const std::vector<double>& v) {
+  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+py::array_t<double> Vec3(const Eigen::Vector3d& v) { return Vec({v[0], v[1], v[2]}); }
+py::array_t<double> Joints(const std::array<Eigen::Vector3d, 6>& j) {
+  py::array_t<double> a({py::ssize_t{6}, py::ssize_t{3}});
+  for (int i = 0; i < 6; ++i)
+    for (int k = 0; k < 3; ++k) a.mutable_at(i, k) = j[static_cast<size_t>(i)][k];
+  return a;
+}
+py::dict MultisineDict(const signal::Multisine& s) {
+  py::dict d;
+  d["omega"] = Vec(s.omega);
+  d["amplitude"] = Vec(s.amplitude);
+  d["phase"] = Vec(s.phase);
+  return d;
+}
+py::dict ConditionDict(const washout::Condition& c) {
+  py::dict d;
+  d["name"] = c.name;
+  d["K"] = c.K;
+  d["omega"] = c.omega;
+  return d;
+}
+const char* BlockTypeName(washout::BlockSpec::Type t) {
+  using T = washout::BlockSpec::Type;
+  switch (t) {
+    case T::kGain: return "gain";
+    case T::kHighPass: return "high_pass";
+    case T::kLowPass: return "low_pass";
+    case T::kIntegrator: return "integrator";
+    case T::kRateLimit: return "rate_limit";
+    case T::kMagnitudeLimit: return "magnitude_limit";
+  }
+  return "?";
+}
+// A block with the parameters its type has (chain.h's YAML keys).
+py::dict BlockDict(const washout::BlockSpec& b) {
+  using T = washout::BlockSpec::Type;
+  py::dict d;
+  d["type"] = BlockTypeName(b.type);
+  switch (b.type) {
+    case T::kGain: d["k"] = b.k; break;
+    case T::kHighPass:
+    case T::kLowPass:
+      d["order"] = b.order;
+      d["omega"] = b.omega;
+      d["zeta"] = b.zeta;
+      if (b.type == T::kHighPass) d["omega_b"] = b.omega_b;
+      d["k"] = b.k;
+      break;
+    case T::kIntegrator: break;
+    case T::kRateLimit: d["rate"] = b.rate; break;
+    case T::kMagnitudeLimit: d["limit"] = b.limit; break;
+  }
+  return d;
+}
+constexpr std::array<const char*, 6> kShapedInputs = {"fx", "fy", "fz", "p", "q", "r"};
+
+// omega (rad/s, any shape) -> complex128 of f(omega), same shape.
+template <typename F>
+py::array_t<std::complex<double>> Response(const py::object& omega, F f) {
+  const Array w = Array::ensure(omega);
+  if (!w) throw InputError("omega: expected numbers (rad/s)");
+  std::vector<py::ssize_t> shape(w.shape(), w.shape() + w.ndim());
+  py::array_t<std::complex<double>> out(shape);
+  const double* in = w.data();
+  std::complex<double>* o = out.mutable_data();
+  for (py::ssize_t i = 0; i < w.size(); ++i) o[i] = f(in[i]);
+  return out;
 }
 
 // The rows as the run file's columns (io::WriteRunCsv's units and order).
@@ -89,24 +293,16 @@ py::dict RunToDict(const std::vector<task::RunRow>& rows) {
 
 py::dict Simulate(const std::string& condition, const py::object& pilot, uint64_t seed, bool remnant,
                   const py::object& config, const py::object& platform, const py::object& washout) {
-  // pilot: a file, or a dict in either of its forms (a pilot's keys, or an
-  // identify() result), read as the JSON text of the dict (JSON is YAML, and
-  // json.dumps writes shortest round-trip floats, so the values are exact).
-  const bool pilot_dict = py::isinstance<py::dict>(pilot);
-  const std::string cfg = PathArg(config), plat = PathArg(platform), wash = PathArg(washout);
-  const std::string pil = pilot_dict ? std::string() : PathArg(pilot);
-  const std::string pilot_text =
-      pilot_dict ? py::str(py::module_::import("json").attr("dumps")(pilot)).cast<std::string>() : std::string();
+  // Loaded in the CLI's order (host::ResolveRun, then host::MakePilot), so a
+  // bad input reports what the CLI reports.
+  const host::RunSetup r = RunArgs(config, condition, platform, washout);
+  const Pilot p = PilotArg(pilot, r.cfg, r.condition);
   std::vector<task::RunRow> rows;
   {
     py::gil_scoped_release free;
-    const host::RunSetup r = host::ResolveRun(cfg, condition, plat, wash);
-    // As host::MakePilot builds a pilot from a file.
-    const auto p = pilot_dict ? std::make_unique<pilot::SimulatedPilot>(pilot::ParsePilotText(pilot_text, "pilot"),
-                                                                        r.cfg.task.dt, seed, remnant)
-                              : host::MakePilot(r, pil, seed, remnant);
+    pilot::SimulatedPilot sp(p.p, r.cfg.task.dt, seed, remnant);
     task::RollTrackingTask task(r.cfg.task, r.condition, r.motion);
-    rows = task::RunOffline(task, *p, r.cfg.task.ticks());
+    rows = task::RunOffline(task, sp, r.cfg.task.ticks());
   }
   return RunToDict(rows);
 }
@@ -133,22 +329,17 @@ std::vector<double> StickFromArray(const py::object& stick, long long ticks) {
 
 py::dict Replay(const std::string& condition, const py::object& stick, const py::object& config,
                 const py::object& platform, const py::object& washout) {
-  const std::string cfg = PathArg(config), plat = PathArg(platform), wash = PathArg(washout);
-  const bool is_path = py::isinstance<py::str>(stick) || py::hasattr(stick, "__fspath__");
+  const host::RunSetup r = RunArgs(config, condition, platform, washout);
+  const long long n = r.cfg.task.ticks();
+  const bool is_path = IsPathLike(stick);
   const std::string stick_file = is_path ? PathArg(stick) : std::string();
-  std::vector<task::RunRow> rows;
-  std::optional<host::RunSetup> r;
-  {
-    py::gil_scoped_release free;
-    r = host::ResolveRun(cfg, condition, plat, wash);
-  }
-  const long long n = r->cfg.task.ticks();
   std::vector<double> u;
   if (!is_path) u = StickFromArray(stick, n);
+  std::vector<task::RunRow> rows;
   {
     py::gil_scoped_release free;
-    if (is_path) u = io::LoadStickCsv(stick_file, r->cfg.task.dt, n);
-    task::RollTrackingTask task(r->cfg.task, r->condition, r->motion);
+    if (is_path) u = io::LoadStickCsv(stick_file, r.cfg.task.dt, n);
+    task::RollTrackingTask task(r.cfg.task, r.condition, r.motion);
     task::RecordedStick src(std::move(u));
     rows = task::RunOffline(task, src, n);
   }
@@ -195,8 +386,7 @@ std::string Fmt(double v) {
 
 py::array Ik(const py::object& poses, const py::object& platform) {
   const Rows6 in = ToRows6(poses, "poses");
-  const std::string file = PathArg(platform);
-  const auto cfg = platform::LoadPlatformConfig(file.empty() ? platform::DefaultPlatformFile() : file);
+  const auto cfg = PlatformArg(platform);
   const platform::StewartPlatform sp(cfg.geometry);
   Array out({in.n, py::ssize_t{6}});
   long outside = 0;
@@ -224,9 +414,8 @@ py::array Ik(const py::object& poses, const py::object& platform) {
 
 py::array Fk(const py::object& lengths, const py::object& platform) {
   const Rows6 in = ToRows6(lengths, "lengths");
-  const std::string arg = PathArg(platform);
-  const std::string file = arg.empty() ? platform::DefaultPlatformFile() : arg;
-  const auto cfg = platform::LoadPlatformConfig(file);
+  const std::string file = PlatformFileArg(platform);
+  const auto cfg = PlatformArg(platform);
   const platform::StewartPlatform sp(cfg.geometry);
   const auto& g = cfg.geometry;
   const double* v = in.a.data();
@@ -272,8 +461,7 @@ py::array Fk(const py::object& lengths, const py::object& platform) {
 // --json` with full doubles (the CLI prints 10 significant digits, and
 // "inf" for an infinite omega where Python gets float('inf')).
 py::dict Criterion(const py::object& config) {
-  const std::string file = PathArg(config);
-  const auto cfg = io::LoadExperimentConfig(file.empty() ? io::DefaultExperimentFile() : file);
+  const auto cfg = ConfigArg(config);
   const auto crit = fidelity::LoadSchroederCriterion(cfg.criterion_file);
   py::list conds;
   for (const auto& c : cfg.conditions) {
@@ -326,6 +514,43 @@ io::RunData RunFromDict(const py::dict& d, const std::string& name) {
   return r;
 }
 
+// runs: one run or a list of runs; a run is a run file path or a dict of
+// arrays. Dicts are converted with the GIL; files are read by Read(),
+// which needs no GIL.
+struct RunsArg {
+  std::vector<io::RunData> arrays;
+  std::vector<std::string> files;
+  std::vector<int> slot;  // index into arrays, or -1 - index into files
+  std::vector<io::RunData> Read() const {
+    std::vector<io::RunData> all;
+    for (int s : slot)
+      all.push_back(s >= 0 ? arrays[static_cast<size_t>(s)] : io::ReadRunCsv(files[static_cast<size_t>(-1 - s)]));
+    return all;
+  }
+};
+RunsArg GatherRuns(const py::object& runs_arg) {
+  py::list items;
+  if (py::isinstance<py::dict>(runs_arg) || IsPathLike(runs_arg))
+    items.append(runs_arg);
+  else
+    items = py::list(runs_arg);
+  if (items.empty()) throw InputError("runs: no runs given");
+  RunsArg r;
+  for (size_t i = 0; i < items.size(); ++i) {
+    const py::object it = items[i];
+    if (py::isinstance<py::dict>(it)) {
+      r.slot.push_back(static_cast<int>(r.arrays.size()));
+      r.arrays.push_back(RunFromDict(it.cast<py::dict>(), "runs[" + std::to_string(i) + "]"));
+    } else if (IsPathLike(it)) {
+      r.slot.push_back(-1 - static_cast<int>(r.files.size()));
+      r.files.push_back(PathArg(it));
+    } else {
+      throw InputError("runs[" + std::to_string(i) + "]: expected a run file path or a dict of arrays");
+    }
+  }
+  return r;
+}
+
 // A run file as written: every column as a float64 array in file order,
 // `limited` as bool (as simulate() returns it). Errors as io::ReadRunCsv's.
 py::dict ReadRun(const py::object& path) {
@@ -364,9 +589,7 @@ py::dict Identify(const py::object& runs_arg, const std::optional<std::string>& 
   o.model = m.empty() ? ident::ModelKind::kAuto : ident::ParseModelKind(m);
   if (o.model == ident::ModelKind::kAuto && !m.empty())
     throw InputError("model: expected multimodal or visual");
-  const std::string cfg_file = PathArg(config);
-  const io::ExperimentConfig cfg =
-      io::LoadExperimentConfig(cfg_file.empty() ? io::DefaultExperimentFile() : cfg_file);
+  const io::ExperimentConfig cfg = ConfigArg(config);
   if (window_start && !(*window_start >= 0))
     throw InputError("window_start: expected a time >= 0 s");
   o.window_start_explicit = window_start.has_value();
@@ -379,34 +602,11 @@ py::dict Identify(const py::object& runs_arg, const std::optional<std::string>& 
   if (noise_ar < 0 || noise_ar > 10) throw InputError("noise_ar: expected 0..10");
   o.noise_ar_order = noise_ar;
 
-  // runs: one run or a list of runs; a run is a path or a dict of arrays.
-  py::list items;
-  if (py::isinstance<py::dict>(runs_arg) || py::isinstance<py::str>(runs_arg) ||
-      py::hasattr(runs_arg, "__fspath__"))
-    items.append(runs_arg);
-  else
-    items = py::list(runs_arg);
-  if (items.empty()) throw InputError("runs: no runs given");
-  std::vector<io::RunData> runs;
-  std::vector<std::string> files;  // read without the GIL
-  std::vector<int> slot;           // index into runs, or -1 - index into files
-  for (size_t i = 0; i < items.size(); ++i) {
-    const py::object it = items[i];
-    if (py::isinstance<py::dict>(it)) {
-      slot.push_back(static_cast<int>(runs.size()));
-      runs.push_back(RunFromDict(it.cast<py::dict>(), "runs[" + std::to_string(i) + "]"));
-    } else if (py::isinstance<py::str>(it) || py::hasattr(it, "__fspath__")) {
-      slot.push_back(-1 - static_cast<int>(files.size()));
-      files.push_back(PathArg(it));
-    } else {
-      throw InputError("runs[" + std::to_string(i) + "]: expected a run file path or a dict of arrays");
-    }
-  }
+  const RunsArg runs = GatherRuns(runs_arg);
   std::string json;
   {
     py::gil_scoped_release free;
-    std::vector<io::RunData> all;
-    for (int s : slot) all.push_back(s >= 0 ? runs[static_cast<size_t>(s)] : io::ReadRunCsv(files[static_cast<size_t>(-1 - s)]));
+    const std::vector<io::RunData> all = runs.Read();
     std::lock_guard<std::mutex> lock(identify_mutex);
     const ident::Data data = ident::PrepareData(ident::ToRunSignals(all), o);
     json = ident::ToJson(ident::Identify(data, o));
@@ -414,10 +614,104 @@ py::dict Identify(const py::object& runs_arg, const std::optional<std::string>& 
   return py::module_::import("json").attr("loads")(json);
 }
 
+// `cybercue frf RUN... [--config] [--pilot] [--window-start]` as arrays: the
+// same options (window start 8.08 s unless given, at least 64 window
+// samples), the same estimator (ident::EstimateFrf), full doubles (the CLI's
+// CSV has 10 significant digits).
+py::dict Frf(const py::object& runs_arg, const py::object& pilot_arg, double window_start,
+             const py::object& config) {
+  ident::Options o;
+  o.window_start = window_start;
+  o.min_window_samples = 64;
+  const RunsArg runs = GatherRuns(runs_arg);
+  std::vector<double> wt, wd;
+  if (!config.is_none()) {
+    const auto cfg = ConfigArg(config);
+    wt = cfg.task.target.omega;
+    wd = cfg.task.disturbance.omega;
+  }
+  std::optional<Pilot> model;
+  if (!pilot_arg.is_none()) model = py::isinstance<Pilot>(pilot_arg) ? pilot_arg.cast<const Pilot&>() : *LoadPilot(pilot_arg);
+  std::vector<ident::FrfPoint> pts;
+  {
+    py::gil_scoped_release free;
+    const ident::Data data = ident::PrepareData(ident::ToRunSignals(runs.Read()), o);
+    pts = ident::EstimateFrf(data, wt, wd);
+  }
+  using C = std::complex<double>;
+  const auto n = static_cast<py::ssize_t>(pts.size());
+  Array omega(n);
+  py::array_t<bool> target(n);
+  py::array_t<C> hpv(n), hpm(n), mhpv(n), mhpm(n);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const auto& p = pts[static_cast<size_t>(i)];
+    omega.mutable_data()[i] = p.omega;
+    target.mutable_data()[i] = p.target;
+    hpv.mutable_data()[i] = p.hpv;
+    hpm.mutable_data()[i] = p.hpm;
+    if (model) {
+      // As FrfCsv: the model's Hpm is NaN for a model without motion.
+      mhpv.mutable_data()[i] = pilot::Hpv(model->p, p.omega);
+      mhpm.mutable_data()[i] = model->p.K_m != 0.0 ? pilot::Hpm(model->p, p.omega) : C(nan, nan);
+    }
+  }
+  py::dict out;
+  out["omega"] = omega;
+  out["target"] = target;
+  out["hpv"] = hpv;
+  out["hpm"] = hpm;
+  if (model) {
+    out["model_hpv"] = mhpv;
+    out["model_hpm"] = mhpm;
+  }
+  return out;
+}
+
+py::dict MarginsDict(const pilot::LoopMargins& m) {
+  py::dict d;
+  d["crossover_rad_s"] = m.crossover;
+  d["phase_margin_deg"] = m.phase_margin_deg;
+  d["phase_crossover_rad_s"] = m.phase_crossover;
+  d["gain_margin_db"] = m.gain_margin_db;
+  d["crossings_rad_s"] = Vec(m.crossings);
+  return d;
+}
+
+// `cybercue loop --condition C [--pilot] [--config] [--hold] --json` as a
+// dict with full doubles (the CLI prints 6 significant digits and null for
+// NaN and inf, which stay NaN and inf here).
+py::dict Loop(const std::string& condition, const py::object& pilot_arg, const py::object& config, bool hold) {
+  const auto cfg = ConfigArg(config);
+  const auto cond = io::ResolveCondition(cfg, condition);
+  const Pilot p = PilotArg(pilot_arg, cfg, cond);
+  pilot::LoopOptions opt;
+  if (hold) opt.hold_dt = cfg.task.dt;
+  const auto hc = signal::Scale(cfg.task.aircraft_tf, cfg.task.stick_gain);
+  pilot::LoopFigures f;
+  {
+    py::gil_scoped_release free;
+    f = pilot::AnalyzeLoop(p.p, hc, cond, opt);
+  }
+  py::dict d;
+  d["condition"] = cond.name;
+  d["K"] = cond.K;
+  d["omega"] = cond.omega;
+  d["pilot"] = p.file.empty() ? py::object(py::none()) : py::object(py::str(p.file));
+  d["stick_hold"] = hold;
+  d["disturbance"] = MarginsDict(f.disturbance);
+  d["target"] = MarginsDict(f.target);
+  d["stable"] = f.stable;
+  d["rhp_closed_loop_poles"] = f.rhp_closed_loop_poles;
+  d["stability_method"] = "nyquist-disturbance-loop-exact-delays";
+  return d;
+}
+
 }  // namespace
 }  // namespace cybercue::python
 
-PYBIND11_MODULE(cybercue, m) {
+PYBIND11_MODULE(_cybercue, m) {
+  using namespace cybercue;
   using namespace cybercue::python;
   m.doc() =
       "cybercue: the roll-tracking task, simulated pilot, Stewart platform kinematics, Schroeder's "
@@ -436,24 +730,219 @@ PYBIND11_MODULE(cybercue, m) {
     }
   });
 
+  // ---- config objects ----
+  py::class_<Config, std::shared_ptr<Config>>(
+      m, "Config",
+      "An experiment file (config/roll-tracking.yaml form), read-only, SI units. Config(path=None)\n"
+      "or load_config(path=None); None: the shipped file. Accepted as config= wherever a file is.")
+      .def(py::init(&LoadConfig), py::arg("path") = py::none())
+      .def_property_readonly("file", [](const Config& c) { return c.cfg.file; }, "The file it was read from.")
+      .def_property_readonly("dt", [](const Config& c) { return c.cfg.task.dt; }, "Tick period, s (1/sample_rate_hz).")
+      .def_property_readonly("sample_rate_hz", [](const Config& c) { return 1.0 / c.cfg.task.dt; }, "Tick rate, Hz.")
+      .def_property_readonly("duration", [](const Config& c) { return c.cfg.task.duration; }, "Run length, s.")
+      .def_property_readonly("window", [](const Config& c) { return c.cfg.task.window; },
+                             "Measurement window at the end of the run, s.")
+      .def_property_readonly("ticks", [](const Config& c) { return c.cfg.task.ticks(); }, "Ticks per run.")
+      .def_property_readonly("stick_gain", [](const Config& c) { return c.cfg.task.stick_gain; },
+                             "Ks: aircraft input = Ks u + fd_u.")
+      .def_property_readonly("target", [](const Config& c) { return MultisineDict(c.cfg.task.target); },
+                             "Target forcing ft: {'omega' (rad/s), 'amplitude' (rad), 'phase' (rad)} arrays.")
+      .def_property_readonly("disturbance", [](const Config& c) { return MultisineDict(c.cfg.task.disturbance); },
+                             "Disturbance fd (roll-equivalent), as target.")
+      .def_property_readonly(
+          "aircraft",
+          [](const Config& c) {
+            const auto& t = c.cfg.task;
+            py::dict integ;
+            integ["method"] = aircraft::ToString(t.integrator.kind);
+            integ["rtol"] = t.integrator.rtol;
+            integ["atol"] = t.integrator.atol;
+            integ["order"] = t.integrator.order;
+            py::dict d;
+            d["num"] = Vec(t.aircraft_tf.num);
+            d["den"] = Vec(t.aircraft_tf.den);
+            d["integrator"] = integ;
+            return d;
+          },
+          "Aircraft phi(s)/v(s), rad per input unit: {'num', 'den' (descending powers of s), 'integrator'}.")
+      .def_property_readonly(
+          "conditions",
+          [](const Config& c) {
+            py::list l;
+            for (const auto& k : c.cfg.conditions) l.append(ConditionDict(k));
+            return l;
+          },
+          "Motion conditions [{'name', 'K' (-), 'omega' (rad/s, inf: no motion)}].")
+      .def("condition", [](const Config& c, const std::string& name) { return ConditionDict(io::ResolveCondition(c.cfg, name)); },
+           py::arg("name"), "A configured condition by name, or a k<K>-w<omega> pair, as --condition.")
+      .def("pilot_file", [](const Config& c, const std::string& name) {
+             return io::DefaultPilotFile(c.cfg, io::ResolveCondition(c.cfg, name));
+           }, py::arg("condition"), "The pilot file this config flies for a condition.")
+      .def_property_readonly("criterion_file", [](const Config& c) { return c.cfg.criterion_file; })
+      .def_property_readonly("pilot_files", [](const Config& c) { return c.cfg.pilot_files; },
+                             "{condition name or 'motion'/'no-motion': pilot file}.")
+      .def_property_readonly("platform_file",
+                             [](const Config& c) -> py::object {
+                               if (c.cfg.platform_file.empty()) return py::none();
+                               return py::str(c.cfg.platform_file);
+                             })
+      .def("__repr__", [](const Config& c) { return "cybercue.Config('" + c.cfg.file + "')"; });
+
+  py::class_<Platform, std::shared_ptr<Platform>>(
+      m, "Platform",
+      "A platform file (config/platform/simona.yaml form), read-only, SI units. Platform(path=None)\n"
+      "or load_platform(path=None). Accepted as platform= wherever a file is.")
+      .def(py::init(&LoadPlatform), py::arg("path") = py::none())
+      .def_property_readonly("file", [](const Platform& p) { return p.file; })
+      .def_property_readonly("base_joints", [](const Platform& p) { return Joints(p.cfg.geometry.base_joints); },
+                             "(6, 3) lower joints, m, base frame (z down).")
+      .def_property_readonly("platform_joints", [](const Platform& p) { return Joints(p.cfg.geometry.platform_joints); },
+                             "(6, 3) upper joints, m, platform frame.")
+      .def_property_readonly("neutral_height", [](const Platform& p) { return p.cfg.geometry.neutral_height; }, "m.")
+      .def_property_readonly("leg_min", [](const Platform& p) { return p.cfg.geometry.leg_min; }, "m.")
+      .def_property_readonly("leg_max", [](const Platform& p) { return p.cfg.geometry.leg_max; }, "m.")
+      .def_property_readonly("leg_speed_max", [](const Platform& p) { return p.cfg.geometry.leg_speed_max; }, "m/s.")
+      .def_property_readonly("limiter", [](const Platform& p) {
+            py::dict d;
+            d["knee"] = p.cfg.limiter.knee;
+            return d;
+          }, "{'knee' (-)}: smooth limiting starts at this fraction of the stroke and of leg_speed_max.")
+      .def_property_readonly("engage", [](const Platform& p) {
+            py::dict d;
+            d["leg_speed"] = p.cfg.ramp.leg_speed;
+            d["min_duration_s"] = p.cfg.ramp.min_duration_s;
+            return d;
+          }, "Engage/park ramps: {'leg_speed' (m/s), 'min_duration_s' (s)}.")
+      .def_property_readonly("motion_model", [](const Platform& p) {
+            py::dict d;
+            d["enabled"] = p.cfg.motion_model.enabled;
+            d["bandwidth_hz"] = p.cfg.motion_model.bandwidth_hz;
+            d["damping"] = p.cfg.motion_model.damping;
+            d["delay_s"] = p.cfg.motion_model.delay_s;
+            return d;
+          }, "Actuator model: {'enabled', 'bandwidth_hz' (Hz), 'damping' (-), 'delay_s' (s)}.")
+      .def("__repr__", [](const Platform& p) { return "cybercue.Platform('" + p.file + "')"; });
+
+  py::class_<Washout, std::shared_ptr<Washout>>(
+      m, "Washout",
+      "A washout chain file (config/washout/*.yaml form), read-only, SI units. Washout(name_or_path)\n"
+      "or load_washout(name_or_path): a name such as 'classical' is a shipped config/washout/ file.\n"
+      "Accepted as washout= by simulate and replay.")
+      .def(py::init(&LoadWashout), py::arg("name_or_path"))
+      .def_property_readonly("file", [](const Washout& w) { return w.file; })
+      .def_property_readonly(
+          "channels",
+          [](const Washout& w) {
+            py::list l;
+            for (const auto& ch : w.spec.channels) {
+              py::dict d;
+              d["name"] = ch.name;
+              d["input"] = washout::InputName(ch.input);
+              d["output"] = washout::OutputName(ch.output);
+              py::list blocks;
+              for (const auto& b : ch.blocks) blocks.append(BlockDict(b));
+              d["blocks"] = blocks;
+              l.append(d);
+            }
+            return l;
+          },
+          "[{'name', 'input', 'output', 'blocks': [{'type', parameters...}]}], rad/s and SI as chain.h.")
+      .def_property_readonly("scale", [](const Washout& w) {
+            py::dict d;
+            for (size_t i = 0; i < 6; ++i) d[kShapedInputs[i]] = w.spec.shaping.scale[i];
+            return d;
+          }, "{fx, fy, fz, p, q, r: scale (-)}.")
+      .def_property_readonly("limit", [](const Washout& w) {
+            py::dict d;
+            for (size_t i = 0; i < 6; ++i) d[kShapedInputs[i]] = w.spec.shaping.limit[i];
+            return d;
+          }, "{fx, fy, fz (m/s^2), p, q, r (rad/s): limit}; inf where none.")
+      .def_property_readonly("aircraft_point", [](const Washout& w) { return Vec3(w.spec.aircraft_point); },
+                             "Pilot reference point from the aircraft c.g., m, body axes.")
+      .def_property_readonly("cabin_point", [](const Washout& w) { return Vec3(w.spec.cabin_point); },
+                             "The same point from the platform origin, m, platform frame.")
+      .def("__repr__", [](const Washout& w) { return "cybercue.Washout('" + w.file + "')"; });
+
+  py::class_<Pilot, std::shared_ptr<Pilot>>(
+      m, "Pilot",
+      "Pilot model parameters (pilot/pilot_model.h), read-only: seconds, rad/s. Pilot(source) or\n"
+      "load_pilot(source): a pilot YAML file, an identify result JSON file, or a dict of either form\n"
+      "(an identify() result: remnant off). Accepted as pilot= by simulate, loop and frf.")
+      .def(py::init(&LoadPilot), py::arg("source"))
+      .def_property_readonly("file", [](const Pilot& p) -> py::object {
+            if (p.file.empty()) return py::none();
+            return py::str(p.file);
+          }, "The file it was read from, or None.")
+      .def_property_readonly("K_v", [](const Pilot& p) { return p.p.K_v; }, "Visual gain, -.")
+      .def_property_readonly("T_L", [](const Pilot& p) { return p.p.T_L; }, "Visual lead, s.")
+      .def_property_readonly("tau_v", [](const Pilot& p) { return p.p.tau_v; }, "Visual delay, s.")
+      .def_property_readonly("K_m", [](const Pilot& p) { return p.p.K_m; }, "Motion gain, -.")
+      .def_property_readonly("tau_m", [](const Pilot& p) { return p.p.tau_m; }, "Motion delay, s.")
+      .def_property_readonly("omega_nm", [](const Pilot& p) { return p.p.omega_nm; }, "Neuromuscular frequency, rad/s.")
+      .def_property_readonly("zeta_nm", [](const Pilot& p) { return p.p.zeta_nm; }, "Neuromuscular damping, -.")
+      .def_property_readonly("K_n", [](const Pilot& p) { return p.p.remnant.K_n; }, "Remnant gain, rad s^0.5 (0: off).")
+      .def_property_readonly("T_n", [](const Pilot& p) { return p.p.remnant.T_n; }, "Remnant time constant, s.")
+      .def("hpv", [](const Pilot& p, const py::object& w) {
+             return Response(w, [&](double x) { return pilot::Hpv(p.p, x); });
+           }, py::arg("omega"),
+           "Hpv(j omega) = K_v (1 + T_L s) e^(-tau_v s) Hnm, complex, omega in rad/s (any shape).")
+      .def("hpm", [](const Pilot& p, const py::object& w) {
+             return Response(w, [&](double x) { return pilot::Hpm(p.p, x); });
+           }, py::arg("omega"), "Hpm(j omega) = K_m s^2 Hsc e^(-tau_m s) Hnm, complex, omega in rad/s.")
+      .def("to_dict", [](const Pilot& p) {
+             py::dict rem;
+             rem["K_n"] = p.p.remnant.K_n;
+             rem["T_n"] = p.p.remnant.T_n;
+             py::dict d;
+             d["K_v"] = p.p.K_v;
+             d["T_L"] = p.p.T_L;
+             d["tau_v"] = p.p.tau_v;
+             d["K_m"] = p.p.K_m;
+             d["tau_m"] = p.p.tau_m;
+             d["omega_nm"] = p.p.omega_nm;
+             d["zeta_nm"] = p.p.zeta_nm;
+             d["remnant"] = rem;
+             return d;
+           }, "The pilot YAML's keys as a dict (a pilot= argument that flies the same pilot).")
+      .def("__repr__", [](const Pilot& p) {
+             return "cybercue.Pilot(K_v=" + Fmt(p.p.K_v) + ", T_L=" + Fmt(p.p.T_L) + ", tau_v=" + Fmt(p.p.tau_v) +
+                    ", K_m=" + Fmt(p.p.K_m) + ", tau_m=" + Fmt(p.p.tau_m) + ", omega_nm=" + Fmt(p.p.omega_nm) +
+                    ", zeta_nm=" + Fmt(p.p.zeta_nm) + ", K_n=" + Fmt(p.p.remnant.K_n) + ", T_n=" + Fmt(p.p.remnant.T_n) + ")";
+           });
+
+  m.def("load_config", &LoadConfig, py::arg("path") = py::none(),
+        "Config(path): the experiment file (None: the shipped config/roll-tracking.yaml).");
+  m.def("load_platform", &LoadPlatform, py::arg("path") = py::none(),
+        "Platform(path): the platform file (None: the shipped config/platform/simona.yaml).");
+  m.def("load_washout", &LoadWashout, py::arg("name_or_path"),
+        "Washout(name_or_path): a chain file, or the name of a shipped one ('classical', 'eq1-k1-w0.5').");
+  m.def("load_pilot", &LoadPilot, py::arg("source"),
+        "Pilot(source): a pilot YAML or identify result JSON file, or a dict of either form.");
+  m.def("config_dir", &ConfigDir,
+        "The folder the default files come from: $CYBERCUE_CONFIG_DIR, else the config/ an installed\n"
+        "package carries, else the source tree's config/.");
+  m.def("_set_bundled_config_dir", [](const std::string& d) { bundled_config_dir = d; });
+
   m.def("simulate", &Simulate, py::arg("condition"), py::arg("pilot") = py::none(), py::arg("seed") = 1,
         py::arg("remnant") = true, py::arg("config") = py::none(), py::arg("platform") = py::none(),
         py::arg("washout") = py::none(),
         "The tracking loop closed by the simulated pilot, as `cybercue simulate`.\n\n"
-        "condition: a condition name of the config or k<K>-w<omega>; pilot: pilot YAML or identify\n"
-        "result JSON file, or a dict of either form (an identify() result flies its parameters with\n"
-        "the remnant off; None: the config's pilot for the condition); seed: remnant seed; remnant:\n"
-        "remnant noise on/off; config, platform, washout: files (None: the shipped defaults).\n"
-        "Returns {column: numpy array} with the run file's columns (RUN_COLUMNS) in its units:\n"
-        "t in s, angles and u in deg, x,y,z and l1..l6 in m, limited as bool.");
+        "condition: a condition name of the config or k<K>-w<omega>; pilot: a Pilot, a pilot YAML or\n"
+        "identify result JSON file, or a dict of either form (an identify() result flies its\n"
+        "parameters with the remnant off; None: the config's pilot for the condition); seed: remnant\n"
+        "seed; remnant: remnant noise on/off; config, platform: a Config / Platform or a file; washout:\n"
+        "a Washout, a chain file or a shipped chain's name (None: the shipped defaults, the\n"
+        "condition's Eq. (1)). Returns {column: numpy array} with the run file's columns\n"
+        "(RUN_COLUMNS) in its units: t in s, angles and u in deg, x,y,z and l1..l6 in m, limited as bool.");
   m.def("replay", &Replay, py::arg("condition"), py::arg("stick"), py::arg("config") = py::none(),
         py::arg("platform") = py::none(), py::arg("washout") = py::none(),
         "The tracking loop driven by a recorded stick, as `cybercue replay`.\n\n"
-        "stick: a t,u CSV path, or a 1-D array of u in deg with at least one sample per tick.\n"
-        "Returns the same dict as simulate().");
+        "stick: a t,u CSV path, or a 1-D array of u in deg with at least one sample per tick;\n"
+        "config, platform, washout as simulate(). Returns the same dict as simulate().");
   m.def("ik", &Ik, py::arg("poses"), py::arg("platform") = py::none(),
         "Inverse kinematics, as `cybercue ik`: poses (N, 6) or (6,) of x,y,z (m), roll,pitch,yaw\n"
-        "(deg) -> leg lengths l1..l6 (m), same shape. Warns (UserWarning) when legs leave leg_length.");
+        "(deg) -> leg lengths l1..l6 (m), same shape; platform: a Platform or a file. Warns\n"
+        "(UserWarning) when legs leave leg_length.");
   m.def("fk", &Fk, py::arg("lengths"), py::arg("platform") = py::none(),
         "Forward kinematics, as `cybercue fk`: lengths (N, 6) or (6,) in m -> poses x,y,z (m),\n"
         "roll,pitch,yaw (deg), each row solved from the neutral pose. ValueError when a length is\n"
@@ -472,4 +961,21 @@ PYBIND11_MODULE(cybercue, m) {
         "e, phi_w, u in the run file's units), averaged sample by sample; model: 'multimodal',\n"
         "'visual' or None (auto); window_start (s), config, seed, noise_ar as the CLI's options.\n"
         "Returns the result JSON's keys and values as a dict.");
+  m.def("frf", &Frf, py::arg("runs"), py::arg("pilot") = py::none(), py::arg("window_start") = 8.08,
+        py::arg("config") = py::none(),
+        "Describing-function estimates of Hpv and Hpm at the forcing frequencies, as `cybercue frf`.\n\n"
+        "runs: as identify() (averaged); window_start: s (the CLI's default 8.08); config: a Config\n"
+        "or file giving the forcing frequencies (None: detected from ft and fd); pilot: a Pilot, an\n"
+        "identify() result or a file, whose model is added. Returns {'omega' (rad/s), 'target'\n"
+        "(bool: a target frequency, else a disturbance one), 'hpv', 'hpm' (complex; NaN where not\n"
+        "estimable, hpm without motion)} and, with pilot, 'model_hpv', 'model_hpm'.");
+  m.def("loop", &Loop, py::arg("condition"), py::arg("pilot") = py::none(), py::arg("config") = py::none(),
+        py::arg("hold") = false,
+        "Crossover frequencies, margins and closed-loop stability, as `cybercue loop --json`.\n\n"
+        "pilot: a Pilot, a dict or a file (None: the config's pilot for the condition); hold: add the\n"
+        "stick's zero-order hold. Returns {'condition', 'K', 'omega', 'pilot' (file or None),\n"
+        "'stick_hold', 'disturbance', 'target', 'stable', 'rhp_closed_loop_poles',\n"
+        "'stability_method'}; each loop {'crossover_rad_s', 'phase_margin_deg',\n"
+        "'phase_crossover_rad_s', 'gain_margin_db', 'crossings_rad_s'}: NaN where there is no\n"
+        "crossover, inf where the phase never reaches -180 deg.");
 }
