@@ -43,8 +43,9 @@ if(EXPERIMENT_SRCS AND TARGET cybercue_ident)
   add_library(cybercue_experiment ${EXPERIMENT_SRCS})
   add_library(cybercue::experiment ALIAS cybercue_experiment)
   target_compile_options(cybercue_experiment PRIVATE ${CYBERCUE_WARNINGS})
-  target_link_libraries(cybercue_experiment PUBLIC cybercue::core cybercue::ident Threads::Threads
-    PRIVATE cybercue_transport)
+  # No transport: .lcm host logs are read through ExperimentOptions::read_host_log,
+  # which the cybercue command fills with transport::ReadHostLog.
+  target_link_libraries(cybercue_experiment PUBLIC cybercue::core cybercue::ident Threads::Threads)
 endif()
 
 # --- rt: real-time loop, timing statistics, lock-free queue ---

@@ -5,28 +5,23 @@
 // (visual without motion, multimodal otherwise) and keep every intermediate
 // file; then the summary, the statistics, the figures and the report. Layout
 // of the output folder, resume rules and formats: docs/experiment.md.
+//
+// The batch is put together from the unit (unit.h: a pure function of its
+// inputs, plus the files it writes), the cache (cache.h: the input hash and
+// the completion marker) and the scheduler (scheduler.h: the thread pool).
+// The library prints nothing and runs no other program: progress and the
+// figures are the caller's, through ExperimentOptions' callbacks (the
+// `cybercue experiment` command draws the bar and runs the plotting script).
 #include <array>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "cybercue/experiment/plan.h"
+#include "cybercue/ident/identifier.h"
 #include "cybercue/io/run_csv.h"
 
 namespace cybercue::experiment {
-
-struct ExperimentOptions {
-  std::string plan_file;
-  std::string out_dir;
-  std::string config_file;  // experiment config; empty: the shipped default
-  int jobs = 0;             // worker threads; 0: all cores
-  bool force = false;       // redo every unit even if finished and current
-  bool figures = true;      // run the plotting script
-  std::string python;       // interpreter; empty: $CYBERCUE_PYTHON, /usr/bin/python3, python3
-  std::string plot_script;  // empty: $CYBERCUE_PLOT_SCRIPT, else scripts/plot_experiment.py
-                            // of the source tree
-  int progress = -1;        // -1: bar on a terminal, lines otherwise; 0: none; 1: lines; 2: bar
-};
 
 // Summary columns after subject and condition, in this order.
 // vaf_visual, vaf_motion: the channel alone; *_partial: what the channel adds
@@ -48,6 +43,47 @@ struct UnitSummary {
   double true_vaf_single_run = 0;  // simulated only: mean over runs of 1 - var(n)/var(u), %
 };
 
+// Progress of the batch, reported through ExperimentOptions::progress.
+struct ProgressEvent {
+  enum class Kind {
+    kStart,     // before the first unit: units, total_work
+    kWork,      // work_done grew (a run simulated or read, an identification)
+    kUnitDone,  // a unit finished (computed or reused): unit, units_done
+    kFinish,    // after the last unit
+  };
+  Kind kind = Kind::kStart;
+  int units = 0, units_done = 0;
+  double total_work = 0, work_done = 0;  // a run = 1, an identification = kIdentifyWeight (unit.h)
+  const UnitSummary* unit = nullptr;     // kUnitDone only
+};
+
+// What the after-summary hook did (the figures).
+struct FiguresOutcome {
+  bool written = false;
+  std::string note;  // why not, if not (shown in report.md)
+};
+
+struct ExperimentOptions {
+  std::string plan_file;
+  std::string out_dir;
+  std::string config_file;  // experiment config; empty: the shipped default
+  int jobs = 0;             // worker threads; 0: all cores
+  bool force = false;       // redo every unit even if finished and current
+  // Base identifier options of every unit; model, window_start and seed are
+  // set per unit (UnitIdentifyOptions). Every field is in the cache hash.
+  ident::Options identify;
+  // Reads a recorded .lcm host log as a run (the command supplies
+  // transport::ReadHostLog); empty: a plan with .lcm runs is refused before
+  // any work.
+  std::function<io::RunData(const std::string& path)> read_host_log;
+  // Progress, called from the worker threads but never two calls at once.
+  std::function<void(const ProgressEvent&)> progress;
+  // Called once summary.csv, stats.json and criterion.json are written and
+  // before report.md (the command draws the figures there). Empty: no
+  // figures, note "figures skipped".
+  std::function<FiguresOutcome(const std::string& out_dir)> after_summary;
+};
+
 struct ExperimentResult {
   Plan plan;
   std::vector<UnitSummary> units;  // plan order
@@ -63,7 +99,9 @@ struct ExperimentResult {
 ExperimentResult RunExperiment(const ExperimentOptions& options);
 
 // Sample-by-sample mean of runs of equal length, sample times and forcing
-// functions (InputError otherwise). t, ft, fd are the first run's.
+// functions (InputError otherwise). t, ft, fd are the first run's. The
+// identifier's averaging (ident::AverageRuns, ident/runs.h), kept under its
+// experiment name.
 io::RunData AverageRuns(const std::vector<io::RunData>& runs);
 
 // RMS over samples [begin, end) (units of x).

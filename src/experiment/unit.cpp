@@ -1,0 +1,251 @@
+#include "cybercue/experiment/unit.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "cybercue/error.h"
+#include "cybercue/ident/runs.h"
+#include "cybercue/ident/washout_fit.h"
+#include "cybercue/io/csv.h"
+#include "cybercue/pilot/pilot_model.h"
+#include "cybercue/pilot/simulated_pilot.h"
+
+namespace cybercue::experiment {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+using Clock = std::chrono::steady_clock;
+
+std::string Num(double v) {
+  char buf[40];
+  const int n = io::FormatDouble(buf, sizeof buf, v);
+  return std::string(buf, static_cast<size_t>(n));
+}
+
+bool HasMotion(const washout::Condition& c) { return !washout::IsNoMotion(c); }
+
+// The pilot in pilot-file form (usable with cybercue simulate --pilot).
+std::string PilotYaml(const pilot::PilotParams& p) {
+  std::ostringstream os;
+  os << "# True parameters of this simulated subject and condition (from the plan).\n"
+     << "K_v: " << Num(p.K_v) << "\nT_L: " << Num(p.T_L) << "\ntau_v: " << Num(p.tau_v)
+     << "\nK_m: " << Num(p.K_m) << "\ntau_m: " << Num(p.tau_m) << "\nomega_nm: " << Num(p.omega_nm)
+     << "\nzeta_nm: " << Num(p.zeta_nm) << "\nremnant:\n  K_n: " << Num(p.remnant.K_n)
+     << "\n  T_n: " << Num(p.remnant.T_n) << "\n";
+  return os.str();
+}
+
+std::vector<task::RunRow> ToRows(const io::RunData& d) {
+  std::vector<task::RunRow> rows(d.size());
+  for (size_t k = 0; k < d.size(); ++k) {
+    auto& r = rows[k];
+    r.k = static_cast<int64_t>(k);
+    r.t = d.t[k];
+    r.ft = d.ft[k];
+    r.fd = d.fd[k];
+    r.phi = d.phi[k];
+    r.e = d.e[k];
+    r.phi_w = d.phi_w[k];
+    r.u = d.u[k];
+  }
+  return rows;
+}
+
+// The fitted model's frequency responses on a log grid, 0.1..30 rad/s.
+std::string ModelBodeCsv(const pilot::PilotParams& p, bool motion) {
+  std::ostringstream os;
+  os << "omega,hpv_re,hpv_im,hpm_re,hpm_im\n";
+  constexpr int kPoints = 300;
+  for (int i = 0; i < kPoints; ++i) {
+    const double w = 0.1 * std::pow(300.0, static_cast<double>(i) / (kPoints - 1));
+    const auto v = pilot::Hpv(p, w);
+    os << Num(w) << "," << Num(v.real()) << "," << Num(v.imag()) << ",";
+    if (motion) {
+      const auto m = pilot::Hpm(p, w);
+      os << Num(m.real()) << "," << Num(m.imag()) << "\n";
+    } else {
+      os << "nan,nan\n";
+    }
+  }
+  return os.str();
+}
+
+}  // namespace
+
+std::string UnitDir(const std::string& out_dir, const Unit& u) {
+  return (fs::path(out_dir) / "units" / u.subject / u.condition.name).string();
+}
+
+ident::Options UnitIdentifyOptions(const UnitSetup& setup, const Unit& u) {
+  ident::Options o = setup.identify;
+  o.model = HasMotion(u.condition) ? ident::ModelKind::kMultimodal : ident::ModelKind::kVisual;
+  o.window_start = setup.cfg->task.duration - setup.cfg->task.window;
+  o.seed = IdentifySeed(setup.seed, u.subject, u.condition.name);
+  return o;
+}
+
+Repetition SimulateRepetition(const UnitSetup& setup, const Unit& u, int repetition) {
+  const auto& task = setup.cfg->task;
+  if (!u.pilot) throw std::invalid_argument("SimulateRepetition: unit " + u.subject + "/" + u.condition.name +
+                                            " is recorded, not simulated");
+  Repetition rep;
+  rep.index = repetition;
+  rep.seed = RunSeed(setup.seed, u.subject, u.condition.name, repetition);
+  task::RollTrackingTask tk(task, u.condition, *setup.motion);
+  pilot::SimulatedPilot pilot(*u.pilot, task.dt, rep.seed, true);
+  // Remnant part of u, for the true single-run VAF (diagnostic only).
+  struct Recorder final : task::StickSource {
+    pilot::SimulatedPilot* p;
+    std::vector<double> n;
+    void Reset() override {
+      p->Reset();
+      n.clear();
+    }
+    double Next(const task::Observation& o) noexcept override {
+      const double v = p->Next(o);
+      n.push_back(p->last_remnant());
+      return v;
+    }
+  } rec;
+  rec.p = &pilot;
+  rec.n.reserve(static_cast<size_t>(task.ticks()));
+  rep.rows = task::RunOffline(tk, rec, task.ticks());
+  const size_t wb = static_cast<size_t>(task.ticks() - task.window_ticks());
+  const auto& rows = rep.rows;
+  double sn = 0, su = 0, mu = 0;
+  for (size_t k = wb; k < rows.size(); ++k) mu += rows[k].u;
+  mu /= static_cast<double>(rows.size() - wb);
+  for (size_t k = wb; k < rows.size(); ++k) {
+    sn += rec.n[k] * rec.n[k];
+    su += (rows[k].u - mu) * (rows[k].u - mu);
+  }
+  rep.true_vaf = 100.0 * (1.0 - sn / su);
+  return rep;
+}
+
+UnitAnalysis AnalyzeUnit(const UnitSetup& setup, const Unit& u, const std::vector<io::RunData>& runs) {
+  const auto& task = setup.cfg->task;
+  if (runs.empty()) throw InputError(u.subject + "/" + u.condition.name + ": no runs");
+  // Every run has the config's length (a truncated run is an error, issue 12)
+  // and all were flown with one washout (Eq. (1) fitted to phi and phi_w).
+  std::vector<std::string> files;
+  std::vector<ident::WashoutEstimate> washouts;
+  for (const auto& r : runs) {
+    files.push_back(r.file);
+    if (static_cast<int64_t>(r.size()) < task.ticks())
+      throw InputError(r.file + ": " + std::to_string(r.size()) + " samples, fewer than the " +
+                       std::to_string(task.ticks()) + " of the experiment config's run (a truncated run?)");
+    washouts.push_back(ident::EstimateWashout(r.phi, r.phi_w, task.dt));
+  }
+  ident::CheckSameWashout(files, washouts);
+
+  UnitAnalysis a;
+  // Average sample by sample (the identifier's one averaging).
+  a.average = ident::AverageRuns(runs);
+  const size_t wbegin = a.average.size() - static_cast<size_t>(task.window_ticks());
+  double rms_e = 0, rms_u = 0;
+  for (const auto& r : runs) {
+    rms_e += Rms(r.e, wbegin) * kRadToDeg;
+    rms_u += Rms(r.u, wbegin) * kRadToDeg;
+  }
+  rms_e /= static_cast<double>(runs.size());
+  rms_u /= static_cast<double>(runs.size());
+
+  // Identify the model that fits the condition.
+  const bool motion = HasMotion(u.condition);
+  const ident::Options iopt = UnitIdentifyOptions(setup, u);
+  a.data = ident::PrepareData(ident::ToRunSignals({a.average}), iopt);
+  a.result = ident::Identify(a.data, iopt);
+
+  // Describing functions at the forcing frequencies (the identifier's
+  // estimator, as `cybercue frf`), for the figures.
+  a.frf = ident::EstimateFrf(a.data, task.target.omega, task.disturbance.omega);
+
+  const auto& p = a.result.params;
+  const auto& res = a.result;
+  UnitSummary& s = a.summary;
+  s.subject = u.subject;
+  s.condition = u.condition.name;
+  s.model = ident::ToString(res.model);
+  s.runs = static_cast<int>(runs.size());
+  s.values = {p.K_v, p.T_L, p.tau_v, motion ? p.K_m : kNaN, motion ? p.tau_m : kNaN, p.omega_nm,
+              p.zeta_nm, res.vaf.total, res.vaf.visual, motion ? res.vaf.motion : kNaN,
+              motion ? res.vaf.visual_partial : kNaN, motion ? res.vaf.motion_partial : kNaN, rms_e, rms_u};
+  s.true_vaf_single_run = kNaN;
+  return a;
+}
+
+io::RunData ReadRunFile(const UnitSetup& setup, const std::string& path) {
+  if (fs::path(path).extension() == ".lcm") {
+    if (!setup.read_host_log)
+      throw InputError(path + ": an LCM host log, and no host-log reader was given (ExperimentOptions::read_host_log)");
+    return setup.read_host_log(path);
+  }
+  return io::ReadRunCsv(path);
+}
+
+UnitSummary RunUnit(const UnitSetup& setup, const Unit& u, const std::string& dir_name, const WorkCallback& work,
+                    std::vector<std::string>* run_files, std::vector<uint64_t>* seeds) {
+  const auto t0 = Clock::now();
+  const fs::path dir(dir_name);
+  fs::create_directories(dir);
+  auto done = [&](double w) {
+    if (work) work(w);
+  };
+
+  // 1. Runs: simulate (and write, in the simulate command's format) or read.
+  std::vector<std::string> files;
+  std::vector<double> true_vaf;
+  seeds->clear();
+  if (u.pilot) {
+    io::WriteTextFile((dir / "pilot.yaml").string(), PilotYaml(*u.pilot));
+    for (int r = 1; r <= setup.repetitions; ++r) {
+      const Repetition rep = SimulateRepetition(setup, u, r);
+      const std::string f = (dir / ("rep" + std::to_string(r) + ".csv")).string();
+      io::WriteRunCsv(f, rep.rows);
+      files.push_back(f);
+      seeds->push_back(rep.seed);
+      true_vaf.push_back(rep.true_vaf);
+      done(1);
+    }
+  } else {
+    files = u.files;
+  }
+  // Both paths identify what the files hold, so simulated and recorded runs
+  // of the same plan give the same summary.
+  std::vector<io::RunData> runs;
+  for (const auto& f : files) {
+    runs.push_back(ReadRunFile(setup, f));
+    runs.back().table = {};  // every column is in the vectors already
+    if (!u.pilot) done(1);
+  }
+
+  // 2. Check, average, identify.
+  const UnitAnalysis a = AnalyzeUnit(setup, u, runs);
+  const bool motion = a.result.model == ident::ModelKind::kMultimodal;
+  io::WriteRunCsv((dir / "average.csv").string(), ToRows(a.average));
+  ident::WriteResultJson((dir / "ident.json").string(), a.result);
+  done(kIdentifyWeight);
+  // 3. The describing functions and the fitted model's curves, for the figures.
+  io::WriteTextFile((dir / "frf.csv").string(), ident::FrfCsv(a.frf, &a.result.params, motion));
+  io::WriteTextFile((dir / "model_bode.csv").string(), ModelBodeCsv(a.result.params, motion));
+
+  UnitSummary s = a.summary;
+  double tv = 0;
+  for (double v : true_vaf) tv += v;
+  s.true_vaf_single_run = true_vaf.empty() ? kNaN : tv / static_cast<double>(true_vaf.size());
+  s.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  run_files->clear();
+  for (const auto& f : files) run_files->push_back(u.pilot ? fs::path(f).filename().string() : f);
+  return s;
+}
+
+}  // namespace cybercue::experiment
