@@ -1,8 +1,11 @@
-"""Runs the worked example of docs/python.md as written there, and checks that
-it recovers the pilot that flew and prints what the doc says it prints."""
+"""Runs the worked example of docs/python.md as written there (in a temporary
+directory, matplotlib without a display), and checks that it recovers the
+pilot that flew, prints what the doc says it prints and writes its Bode plot."""
 import contextlib
 import io
 import re
+
+import pytest
 
 from conftest import SOURCE_DIR
 
@@ -25,17 +28,30 @@ def numbers(s):
     return [float(x) for x in re.findall(r"-?\d+\.\d+|-?\d+", s)]
 
 
-def test_docs_example_runs_and_recovers_the_pilot():
+kMaxCodeLines = 22  # "about 20 lines": statements, without blank lines and comments
+
+
+def test_docs_example_runs_and_recovers_the_pilot(tmp_path, monkeypatch):
+    matplotlib = pytest.importorskip("matplotlib")
+    matplotlib.use("Agg")
     code, documented = example_code_and_output()
-    assert len(code.splitlines()) <= 25
+    lines = [l for l in code.splitlines() if l.strip() and not l.lstrip().startswith("#")]
+    assert len(lines) <= kMaxCodeLines
+    monkeypatch.chdir(tmp_path)
     ns = {}
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         exec(compile(code, str(DOC), "exec"), ns)
     result, truth = ns["result"], ns["truth"]
     assert result["model"] == "multimodal"
-    for name, value in truth.items():
-        assert abs(result["parameters"][name] - value) <= kStdErrors * result["std_errors"][name], name
+    # The pilot file the config flies for k1-w0.5 is the one the doc names.
+    assert truth.file.endswith("pilots/motion.yaml")
+    for name, se in result["std_errors"].items():
+        assert abs(result["parameters"][name] - getattr(truth, name)) <= kStdErrors * se, name
+    # The Bode plot: a PNG, with the model curve and the 20 forcing-frequency estimates.
+    assert (tmp_path / "hpv-bode.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    mag = ns["mag"]
+    assert [len(l.get_xdata()) for l in mag.get_lines()] == [len(ns["w"]), 20]
     # Averaging five runs lowers the error variance (the remnant's part).
     w = ns["window"]
     assert ns["np"].var(ns["mean"]["e"][w]) < ns["np"].var(ns["runs"][0]["e"][w])
