@@ -315,7 +315,9 @@ TuneSpec LoadTuneSpec(const std::string& file) {
   if (s.closed_loop.empty() && s.run_files.empty() && s.aircraft_files.empty())
     root.Fail("motion", "the motion set is empty (give closed_loop, runs or aircraft)");
 
-  auto o = root.Map("objective");
+  // Optional: the default is Schroeder on p.
+  io::YamlMap o = root.Has("objective") ? root.Map("objective") : io::YamlMap(YAML::Node(YAML::NodeType::Map), file, "objective");
+  if (!root.Has("objective")) root.Raw("objective");
   const std::string type = o.String("type", "schroeder");
   s.objective.actuator = o.Bool("actuator", false);
   if (type == "schroeder") {
