@@ -227,12 +227,14 @@ def package_copy(tmp_path, cybercue):
 
 def test_an_installed_package_defaults_to_its_bundled_config(cybercue, tmp_path):
     pkg = package_copy(tmp_path, cybercue)
-    code = ("import cybercue; print(cybercue.config_dir()); print(cybercue.load_config().dt); "
-            "print(len(cybercue.simulate('k1-w0.5')['t']))")
+    code = ("import cybercue; print(cybercue.__file__); print(cybercue.config_dir()); "
+            "print(cybercue.load_config().dt); print(len(cybercue.simulate('k1-w0.5')['t']))")
     env = {k: v for k, v in os.environ.items() if k not in ("CYBERCUE_CONFIG_DIR", "PYTHONPATH")}
     env["PYTHONPATH"] = str(pkg.parent)
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
-    assert out.stdout.split() == [str(pkg / "config"), "0.02", "4500"]
+    # cwd: python -c puts the working directory first on sys.path (ctest runs in build/python).
+    run = dict(env=env, cwd=tmp_path, capture_output=True, text=True, check=True)
+    out = subprocess.run([sys.executable, "-c", code], **run)
+    assert out.stdout.split() == [str(pkg / "__init__.py"), str(pkg / "config"), "0.02", "4500"]
     env["CYBERCUE_CONFIG_DIR"] = str(CONFIG_DIR)  # the variable wins, as for the CLI
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
-    assert out.stdout.split() == [str(CONFIG_DIR), "0.01", "9000"]
+    out = subprocess.run([sys.executable, "-c", code], **run)
+    assert out.stdout.split() == [str(pkg / "__init__.py"), str(CONFIG_DIR), "0.01", "9000"]
