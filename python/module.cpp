@@ -718,6 +718,18 @@ PYBIND11_MODULE(_cybercue, m) {
       "criterion and the pilot-model identifier (docs/python.md). Units as the CLI writes them: "
       "angles and u in degrees, positions and legs in m, t in s.";
   m.attr("__version__") = CYBERCUE_VERSION;
+#if PYBIND11_VERSION_MAJOR == 2 && PYBIND11_VERSION_MINOR < 12
+  // pybind11 before 2.12 reads numpy 1's dtype layout: under numpy 2 the
+  // arrays it makes get zero strides, i.e. silently wrong numbers. Refuse.
+  {
+    const std::string np = py::str(py::module_::import("numpy").attr("__version__"));
+    if (std::atoi(np.c_str()) >= 2)
+      throw py::import_error("cybercue was built with pybind11 " + std::to_string(PYBIND11_VERSION_MAJOR) + "." +
+                             std::to_string(PYBIND11_VERSION_MINOR) + ", which does not support numpy " + np +
+                             ": use numpy < 2 (Debian's python3-numpy) or build with pybind11 >= 2.12 "
+                             "(pip install . does)");
+  }
+#endif
   py::tuple cols(kRunColumns.size());
   for (size_t i = 0; i < kRunColumns.size(); ++i) cols[i] = kRunColumns[i];
   m.attr("RUN_COLUMNS") = cols;
