@@ -1,0 +1,202 @@
+// The identifier's stages, each on its own (ident/stages.h, issue 13):
+// global search and polish on functions whose minima are known, the AR noise
+// model on synthetic AR processes, the covariance of a least-squares problem
+// whose Hessian is known in closed form (and its sandwich correction against
+// the Bartlett-weighted autocorrelation sum of an AR(1) residual), and the
+// VAFs of perfect fits.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "cybercue/ident/stages.h"
+#include "cybercue/pilot/simulated_pilot.h"
+
+namespace cybercue::ident {
+namespace {
+
+constexpr double kPolishTol = 1e-6;  // BOBYQA at xtol_rel 1e-9 on a quadratic
+constexpr double kGlobalTol = 1e-3;  // the global search's local stages stop at xtol_rel 1e-4
+
+// g(x) = (x^2 - 1)^2 + 0.3 x on [-2, 2]: two minima, the global one near -1.04
+// and a local one near +0.96.
+double G(double x) { return (x * x - 1.0) * (x * x - 1.0) + 0.3 * x; }
+// Root of g'(x) = 4x^3 - 4x + 0.3 in [a, b] by bisection (independent of NLopt).
+double GPrimeRoot(double a, double b) {
+  auto d = [](double x) { return 4.0 * x * x * x - 4.0 * x + 0.3; };
+  for (int i = 0; i < 200; ++i) {
+    const double m = 0.5 * (a + b);
+    ((d(a) < 0) == (d(m) < 0) ? a : b) = m;
+  }
+  return 0.5 * (a + b);
+}
+
+TEST(Polish, FindsTheMinimumOfAQuadraticAndStopsAtABound) {
+  const std::vector<double> m = {0.3, -1.2, 2.5};
+  const Objective f = [&](const std::vector<double>& x) {
+    double s = 0;
+    for (size_t i = 0; i < x.size(); ++i) s += (i + 1.0) * (x[i] - m[i]) * (x[i] - m[i]);
+    return s;
+  };
+  // Box holds the first two minima; the third lies beyond hi = 2.
+  const SearchBox box{{-3, -3, -3}, {3, 3, 2}};
+  const auto x = Polish(f, box, {0, 0, 0}, {0.1, 0.1, 0.1}, 2000);
+  EXPECT_NEAR(x[0], m[0], kPolishTol);
+  EXPECT_NEAR(x[1], m[1], kPolishTol);
+  EXPECT_NEAR(x[2], 2.0, kPolishTol);
+}
+
+TEST(Polish, StaysInTheLocalBasin) {
+  const Objective f = [](const std::vector<double>& x) { return G(x[0]); };
+  const auto x = Polish(f, {{-2}, {2}}, {1.5}, {0.05}, 2000);
+  EXPECT_NEAR(x[0], GPrimeRoot(0.5, 1.5), kPolishTol);
+}
+
+class Global : public ::testing::TestWithParam<GlobalMethod> {};
+
+TEST_P(Global, FindsTheGlobalMinimumOfABimodalFunction) {
+  // Separable in 2-D: four basins, the global one at (x*, x*).
+  const Objective f = [](const std::vector<double>& x) { return G(x[0]) + G(x[1]); };
+  GlobalSearchOptions o;
+  o.method = GetParam();
+  o.max_evaluations = 1000;
+  o.seed = 3;
+  const auto x = GlobalSearch(f, {{-2, -2}, {2, 2}}, o);
+  const double xs = GPrimeRoot(-1.5, -0.5);
+  EXPECT_NEAR(x[0], xs, kGlobalTol);
+  EXPECT_NEAR(x[1], xs, kGlobalTol);
+  // Same seed, same answer.
+  EXPECT_EQ(GlobalSearch(f, {{-2, -2}, {2, 2}}, o), x);
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, Global,
+                         ::testing::Values(GlobalMethod::kMlsl, GlobalMethod::kMlslLds, GlobalMethod::kCrs2));
+
+// AR(p) process x[k] = sum a_i x[k-i] + e[k] from the project's seeded
+// Gaussian generator.
+std::vector<double> ArProcess(const std::vector<double>& a, size_t n, uint64_t seed) {
+  pilot::GaussianNoise g(seed);
+  std::vector<double> x(n, 0.0);
+  for (size_t k = 0; k < n; ++k) {
+    double v = g.Next();
+    for (size_t i = 1; i <= a.size() && i <= k; ++i) v += a[i - 1] * x[k - i];
+    x[k] = v;
+  }
+  return x;
+}
+
+TEST(EstimateArNoise, RecoversAr1AndAr2Coefficients) {
+  constexpr size_t kN = 200000;
+  const double tol = 4.0 / std::sqrt(static_cast<double>(kN));  // ~4 standard errors
+  const auto a1 = EstimateArNoise(ArProcess({0.9}, kN, 11), 1);
+  ASSERT_EQ(a1.size(), 1u);
+  EXPECT_NEAR(a1[0], 0.9, tol);
+  const auto a2 = EstimateArNoise(ArProcess({0.5, -0.3}, kN, 12), 2);
+  ASSERT_EQ(a2.size(), 2u);
+  EXPECT_NEAR(a2[0], 0.5, tol);
+  EXPECT_NEAR(a2[1], -0.3, tol);
+  // White noise: no correlation to model.
+  EXPECT_NEAR(EstimateArNoise(ArProcess({}, kN, 13), 1)[0], 0.0, tol);
+}
+
+// Least squares y = J b + r with orthogonal regressors: the cost
+// 0.5 |y - J b|^2 is a quadratic whose Hessian J'J is diag(A_i^2 N / 2)
+// exactly (whole periods of sines), so the Cramer-Rao bound is
+// sigma^2 * 2 / (A_i^2 N) on the diagonal and 0 off it.
+TEST(EstimateCovariance, WhiteBoundOfAKnownQuadratic) {
+  constexpr size_t kN = 8192;
+  constexpr double kA1 = 2.0, kA2 = 0.5, kSigma2 = 0.25;
+  constexpr double kRel = 1e-9;
+  Eigen::MatrixXd J(kN, 2);
+  for (size_t k = 0; k < kN; ++k) {
+    const double ph = 2.0 * std::numbers::pi * static_cast<double>(k) / kN;
+    J(static_cast<long>(k), 0) = kA1 * std::sin(7.0 * ph);
+    J(static_cast<long>(k), 1) = kA2 * std::cos(19.0 * ph);
+  }
+  std::vector<double> r = ArProcess({}, kN, 5);
+  double g0 = 0;
+  for (double& v : r) {
+    v *= std::sqrt(kSigma2);
+    g0 += v * v;
+  }
+  g0 /= kN;
+  const Covariance c = EstimateCovariance(J, r, kSigma2);
+  ASSERT_TRUE(c.valid);
+  EXPECT_NEAR(c.white(0, 0), kSigma2 * 2.0 / (kA1 * kA1 * kN), kRel * c.white(0, 0));
+  EXPECT_NEAR(c.white(1, 1), kSigma2 * 2.0 / (kA2 * kA2 * kN), kRel * c.white(1, 1));
+  EXPECT_NEAR(c.white(0, 1), 0.0, kRel * c.white(0, 0));
+  // A white residual needs no correction: the sandwich is the white bound
+  // with the residual's own variance, to the sampling error of its
+  // autocorrelations (~1/sqrt(N) per lag over a few lags).
+  constexpr double kWhiteSandwichTol = 0.1;
+  for (int i = 0; i < 2; ++i)
+    EXPECT_NEAR(c.sandwich(i, i) / (c.white(i, i) * g0 / kSigma2), 1.0, kWhiteSandwichTol) << i;
+}
+
+// The mean of an AR(1) residual (a constant regressor): its variance is the
+// white bound times sum_l w_l a^|l|, the Bartlett-weighted autocorrelation
+// sum for the lag window L the estimator chose (-> (1 + a)/(1 - a) = 19 for
+// large L).
+TEST(EstimateCovariance, SandwichInflatesByTheAutocorrelationSum) {
+  constexpr size_t kN = 200000;
+  constexpr double kA = 0.9;
+  constexpr double kRel = 0.1;  // autocorrelation estimates over ~150 lags
+  Eigen::MatrixXd J = Eigen::MatrixXd::Ones(kN, 1);
+  const std::vector<double> r = ArProcess({kA}, kN, 21);
+  double g0 = 0;
+  for (double v : r) g0 += v * v;
+  g0 /= kN;
+  const Covariance c = EstimateCovariance(J, r, g0);
+  ASSERT_TRUE(c.valid);
+  const int L = c.hac_lag;
+  EXPECT_GT(L, 20);  // the correlation lasts ~ -ln(2/sqrt(N))/-ln(a) = 48 lags
+  double expected = 1.0;
+  for (int l = 1; l <= L; ++l) expected += 2.0 * (1.0 - static_cast<double>(l) / (L + 1)) * std::pow(kA, l);
+  const double ratio = c.sandwich(0, 0) / c.white(0, 0);
+  EXPECT_NEAR(ratio, expected, kRel * expected);
+  EXPECT_NEAR(ratio, (1.0 + kA) / (1.0 - kA), 0.15 * 19.0);
+}
+
+TEST(EstimateCovariance, SingularJacobianIsNotValid) {
+  Eigen::MatrixXd J(100, 2);
+  for (int k = 0; k < 100; ++k) J(k, 0) = J(k, 1) = std::sin(0.1 * k);
+  const Covariance c = EstimateCovariance(J, std::vector<double>(100, 0.01), 1e-4);
+  EXPECT_FALSE(c.valid);
+  EXPECT_EQ(c.hac_lag, 0);
+}
+
+TEST(Vaf, PerfectFitIs100PercentAndClippingOnlyRaisesNegatives) {
+  constexpr double kExact = 1e-9;  // %
+  constexpr size_t kN = 4096;
+  std::vector<double> a(kN), b(kN), u(kN), zero(kN, 0.0);
+  for (size_t k = 0; k < kN; ++k) {
+    a[k] = std::sin(0.01 * k);
+    b[k] = 0.3 * std::cos(0.07 * k);
+    u[k] = a[k] + b[k];
+  }
+  // One channel reproduces u exactly.
+  const Vaf one = ComputeVafs(a, a, zero);
+  EXPECT_NEAR(one.total, 100.0, kExact);
+  EXPECT_NEAR(one.visual, 100.0, kExact);
+  // Two channels that sum to u: the total and both partials are 100 %.
+  const Vaf two = ComputeVafs(u, a, b);
+  EXPECT_NEAR(two.total, 100.0, kExact);
+  EXPECT_NEAR(two.visual_partial, 100.0, kExact);
+  EXPECT_NEAR(two.motion_partial, 100.0, kExact);
+  Vaf v;
+  v.total = 55.0;
+  v.visual = -3.0;
+  v.motion = 0.0;
+  v.visual_partial = -0.1;
+  v.motion_partial = 12.0;
+  const Vaf c = ClipAtZero(v);
+  EXPECT_EQ(c.total, 55.0);
+  EXPECT_EQ(c.visual, 0.0);
+  EXPECT_EQ(c.motion, 0.0);
+  EXPECT_EQ(c.visual_partial, 0.0);
+  EXPECT_EQ(c.motion_partial, 12.0);
+}
+
+}  // namespace
+}  // namespace cybercue::ident
