@@ -601,15 +601,16 @@ double FidelityCost(const TuneObjective& o, const washout::ChainSpec& chain, con
 }
 
 Evaluation EvaluateCandidate(const TuneSpec& spec, const std::vector<MotionRecord>& records,
-                             const std::vector<double>& x, double budget) {
+                             const std::vector<double>& x, double budget, int threads) {
   Evaluation e;
   e.x = x;
   e.budget = budget;
   const auto chain = ApplyParameters(spec.chain, spec.parameters, x);
   e.cost = FidelityCost(spec.objective, chain, spec.platform, &e.points);
-  for (const auto& r : records) {
-    e.records.push_back(MeasureRecord(chain, spec.platform, r, spec.dt));
-    const auto& u = e.records.back();
+  e.records.resize(records.size());
+  ParallelFor(records.size(), std::max(1, threads),
+              [&](size_t i) { e.records[i] = MeasureRecord(chain, spec.platform, records[i], spec.dt); });
+  for (const auto& u : e.records) {
     e.stroke = std::isnan(u.stroke) || std::isnan(e.stroke) ? kNan : std::max(e.stroke, u.stroke);
     e.speed = std::isnan(u.speed) || std::isnan(e.speed) ? kNan : std::max(e.speed, u.speed);
     e.limited_ticks += u.limited_ticks;
@@ -635,6 +636,7 @@ struct BudgetRun {
   const TuneSpec* spec = nullptr;
   const std::vector<MotionRecord>* records = nullptr;
   double budget = 0.0, knee = 0.0;
+  int threads = 1;  // per evaluation (over records)
   bool have = false;
   Evaluation best;
   int64_t evals = 0;
@@ -653,7 +655,7 @@ struct BudgetRun {
   }
   const Evaluation& At(const std::vector<double>& u) {
     if (u == last_u && evals > 0) return last;
-    last = EvaluateCandidate(*spec, *records, Natural(u), budget);
+    last = EvaluateCandidate(*spec, *records, Natural(u), budget, threads);
     last_u = u;
     ++evals;
     if (last.feasible && (!have || Better(last, best))) {
@@ -749,6 +751,9 @@ TuneResult RunTune(const TuneSpec& spec, const std::vector<MotionRecord>& record
     b.spec = &spec;
     b.records = &records;
     b.knee = res.knee;
+    // Threads left over when there are fewer budgets than threads evaluate
+    // the records of one candidate in parallel.
+    b.threads = std::max(1, res.threads / np);
     b.budget = np == 1 ? res.stroke_limit
                        : spec.search.pareto_min_stroke +
                              (res.stroke_limit - spec.search.pareto_min_stroke) * i / (np - 1.0);
@@ -758,7 +763,7 @@ TuneResult RunTune(const TuneSpec& spec, const std::vector<MotionRecord>& record
 
   std::vector<double> x0;
   for (const auto& p : spec.parameters) x0.push_back(ParameterValue(spec.chain, p.path));
-  res.start = EvaluateCandidate(spec, records, x0, res.stroke_limit);
+  res.start = EvaluateCandidate(spec, records, x0, res.stroke_limit, res.threads);
   for (auto& b : runs) {
     res.evaluations += b.evals;
     if (b.have) {
@@ -785,7 +790,8 @@ TuneResult RunTune(const TuneSpec& spec, const std::vector<MotionRecord>& record
                      Fmt(res.start.stroke) + ")");
   res.best = *best;
   for (int digits : {4, 6}) {
-    auto e = EvaluateCandidate(spec, records, RoundParameters(spec.parameters, best->x, digits), res.stroke_limit);
+    auto e = EvaluateCandidate(spec, records, RoundParameters(spec.parameters, best->x, digits), res.stroke_limit,
+                               res.threads);
     ++res.evaluations;
     if (e.feasible) {
       res.best = std::move(e);

@@ -164,6 +164,44 @@ TEST(OmctCost, ZeroOnTheChainsOwnResponseAndGrowsAway) {
   EXPECT_NEAR(FidelityCost(o, chain, plat), 4.0 / 3.0, 1e-9);
 }
 
+// The OMCT objective end to end: a target made from the classical chain with
+// scale.p = 0.5 and the roll break frequency 0.7 rad/s (its own response at
+// 0.3, 1 and 3 rad/s); a tune of those two parameters from the shipped values,
+// on a small motion that leaves the limits far away, finds them again.
+TEST(TuneOmctObjective, RecoversTheParametersOfItsTarget) {
+  constexpr double kRecoverTol = 2e-3;  // relative, search tolerance
+  testing::TempDir t;
+  auto truth = washout::LoadChainSpec(Cfg("washout/classical.yaml"));
+  truth.shaping.scale[3] = 0.5;
+  truth.channels[3].blocks[0].omega = 0.7;
+  std::string target = "gain_scale_db: 3\nphase_scale_deg: 30\npoints:\n";
+  for (double w : {0.3, 1.0, 3.0}) {
+    const auto h = LinearCueResponse(truth, nullptr, Channel::kP, w)[3];
+    char line[200];
+    std::snprintf(line, sizeof line, "  - {input: p, output: p_sim, omega: %.17g, gain: %.17g, phase_deg: %.17g}\n", w,
+                  std::abs(h), std::arg(h) * kDeg);
+    target += line;
+  }
+  testing::WriteFile(t / "target.yaml", target);
+  std::string csv = "t,fx,fy,fz,p,q,r\n";
+  for (int k = 0; k <= 300; ++k) csv += std::to_string(k * 0.01) + ",0,0,0," + std::to_string(0.05 * std::sin(k * 0.01)) + ",0,0\n";
+  testing::WriteFile(t / "m.csv", csv);
+  testing::WriteFile(t / "spec.yaml", "chain: " + Cfg("washout/classical.yaml") +
+                                          "\nparameters:\n  - {path: scale.p, min: 0.2, max: 1}\n"
+                                          "  - {path: 'roll.blocks[0].omega', min: 0.1, max: 3, log: true}\n"
+                                          "motion: {aircraft: [" + (t / "m.csv") + "]}\n"
+                                          "objective: {type: omct, target: target.yaml}\n"
+                                          "search: {global_evals: 60, local_evals: 60, pareto_points: 1}\n");
+  const auto spec = LoadTuneSpec(t / "spec.yaml");
+  ASSERT_EQ(spec.objective.target.size(), 3u);
+  const auto res = RunTune(spec, BuildMotionSet(spec), 1);
+  ASSERT_TRUE(res.best.feasible);
+  EXPECT_LT(res.best.stroke, 0.1);  // the limits are not what decides here
+  EXPECT_NEAR(res.best.x[0] / 0.5, 1.0, kRecoverTol);
+  EXPECT_NEAR(res.best.x[1] / 0.7, 1.0, kRecoverTol);
+  EXPECT_LT(res.best.cost, res.start.cost);
+}
+
 // --- motion records ---------------------------------------------------------------
 
 // The closed-loop record is what `cybercue simulate` flies with the same
@@ -355,6 +393,13 @@ TEST(TuneShipped, SameResultOnOneAndTwoThreads) {
   }
   EXPECT_EQ(one.front, s.result.front);
   EXPECT_EQ(one.evaluations, s.result.evaluations);
+  // One budget: the second thread measures the records of each candidate.
+  auto single = s.spec;
+  single.search.pareto_points = 1;
+  const auto a = RunTune(single, s.records, 1), b = RunTune(single, s.records, 2);
+  EXPECT_EQ(a.best.x, b.best.x);
+  EXPECT_EQ(a.best.stroke, b.best.stroke);
+  EXPECT_EQ(a.evaluations, b.evaluations);
 }
 
 // --- bad specs --------------------------------------------------------------------

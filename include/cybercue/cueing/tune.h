@@ -28,8 +28,9 @@
 //   then LN_COBYLA (g as a nonlinear inequality constraint) from the best
 //   point for `local_evals`. The result of a budget is the best feasible
 //   point evaluated (never an infeasible one). Budgets run in parallel on a
-//   thread pool; each optimisation is serial and deterministic, so results do
-//   not depend on the thread count.
+//   thread pool (threads beyond the number of budgets measure one
+//   candidate's records in parallel); each optimisation is a deterministic
+//   sequence of evaluations, so results do not depend on the thread count.
 // Offline: allocates freely; nothing here runs in the tick.
 #include <complex>
 #include <cstdint>
@@ -209,9 +210,10 @@ struct Evaluation {
   double budget = 0.0;          // the stroke budget it was found for
 };
 
-// Evaluates x against a stroke budget (and the knee for speed).
+// Evaluates x against a stroke budget (and the knee for speed); the records
+// are measured on `threads` workers (the result does not depend on it).
 Evaluation EvaluateCandidate(const TuneSpec& spec, const std::vector<MotionRecord>& records,
-                             const std::vector<double>& x, double budget);
+                             const std::vector<double>& x, double budget, int threads = 1);
 
 struct TuneResult {
   Evaluation best;               // lowest F that meets s_max, rounded (see RoundParameters)
