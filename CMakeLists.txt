@@ -14,6 +14,32 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 option(CYBERCUE_BUILD_BENCH "Build the Google Benchmark targets in bench/" ON)
 include(CTest)
 
+# Hardening builds (docs/hardening.md), applied to every target below:
+#   -DCYBERCUE_SANITIZE=address,undefined   (scripts/sanitize.sh asan, build-asan)
+#   -DCYBERCUE_SANITIZE=thread              (scripts/sanitize.sh tsan, build-tsan)
+#   -DCYBERCUE_FUZZ=ON with clang++-16      (scripts/fuzz.sh, build-fuzz): the
+#       libraries get -fsanitize=fuzzer-no-link,address,undefined and fuzz/
+#       builds one libFuzzer executable per loader.
+# Undefined behaviour aborts (-fno-sanitize-recover) so that it fails the test.
+set(CYBERCUE_SANITIZE "" CACHE STRING
+    "Sanitizers for every target, comma-separated (address,undefined | thread); empty: none")
+option(CYBERCUE_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+set(cybercue_san "${CYBERCUE_SANITIZE}")
+if(CYBERCUE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CYBERCUE_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-16")
+  endif()
+  set(cybercue_san "fuzzer-no-link,address,undefined")
+endif()
+if(cybercue_san)
+  add_compile_options(-fsanitize=${cybercue_san} -fno-omit-frame-pointer)
+  string(REPLACE "fuzzer-no-link," "" cybercue_san_link "${cybercue_san}")
+  add_link_options(-fsanitize=${cybercue_san_link})
+  if(cybercue_san MATCHES "undefined")
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED)
 find_package(NLopt 2.7 CONFIG REQUIRED)
@@ -45,4 +71,8 @@ endif()
 if(CYBERCUE_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+
+if(CYBERCUE_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package cybercue needs to build, test, benchmark and plot,
+# Installs every Debian 12 package cybercue needs to build, test, benchmark and plot
+# (and to fuzz: clang-16 with libFuzzer, and its OpenMP that SUNDIALS' CMake config asks for),
 # and a Python venv under the build directory with the PyPI packages some tests
 # use as foreign peers (Debian packages neither):
 #   cyclonedds  -- another vendor's DDS, reads the host's --dds topics (tests/host)
@@ -19,6 +20,7 @@ PKGS=(
   libsdl2-dev openssl
   pybind11-dev python3-dev python3-pytest
   iproute2 util-linux
+  clang-16 libclang-rt-16-dev libomp-16-dev
 )
 # Pinned PyPI packages for the venv (both ship manylinux wheels for CPython 3.11).
 PY_PKGS=(cyclonedds==11.0.1 lcm==1.5.3)

@@ -1,0 +1,8 @@
+// libFuzzer target: the criterion's region polygons (fidelity::LoadSchroederCriterion) (fuzz/fuzz_common.h states the contract).
+#include "cybercue/fidelity/schroeder.h"
+#include "fuzz_common.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  return cybercue::fuzz::Run("criteria", ".yaml", data, size,
+                             [](const std::string& path) { cybercue::fidelity::LoadSchroederCriterion(path); });
+}

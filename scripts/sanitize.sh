@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# The sanitizer stages of CI (docs/hardening.md), each in a clean build folder
+# of its own, nothing reused from build/:
+#   asan  build-asan: every target under AddressSanitizer + UndefinedBehaviorSanitizer
+#         (undefined behaviour aborts), the whole ctest suite;
+#   tsan  build-tsan: ThreadSanitizer, only the rt/host tests and the cybercue
+#         binary they spawn (ctest -L '^(rt|host)$').
+# Usage: scripts/sanitize.sh [asan|tsan|all]     (default: all)
+# Run after scripts/test.sh (which installs the dependencies and the Python
+# venv of foreign peers in build/pyenv that the host tests use).
+# Sanitizer builds are -O1 -g1 (faster to build, stacks still readable), without
+# bench/ and without the Python module (the interpreter is not instrumented).
+# Suppressions (scripts/sanitizers/*.supp) cover only code that is not
+# cybercue's: each entry says why. A report in cybercue's code is a defect.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+REPO=$(pwd)
+WHAT=${1:-all}
+JOBS=$(nproc)
+SUPP=$REPO/scripts/sanitizers
+
+case "$WHAT" in asan|tsan|all) ;; *) echo "usage: $0 [asan|tsan|all]" >&2; exit 2 ;; esac
+
+# The foreign-peer venv that scripts/test.sh made (tests/host/host_test_util.h).
+if [ -z "${CYBERCUE_PYTHON:-}" ]; then
+  if [ ! -x "$REPO/build/pyenv/bin/python" ]; then ./scripts/install-deps.sh "$REPO/build"; fi
+  export CYBERCUE_PYTHON=$REPO/build/pyenv/bin/python
+fi
+
+FLAGS="-O1 -g1 -DNDEBUG"
+configure() {  # dir sanitizers
+  rm -rf "$1"
+  cmake -S . -B "$1" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_C_FLAGS_RELWITHDEBINFO="$FLAGS" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$FLAGS" \
+    -DCYBERCUE_SANITIZE="$2" -DCYBERCUE_BUILD_BENCH=OFF -DCYBERCUE_BUILD_PYTHON=OFF
+}
+
+stage_asan() {
+  local t0=$SECONDS
+  echo "sanitize: asan+ubsan in build-asan"
+  configure build-asan address,undefined
+  cmake --build build-asan -j "$JOBS"
+  echo "sanitize: asan build took $((SECONDS - t0)) s"
+  ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=0" \
+  LSAN_OPTIONS="suppressions=$SUPP/lsan.supp:print_suppressions=0" \
+  UBSAN_OPTIONS="suppressions=$SUPP/ubsan.supp:print_stacktrace=1:halt_on_error=1:print_summary=1" \
+    ctest --test-dir build-asan --output-on-failure -j "$JOBS" --timeout 600
+  echo "sanitize: asan stage took $((SECONDS - t0)) s"
+}
+
+stage_tsan() {
+  local t0=$SECONDS
+  echo "sanitize: tsan in build-tsan (rt and host tests)"
+  configure build-tsan thread
+  local targets=(cybercue)
+  for f in tests/rt/*_test.cpp tests/host/*_test.cpp; do
+    local area name
+    area=$(basename "$(dirname "$f")"); name=$(basename "$f" .cpp)
+    targets+=("${area}_${name}")
+  done
+  cmake --build build-tsan -j "$JOBS" --target "${targets[@]}"
+  echo "sanitize: tsan build took $((SECONDS - t0)) s"
+  TSAN_OPTIONS="suppressions=$SUPP/tsan.supp:halt_on_error=0:second_deadlock_stack=1:history_size=4" \
+    ctest --test-dir build-tsan --output-on-failure -j "$JOBS" --timeout 600 -L '^(rt|host)$'
+  echo "sanitize: tsan stage took $((SECONDS - t0)) s"
+}
+
+case "$WHAT" in
+  asan) stage_asan ;;
+  tsan) stage_tsan ;;
+  all) stage_asan; stage_tsan ;;
+esac
