@@ -8,11 +8,13 @@ and writes DIR/figures/pareto.png (fidelity cost against stroke used: every
 budget of the sweep, the non-dominated front joined, the start chain and the
 best marked) and DIR/figures/schroeder.png (the Schroeder points, gain and
 phase at the objective frequency, of the front, the start and the best, on the
-criterion's regions when the criterion file is readable). Needs matplotlib
+criterion's regions when the criterion file is readable, with the seed's
+Eq. (1) conditions as grey diamonds, as in its Fig. 6). Needs matplotlib
 (python3-matplotlib); without it, says so and exits 0 (the CSV, JSON and
 report are complete without figures).
 """
 import json
+import math
 import os
 import sys
 
@@ -70,6 +72,11 @@ def main(out):
         xs = [p[0] for p in poly] + [poly[0][0]]
         ys = [p[1] for p in poly] + [poly[0][1]]
         ax.fill(xs, ys, alpha=0.15, color="C%d" % (i + 4), label="%s fidelity" % name)
+    # The seed's conditions (Eq. (1) at 1 rad/s: gain K/sqrt(1+w^2), phase atan(w)), as in its Fig. 6.
+    for name, (k, w) in {"one-to-one": (1.0, 0.0), "k1-w0.5": (1.0, 0.5), "k0.5-w0.5": (0.5, 0.5)}.items():
+        g, ph = k / math.sqrt(1 + w * w), math.degrees(math.atan(w))
+        ax.plot([g], [ph], "D", color="0.35", ms=5)
+        ax.annotate(name, (g, ph), textcoords="offset points", xytext=(4, 4), fontsize=7, color="0.35")
     chans = sorted({p["channel"] for e in front + [b] for p in e["points"]})
     for k, ch in enumerate(chans):
         pts = [p for e in front for p in e["points"] if p["channel"] == ch]
@@ -83,7 +90,7 @@ def main(out):
             ax.plot([sp[0]["gain"]], [abs(sp[0]["phase_deg"])], "s", color="C3")
     ax.set_xlabel("gain at the objective frequency")
     ax.set_ylabel("|phase| (deg)")
-    ax.set_title("Schroeder points of the front (star: best, square: start)")
+    ax.set_title("Schroeder points of the front (star: best, square: start, diamonds: seed)")
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(os.path.join(figdir, "schroeder.png"))
