@@ -1,11 +1,33 @@
 #include "cybercue/io/yaml_reader.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 namespace cybercue::io {
+namespace {
+
+// Error messages are one line (error.h): control characters that come from
+// the input (a parse error quoting the offending byte, a quoted key or scalar
+// with "\n" in it) are written as \xNN.
+std::string OneLine(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      out += buf;
+    } else {
+      out.push_back(c);
+    }
+  }
+  return out;
+}
+
+}  // namespace
 
 bool Range::Contains(double v) const {
   if (std::isnan(v)) return false;
@@ -34,8 +56,8 @@ YamlMap YamlMap::FromString(const std::string& text, const std::string& file_lab
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw InputError(file_label + ":" + std::to_string(e.mark.line + 1) + ": YAML parse error: " +
-                     e.msg);
+    throw InputError(OneLine(file_label + ":" + std::to_string(e.mark.line + 1) +
+                             ": YAML parse error: " + e.msg));
   }
   if (!root.IsMap()) throw InputError(file_label + ": top level must be a mapping of keys");
   return YamlMap(root, file_label, "");
@@ -62,7 +84,7 @@ std::string YamlMap::KeyPath(const std::string& key) const {
 void YamlMap::Fail(const std::string& key, const std::string& problem) const {
   YAML::Node n = node_[key];
   const std::string where = (n && n.IsDefined()) ? Where(n) : Where(node_);
-  throw InputError(where + ": key '" + KeyPath(key) + "': " + problem);
+  throw InputError(OneLine(where + ": key '" + KeyPath(key) + "': " + problem));
 }
 
 bool YamlMap::Has(const std::string& key) const {
@@ -246,7 +268,7 @@ void YamlMap::Finish() const {
   for (const auto& kv : node_) {
     const std::string k = kv.first.as<std::string>();
     if (!read_.count(k))
-      throw InputError(Where(kv.first) + ": key '" + KeyPath(k) + "': unknown key");
+      throw InputError(OneLine(Where(kv.first) + ": key '" + KeyPath(k) + "': unknown key"));
   }
 }
 
@@ -255,7 +277,7 @@ void YamlMap::RequireExactly(const std::vector<std::string>& keys) const {
   for (const auto& kv : node_) {
     const std::string k = kv.first.as<std::string>();
     if (!allowed.count(k))
-      throw InputError(Where(kv.first) + ": key '" + KeyPath(k) + "': unknown key");
+      throw InputError(OneLine(Where(kv.first) + ": key '" + KeyPath(k) + "': unknown key"));
   }
   for (const auto& k : keys)
     if (!node_[k].IsDefined()) Fail(k, "missing required key");
