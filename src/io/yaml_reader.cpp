@@ -27,6 +27,20 @@ std::string OneLine(const std::string& s) {
   return out;
 }
 
+// A key as text. A key that is a list or a map ({[a]: 1}) is an input error,
+// not a YAML::BadConversion escaping the loader; a null key reads "null" as
+// yaml-cpp's as<std::string>() gives it.
+std::string KeyText(const YAML::Node& k, const std::string& file, const std::string& path) {
+  if (k.IsNull()) return "null";
+  if (!k.IsScalar()) {
+    const auto m = k.Mark();
+    throw InputError(OneLine(file + (m.line >= 0 ? ":" + std::to_string(m.line + 1) : "") + ": " +
+                             (path.empty() ? "top level" : "'" + path + "'") +
+                             ": keys must be plain strings, not lists or maps"));
+  }
+  return k.Scalar();
+}
+
 }  // namespace
 
 bool Range::Contains(double v) const {
@@ -258,7 +272,7 @@ std::vector<YamlMap> YamlMap::MapList(const std::string& key) {
 
 std::vector<std::string> YamlMap::Keys() const {
   std::vector<std::string> keys;
-  for (const auto& kv : node_) keys.push_back(kv.first.as<std::string>());
+  for (const auto& kv : node_) keys.push_back(KeyText(kv.first, file_, path_));
   return keys;
 }
 
@@ -266,7 +280,7 @@ YAML::Node YamlMap::Raw(const std::string& key) { return Get(key); }
 
 void YamlMap::Finish() const {
   for (const auto& kv : node_) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = KeyText(kv.first, file_, path_);
     if (!read_.count(k))
       throw InputError(OneLine(Where(kv.first) + ": key '" + KeyPath(k) + "': unknown key"));
   }
@@ -275,7 +289,7 @@ void YamlMap::Finish() const {
 void YamlMap::RequireExactly(const std::vector<std::string>& keys) const {
   const std::set<std::string> allowed(keys.begin(), keys.end());
   for (const auto& kv : node_) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = KeyText(kv.first, file_, path_);
     if (!allowed.count(k))
       throw InputError(OneLine(Where(kv.first) + ": key '" + KeyPath(k) + "': unknown key"));
   }

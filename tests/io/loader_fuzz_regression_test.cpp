@@ -79,6 +79,9 @@ const std::map<std::string, std::string> kExpected = {
     {"washout_chain/parse-error-control-char.yaml", "YAML parse error: unknown escape character: \\x0a"},
     // A quoted key "a\nb" is echoed escaped.
     {"pilot/newline-in-key.yaml", "key 'a\\x0ab': unknown key"},
+    // Keys that are lists or maps used to escape as YAML::TypedBadConversion.
+    {"pilot/list-as-key.yaml", "top level: keys must be plain strings, not lists or maps"},
+    {"pilot/map-as-key-nested.yaml", "'remnant': keys must be plain strings, not lists or maps"},
 };
 
 std::vector<std::string> RegressionFiles() {
