@@ -15,7 +15,7 @@ SchroederCriterion LoadSchroederCriterion(const std::string& file) {
     Region reg;
     reg.name = r.String("name");
     const YAML::Node poly = r.Raw("polygon");
-    if (!poly.IsSequence() || poly.size() < 3) r.Fail("polygon", "needs at least 3 [gain, phase_deg] vertices");
+    if (!poly.IsDefined() || !poly.IsSequence() || poly.size() < 3) r.Fail("polygon", "needs at least 3 [gain, phase_deg] vertices");
     for (size_t i = 0; i < poly.size(); ++i) {
       if (!poly[i].IsSequence() || poly[i].size() != 2)
         r.Fail("polygon", "vertex " + std::to_string(i) + " must be [gain, phase_deg]");

@@ -82,6 +82,9 @@ const std::map<std::string, std::string> kExpected = {
     // Keys that are lists or maps used to escape as YAML::TypedBadConversion.
     {"pilot/list-as-key.yaml", "top level: keys must be plain strings, not lists or maps"},
     {"pilot/map-as-key-nested.yaml", "'remnant': keys must be plain strings, not lists or maps"},
+    // A region without `polygon` used to escape as YAML::InvalidNode.
+    {"criterion/region-without-polygon.yaml",
+     "key 'regions[1].polygon': needs at least 3 [gain, phase_deg] vertices"},
 };
 
 std::vector<std::string> RegressionFiles() {
