@@ -505,7 +505,8 @@ double ParameterValue(const washout::ChainSpec& chain, const std::string& path) 
   ParamRef r;
   const std::string problem = Resolve(chain, path, &r);
   if (!problem.empty()) throw InputError(chain.source + ": parameter '" + path + "': " + problem);
-  return *Ref(const_cast<washout::ChainSpec*>(&chain), r);
+  washout::ChainSpec c = chain;  // Ref() hands out a pointer for writing
+  return *Ref(&c, r);
 }
 
 std::vector<double> RoundParameters(const std::vector<TuneParameter>& params, const std::vector<double>& x,

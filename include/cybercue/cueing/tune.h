@@ -120,7 +120,8 @@ struct TuneSpec {
 //   platform: FILE                          # default: the shipped platform
 //   chain: FILE                             # washout chain to tune (required)
 //   parameters:                             # >= 1
-//     - {path: roll-eq1.blocks[0].k, min: 0.1, max: 1.0, log: false}
+//     - {path: 'roll-eq1.blocks[0].k', min: 0.1, max: 1.0, log: false}
+//                                           # (quote a path inside { }: [ ] is YAML flow syntax)
 //   motion:                                 # at least one record in total
 //     closed_loop:
 //       - {condition: one-to-one, runs: 3, seed: 1, experiment: FILE, pilot: FILE}
