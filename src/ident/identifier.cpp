@@ -947,17 +947,14 @@ void Uncertainty(Fit& fit, bool canal, const std::vector<double>& xf, const std:
 }
 
 // Stage 5: the VAFs over the window on the unwhitened signals, and the
-// remnant model fitted to the residual. Uses the evaluator's columns and
-// theta as the previous stage left them (recomputed at xf when a noise model
-// prewhitened them).
+// remnant model fitted to the residual, at the estimate xf. (The columns are
+// recomputed there: the covariance stage left them at a perturbed point.)
 void VafsAndRemnant(Fit& fit, bool canal, bool prewhitened, const std::vector<double>& xf, const Data& data,
                     Result* res) {
   Evaluator& ev = fit.ev;
-  if (prewhitened) {
-    ev.SetWhitening({});
-    fit.ComputeFull(xf);
-    ev.RssFixed(fit.theta);
-  }
+  if (prewhitened) ev.SetWhitening({});
+  fit.ComputeFull(xf);
+  ev.RssFixed(fit.theta);
   const size_t nw = ev.nw();
   std::vector<double> yv(nw), ym(nw, 0.0), yt(nw);
   const auto& uw = ev.uw();

@@ -12,6 +12,7 @@
 
 #include "cybercue/ident/stages.h"
 #include "cybercue/pilot/simulated_pilot.h"
+#include "ident_test_support.h"
 
 namespace cybercue::ident {
 namespace {
@@ -197,6 +198,40 @@ TEST(Vaf, PerfectFitIs100PercentAndClippingOnlyRaisesNegatives) {
   EXPECT_EQ(c.visual_partial, 0.0);
   EXPECT_EQ(c.motion_partial, 12.0);
 }
+
+}  // namespace
+}  // namespace cybercue::ident
+
+namespace cybercue::ident {
+namespace {
+
+// The VAFs and the remnant Identify() reports are those of its estimate: the
+// model simulated at the reported parameters (SimulateModel, an independent
+// path: whole-run channels) gives the same VAFs over the window, with and
+// without the noise model (the covariance stage evaluates perturbed
+// parameters; the VAF stage must not use what it leaves behind).
+class VafAtTheEstimate : public ::testing::TestWithParam<int> {};
+
+TEST_P(VafAtTheEstimate, MatchesTheSimulatedModel) {
+  constexpr double kTol = 1e-7;  // %, rounding of two evaluation orders
+  const auto cfg = test::Config();
+  const Data d = PrepareData({test::SimulateRun(cfg, "k1-w0.5", test::TruePilot("k1-w0.5"), 0.01, 1, 3, true)}, {});
+  Options o;
+  o.noise_ar_order = GetParam();
+  const Result r = Identify(d, o);
+  const ModelOutput m = SimulateModel(d, r.params);
+  auto window = [&](const std::vector<double>& x) {
+    return std::vector<double>(x.begin() + static_cast<long>(d.window_begin), x.end());
+  };
+  const Vaf v = ComputeVafs(window(d.u), window(m.visual), window(m.motion));
+  EXPECT_NEAR(r.vaf_unclipped.total, v.total, kTol);
+  EXPECT_NEAR(r.vaf_unclipped.visual, v.visual, kTol);
+  EXPECT_NEAR(r.vaf_unclipped.motion, v.motion, kTol);
+  EXPECT_NEAR(r.vaf_unclipped.visual_partial, v.visual_partial, kTol);
+  EXPECT_NEAR(r.vaf_unclipped.motion_partial, v.motion_partial, kTol);
+}
+
+INSTANTIATE_TEST_SUITE_P(NoiseModel, VafAtTheEstimate, ::testing::Values(0, 1));
 
 }  // namespace
 }  // namespace cybercue::ident
