@@ -166,6 +166,30 @@ TEST_F(TuneCli, TunedWashoutFliesInCybercueExperiment) {
   EXPECT_GT(Cell(sum, 1, "vaf_total"), kMinVaf);
 }
 
+// A classical chain is not an Eq. (1) condition: no experiment plan, the
+// report says to fly it with simulate, and simulate does.
+TEST(TuneCliClassical, NoPlanAndSimulateFliesIt) {
+  testing::TempDir t;
+  std::string csv = "t,fx,fy,fz,p,q,r\n";
+  for (int k = 0; k <= 500; ++k)
+    csv += std::to_string(k * 0.01) + ",0.5,0,0," + std::to_string(0.1 * std::sin(k * 0.02)) + ",0,0\n";
+  testing::WriteFile(t / "m.csv", csv);
+  testing::WriteFile(t / "spec.yaml", "platform: " + Cfg("platform/simona-half-stroke.yaml") + "\nchain: " +
+                                          Cfg("washout/classical.yaml") +
+                                          "\nparameters:\n  - {path: scale.p, min: 0.2, max: 1}\n"
+                                          "motion: {aircraft: [m.csv]}\n"
+                                          "search: {global_evals: 15, local_evals: 5, pareto_points: 2}\n");
+  const auto r = RunCybercue("tune --spec " + (t / "spec.yaml") + " --out " + (t / "out") + " --no-plots --jobs 2");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_FALSE(fs::exists(t / "out/experiment"));
+  const std::string report = testing::ReadFile(t / "out/report.md");
+  EXPECT_NE(report.find("not an Eq. (1) condition"), std::string::npos);
+  EXPECT_NE(report.find("cybercue simulate --condition"), std::string::npos);
+  const auto sim = RunCybercue("simulate --condition one-to-one --platform " + Cfg("platform/simona-half-stroke.yaml") +
+                               " --washout " + (t / "out/washout.yaml") + " --out " + (t / "run.csv"));
+  EXPECT_EQ(sim.exit_code, 0) << sim.out;
+}
+
 TEST(TuneCliBad, OneLineExitOneNothingWritten) {
   testing::TempDir t;
   std::string spec = SmallSpec();
