@@ -87,8 +87,7 @@ inline void WriteRun(const std::string& path, const RunSignals& r) {
   io::WriteRunCsv(path, rows);
 }
 
-inline std::array<double, kNumParams> ParamArray(const pilot::PilotParams& p) {
-  return {p.K_v, p.T_L, p.tau_v, p.K_m, p.tau_m, p.omega_nm, p.zeta_nm};
-}
+// In kParamNames order (ident::ToArray, param_layout.h).
+inline std::array<double, kNumParams> ParamArray(const pilot::PilotParams& p) { return ToArray(p); }
 
 }  // namespace cybercue::ident::test
