@@ -159,7 +159,7 @@ def test_objects_fly_as_the_cli_flies_their_files(cybercue, tmp_path):
         assert_same_bits(by_name[name], cols[name], name)
     # replay with objects, ik / fk with a Platform, criterion with a Config.
     stick = tmp_path / "stick.csv"
-    stick.write_text("t,u\n" + "".join(f"{t!r},{u!r}\n" for t, u in zip(run["t"], run["u"])))
+    stick.write_text("t,u\n" + "".join(f"{float(t)!r},{float(u)!r}\n" for t, u in zip(run["t"], run["u"])))
     rout = tmp_path / "replay.csv"
     run_cli("replay", "--condition", "k1-w0.5", "--stick", stick, "--washout", CLASSICAL, "--out", rout)
     rcols, _ = read_csv(rout)

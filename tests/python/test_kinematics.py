@@ -65,7 +65,7 @@ def test_ik_matches_cli_batch(cybercue, tmp_path):
 
 def test_ik_single_pose_matches_cli(cybercue):
     pose = [0.05, -0.1, 0.02, 3.0, -2.0, 1.5]
-    text = run_cli("ik", "--pose=" + ",".join(map(repr, pose))).stdout.splitlines()
+    text = run_cli("ik", "--pose=" + ",".join(repr(float(v)) for v in pose)).stdout.splitlines()
     cli = np.array([float(v) for v in text[1].split(",")])
     legs = cybercue.ik(pose)
     assert legs.shape == (6,)
@@ -88,7 +88,7 @@ def test_fk_inverts_ik_and_matches_cli(cybercue):
     assert np.max(np.abs(cybercue.ik(back) - legs)) < kFkResidualTol
     assert np.max(np.abs(back - poses)) < kFkPoseTol
     for l, q in zip(legs[:3], back[:3]):
-        text = run_cli("fk", "--lengths", ",".join(map(repr, l))).stdout.splitlines()
+        text = run_cli("fk", "--lengths", ",".join(repr(float(v)) for v in l)).stdout.splitlines()
         assert text[0] == "x,y,z,roll,pitch,yaw"
         assert_same_bits(q, np.array([float(v) for v in text[1].split(",")]), "pose")
         assert_same_bits(cybercue.fk(l), q, "single row")
