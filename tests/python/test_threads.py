@@ -11,7 +11,7 @@ import threading
 import numpy as np
 import pytest
 
-from conftest import assert_same_bits
+from conftest import assert_same_bits, run_cli
 
 kMaxCalls = 20          # a call may be repeated until the counter ticks
 kSwitchInterval = 1000.0  # s: longer than any test
@@ -55,11 +55,13 @@ def ticks_during(call):
 
 
 @pytest.fixture(scope="module")
-def inputs(cybercue):
+def inputs(cybercue, tmp_path_factory):
     run = cybercue.simulate("k1-w0.5", seed=2)
     poses = np.tile([0.05, -0.02, 0.01, 2.0, 1.0, -1.0], (20000, 1))
+    f = tmp_path_factory.mktemp("threads") / "run.csv"
+    run_cli("simulate", "--condition", "k1-w0.5", "--out", f)
     return {"run": run, "runs": [run, cybercue.simulate("k1-w0.5", seed=3)], "poses": poses,
-            "legs": cybercue.ik(poses[:2000])}
+            "legs": cybercue.ik(poses[:2000]), "file": f}
 
 
 CALLS = {
@@ -70,6 +72,7 @@ CALLS = {
     "loop": lambda m, i: m.loop("k1-w0.5"),
     "ik": lambda m, i: m.ik(i["poses"]),
     "fk": lambda m, i: m.fk(i["legs"]),
+    "read_run": lambda m, i: m.read_run(i["file"]),
 }
 
 
