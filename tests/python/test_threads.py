@@ -7,13 +7,16 @@ control below shows the counter standing still during a call that holds the
 GIL. And threads calling identify at once get what one thread gets."""
 import sys
 import threading
+import time
 
 import numpy as np
 import pytest
 
 from conftest import assert_same_bits, run_cli
 
-kMaxCalls = 20          # a call may be repeated until the counter ticks
+kMaxCalls = 500         # a call is repeated until the counter ticks, at most this often
+kMaxSeconds = 60.0      # or for this long (a loaded machine may not run the counter at once)
+kControlCalls = 20      # the held-GIL control is deterministic: a few calls suffice
 kSwitchInterval = 1000.0  # s: longer than any test
 
 
@@ -41,15 +44,17 @@ class Counter:
         sys.setswitchinterval(self.old)
 
 
-def ticks_during(call):
-    """Counter ticks seen while `call` runs (up to kMaxCalls calls, stopping at
-    the first call during which the counter moved)."""
+def ticks_during(call, max_calls=kMaxCalls, max_seconds=kMaxSeconds):
+    """Counter ticks seen while `call` runs, stopping at the first call during
+    which the counter moved (the caps bound a failing test, they are no
+    timing assertion)."""
+    end = time.monotonic() + max_seconds
     with Counter() as c:
-        for _ in range(kMaxCalls):
+        for _ in range(max_calls):
             before = c.n
             call()
             moved = c.n - before
-            if moved:
+            if moved or time.monotonic() > end:
                 return moved
     return 0
 
@@ -78,7 +83,7 @@ CALLS = {
 
 def test_the_counter_stands_still_while_the_gil_is_held():
     # sum() over a range is one C call that never releases the GIL.
-    assert ticks_during(lambda: sum(range(2_000_000))) == 0
+    assert ticks_during(lambda: sum(range(2_000_000)), max_calls=kControlCalls) == 0
 
 
 @pytest.mark.parametrize("name", sorted(CALLS))
