@@ -114,8 +114,9 @@ std::string FormatTable(const Result& r) {
   if (!r.washouts.empty()) os << "washout (Eq. (1) fitted to phi, phi_w): " << DescribeWashout(r.washouts[0]) << "\n";
   os << "parameter      estimate    std.error  (white-CRB)\n";
   const auto pv = ToArray(r.params);
+  const ParamLayout lay(r.model != ModelKind::kVisual);
   for (int i = 0; i < kNumParams; ++i) {
-    if (r.model == ModelKind::kVisual && (i == kKm || i == kTauM)) {
+    if (!lay.IsFree(i)) {
       std::snprintf(line, sizeof line, "%-9s %12s   (not in the visual model)\n", kParamNames[i], "-");
     } else {
       const bool b = std::find(r.at_bound.begin(), r.at_bound.end(), kParamNames[i]) != r.at_bound.end();
