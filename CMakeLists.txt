@@ -37,6 +37,12 @@ if(cybercue_san)
   add_link_options(-fsanitize=${cybercue_san_link})
   if(cybercue_san MATCHES "undefined")
     add_compile_options(-fno-sanitize-recover=undefined)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      # GCC 12's vptr check breaks LCM's own subscription callback (lcm-cpp-impl.hpp):
+      # scripts/sanitizers/gcc_vptr_lcm_repro.cpp segfaults with -fsanitize=vptr
+      # alone and is clean without it and under clang's vptr check (build-fuzz).
+      add_compile_options(-fno-sanitize=vptr)
+    endif()
   endif()
 endif()
 

@@ -41,10 +41,24 @@ stage_asan() {
   configure build-asan address,undefined
   cmake --build build-asan -j "$JOBS"
   echo "sanitize: asan build took $((SECONDS - t0)) s"
-  ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=0" \
-  LSAN_OPTIONS="suppressions=$SUPP/lsan.supp:print_suppressions=0" \
-  UBSAN_OPTIONS="suppressions=$SUPP/ubsan.supp:print_stacktrace=1:halt_on_error=1:print_summary=1" \
-    ctest --test-dir build-asan --output-on-failure -j "$JOBS" --timeout 600
+  # new_delete_type_mismatch=0: Fast DDS 2.9 deletes its writers' history
+  # through a base of another size (~RTPSWriter, every frame in libfastrtps);
+  # ASan cannot suppress that report by library, so the check is off. GCC's
+  # -Wdelete-non-virtual-dtor (-Wall) covers cybercue's own classes.
+  local asan="halt_on_error=1:detect_leaks=1:check_initialization_order=1:strict_init_order=1:new_delete_type_mismatch=0"
+  export LSAN_OPTIONS="suppressions=$SUPP/lsan.supp:print_suppressions=0"
+  export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:print_summary=1"
+  local rc=0
+  ASAN_OPTIONS="$asan" \
+    ctest --test-dir build-asan --output-on-failure -j "$JOBS" --timeout 600 -LE '^display$' || rc=1
+  # The display tests draw with SDL's offscreen driver, whose EGL/Mesa libraries
+  # SDL loads and unloads: their leaks (5323 bytes in 255 strdup's and 1608
+  # bytes, also for a bare SDL_CreateWindow/SDL_CreateRenderer/SDL_Quit
+  # program) come from an unloaded "<unknown module>" and cannot be suppressed
+  # by name, so these tests run without leak detection (ASan and UBSan stay on).
+  ASAN_OPTIONS="$asan:detect_leaks=0" \
+    ctest --test-dir build-asan --output-on-failure -j "$JOBS" --timeout 600 -L '^display$' || rc=1
+  [ $rc -eq 0 ] || { echo "sanitize: asan stage FAILED" >&2; return 1; }
   echo "sanitize: asan stage took $((SECONDS - t0)) s"
 }
 
@@ -60,8 +74,12 @@ stage_tsan() {
   done
   cmake --build build-tsan -j "$JOBS" --target "${targets[@]}"
   echo "sanitize: tsan build took $((SECONDS - t0)) s"
+  # host_tick_alloc_test is left out: it replaces the global operator new to
+  # count allocations, which TSan's runtime interposes too; under TSan its own
+  # self-check (TickAlloc.CounterSeesAllocations) fails. The ASan stage runs it.
   TSAN_OPTIONS="suppressions=$SUPP/tsan.supp:halt_on_error=0:second_deadlock_stack=1:history_size=4" \
-    ctest --test-dir build-tsan --output-on-failure -j "$JOBS" --timeout 600 -L '^(rt|host)$'
+    ctest --test-dir build-tsan --output-on-failure -j "$JOBS" --timeout 600 -L '^(rt|host)$' \
+      -E '^host_tick_alloc_test[.]'
   echo "sanitize: tsan stage took $((SECONDS - t0)) s"
 }
 
