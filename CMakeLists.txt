@@ -68,6 +68,11 @@ add_subdirectory(src)
 add_subdirectory(apps/cybercue)
 add_subdirectory(python)  # the Python module; skipped with a message when pybind11 is absent
 
+# The declared area graph (src/CMakeLists.txt), for the include-graph check.
+get_property(CYBERCUE_AREA_GRAPH GLOBAL PROPERTY CYBERCUE_AREA_GRAPH)
+list(JOIN CYBERCUE_AREA_GRAPH "\n" CYBERCUE_AREA_GRAPH_TEXT)
+file(WRITE ${CMAKE_BINARY_DIR}/area_graph.txt "${CYBERCUE_AREA_GRAPH_TEXT}\n")
+
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   include(GoogleTest)

@@ -10,7 +10,7 @@
 #include <benchmark/benchmark.h>
 
 #include "cybercue/aircraft/aircraft_model.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 
 namespace {
 
@@ -18,7 +18,7 @@ using cybercue::aircraft::AircraftModel;
 using cybercue::aircraft::IntegratorKind;
 
 cybercue::task::TaskParams Base() {
-  return cybercue::io::LoadExperimentConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml").task;
+  return cybercue::config::LoadTaskConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml").task;
 }
 
 double Stick(int k) { return 0.02 * std::sin(0.013 * k) + ((k / 250) % 2 ? 0.005 : -0.005); }

@@ -7,6 +7,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "cybercue/config/chain_file.h"
+#include "cybercue/config/platform_file.h"
 #include "cybercue/cueing/omct.h"
 #include "cybercue/platform/platform_config.h"
 #include "cybercue/washout/chain.h"

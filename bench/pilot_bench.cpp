@@ -4,7 +4,8 @@
 
 #include <string>
 
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/pilot_file.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/pilot/loop_analysis.h"
 #include "cybercue/pilot/simulated_pilot.h"
 #include "cybercue/task/run_loop.h"
@@ -13,14 +14,14 @@ namespace {
 
 using namespace cybercue;
 
-io::ExperimentConfig Config() {
-  return io::LoadExperimentConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
+config::TaskConfig Config() {
+  return config::LoadTaskConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
 }
 
 void BM_PilotNext(benchmark::State& state) {
   const auto cfg = Config();
-  const auto cond = io::ResolveCondition(cfg, "one-to-one");
-  const auto p = pilot::LoadPilotFile(io::DefaultPilotFile(cfg, cond));
+  const auto cond = config::ResolveCondition(cfg, "one-to-one");
+  const auto p = pilot::LoadPilotFile(config::DefaultPilotFile(cfg, cond));
   pilot::SimulatedPilot pilot(p, cfg.task.dt, 1, /*remnant_on=*/true);
   task::Observation obs;
   int64_t k = 0;
@@ -39,9 +40,9 @@ void BM_Simulate90s(benchmark::State& state) {
   const auto kinds = {aircraft::IntegratorKind::kExact, aircraft::IntegratorKind::kArkode,
                       aircraft::IntegratorKind::kCvode};
   cfg.task.integrator.kind = *(kinds.begin() + state.range(0));
-  const auto cond = io::ResolveCondition(cfg, "one-to-one");
-  const auto p = pilot::LoadPilotFile(io::DefaultPilotFile(cfg, cond));
-  task::RollTrackingTask task(cfg.task, cond);
+  const auto cond = config::ResolveCondition(cfg, "one-to-one");
+  const auto p = pilot::LoadPilotFile(config::DefaultPilotFile(cfg, cond));
+  task::RollTrackingTask task(cfg.task, cond, config::DefaultMotionSetup());
   pilot::SimulatedPilot pilot(p, cfg.task.dt, 1, true);
   for (auto _ : state) {
     auto rows = task::RunOffline(task, pilot, cfg.task.ticks());
@@ -53,8 +54,8 @@ BENCHMARK(BM_Simulate90s)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)
 
 void BM_AnalyzeLoop(benchmark::State& state) {
   const auto cfg = Config();
-  const auto cond = io::ResolveCondition(cfg, "k1-w0.5");
-  const auto p = pilot::LoadPilotFile(io::DefaultPilotFile(cfg, cond));
+  const auto cond = config::ResolveCondition(cfg, "k1-w0.5");
+  const auto p = pilot::LoadPilotFile(config::DefaultPilotFile(cfg, cond));
   const auto hc = signal::Scale(cfg.task.aircraft_tf, cfg.task.stick_gain);
   for (auto _ : state) benchmark::DoNotOptimize(pilot::AnalyzeLoop(p, hc, cond));
 }

@@ -7,6 +7,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "cybercue/config/chain_file.h"
+#include "cybercue/config/platform_file.h"
 #include "cybercue/platform/motion_system.h"
 #include "cybercue/platform/platform_config.h"
 #include "cybercue/platform/stewart.h"

@@ -2,7 +2,7 @@
 // stick guard update, seqlock read, and one full host tick's task step.
 #include <benchmark/benchmark.h>
 
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/rt/latest_sample.h"
 #include "cybercue/rt/rt_loop.h"
 #include "cybercue/rt/spsc_queue.h"
@@ -53,8 +53,8 @@ void BM_StickGuardLive(benchmark::State& s) {
 BENCHMARK(BM_StickGuardLive);
 
 void BM_TaskStep(benchmark::State& s) {
-  const auto cfg = io::LoadExperimentConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
-  task::RollTrackingTask task(cfg.task, io::ResolveCondition(cfg, "k1-w0.5"));
+  const auto cfg = config::LoadTaskConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
+  task::RollTrackingTask task(cfg.task, config::ResolveCondition(cfg, "k1-w0.5"));
   int64_t k = 0;
   for (auto _ : s) {
     const auto row = task.Row(0.01);

@@ -5,7 +5,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/task/run_loop.h"
 
 namespace {
@@ -13,7 +13,7 @@ namespace {
 using cybercue::aircraft::IntegratorKind;
 
 cybercue::task::TaskParams Params(IntegratorKind kind) {
-  auto p = cybercue::io::LoadExperimentConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml").task;
+  auto p = cybercue::config::LoadTaskConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml").task;
   p.integrator.kind = kind;
   return p;
 }

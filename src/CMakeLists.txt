@@ -1,114 +1,110 @@
-# Libraries. Areas below are globbed so that each area owns its own files.
-# Dependency direction: apps -> transport, rt, io -> task -> washout, platform,
-# aircraft, pilot -> signal.  ident depends on signal and pilot only.
+# Libraries: one target per area (src/<area>/*.cpp, include/cybercue/<area>/),
+# each declaring the areas it depends on. The declared graph is written to
+# ${CMAKE_BINARY_DIR}/area_graph.txt, and the ctest `layers.include_graph`
+# (scripts/check_layers.py) fails on any `#include "cybercue/<area>/..."`
+# that is not a declared edge, and on any cycle. docs/architecture.md draws it.
+#
+#   base        error.h, units.h (header-only; every area may use it)
+#   model and step code (no yaml-cpp, no files):
+#     signal    <- base
+#     aircraft  <- signal                    (SUNDIALS, private)
+#     washout   <- signal
+#     platform  <- washout signal
+#     task      <- aircraft platform washout signal
+#     pilot     <- task washout signal
+#     fidelity  <- washout
+#   files and configuration on top of it:
+#     io        <- task                      (yaml-cpp, CSV, run files)
+#     config    <- io task pilot platform washout fidelity aircraft signal
+#   the rest: see each cybercue_area() call below.
 
 set(CYBERCUE_WARNINGS -Wall -Wextra -Wpedantic -Wno-deprecated-declarations)
+set_property(GLOBAL PROPERTY CYBERCUE_AREA_GRAPH "")
 
-function(cybercue_area_sources out)
-  set(files)
-  foreach(area IN LISTS ARGN)
-    file(GLOB area_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
-    list(APPEND files ${area_files})
+# cybercue_area(<area> [DEPS <area>...] [PUBLIC_LIBS <lib>...] [PRIVATE_LIBS <lib>...])
+# defines cybercue_<area> (alias cybercue::<area>) from src/<area>/*.cpp.
+function(cybercue_area area)
+  cmake_parse_arguments(A "" "" "DEPS;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
+  set(tgt cybercue_${area})
+  add_library(${tgt} ${srcs})
+  add_library(cybercue::${area} ALIAS ${tgt})
+  target_compile_options(${tgt} PRIVATE ${CYBERCUE_WARNINGS})
+  set(dep_targets cybercue::base)
+  foreach(d IN LISTS A_DEPS)
+    list(APPEND dep_targets cybercue::${d})
   endforeach()
-  set(${out} ${files} PARENT_SCOPE)
+  target_link_libraries(${tgt} PUBLIC ${dep_targets} ${A_PUBLIC_LIBS} PRIVATE ${A_PRIVATE_LIBS})
+  cybercue_declare_area(${area} ${A_DEPS})
 endfunction()
 
-# --- core: everything the deterministic tick needs, plus config and run I/O ---
-cybercue_area_sources(CORE_SRCS signal aircraft washout platform pilot task fidelity io)
-add_library(cybercue_core ${CORE_SRCS})
-add_library(cybercue::core ALIAS cybercue_core)
-target_include_directories(cybercue_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_compile_features(cybercue_core PUBLIC cxx_std_20)
-target_compile_options(cybercue_core PRIVATE ${CYBERCUE_WARNINGS})
-target_compile_definitions(cybercue_core PUBLIC
+# Records <area> -> <deps> in the declared graph (also for apps/ and python/).
+function(cybercue_declare_area area)
+  list(JOIN ARGN "," deps)
+  set_property(GLOBAL APPEND PROPERTY CYBERCUE_AREA_GRAPH "${area}:${deps}")
+endfunction()
+
+# --- base: header-only (error, units, JSON writer) ---
+add_library(cybercue_base INTERFACE)
+add_library(cybercue::base ALIAS cybercue_base)
+target_include_directories(cybercue_base INTERFACE ${PROJECT_SOURCE_DIR}/include)
+target_compile_features(cybercue_base INTERFACE cxx_std_20)
+target_compile_definitions(cybercue_base INTERFACE
   CYBERCUE_SOURCE_CONFIG_DIR="${CYBERCUE_SOURCE_CONFIG_DIR}"
   CYBERCUE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(cybercue_core
-  PUBLIC Eigen3::Eigen yaml-cpp
-  PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial
-          SUNDIALS::sunnonlinsolfixedpoint)
+cybercue_declare_area(base)
 
-# --- ident: offline identifier (NLopt) ---
-cybercue_area_sources(IDENT_SRCS ident)
-if(IDENT_SRCS)
-  add_library(cybercue_ident ${IDENT_SRCS})
-  add_library(cybercue::ident ALIAS cybercue_ident)
-  target_compile_options(cybercue_ident PRIVATE ${CYBERCUE_WARNINGS})
-  target_link_libraries(cybercue_ident PUBLIC cybercue::core PRIVATE NLopt::nlopt)
-endif()
+# --- model and step code: the deterministic tick ---
+cybercue_area(signal PUBLIC_LIBS Eigen3::Eigen)
+cybercue_area(aircraft DEPS signal
+  PRIVATE_LIBS SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial
+               SUNDIALS::sunnonlinsolfixedpoint)
+cybercue_area(washout DEPS signal)
+cybercue_area(platform DEPS washout signal)
+cybercue_area(task DEPS aircraft platform washout signal)
+cybercue_area(pilot DEPS task washout signal)
+cybercue_area(fidelity DEPS washout)
 
-# --- experiment: batch runs, statistics, report (needs ident) ---
-cybercue_area_sources(EXPERIMENT_SRCS experiment)
-if(EXPERIMENT_SRCS AND TARGET cybercue_ident)
-  add_library(cybercue_experiment ${EXPERIMENT_SRCS})
-  add_library(cybercue::experiment ALIAS cybercue_experiment)
-  target_compile_options(cybercue_experiment PRIVATE ${CYBERCUE_WARNINGS})
-  # No transport: .lcm host logs are read through ExperimentOptions::read_host_log,
-  # which the cybercue command fills with transport::ReadHostLog.
-  target_link_libraries(cybercue_experiment PUBLIC cybercue::core cybercue::ident Threads::Threads)
-endif()
+# --- files and configuration ---
+cybercue_area(io DEPS task PUBLIC_LIBS yaml-cpp)
+cybercue_area(config DEPS io task pilot platform washout fidelity aircraft signal)
 
-# --- rt: real-time loop, timing statistics, lock-free queue ---
-cybercue_area_sources(RT_SRCS rt)
-if(RT_SRCS)
-  add_library(cybercue_rt ${RT_SRCS})
-  add_library(cybercue::rt ALIAS cybercue_rt)
-  target_compile_options(cybercue_rt PRIVATE ${CYBERCUE_WARNINGS})
-  target_link_libraries(cybercue_rt PUBLIC cybercue::core Threads::Threads)
-endif()
+# Everything the tick and its configuration need (what "core" meant before
+# the split; apps, tests and benches link it).
+add_library(cybercue_core INTERFACE)
+add_library(cybercue::core ALIAS cybercue_core)
+target_link_libraries(cybercue_core INTERFACE cybercue::config)
+
+# --- offline identification (NLopt) ---
+cybercue_area(ident DEPS io pilot signal PRIVATE_LIBS NLopt::nlopt)
+
+# --- real-time primitives: loop, timing statistics, lock-free queue ---
+cybercue_area(rt DEPS io task PUBLIC_LIBS Threads::Threads)
 
 # --- transport: the only code that knows about LCM and Fast DDS ---
-cybercue_area_sources(TRANSPORT_SRCS transport)
-if(TRANSPORT_SRCS)
-  add_library(cybercue_transport ${TRANSPORT_SRCS})
-  add_library(cybercue::transport ALIAS cybercue_transport)
-  target_compile_options(cybercue_transport PRIVATE ${CYBERCUE_WARNINGS})
-  target_link_libraries(cybercue_transport
-    PUBLIC cybercue::core cybercue_lcm_types cybercue_dds_types Threads::Threads)
-endif()
+cybercue_area(transport DEPS io
+  PUBLIC_LIBS cybercue_lcm_types cybercue_dds_types Threads::Threads)
 
-# --- host: the real-time host loop and its one state machine (no process, no
-#     flags: apps/cybercue/host.cpp only parses flags and wires transports) ---
-cybercue_area_sources(HOST_SRCS host)
-if(HOST_SRCS)
-  add_library(cybercue_host ${HOST_SRCS})
-  add_library(cybercue::host ALIAS cybercue_host)
-  target_compile_options(cybercue_host PRIVATE ${CYBERCUE_WARNINGS})
-  target_link_libraries(cybercue_host PUBLIC cybercue::core cybercue::rt cybercue::transport Threads::Threads)
-endif()
+# --- batch runs, statistics, report ---
+# (no transport: .lcm host logs are read through ExperimentOptions::read_host_log,
+# which the cybercue command fills with transport::ReadHostLog)
+cybercue_area(experiment DEPS config fidelity ident io pilot task washout
+  PUBLIC_LIBS Threads::Threads)
 
-# --- session: the experiment operator's protocol, Latin square, manifest ---
-cybercue_area_sources(SESSION_SRCS session)
-if(SESSION_SRCS)
-  add_library(cybercue_session ${SESSION_SRCS})
-  add_library(cybercue::session ALIAS cybercue_session)
-  target_compile_options(cybercue_session PRIVATE ${CYBERCUE_WARNINGS})
-  target_link_libraries(cybercue_session PUBLIC cybercue::core cybercue::host cybercue::transport cybercue_stick Threads::Threads)
-endif()
+# --- the simulator pilot's cue, the chain's linear response, OMCT ---
+cybercue_area(cueing DEPS config io platform task washout
+  PRIVATE_LIBS NLopt::nlopt Threads::Threads)
 
-# --- display: the pilot's compensatory display (Fig. 5), drawn with SDL2 ---
-cybercue_area_sources(DISPLAY_SRCS display)
-if(DISPLAY_SRCS)
-  add_library(cybercue_display ${DISPLAY_SRCS})
-  add_library(cybercue::display ALIAS cybercue_display)
-  target_compile_options(cybercue_display PRIVATE ${CYBERCUE_WARNINGS})
-  target_link_libraries(cybercue_display PUBLIC cybercue::core SDL2::SDL2)
-endif()
+# --- the real-time host loop and its one state machine ---
+cybercue_area(host DEPS config pilot platform rt task transport washout
+  PUBLIC_LIBS Threads::Threads)
 
 # --- stick: joystick profiles and the SDL2 device reader of the cockpit ---
-cybercue_area_sources(STICK_SRCS stick)
-if(STICK_SRCS)
-  add_library(cybercue_stick ${STICK_SRCS})
-  add_library(cybercue::stick ALIAS cybercue_stick)
-  target_compile_options(cybercue_stick PRIVATE ${CYBERCUE_WARNINGS})
-  target_link_libraries(cybercue_stick PUBLIC cybercue::core cybercue::rt SDL2::SDL2 Threads::Threads)
-endif()
+cybercue_area(stick DEPS io rt transport PUBLIC_LIBS SDL2::SDL2 Threads::Threads)
 
-# --- cueing: the simulator pilot's cue, the chain's linear response, OMCT ---
-cybercue_area_sources(CUEING_SRCS cueing)
-if(CUEING_SRCS)
-  add_library(cybercue_cueing ${CUEING_SRCS})
-  add_library(cybercue::cueing ALIAS cybercue_cueing)
-  target_compile_options(cybercue_cueing PRIVATE ${CYBERCUE_WARNINGS})
-  target_link_libraries(cybercue_cueing PUBLIC cybercue::core PRIVATE NLopt::nlopt Threads::Threads)
-endif()
+# --- session: the experiment operator's protocol, Latin square, manifest ---
+cybercue_area(session DEPS config host io pilot platform rt stick transport
+  PUBLIC_LIBS Threads::Threads)
+
+# --- display: the pilot's compensatory display (Fig. 5), drawn with SDL2 ---
+cybercue_area(display DEPS transport PUBLIC_LIBS SDL2::SDL2)

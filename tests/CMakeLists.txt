@@ -34,3 +34,12 @@ foreach(src IN LISTS TEST_SRCS)
   gtest_discover_tests(${tgt} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${area}." TEST_PREFIX "${tgt}."
     PROPERTIES ${props})
 endforeach()
+
+# The include graph matches the declared area graph (src/CMakeLists.txt).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME layers.include_graph
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py
+                 --graph ${CMAKE_BINARY_DIR}/area_graph.txt --root ${PROJECT_SOURCE_DIR})
+add_test(NAME layers.check_catches_bad_graphs
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py --self-test)
+set_tests_properties(layers.include_graph layers.check_catches_bad_graphs PROPERTIES LABELS "unit;layers")

@@ -4,8 +4,9 @@
 #include <string>
 
 #include "command.h"
+#include "cybercue/config/criterion_file.h"
 #include "cybercue/fidelity/schroeder.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 
 namespace cybercue::app {
 namespace {
@@ -23,7 +24,7 @@ std::string JsonNumber(double v) {
 }
 
 int RunCriterion(const CriterionOptions& o) {
-  const auto cfg = io::LoadExperimentConfig(o.config.empty() ? io::DefaultExperimentFile() : o.config);
+  const auto cfg = config::LoadTaskConfig(o.config.empty() ? config::DefaultTaskFile() : o.config);
   const auto crit = fidelity::LoadSchroederCriterion(cfg.criterion_file);
   if (o.json) {
     std::printf("{\"conditions\": [");

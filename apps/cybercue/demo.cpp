@@ -7,8 +7,10 @@
 #include <string>
 
 #include "command.h"
+#include "cybercue/config/criterion_file.h"
+#include "cybercue/config/pilot_file.h"
 #include "cybercue/fidelity/schroeder.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/io/run_csv.h"
 #include "cybercue/pilot/loop_analysis.h"
 #include "cybercue/pilot/simulated_pilot.h"
@@ -31,10 +33,10 @@ double WindowRmsDeg(const std::vector<task::RunRow>& rows, size_t first, double 
 }
 
 int RunDemo(const DemoOptions& o) {
-  const auto cfg = io::LoadExperimentConfig(o.config.empty() ? io::DefaultExperimentFile() : o.config);
+  const auto cfg = config::LoadTaskConfig(o.config.empty() ? config::DefaultTaskFile() : o.config);
   const auto crit = fidelity::LoadSchroederCriterion(cfg.criterion_file);
   std::filesystem::create_directories(o.out_dir);
-  const auto motion = io::LoadMotionSetup(cfg, o.platform, "");
+  const auto motion = config::LoadMotionSetup(cfg, o.platform, "");
   const long long n = cfg.task.ticks();
   const size_t first = static_cast<size_t>(n - cfg.task.window_ticks());
 
@@ -45,7 +47,7 @@ int RunDemo(const DemoOptions& o) {
   std::printf("%-12s %9s %9s %11s %11s %9s %9s  %-7s %s\n", "condition", "rms_e_deg", "rms_u_deg",
               "wc_d_rad_s", "wc_t_rad_s", "gain_1", "phase_1", "region", "pilot");
   for (const auto& c : cfg.conditions) {
-    const std::string pilot_file = io::DefaultPilotFile(cfg, c);
+    const std::string pilot_file = config::DefaultPilotFile(cfg, c);
     const auto params = pilot::LoadPilotFile(pilot_file);
     pilot::SimulatedPilot pilot(params, cfg.task.dt, o.seed, true);
     task::RollTrackingTask task(cfg.task, c, motion);

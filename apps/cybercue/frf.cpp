@@ -10,7 +10,7 @@
 #include "cybercue/ident/result_io.h"
 #include "cybercue/ident/runs.h"
 #include "cybercue/io/csv.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/io/run_csv.h"
 
 namespace cybercue::app {
@@ -33,7 +33,7 @@ int RunFrf(const FrfOptions& a) {
   const ident::Data data = ident::PrepareData(ident::ToRunSignals(runs), o);
   std::vector<double> wt, wd;
   if (!a.config.empty()) {
-    const auto cfg = io::LoadExperimentConfig(a.config);
+    const auto cfg = config::LoadTaskConfig(a.config);
     wt = cfg.task.target.omega;
     wd = cfg.task.disturbance.omega;
   }

@@ -20,12 +20,13 @@
 #include "cybercue/error.h"
 #include "cybercue/host/host_loop.h"
 #include "cybercue/io/csv.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/io/run_csv.h"
 #include "cybercue/pilot/simulated_pilot.h"
 #include "cybercue/rt/rt_loop.h"
 #include "cybercue/rt/stick_guard.h"
 #include "cybercue/rt/timing_stats.h"
+#include "cybercue/task/recorded_stick.h"
 #include "cybercue/transport/dds_publisher.h"
 #include "cybercue/transport/dds_stick.h"
 #include "cybercue/transport/lcm_bus.h"
@@ -99,7 +100,6 @@ int RunHost(const HostOptions& o) {
   hp.rt = &o.rt;
   hp.Validate();
 
-  std::vector<double> recorded;
   const bool live = o.stick == "lcm" || o.stick == "dds";
   const bool use_pilot = o.stick == "pilot";
   std::unique_ptr<pilot::SimulatedPilot> sim_pilot;
@@ -108,8 +108,8 @@ int RunHost(const HostOptions& o) {
   } else if (!o.pilot.file.empty()) {
     throw InputError("--pilot: only with --stick pilot");
   }
-  if (!live && !use_pilot) recorded = io::LoadStickCsv(o.stick, cfg.task.dt, n);
-  rt::RecordedStick file_stick(recorded.data(), static_cast<int64_t>(recorded.size()));
+  task::RecordedStick file_stick(!live && !use_pilot ? io::LoadStickCsv(o.stick, cfg.task.dt, n)
+                                                    : std::vector<double>{});
   for (const auto* p : {&o.csv, &o.timing_out})
     if (!p->empty()) CheckWritable(*p);
 

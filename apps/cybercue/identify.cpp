@@ -10,7 +10,7 @@
 #include "cybercue/ident/result_io.h"
 #include "cybercue/ident/runs.h"
 #include "cybercue/io/csv.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/io/run_csv.h"
 
 namespace cybercue::app {
@@ -34,8 +34,8 @@ int RunIdentify(const IdentifyOptions& a) {
   if (o.model == ident::ModelKind::kAuto && !a.model.empty())
     throw InputError("--model: expected multimodal or visual");
   // The experiment config gives the run's length and the window (issue 12).
-  const io::ExperimentConfig cfg =
-      io::LoadExperimentConfig(a.config.empty() ? io::DefaultExperimentFile() : a.config);
+  const config::TaskConfig cfg =
+      config::LoadTaskConfig(a.config.empty() ? config::DefaultTaskFile() : a.config);
   o.window_start_explicit = a.window_start >= 0;
   o.window_start = o.window_start_explicit ? a.window_start : cfg.task.duration - cfg.task.window;
   o.run_ticks = static_cast<long>(cfg.task.ticks());

@@ -13,15 +13,15 @@
 #include <vector>
 
 #include "command.h"
+#include "cybercue/config/platform_file.h"
 #include "cybercue/error.h"
 #include "cybercue/io/csv.h"
 #include "cybercue/platform/platform_config.h"
 #include "cybercue/platform/stewart.h"
+#include "cybercue/units.h"
 
 namespace cybercue::app {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 std::vector<double> ParseList(const std::string& text, const char* option, size_t n) {
   std::vector<double> v;
@@ -52,7 +52,7 @@ std::string Fmt(double v) {
 
 platform::Pose PoseFromEdge(const double* v) {
   platform::Pose q;
-  q << v[0], v[1], v[2], v[3] * kDeg, v[4] * kDeg, v[5] * kDeg;
+  q << v[0], v[1], v[2], v[3] * kDegToRad, v[4] * kDegToRad, v[5] * kDegToRad;
   return q;
 }
 
@@ -123,8 +123,8 @@ int RunFk(const FkOptions& o) {
                      " (residual " + Fmt(r.residual) + " m after " + std::to_string(r.iterations) +
                      " iterations); these lengths have no nearby pose");
   std::printf("x,y,z,roll,pitch,yaw\n%s,%s,%s,%s,%s,%s\n", Fmt(r.pose[0]).c_str(), Fmt(r.pose[1]).c_str(),
-              Fmt(r.pose[2]).c_str(), Fmt(r.pose[3] / kDeg).c_str(), Fmt(r.pose[4] / kDeg).c_str(),
-              Fmt(r.pose[5] / kDeg).c_str());
+              Fmt(r.pose[2]).c_str(), Fmt(r.pose[3] / kDegToRad).c_str(), Fmt(r.pose[4] / kDegToRad).c_str(),
+              Fmt(r.pose[5] / kDegToRad).c_str());
   return 0;
 }
 

@@ -6,7 +6,9 @@
 #include <string>
 
 #include "command.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/io/json.h"
+#include "cybercue/config/pilot_file.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/pilot/loop_analysis.h"
 #include "cybercue/pilot/simulated_pilot.h"
 
@@ -36,14 +38,7 @@ std::string Txt(double v, const char* fmt) {
   return b;
 }
 
-std::string JsonString(const std::string& s) {
-  std::string o = "\"";
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') o += '\\';
-    o += ch;
-  }
-  return o + "\"";
-}
+using io::JsonString;
 
 std::string JsonMargins(const pilot::LoopMargins& m) {
   std::string crossings = "[";
@@ -56,9 +51,9 @@ std::string JsonMargins(const pilot::LoopMargins& m) {
 }
 
 int RunLoop(const LoopCmdOptions& o) {
-  const auto cfg = io::LoadExperimentConfig(o.config.empty() ? io::DefaultExperimentFile() : o.config);
-  const auto cond = io::ResolveCondition(cfg, o.condition);
-  const std::string pilot_file = o.pilot.empty() ? io::DefaultPilotFile(cfg, cond) : o.pilot;
+  const auto cfg = config::LoadTaskConfig(o.config.empty() ? config::DefaultTaskFile() : o.config);
+  const auto cond = config::ResolveCondition(cfg, o.condition);
+  const std::string pilot_file = o.pilot.empty() ? config::DefaultPilotFile(cfg, cond) : o.pilot;
   const pilot::PilotParams p = pilot::LoadPilotFile(pilot_file);
   pilot::LoopOptions opt;
   if (o.hold) opt.hold_dt = cfg.task.dt;

@@ -17,9 +17,12 @@
 #include <string>
 
 #include "command.h"
+#include "cybercue/io/json.h"
+#include "cybercue/config/chain_file.h"
+#include "cybercue/config/platform_file.h"
 #include "cybercue/cueing/omct.h"
 #include "cybercue/error.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/platform/platform_config.h"
 #include "cybercue/washout/chain.h"
 
@@ -45,14 +48,7 @@ std::string Quote(const std::string& s) {
   return q + "'";
 }
 
-std::string JsonString(const std::string& s) {
-  std::string q = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') q += '\\';
-    q += c;
-  }
-  return q + "\"";
-}
+using io::JsonString;
 
 washout::ChainSpec ResolveWashout(const std::string& w, std::string* label) {
   if (fs::exists(w)) {

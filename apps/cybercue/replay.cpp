@@ -5,7 +5,7 @@
 
 #include "command.h"
 #include "run_inputs.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/io/run_csv.h"
 #include "cybercue/task/run_loop.h"
 

@@ -9,7 +9,7 @@
 #include <memory>
 
 #include "cybercue/host/run_setup.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/pilot/simulated_pilot.h"
 
 namespace cybercue::app {

@@ -8,7 +8,7 @@
 
 #include "cybercue/cueing/simulator_cue.h"
 #include "cybercue/error.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/io/yaml_reader.h"
 #include "cybercue/platform/motion_system.h"
 
@@ -29,7 +29,7 @@ int ReadOutput(io::YamlMap& m, const std::string& key, const std::string& name) 
 
 }  // namespace
 
-std::string DefaultOmctFile() { return io::DefaultConfigDir() + "/omct/icao-9625.yaml"; }
+std::string DefaultOmctFile() { return config::DefaultConfigDir() + "/omct/icao-9625.yaml"; }
 
 OmctDefinition LoadOmctDefinition(const std::string& file) {
   auto map = io::YamlMap::LoadFile(file);

@@ -3,6 +3,7 @@
 #include <numbers>
 
 #include "cybercue/cueing/simulator_cue.h"
+#include "cybercue/units.h"
 
 namespace cybercue::cueing {
 
@@ -15,9 +16,8 @@ io::ExtraColumns SimulatorCueColumns(const std::vector<task::RunRow>& rows, cons
   for (size_t k = 0; k < rows.size(); ++k)
     for (int i = 0; i < 6; ++i) poses[k][i] = rows[k].pose[i];
   const auto cues = CueTrajectory(poses, cabin_point, dt);  // empty below 3 rows: zeros
-  constexpr double kDeg = 180.0 / std::numbers::pi;
   for (size_t k = 0; k < cues.size(); ++k)
-    for (int i = 0; i < 6; ++i) x.values[static_cast<size_t>(i)][k] = cues[k][i] * (i >= 3 ? kDeg : 1.0);
+    for (int i = 0; i < 6; ++i) x.values[static_cast<size_t>(i)][k] = cues[k][i] * (i >= 3 ? kRadToDeg : 1.0);
   return x;
 }
 

@@ -1,3 +1,5 @@
+#include "cybercue/config/pilot_file.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/experiment/plan.h"
 
 #include <algorithm>
@@ -90,7 +92,7 @@ uint64_t IdentifySeed(uint64_t master, const std::string& subject, const std::st
   return SplitMix64(Fnv1a(std::to_string(master) + "/" + subject + "/" + condition + "/identify"));
 }
 
-Plan LoadPlan(const std::string& file, const io::ExperimentConfig& cfg) {
+Plan LoadPlan(const std::string& file, const config::TaskConfig& cfg) {
   io::YamlMap root = io::YamlMap::LoadFile(file);
   Plan plan;
   plan.file = file;
@@ -102,7 +104,7 @@ Plan LoadPlan(const std::string& file, const io::ExperimentConfig& cfg) {
   for (const auto& n : names) {
     if (!seen.insert(n).second) root.Fail("conditions", "condition '" + n + "' listed twice");
     try {
-      plan.conditions.push_back(io::ResolveCondition(cfg, n));
+      plan.conditions.push_back(config::ResolveCondition(cfg, n));
     } catch (const InputError&) {
       std::vector<std::string> known;
       for (const auto& c : cfg.conditions) known.push_back(c.name);

@@ -1,3 +1,5 @@
+#include "cybercue/config/criterion_file.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/experiment/report.h"
 
 #include <cmath>
@@ -215,7 +217,7 @@ void WriteStatsJson(const std::string& path, const Plan& plan, const std::vector
   io::WriteTextFile(path, os.str());
 }
 
-void WriteCriterionJson(const std::string& path, const io::ExperimentConfig& cfg, const Plan& plan) {
+void WriteCriterionJson(const std::string& path, const config::TaskConfig& cfg, const Plan& plan) {
   const auto crit = fidelity::LoadSchroederCriterion(cfg.criterion_file);
   std::ostringstream os;
   os << "{\n  \"file\": " << JsonString(cfg.criterion_file) << ",\n  \"frequency_rad_s\": "

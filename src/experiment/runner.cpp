@@ -15,7 +15,7 @@
 #include "cybercue/experiment/unit.h"
 #include "cybercue/ident/runs.h"
 #include "cybercue/io/csv.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 
 namespace cybercue::experiment {
 namespace fs = std::filesystem;
@@ -117,8 +117,8 @@ ExperimentResult RunExperiment(const ExperimentOptions& options) {
   const auto t_start = Clock::now();
   if (options.out_dir.empty()) throw InputError("--out: empty");
   const std::string cfg_file =
-      options.config_file.empty() ? io::DefaultExperimentFile() : options.config_file;
-  const io::ExperimentConfig cfg = io::LoadExperimentConfig(cfg_file);
+      options.config_file.empty() ? config::DefaultTaskFile() : options.config_file;
+  const config::TaskConfig cfg = config::LoadTaskConfig(cfg_file);
   ExperimentResult result;
   result.plan = LoadPlan(options.plan_file, cfg);  // every plan error before any work
   const Plan& plan = result.plan;
@@ -139,7 +139,7 @@ ExperimentResult RunExperiment(const ExperimentOptions& options) {
   setup.read_host_log = options.read_host_log;
   setup.config_bytes = ReadFileBytes(cfg.file);
   if (!cfg.platform_file.empty()) setup.config_bytes += "\nplatform:" + ReadFileBytes(cfg.platform_file);
-  const task::MotionSetup motion = io::LoadMotionSetup(cfg, "", "");
+  const task::MotionSetup motion = config::LoadMotionSetup(cfg, "", "");
   setup.motion = &motion;
 
   double total_work = 0;

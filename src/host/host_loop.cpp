@@ -20,13 +20,12 @@
 #include "cybercue/transport/dds_publisher.h"
 #include "cybercue/transport/lcm_bus.h"
 #include "cybercue/transport/messages.h"
+#include "cybercue/units.h"
 
 namespace cybercue::host {
 namespace {
 
 namespace st = transport::status;
-constexpr double kDegToRad = std::numbers::pi / 180.0;
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 // Slack of the final setpoint check: the limiter's own gate is exact, this
 // only absorbs the rounding of |a - b| <= v dt.
 constexpr double kLegTol = 1e-12;      // m

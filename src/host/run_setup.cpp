@@ -1,3 +1,5 @@
+#include "cybercue/config/pilot_file.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/host/run_setup.h"
 
 namespace cybercue::host {
@@ -5,15 +7,15 @@ namespace cybercue::host {
 RunSetup ResolveRun(const std::string& config, const std::string& condition,
                     const std::string& platform, const std::string& washout) {
   RunSetup r;
-  r.cfg = io::LoadExperimentConfig(config.empty() ? io::DefaultExperimentFile() : config);
-  r.condition = io::ResolveCondition(r.cfg, condition);
-  r.motion = io::LoadMotionSetup(r.cfg, platform, washout);
+  r.cfg = config::LoadTaskConfig(config.empty() ? config::DefaultTaskFile() : config);
+  r.condition = config::ResolveCondition(r.cfg, condition);
+  r.motion = config::LoadMotionSetup(r.cfg, platform, washout);
   return r;
 }
 
 std::unique_ptr<pilot::SimulatedPilot> MakePilot(const RunSetup& s, const std::string& file,
                                                  uint64_t seed, bool remnant_on) {
-  const std::string f = file.empty() ? io::DefaultPilotFile(s.cfg, s.condition) : file;
+  const std::string f = file.empty() ? config::DefaultPilotFile(s.cfg, s.condition) : file;
   return std::make_unique<pilot::SimulatedPilot>(pilot::LoadPilotFile(f), s.cfg.task.dt, seed,
                                                  remnant_on);
 }

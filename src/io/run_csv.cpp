@@ -3,10 +3,10 @@
 #include <cmath>
 #include <numbers>
 
+#include "cybercue/units.h"
+
 namespace cybercue::io {
 namespace {
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 }  // namespace
 
 void WriteRunCsv(const std::string& path, const std::vector<task::RunRow>& rows,

@@ -9,12 +9,12 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "cybercue/units.h"
+
 namespace cybercue::pilot {
 namespace {
 
 using cd = std::complex<double>;
-constexpr double kPi = std::numbers::pi;
-constexpr double kRadToDeg = 180.0 / kPi;
 constexpr double kMaxStep = 0.3;  // rad, largest phase increment between traced points
 constexpr int kMaxDepth = 40;     // subdivision depth limit
 constexpr int kBisect = 80;       // bisection iterations (log w)

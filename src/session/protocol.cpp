@@ -7,7 +7,7 @@
 
 #include "cybercue/error.h"
 #include "cybercue/host/run_setup.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/io/yaml_reader.h"
 #include "cybercue/stick/stick_profile.h"
 
@@ -46,8 +46,8 @@ Protocol LoadProtocol(const std::string& file, const ProtocolOptions& o) {
   } else if (root.Has("platform")) {
     p.platform = io::ResolveRelative(root.String("platform"), file);
   }
-  const io::ExperimentConfig cfg =
-      io::LoadExperimentConfig(p.config.empty() ? io::DefaultExperimentFile() : p.config);
+  const config::TaskConfig cfg =
+      config::LoadTaskConfig(p.config.empty() ? config::DefaultTaskFile() : p.config);
 
   p.conditions = root.Strings("conditions");
   if (p.conditions.empty()) root.Fail("conditions", "empty list");
@@ -55,7 +55,7 @@ Protocol LoadProtocol(const std::string& file, const ProtocolOptions& o) {
   for (const auto& n : p.conditions) {
     if (!seen.insert(n).second) root.Fail("conditions", "condition '" + n + "' listed twice");
     try {
-      (void)io::ResolveCondition(cfg, n);
+      (void)config::ResolveCondition(cfg, n);
     } catch (const InputError&) {
       std::vector<std::string> known;
       for (const auto& c : cfg.conditions) known.push_back(c.name);

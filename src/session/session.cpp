@@ -1,3 +1,5 @@
+#include "cybercue/config/pilot_file.h"
+#include "cybercue/config/platform_file.h"
 #include "cybercue/session/session.h"
 
 #include <poll.h>
@@ -27,7 +29,7 @@
 #include "cybercue/host/host_loop.h"
 #include "cybercue/host/run_setup.h"
 #include "cybercue/io/csv.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/io/run_csv.h"
 #include "cybercue/pilot/simulated_pilot.h"
 #include "cybercue/platform/platform_config.h"
@@ -36,6 +38,7 @@
 #include "cybercue/session/manifest.h"
 #include "cybercue/transport/lcm_bus.h"
 #include "cybercue/transport/messages.h"
+#include "cybercue/units.h"
 
 namespace cybercue::session {
 namespace fs = std::filesystem;
@@ -43,7 +46,6 @@ namespace ph = transport::session_phase;
 
 namespace {
 
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 constexpr int kOperatorAbort = -1;  // HostIo.stop value of an operator abort (signals are > 0)
 constexpr const char* kManifestName = "session.json";
 constexpr const char* kPartSuffix = ".part";  // the host's LCM log while the run flies
@@ -431,7 +433,7 @@ void Session::Prepare() {
   break_s_ = o_.fast_clock ? 0.0 : p_.break_s;
 
   // Inputs, hashed: what defines the runs, plus the stick profile.
-  const io::ExperimentConfig& cfg = setups_.front().cfg;
+  const config::TaskConfig& cfg = setups_.front().cfg;
   std::vector<InputHash> inputs;
   auto add = [&](const std::string& role, const std::string& file) {
     inputs.push_back({role, file, HashFile(file)});

@@ -17,10 +17,6 @@ aircraft::AircraftParams TaskParams::AircraftParamsFor() const {
   return a;
 }
 
-MotionSetup MotionSetup::Default() {
-  return {platform::LoadPlatformConfig(platform::DefaultPlatformFile()), std::nullopt};
-}
-
 RollTrackingTask::RollTrackingTask(const TaskParams& params, const washout::Condition& condition,
                                    const MotionSetup& motion)
     : params_(params),
@@ -31,9 +27,6 @@ RollTrackingTask::RollTrackingTask(const TaskParams& params, const washout::Cond
                                                                   params.dt)) {
   Reset();
 }
-
-RollTrackingTask::RollTrackingTask(const TaskParams& params, const washout::Condition& condition)
-    : RollTrackingTask(params, condition, MotionSetup::Default()) {}
 
 void RollTrackingTask::Reset() noexcept {
   aircraft_.Reset();

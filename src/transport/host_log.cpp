@@ -6,13 +6,13 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "cybercue/tracking_state_t.hpp"
+#include "cybercue/units.h"
 
 namespace cybercue::transport {
 
 io::RunData ReadHostLog(const std::string& path) {
   lcm::LogFile log(path, "r");
   if (!log.good()) throw InputError(path + ": cannot open LCM log");
-  constexpr double kDegToRad = std::numbers::pi / 180.0;
   io::RunData d;
   d.file = path;
   int64_t expect_seq = -1;

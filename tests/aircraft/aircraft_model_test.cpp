@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/io/run_csv.h"
 
 namespace cybercue::aircraft {
@@ -17,7 +17,7 @@ namespace {
 constexpr double kAgreeRelTol = 1e-8;  // issue 2: SUNDIALS vs exact path
 
 task::TaskParams SeedTask() {
-  return io::LoadExperimentConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml").task;
+  return config::LoadTaskConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml").task;
 }
 
 // A deterministic, stick-like input: sum of a few sines plus steps.

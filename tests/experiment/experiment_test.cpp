@@ -20,7 +20,7 @@
 #include "common/cli.h"
 #include "cybercue/experiment/plan.h"
 #include "cybercue/experiment/report.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/pilot/loop_analysis.h"
 #include "cybercue/signal/lti.h"
 
@@ -77,7 +77,7 @@ YAML::Node Pair(const YAML::Node& s, const std::string& p, const std::string& a,
 }
 
 TEST(ShippedPlan, EveryClosedLoopIsStable) {
-  const auto cfg = io::LoadExperimentConfig(io::DefaultExperimentFile());
+  const auto cfg = config::LoadTaskConfig(config::DefaultTaskFile());
   const Plan plan = LoadPlan(kPlan, cfg);
   ASSERT_EQ(plan.units.size(), 24u);
   EXPECT_EQ(plan.repetitions, 5);
@@ -208,7 +208,7 @@ TEST(ShippedPlan, EstimatesWithinThreeStandardErrors) {
 // pilots, so the trends are stronger there, and the pairwise differences
 // that the seed's difficulty blurs are significant.
 TEST(LowRemnantPlan, SamePilotsAndSignificantPairwiseTrends) {
-  const auto cfg = io::LoadExperimentConfig(io::DefaultExperimentFile());
+  const auto cfg = config::LoadTaskConfig(config::DefaultTaskFile());
   const Plan seed = LoadPlan(kPlan, cfg), low = LoadPlan(kLowPlan, cfg);
   ASSERT_EQ(seed.units.size(), low.units.size());
   for (size_t i = 0; i < seed.units.size(); ++i) {

@@ -1,5 +1,6 @@
 // Schroeder criterion: analytic gain/phase of Eq. (1) at 1 rad/s and the
 // seed's published classification (Fig. 6).
+#include "cybercue/config/criterion_file.h"
 #include "cybercue/fidelity/schroeder.h"
 
 #include <cmath>
@@ -7,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 
 namespace cybercue::fidelity {
 namespace {
@@ -35,7 +36,7 @@ TEST(Schroeder, MatchesFrequencyResponseOfWashout) {
 }
 
 TEST(Schroeder, SeedConditionsFallInFig6Regions) {
-  const auto cfg = io::LoadExperimentConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
+  const auto cfg = config::LoadTaskConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
   const auto crit = LoadSchroederCriterion(cfg.criterion_file);
   std::map<std::string, std::string> expect{{"one-to-one", "high"}, {"k1-w0.5", "high"},
                                             {"k0.5-w0.5", "medium"}, {"no-motion", "low"}};

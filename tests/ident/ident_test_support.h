@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "cybercue/ident/identifier.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/io/run_csv.h"
 #include "cybercue/pilot/pilot_model.h"
 #include "cybercue/pilot/simulated_pilot.h"
@@ -16,17 +16,17 @@
 
 namespace cybercue::ident::test {
 
-inline io::ExperimentConfig Config() {
-  return io::LoadExperimentConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
+inline config::TaskConfig Config() {
+  return config::LoadTaskConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
 }
 
 // One run at sample period dt_sim, decimated to every `decimate`-th sample.
-inline RunSignals SimulateRun(const io::ExperimentConfig& cfg, const std::string& condition,
+inline RunSignals SimulateRun(const config::TaskConfig& cfg, const std::string& condition,
                               const pilot::PilotParams& p, double dt_sim, int decimate,
                               uint64_t seed, bool remnant) {
   task::TaskParams tp = cfg.task;
   tp.dt = dt_sim;
-  task::RollTrackingTask task(tp, io::ResolveCondition(cfg, condition));
+  task::RollTrackingTask task(tp, config::ResolveCondition(cfg, condition));
   pilot::SimulatedPilot pilot(p, dt_sim, seed, remnant);
   const auto rows = task::RunOffline(task, pilot, tp.ticks());
   RunSignals r;

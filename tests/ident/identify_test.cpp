@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "cybercue/config/task_config.h"
 #include "cybercue/ident/frf.h"
 #include "ident_test_support.h"
 
@@ -25,8 +26,8 @@ namespace {
 
 const std::vector<std::string> kConditions = {"no-motion", "k0.5-w0.5", "k1-w0.5", "one-to-one"};
 
-const io::ExperimentConfig& Cfg() {
-  static const io::ExperimentConfig cfg = test::Config();
+const config::TaskConfig& Cfg() {
+  static const config::TaskConfig cfg = test::Config();
   return cfg;
 }
 

@@ -14,7 +14,7 @@
 
 #include "cybercue/error.h"
 #include "cybercue/ident/identifier.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/task/run_loop.h"
 
 namespace cybercue::ident {
@@ -85,9 +85,9 @@ TEST(WashoutFit, ZeroPhiWIsNoMotion) {
 class Simulated : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Simulated, RecoversTheRunsCondition) {
-  const auto cfg = io::LoadExperimentConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
-  const auto cond = io::ResolveCondition(cfg, GetParam());
-  task::RollTrackingTask tk(cfg.task, cond);
+  const auto cfg = config::LoadTaskConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
+  const auto cond = config::ResolveCondition(cfg, GetParam());
+  task::RollTrackingTask tk(cfg.task, cond, config::DefaultMotionSetup());
   // A stick that moves (so phi differs from the forcing alone): a proportional
   // pilot without delay, u = 1.2 e.
   struct Gain final : task::StickSource {
@@ -144,7 +144,7 @@ TEST(WashoutFit, MismatchNamesBothFilesAndTheirWashouts) {
 // 2 pi/81.92 rad/s with no common divisor, so their common period is 81.92 s;
 // the lowest sine alone repeats every 81.92/5 s.
 TEST(ForcingPeriod, Table1CommonPeriodIsTheBasePeriod) {
-  const auto cfg = io::LoadExperimentConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
+  const auto cfg = config::LoadTaskConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
   std::vector<double> w = cfg.task.target.omega;
   w.insert(w.end(), cfg.task.disturbance.omega.begin(), cfg.task.disturbance.omega.end());
   EXPECT_NEAR(ForcingCommonPeriod(w), 81.92, kPeriodTol);

@@ -15,7 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/pilot_file.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/pilot/loop_analysis.h"
 #include "cybercue/pilot/simulated_pilot.h"
 #include "cybercue/task/run_loop.h"
@@ -32,8 +33,8 @@ constexpr double kRmsRatioMax = 0.75;   // RMS e / RMS(ft + fd)
 constexpr double kGrowthMax = 1.5;      // RMS e (last 20 s) / RMS e (20-40 s)
 constexpr double kVafLo = 0.70, kVafHi = 0.90;
 
-io::ExperimentConfig Config() {
-  return io::LoadExperimentConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
+config::TaskConfig Config() {
+  return config::LoadTaskConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
 }
 
 std::complex<double> Dft(const std::vector<double>& x, size_t start, size_t n, double w, double dt) {
@@ -71,9 +72,9 @@ struct Signals {
   std::vector<double> ft, fd, e, u, n;
 };
 
-Signals Fly(const io::ExperimentConfig& cfg, const washout::Condition& cond, const PilotParams& p,
+Signals Fly(const config::TaskConfig& cfg, const washout::Condition& cond, const PilotParams& p,
             bool remnant, uint64_t seed = 1) {
-  task::RollTrackingTask task(cfg.task, cond);
+  task::RollTrackingTask task(cfg.task, cond, config::DefaultMotionSetup());
   SimulatedPilot pilot(p, cfg.task.dt, seed, remnant);
   Recording rec(&pilot);
   const auto rows = task::RunOffline(task, rec, cfg.task.ticks());
@@ -92,8 +93,8 @@ class PilotClosedLoop : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(PilotClosedLoop, LinesMatchLoopAnalysis) {
   const auto cfg = Config();
-  const auto cond = io::ResolveCondition(cfg, GetParam());
-  const PilotParams p = LoadPilotFile(io::DefaultPilotFile(cfg, cond));
+  const auto cond = config::ResolveCondition(cfg, GetParam());
+  const PilotParams p = LoadPilotFile(config::DefaultPilotFile(cfg, cond));
   const Signals s = Fly(cfg, cond, p, /*remnant=*/false);
   const double dt = cfg.task.dt;
   const size_t n = static_cast<size_t>(cfg.task.window_ticks());
@@ -119,8 +120,8 @@ TEST_P(PilotClosedLoop, LinesMatchLoopAnalysis) {
 
 TEST_P(PilotClosedLoop, TracksStablyWithPlausibleRemnant) {
   const auto cfg = Config();
-  const auto cond = io::ResolveCondition(cfg, GetParam());
-  const PilotParams p = LoadPilotFile(io::DefaultPilotFile(cfg, cond));
+  const auto cond = config::ResolveCondition(cfg, GetParam());
+  const PilotParams p = LoadPilotFile(config::DefaultPilotFile(cfg, cond));
   const Signals s = Fly(cfg, cond, p, /*remnant=*/true, 2024);
   const size_t N = s.e.size(), n = static_cast<size_t>(cfg.task.window_ticks()), start = N - n;
   std::vector<double> f(N);
@@ -154,8 +155,8 @@ INSTANTIATE_TEST_SUITE_P(AllConditions, PilotClosedLoop,
 
 TEST(PilotClosedLoopUnstable, NyquistUnstablePilotDiverges) {
   const auto cfg = Config();
-  const auto cond = io::ResolveCondition(cfg, "no-motion");
-  PilotParams p = LoadPilotFile(io::DefaultPilotFile(cfg, cond));
+  const auto cond = config::ResolveCondition(cfg, "no-motion");
+  PilotParams p = LoadPilotFile(config::DefaultPilotFile(cfg, cond));
   p.K_v = 4.0;  // well past the 4.6 dB gain margin
   const auto hc = signal::Scale(cfg.task.aircraft_tf, cfg.task.stick_gain);
   ASSERT_FALSE(AnalyzeLoop(p, hc, cond).stable);

@@ -11,7 +11,8 @@
 #include <numbers>
 #include <string>
 
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/pilot_file.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/pilot/loop_analysis.h"
 #include "cybercue/pilot/simulated_pilot.h"
 
@@ -118,9 +119,9 @@ struct ShippedCase {
 class PilotShippedLoop : public ::testing::TestWithParam<ShippedCase> {};
 
 TEST_P(PilotShippedLoop, CrossoverInRangeAndStable) {
-  const auto cfg = io::LoadExperimentConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
-  const auto cond = io::ResolveCondition(cfg, GetParam().condition);
-  const PilotParams p = LoadPilotFile(io::DefaultPilotFile(cfg, cond));
+  const auto cfg = config::LoadTaskConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
+  const auto cond = config::ResolveCondition(cfg, GetParam().condition);
+  const PilotParams p = LoadPilotFile(config::DefaultPilotFile(cfg, cond));
   LoopOptions o;
   if (GetParam().hold) o.hold_dt = cfg.task.dt;
   const LoopFigures f =

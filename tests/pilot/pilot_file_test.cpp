@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "cybercue/config/pilot_file.h"
 #include "cybercue/error.h"
 #include "cybercue/pilot/simulated_pilot.h"
 

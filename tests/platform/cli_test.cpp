@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include "cybercue/config/platform_file.h"
 #include "cybercue/io/csv.h"
 #include "cybercue/platform/platform_config.h"
 #include "cybercue/platform/stewart.h"

@@ -1,5 +1,7 @@
 // The limiter: 1e5 random aggressive inputs produce zero out-of-range leg
 // setpoints and zero over-speed steps; limiting is smooth and flagged.
+#include "cybercue/config/chain_file.h"
+#include "cybercue/config/platform_file.h"
 #include "cybercue/platform/limiter.h"
 
 #include <cmath>

@@ -1,6 +1,7 @@
 // MotionSystem: the Eq. (1) facade equals the spine, engage/park ramps are
 // smooth and slow, and the motion-system model matches an independent
 // integration of its ODE.
+#include "cybercue/config/platform_file.h"
 #include "cybercue/platform/motion_system.h"
 
 #include <cmath>
@@ -11,7 +12,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/task/roll_tracking_task.h"
 
 namespace cybercue::washout {
@@ -28,8 +29,8 @@ class MotionSystemEq1Test : public ::testing::TestWithParam<washout::Condition> 
 
 TEST_P(MotionSystemEq1Test, PhiWEqualsSpineAndLegsFollowIk) {
   const auto c = GetParam();
-  const auto cfg = io::LoadExperimentConfig(io::DefaultExperimentFile());
-  task::RollTrackingTask task(cfg.task, c);
+  const auto cfg = config::LoadTaskConfig(config::DefaultTaskFile());
+  task::RollTrackingTask task(cfg.task, c, config::DefaultMotionSetup());
   MotionSystem ms = MotionSystem::ForCondition(c, LoadPlatformConfig(DefaultPlatformFile()), cfg.task.dt);
   int mismatches = 0, limited = 0;
   for (int k = 0; k < 3000; ++k) {

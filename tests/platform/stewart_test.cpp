@@ -1,6 +1,7 @@
 // Stewart kinematics: IK against an independent formulation, Jacobian against
 // finite differences, IK <-> FK round trip, loud FK failure, and geometry
 // validation errors naming file and key.
+#include "cybercue/config/platform_file.h"
 #include "cybercue/platform/stewart.h"
 
 #include <cmath>

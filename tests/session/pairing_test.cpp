@@ -8,7 +8,7 @@
 #include "common/cli.h"
 #include "cybercue/error.h"
 #include "cybercue/experiment/plan.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 
 namespace cybercue {
 namespace {
@@ -18,7 +18,7 @@ using testing::WriteFile;
 
 experiment::Plan Load(const TempDir& t) {
   WriteFile(t / "plan.yaml", "conditions: [no-motion]\ndata: runs\n");
-  const auto cfg = io::LoadExperimentConfig(io::DefaultExperimentFile());
+  const auto cfg = config::LoadTaskConfig(config::DefaultTaskFile());
   return experiment::LoadPlan(t / "plan.yaml", cfg);
 }
 

@@ -6,7 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/pilot_file.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/pilot/simulated_pilot.h"
 #include "cybercue/platform/motion_system.h"
 #include "cybercue/signal/lti_filter.h"
@@ -17,18 +18,18 @@ namespace {
 
 constexpr double kLegTol = 1e-12;  // m, IK recomputed from the logged pose
 
-io::ExperimentConfig Config() {
-  return io::LoadExperimentConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
+config::TaskConfig Config() {
+  return config::LoadTaskConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
 }
 
 class MotionInTask : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(MotionInTask, SetpointsAreIkOfPoseWithinLimitsAndPhiWIsEq1) {
   const auto cfg = Config();
-  const auto cond = io::ResolveCondition(cfg, GetParam());
-  const auto setup = io::LoadMotionSetup(cfg, "", "");
+  const auto cond = config::ResolveCondition(cfg, GetParam());
+  const auto setup = config::LoadMotionSetup(cfg, "", "");
   RollTrackingTask task(cfg.task, cond, setup);
-  pilot::SimulatedPilot pilot(pilot::LoadPilotFile(io::DefaultPilotFile(cfg, cond)), cfg.task.dt, 7, true);
+  pilot::SimulatedPilot pilot(pilot::LoadPilotFile(config::DefaultPilotFile(cfg, cond)), cfg.task.dt, 7, true);
   const auto rows = RunOffline(task, pilot, cfg.task.ticks());
 
   const auto& g = setup.platform.geometry;
@@ -67,9 +68,9 @@ TEST(MotionInTask, ChainFileReplacesEq1) {
   // The shipped Eq. (1) chain file for k1-w0.5 run under a different condition
   // name gives the k1-w0.5 washout: the chain, not the name, decides.
   const auto cfg = Config();
-  const auto setup = io::LoadMotionSetup(cfg, "", std::string(CYBERCUE_CONFIG_DIR) + "/washout/eq1-k1-w0.5.yaml");
-  RollTrackingTask a(cfg.task, io::ResolveCondition(cfg, "one-to-one"), setup);
-  RollTrackingTask b(cfg.task, io::ResolveCondition(cfg, "k1-w0.5"));
+  const auto setup = config::LoadMotionSetup(cfg, "", std::string(CYBERCUE_CONFIG_DIR) + "/washout/eq1-k1-w0.5.yaml");
+  RollTrackingTask a(cfg.task, config::ResolveCondition(cfg, "one-to-one"), setup);
+  RollTrackingTask b(cfg.task, config::ResolveCondition(cfg, "k1-w0.5"));
   RecordedStick stick(std::vector<double>(9000, 0.001));
   const auto ra = RunOffline(a, stick, 9000);
   const auto rb = RunOffline(b, stick, 9000);

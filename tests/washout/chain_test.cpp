@@ -1,6 +1,7 @@
 // The washout chain: Eq. (1) as a one-block chain equals the spine's washout
 // bit for bit, matches the independent reference run, and the YAML loader and
 // the classical configuration behave as specified.
+#include "cybercue/config/chain_file.h"
 #include "cybercue/washout/chain.h"
 
 #include <cmath>
@@ -15,7 +16,7 @@
 #include <unistd.h>
 
 #include "cybercue/io/csv.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/task/roll_tracking_task.h"
 
 namespace cybercue::washout {
@@ -31,8 +32,8 @@ class Eq1ChainTest : public ::testing::TestWithParam<Condition> {};
 
 TEST_P(Eq1ChainTest, EqualsSpineWashoutBitForBit) {
   const Condition c = GetParam();
-  const auto cfg = io::LoadExperimentConfig(io::DefaultExperimentFile());
-  task::RollTrackingTask task(cfg.task, c);
+  const auto cfg = config::LoadTaskConfig(config::DefaultTaskFile());
+  task::RollTrackingTask task(cfg.task, c, config::DefaultMotionSetup());
   WashoutChain chain(Eq1ChainSpec(c), cfg.task.dt);
   int mismatches = 0;
   for (int k = 0; k < 3000; ++k) {

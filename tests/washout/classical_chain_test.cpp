@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "cybercue/config/chain_file.h"
 #include "cybercue/cueing/linear_response.h"
 #include "cybercue/cueing/omct.h"
 #include "cybercue/io/yaml_reader.h"

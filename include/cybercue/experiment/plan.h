@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/pilot/pilot_model.h"
 #include "cybercue/washout/roll_washout.h"
 
@@ -48,7 +48,7 @@ struct Plan {
 
 // Loads and validates a plan against an experiment config (for the
 // conditions). Throws InputError.
-Plan LoadPlan(const std::string& file, const io::ExperimentConfig& cfg);
+Plan LoadPlan(const std::string& file, const config::TaskConfig& cfg);
 
 // Per-run remnant seed and per-unit identifier seed, derived from the master
 // seed: a 64-bit FNV-1a hash of "<seed>/<subject>/<condition>/<rep>" mixed by

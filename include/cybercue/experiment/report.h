@@ -6,7 +6,7 @@
 
 #include "cybercue/experiment/runner.h"
 #include "cybercue/experiment/stats.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 
 namespace cybercue::experiment {
 
@@ -37,7 +37,7 @@ void WriteSummaryCsv(const std::string& path, const std::vector<UnitSummary>& un
 std::vector<UnitSummary> ReadSummaryCsv(const std::string& path);
 void WriteStatsJson(const std::string& path, const Plan& plan,
                     const std::vector<ParameterStats>& stats);
-void WriteCriterionJson(const std::string& path, const io::ExperimentConfig& cfg,
+void WriteCriterionJson(const std::string& path, const config::TaskConfig& cfg,
                         const Plan& plan);
 void WriteReport(const std::string& path, const ExperimentOptions& options,
                  const ExperimentResult& result, const std::vector<ParameterStats>& stats,

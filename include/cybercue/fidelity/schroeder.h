@@ -2,7 +2,8 @@
 // Schroeder's (1999) rotational motion-fidelity criterion (seed Fig. 6): the
 // gain and phase error of the washout at one frequency (1 rad/s), and the
 // fidelity region the point falls in. The region polygons are data
-// (config/criteria/schroeder-roll.yaml), not code.
+// (config/criteria/schroeder-roll.yaml, loaded by config/criterion_file.h),
+// not code.
 #include <string>
 #include <vector>
 
@@ -20,8 +21,6 @@ struct SchroederCriterion {
   std::vector<Region> regions;
   std::string fallback = "low";
 };
-
-SchroederCriterion LoadSchroederCriterion(const std::string& file);
 
 struct CriterionPoint {
   double gain = 0.0;       // |Hw(j w)|

@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/pilot/simulated_pilot.h"
 #include "cybercue/task/roll_tracking_task.h"
 #include "cybercue/washout/roll_washout.h"
@@ -15,7 +15,7 @@
 namespace cybercue::host {
 
 struct RunSetup {
-  io::ExperimentConfig cfg;
+  config::TaskConfig cfg;
   washout::Condition condition;
   task::MotionSetup motion;
 };

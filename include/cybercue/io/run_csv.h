@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "cybercue/io/csv.h"
-#include "cybercue/task/roll_tracking_task.h"
+#include "cybercue/task/run_row.h"
 
 namespace cybercue::io {
 

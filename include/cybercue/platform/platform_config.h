@@ -1,5 +1,6 @@
 #pragma once
-// The platform file: Stewart geometry (stewart.h, the keys) plus
+// The platform's parameters (loaded from a platform file by
+// config/platform_file.h): Stewart geometry (stewart.h, the keys) plus
 // optional motion-system sections, each with defaults:
 //   limiter:                      # smooth setpoint limiter (limiter.h)
 //     knee: 0.8                   # -, (0, 1): soft limiting starts at this
@@ -15,7 +16,6 @@
 // Unknown keys anywhere are errors.
 #include <string>
 
-#include "cybercue/io/yaml_reader.h"
 #include "cybercue/platform/stewart.h"
 
 namespace cybercue::platform {
@@ -43,15 +43,8 @@ struct PlatformConfig {
   MotionModelParams motion_model;
 };
 
-// Errors: InputError "<file>:<line>: key '<key>': <problem>", including every
-// geometry problem of GeometryProblem().
-PlatformConfig LoadPlatformConfig(const std::string& file);
-PlatformConfig PlatformConfigFromYaml(io::YamlMap& map);
 // Throws InputError naming source and key for out-of-range limiter, ramp or
 // model parameters (used by MotionSystem for programmatic configs too).
 void ValidatePlatformConfig(const PlatformConfig& c);
-
-// The shipped SIMONA-class geometry, config/platform/simona.yaml.
-std::string DefaultPlatformFile();
 
 }  // namespace cybercue::platform

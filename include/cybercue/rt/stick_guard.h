@@ -72,22 +72,4 @@ class LiveStick final : public task::StickSource {
   StickGuard guard_;
 };
 
-// A recorded stick (rad per tick), played one sample per tick; holds the last
-// sample past the end.
-class RecordedStick final : public task::StickSource {
- public:
-  explicit RecordedStick(const double* u, int64_t n) : u_(u), n_(n) {}
-  void Reset() override {}
-  // Runs in the tick: no allocation, no locks, no blocking.
-  double Next(const task::Observation& obs) noexcept override {
-    if (n_ <= 0) return 0.0;
-    const int64_t k = obs.k < n_ ? obs.k : n_ - 1;
-    return u_[k < 0 ? 0 : k];
-  }
-
- private:
-  const double* u_;
-  int64_t n_;
-};
-
 }  // namespace cybercue::rt

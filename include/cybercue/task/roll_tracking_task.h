@@ -20,9 +20,9 @@
 
 #include "cybercue/aircraft/aircraft_model.h"
 #include "cybercue/platform/motion_system.h"
-#include "cybercue/platform/platform_config.h"
 #include "cybercue/washout/chain.h"
 #include "cybercue/signal/multisine.h"
+#include "cybercue/task/run_row.h"
 #include "cybercue/task/stick_source.h"
 #include "cybercue/washout/roll_washout.h"
 
@@ -43,35 +43,18 @@ struct TaskParams {
   aircraft::AircraftParams AircraftParamsFor() const;  // pre-shapes fd
 };
 
-// One logged row: the state at t_k and the stick applied from t_k on.
-struct RunRow {
-  int64_t k = 0;
-  double t = 0.0;
-  double ft = 0.0, fd = 0.0, phi = 0.0, e = 0.0, phi_w = 0.0;  // rad
-  double u = 0.0;
-  double p = 0.0, p_dot = 0.0;  // rad/s, rad/s^2
-  // Motion platform (filled once the platform stage is configured):
-  double pose[6] = {0, 0, 0, 0, 0, 0};  // setpoint x,y,z (m), roll,pitch,yaw (rad)
-  double legs[6] = {0, 0, 0, 0, 0, 0};  // leg length setpoints, m
-  bool limited = false;                 // the limiter acted on this tick
-  platform::Phase phase = platform::Phase::kRunning;
-};
-
 // The motion side of the task: the platform and, optionally, a washout chain
 // that replaces the condition's Eq. (1) one-block chain.
 struct MotionSetup {
   platform::PlatformConfig platform;
   std::optional<washout::ChainSpec> chain;
-  // The shipped SIMONA-class platform with the Eq. (1) chain.
-  static MotionSetup Default();
+  // (config::DefaultMotionSetup() gives the shipped platform with Eq. (1).)
 };
 
 class RollTrackingTask {
  public:
   RollTrackingTask(const TaskParams& params, const washout::Condition& condition,
                    const MotionSetup& motion);
-  // With MotionSetup::Default() (reads the shipped platform file).
-  RollTrackingTask(const TaskParams& params, const washout::Condition& condition);
   RollTrackingTask(const RollTrackingTask&) = delete;
   RollTrackingTask& operator=(const RollTrackingTask&) = delete;
 

@@ -5,6 +5,8 @@
 // Axes are aerospace body axes: x forward, y right, z down.
 #include <Eigen/Core>
 
+#include "cybercue/units.h"
+
 namespace cybercue::washout {
 
 // Aircraft motion at tick k. DOFs that the aircraft model does not have are
@@ -25,7 +27,7 @@ using Pose = Eigen::Matrix<double, 6, 1>;
 
 enum PoseIndex : int { kX = 0, kY = 1, kZ = 2, kRoll = 3, kPitch = 4, kYaw = 5 };
 
-// Standard gravity, m/s^2 (tilt coordination).
-inline constexpr double kGravity = 9.80665;
+// Standard gravity, m/s^2 (tilt coordination): units.h.
+using cybercue::kGravity;
 
 }  // namespace cybercue::washout

@@ -4,7 +4,8 @@
 // result to one pose DOF; several channels may feed the same DOF (e.g. roll
 // from the roll-rate channel plus roll tilt coordination).
 //
-// YAML (config/washout/*.yaml; unknown keys are errors):
+// YAML (config/washout/*.yaml, loaded by config/chain_file.h; unknown keys
+// are errors):
 //   channels:
 //     - name: roll                # free text, used in messages
 //       input: p                  # fx fy fz (m/s^2) p q r (rad/s)
@@ -65,7 +66,6 @@
 
 #include <Eigen/Core>
 
-#include "cybercue/io/yaml_reader.h"
 #include "cybercue/washout/aircraft_motion.h"
 #include "cybercue/washout/blocks.h"
 #include "cybercue/washout/roll_washout.h"
@@ -119,10 +119,6 @@ struct ChainSpec {
   Eigen::Vector3d cabin_point = Eigen::Vector3d::Zero();     // m, platform frame
 };
 
-// Loads and validates a chain file (every block is built once with dt = 0.01
-// to check its parameters). Errors: InputError "<file>:<line>: key '<path>': ...".
-ChainSpec LoadChainSpec(const std::string& file);
-ChainSpec ChainSpecFromYaml(io::YamlMap& map);
 
 // The seed's Eq. (1) as a one-block chain phi -> roll:
 //   no motion (K = 0 or omega = inf):  gain 0

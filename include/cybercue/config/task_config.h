@@ -1,8 +1,9 @@
 #pragma once
-// The experiment file (default config/roll-tracking.yaml): task timing,
+// The task file (default config/roll-tracking.yaml; called the experiment
+// config before the batch plan took that name): task timing,
 // forcing functions, aircraft, integrator, motion conditions and the files of
 // the criterion, the default pilots and the platform. Every field is listed
-// in LoadExperimentConfig() with its default and range; docs/configuration.md
+// in LoadTaskConfig() with its default and range; docs/configuration.md
 // documents them. Unknown keys are errors.
 #include <map>
 #include <string>
@@ -11,9 +12,9 @@
 #include "cybercue/task/roll_tracking_task.h"
 #include "cybercue/washout/roll_washout.h"
 
-namespace cybercue::io {
+namespace cybercue::config {
 
-struct ExperimentConfig {
+struct TaskConfig {
   std::string file;
   task::TaskParams task;
   std::vector<washout::Condition> conditions;
@@ -22,24 +23,28 @@ struct ExperimentConfig {
   std::string platform_file;                       // resolved path, may be empty
 };
 
-ExperimentConfig LoadExperimentConfig(const std::string& file);
+TaskConfig LoadTaskConfig(const std::string& file);
 
 // The shipped config directory: $CYBERCUE_CONFIG_DIR, else the source tree's.
 std::string DefaultConfigDir();
-std::string DefaultExperimentFile();
+std::string DefaultTaskFile();
+
+// The shipped SIMONA-class platform (config/platform/simona.yaml) with the
+// condition's Eq. (1) chain.
+task::MotionSetup DefaultMotionSetup();
 
 // A configured condition by name, else a "k<K>-w<omega>" pair. Throws
 // InputError listing the configured names otherwise.
-washout::Condition ResolveCondition(const ExperimentConfig& cfg, const std::string& name);
+washout::Condition ResolveCondition(const TaskConfig& cfg, const std::string& name);
 
 // The motion side for a run: the platform file (override, else the config's
 // `platform`, else the shipped one) and an optional washout chain file that
 // replaces the condition's Eq. (1) chain.
-task::MotionSetup LoadMotionSetup(const ExperimentConfig& cfg, const std::string& platform_file,
+task::MotionSetup LoadMotionSetup(const TaskConfig& cfg, const std::string& platform_file,
                                   const std::string& washout_file);
 
 // Default pilot file for a condition: pilots[name], else pilots["no-motion"]
 // for motionless conditions and pilots["motion"] otherwise.
-std::string DefaultPilotFile(const ExperimentConfig& cfg, const washout::Condition& c);
+std::string DefaultPilotFile(const TaskConfig& cfg, const washout::Condition& c);
 
-}  // namespace cybercue::io
+}  // namespace cybercue::config

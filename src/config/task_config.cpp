@@ -1,4 +1,4 @@
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -7,11 +7,15 @@
 #include <numbers>
 
 #include "cybercue/io/yaml_reader.h"
-#include "cybercue/platform/platform_config.h"
-#include "cybercue/washout/chain.h"
+#include "cybercue/config/chain_file.h"
+#include "cybercue/config/platform_file.h"
 
-namespace cybercue::io {
+namespace cybercue::config {
 namespace {
+
+using io::Range;
+using io::ResolveRelative;
+using io::YamlMap;
 
 signal::Multisine LoadMultisine(YamlMap m, double base_period) {
   const double wm = 2.0 * std::numbers::pi / base_period;
@@ -37,10 +41,14 @@ std::string DefaultConfigDir() {
   return CYBERCUE_SOURCE_CONFIG_DIR;
 }
 
-std::string DefaultExperimentFile() { return DefaultConfigDir() + "/roll-tracking.yaml"; }
+std::string DefaultTaskFile() { return DefaultConfigDir() + "/roll-tracking.yaml"; }
 
-ExperimentConfig LoadExperimentConfig(const std::string& file) {
-  ExperimentConfig cfg;
+task::MotionSetup DefaultMotionSetup() {
+  return {platform::LoadPlatformConfig(platform::DefaultPlatformFile()), std::nullopt};
+}
+
+TaskConfig LoadTaskConfig(const std::string& file) {
+  TaskConfig cfg;
   cfg.file = file;
   YamlMap root = YamlMap::LoadFile(file);
   auto& t = cfg.task;
@@ -108,7 +116,7 @@ ExperimentConfig LoadExperimentConfig(const std::string& file) {
   return cfg;
 }
 
-washout::Condition ResolveCondition(const ExperimentConfig& cfg, const std::string& name) {
+washout::Condition ResolveCondition(const TaskConfig& cfg, const std::string& name) {
   for (const auto& c : cfg.conditions)
     if (c.name == name) return c;
   washout::Condition c;
@@ -119,7 +127,7 @@ washout::Condition ResolveCondition(const ExperimentConfig& cfg, const std::stri
                    "; or give a pair as k<K>-w<omega>, e.g. k0.8-w0.3)");
 }
 
-task::MotionSetup LoadMotionSetup(const ExperimentConfig& cfg, const std::string& platform_file,
+task::MotionSetup LoadMotionSetup(const TaskConfig& cfg, const std::string& platform_file,
                                   const std::string& washout_file) {
   task::MotionSetup m;
   const std::string pf = !platform_file.empty()       ? platform_file
@@ -130,7 +138,7 @@ task::MotionSetup LoadMotionSetup(const ExperimentConfig& cfg, const std::string
   return m;
 }
 
-std::string DefaultPilotFile(const ExperimentConfig& cfg, const washout::Condition& c) {
+std::string DefaultPilotFile(const TaskConfig& cfg, const washout::Condition& c) {
   if (auto it = cfg.pilot_files.find(c.name); it != cfg.pilot_files.end()) return it->second;
   const char* key = washout::IsNoMotion(c) ? "no-motion" : "motion";
   if (auto it = cfg.pilot_files.find(key); it != cfg.pilot_files.end()) return it->second;
@@ -138,4 +146,4 @@ std::string DefaultPilotFile(const ExperimentConfig& cfg, const washout::Conditi
                    "' (add '" + key + "')");
 }
 
-}  // namespace cybercue::io
+}  // namespace cybercue::config

@@ -1,0 +1,14 @@
+#pragma once
+// The unit constants, defined once. cybercue is SI inside (rad, m, s);
+// degrees appear only at the user-facing edges (run files, flags, reports),
+// which convert with these.
+#include <numbers>
+
+namespace cybercue {
+
+inline constexpr double kPi = std::numbers::pi;
+inline constexpr double kDegToRad = std::numbers::pi / 180.0;  // rad per deg
+inline constexpr double kRadToDeg = 180.0 / std::numbers::pi;  // deg per rad
+inline constexpr double kGravity = 9.80665;  // m/s^2, standard gravity (ISO 80000-3)
+
+}  // namespace cybercue

@@ -1,0 +1,177 @@
+#!/usr/bin/env python3
+"""The include-graph check (ctest layers.include_graph).
+
+Reads the declared area graph that CMake writes (build/area_graph.txt, one
+`area:dep,dep` line per cybercue_area() / cybercue_declare_area() call) and
+every `#include "cybercue/..."` under include/cybercue, src, apps and python.
+A file belongs to the area of its folder (include/cybercue/<area>/,
+src/<area>/; apps/ and python/ are areas of their own; headers directly in
+include/cybercue/ are `base`). It fails, naming file and line, when
+  * an include reaches an area that is not the file's own, not `base`, and
+    not a declared direct dependency of the file's area;
+  * a folder under include/cybercue or src is not a declared area;
+  * the declared graph has a cycle.
+Usage: check_layers.py --graph build/area_graph.txt --root .
+       check_layers.py --self-test   (shows that each kind of problem is caught)
+"""
+import argparse
+import os
+import re
+import sys
+
+INCLUDE = re.compile(r'^\s*#\s*include\s+"cybercue/([^"]+)"', re.M)
+
+
+def read_graph(path):
+    graph = {}
+    with open(path) as f:
+        for n, line in enumerate(f, 1):
+            line = line.strip()
+            if not line:
+                continue
+            if ':' not in line:
+                sys.exit(f"{path}:{n}: expected 'area:dep,dep', got '{line}'")
+            area, deps = line.split(':', 1)
+            graph.setdefault(area, set()).update(d for d in deps.split(',') if d)
+    return graph
+
+
+def find_cycle(graph):
+    state = {}
+    stack = []
+
+    def visit(a):
+        state[a] = 1
+        stack.append(a)
+        for d in sorted(graph.get(a, ())):
+            if state.get(d) == 1:
+                return stack[stack.index(d):] + [d]
+            if d not in state:
+                c = visit(d)
+                if c:
+                    return c
+        stack.pop()
+        state[a] = 2
+        return None
+
+    for a in sorted(graph):
+        if a not in state:
+            c = visit(a)
+            if c:
+                return c
+    return None
+
+
+def area_of(rel):
+    parts = rel.split('/')
+    if parts[0] == 'include':
+        return 'base' if len(parts) == 3 else parts[2]
+    if parts[0] == 'src':
+        return parts[1] if len(parts) > 2 else None
+    return parts[0]  # apps, python
+
+
+def self_test():
+    """Builds small trees in a temporary folder and checks the verdicts."""
+    import subprocess
+    import tempfile
+
+    def run(graph_text, files):
+        with tempfile.TemporaryDirectory() as d:
+            for rel, text in files.items():
+                os.makedirs(os.path.join(d, os.path.dirname(rel)), exist_ok=True)
+                with open(os.path.join(d, rel), 'w') as f:
+                    f.write(text)
+            g = os.path.join(d, 'graph.txt')
+            with open(g, 'w') as f:
+                f.write(graph_text)
+            r = subprocess.run([sys.executable, __file__, '--graph', g, '--root', d],
+                               capture_output=True, text=True)
+            return r.returncode, r.stdout
+
+    ok_files = {'include/cybercue/a/a.h': '#include "cybercue/error.h"\n',
+                'include/cybercue/b/b.h': '#include "cybercue/a/a.h"\n',
+                'src/a/a.cpp': '#include "cybercue/a/a.h"\n',
+                'src/b/b.cpp': '#include "cybercue/b/b.h"\n'}
+    cases = [
+        ('declared edges pass', 'base:\na:\nb:a\n', ok_files, 0, 'no undeclared edge'),
+        ('undeclared edge fails', 'base:\na:\nb:\n', ok_files, 1,
+         "include/cybercue/b/b.h:1: includes cybercue/a/a.h: 'b' does not declare"),
+        ('a cycle fails', 'base:\na:b\nb:a\n', ok_files, 1, 'declared cycle'),
+        ('an undeclared folder fails', 'base:\nb:\n', {'src/b/b.cpp': '', 'src/c/c.cpp': ''}, 1,
+         'src/c: folder is not a declared area'),
+        ('an unknown dependency fails', 'base:\na:zz\n', {'src/a/a.cpp': ''}, 1, "unknown area 'zz'"),
+    ]
+    failed = 0
+    for name, graph_text, files, want_rc, want_text in cases:
+        rc, out = run(graph_text, files)
+        good = rc == want_rc and want_text in out
+        print(('ok   ' if good else 'FAIL ') + name + ('' if good else f': rc {rc}, output:\n{out}'))
+        failed += not good
+    return 1 if failed else 0
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument('--graph')
+    ap.add_argument('--root')
+    ap.add_argument('--self-test', action='store_true')
+    args = ap.parse_args()
+    if args.self_test:
+        return self_test()
+    if not args.graph or not args.root:
+        ap.error('--graph and --root are required')
+    graph = read_graph(args.graph)
+    errors = []
+    for a, deps in sorted(graph.items()):
+        for d in sorted(deps - set(graph)):
+            errors.append(f"{args.graph}: area '{a}' declares unknown area '{d}'")
+    cycle = find_cycle(graph)
+    if cycle:
+        errors.append(f"{args.graph}: declared cycle: {' -> '.join(cycle)}")
+    for top in ('include/cybercue', 'src'):
+        if not os.path.isdir(os.path.join(args.root, top)):
+            continue
+        for name in sorted(os.listdir(os.path.join(args.root, top))):
+            if os.path.isdir(os.path.join(args.root, top, name)) and name not in graph:
+                errors.append(f"{top}/{name}: folder is not a declared area (src/CMakeLists.txt)")
+    n_files = n_edges = 0
+    for top in ('include/cybercue', 'src', 'apps', 'python'):
+        base = os.path.join(args.root, top)
+        if not os.path.isdir(base):
+            continue
+        for dp, _, files in os.walk(base):
+            for fn in sorted(files):
+                if not fn.endswith(('.h', '.hpp', '.cpp', '.cc')):
+                    continue
+                path = os.path.join(dp, fn)
+                rel = os.path.relpath(path, args.root)
+                area = area_of(rel)
+                if area is None:
+                    continue
+                n_files += 1
+                text = open(path, encoding='utf-8', errors='replace').read()
+                for m in INCLUDE.finditer(text):
+                    target = m.group(1)
+                    to = target.split('/')[0] if '/' in target else 'base'
+                    if to in (area, 'base'):
+                        continue
+                    n_edges += 1
+                    line = text.count('\n', 0, m.start()) + 1
+                    if area not in graph:
+                        errors.append(f"{rel}:{line}: area '{area}' is not declared")
+                    elif to not in graph[area]:
+                        errors.append(f"{rel}:{line}: includes cybercue/{target}: "
+                                      f"'{area}' does not declare a dependency on '{to}'")
+    for e in errors:
+        print(e)
+    if errors:
+        print(f"check_layers: {len(errors)} problem(s)")
+        return 1
+    print(f"check_layers: {n_files} files, {n_edges} cross-area includes, "
+          f"{len(graph)} areas, no undeclared edge, no cycle")
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
