@@ -1,5 +1,16 @@
-# One GoogleTest executable per tests/<area>/<thing>_test.cpp, labelled with
-# its area (ctest -L host).
+# One GoogleTest executable per tests/<area>/<thing>_test.cpp. Labels (ctest
+# -L <label>, a regex): the area (host, ident, ...) and one kind:
+#   unit         one block or a chain of blocks in-process (the default)
+#   integration  runs the cybercue executable (the test uses CYBERCUE_BIN)
+#   peer         talks to other processes over the network (in a namespace)
+# and `slow` for executables with a test over ~5 s on this 2-core machine
+# (ctest -LE slow skips them).
+set(CYBERCUE_PEER_TESTS host_host_peers_test transport_dds_test transport_dds_security_test
+    display_cockpit_cli_test display_cockpit_session_test stick_stick_host_e2e_test
+    session_session_messages_test session_operator_test)
+set(CYBERCUE_SLOW_TESTS experiment_experiment_test ident_uncertainty_montecarlo_test
+    ident_seed_robustness_test host_host_test host_host_loop_test transport_dds_security_test
+    display_cockpit_cli_test)
 set(CYBERCUE_SERIAL_TESTS host_host_test host_host_peers_test transport_dds_test
     transport_dds_security_test session_session_messages_test session_operator_test
     display_cockpit_cli_test display_cockpit_session_test stick_stick_host_e2e_test)
@@ -27,7 +38,19 @@ foreach(src IN LISTS TEST_SRCS)
   # Tests whose checks depend on wall-clock timing between processes (real
   # 100 Hz hosts, sleeps in scripts, DDS discovery) run alone: under ctest -j
   # on two cores they were seen to miss their windows.
-  set(props ENVIRONMENT "SKIP_DEFAULT_XML_FILE=1" LABELS ${area})
+  file(READ ${src} test_text)
+  if(tgt IN_LIST CYBERCUE_PEER_TESTS)
+    set(kind peer)
+  elseif(test_text MATCHES "CYBERCUE_BIN|common/cli.h")
+    set(kind integration)
+  else()
+    set(kind unit)
+  endif()
+  set(labels ${area} ${kind})
+  if(tgt IN_LIST CYBERCUE_SLOW_TESTS)
+    list(APPEND labels slow)
+  endif()
+  set(props ENVIRONMENT "SKIP_DEFAULT_XML_FILE=1" LABELS "${labels}")
   if(tgt IN_LIST CYBERCUE_SERIAL_TESTS)
     list(APPEND props RUN_SERIAL TRUE)
   endif()

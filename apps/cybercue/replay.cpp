@@ -16,6 +16,7 @@ struct ReplayOptions {
   RunInputs run;
   std::string stick;
   std::string out;
+  bool sim_cue = false;  // --sim-cue
 };
 
 int RunReplay(const ReplayOptions& o) {
@@ -24,7 +25,7 @@ int RunReplay(const ReplayOptions& o) {
   const auto u = io::LoadStickCsv(o.stick, r.cfg.task.dt, n);
   task::RollTrackingTask task(r.cfg.task, r.condition, r.motion);
   task::RecordedStick stick(u);
-  io::WriteRunCsv(o.out, task::RunOffline(task, stick, n));
+  WriteRun(o.out, task::RunOffline(task, stick, n), r, o.sim_cue);
   return 0;
 }
 
@@ -33,6 +34,7 @@ Registrar reg{"replay", "Run the tracking loop driven by a recorded stick (CSV w
                 auto o = std::make_shared<ReplayOptions>();
                 o->run.AddOptions(sub);
                 sub.add_option("--stick", o->stick, "Recorded stick CSV, columns t,u, one row per tick")->required();
+                AddSimCueFlag(sub, &o->sim_cue);
                 sub.add_option("--out", o->out, "Output run CSV")->required();
                 return [o] { return RunReplay(*o); };
               }};

@@ -8,8 +8,10 @@
 
 #include <memory>
 
-#include "cybercue/host/run_setup.h"
 #include "cybercue/config/task_config.h"
+#include "cybercue/cueing/run_columns.h"
+#include "cybercue/host/run_setup.h"
+#include "cybercue/io/run_csv.h"
 #include "cybercue/pilot/simulated_pilot.h"
 
 namespace cybercue::app {
@@ -61,5 +63,23 @@ struct PilotInputs {
     return host::MakePilot(r, file, seed, remnant == "on");
   }
 };
+
+// --sim-cue (simulate, replay): append what the simulator pilot felt,
+// f_x_sim f_y_sim f_z_sim (m/s^2) p_sim q_sim r_sim (deg/s), at the washout
+// chain's cabin reference point (pilot_reference_point.cabin; the platform
+// origin for the Eq. (1) chains), from the pose setpoints (cueing/run_columns.h).
+inline void AddSimCueFlag(CLI::App& sub, bool* on) {
+  sub.add_flag("--sim-cue", *on,
+               "Append f_x_sim,f_y_sim,f_z_sim (m/s^2),p_sim,q_sim,r_sim (deg/s): the specific force and "
+               "rates the simulator pilot felt at the chain's cabin reference point");
+}
+
+inline void WriteRun(const std::string& out, const std::vector<task::RunRow>& rows, const ResolvedRun& r,
+                     bool sim_cue) {
+  if (!sim_cue) return io::WriteRunCsv(out, rows);
+  const Eigen::Vector3d cabin = r.motion.chain ? r.motion.chain->cabin_point : Eigen::Vector3d::Zero();
+  const io::ExtraColumns extra = cueing::SimulatorCueColumns(rows, cabin, r.cfg.task.dt);
+  io::WriteRunCsv(out, rows, &extra);
+}
 
 }  // namespace cybercue::app

@@ -19,13 +19,14 @@ struct SimulateOptions {
   RunInputs run;
   PilotInputs pilot;
   std::string out;
+  bool sim_cue = false;  // --sim-cue
 };
 
 int RunSimulate(const SimulateOptions& o) {
   const ResolvedRun r = Resolve(o.run);
   const auto pilot = o.pilot.Make(r);
   task::RollTrackingTask task(r.cfg.task, r.condition, r.motion);
-  io::WriteRunCsv(o.out, task::RunOffline(task, *pilot, r.cfg.task.ticks()));
+  WriteRun(o.out, task::RunOffline(task, *pilot, r.cfg.task.ticks()), r, o.sim_cue);
   return 0;
 }
 
@@ -34,6 +35,7 @@ Registrar reg{"simulate", "Run the tracking loop closed by the simulated pilot m
                 auto o = std::make_shared<SimulateOptions>();
                 o->run.AddOptions(sub);
                 o->pilot.AddOptions(sub);
+                AddSimCueFlag(sub, &o->sim_cue);
                 sub.add_option("--out", o->out, "Output run CSV (t,ft,fd,phi,e,phi_w,u, then pose, legs, limited; degrees)")->required();
                 return [o] { return RunSimulate(*o); };
               }};

@@ -77,9 +77,6 @@ SineRun RunSine(const washout::ChainSpec& chain, const platform::PlatformConfig&
   platform::PlatformConfig cfg = platform;
   cfg.motion_model.enabled = actuator;
   platform::MotionSystem ms(chain, cfg, dt);
-  // MotionSystem does not say whether a washout limit acted; a second chain
-  // of the same spec, fed the same motion, does (deterministic, same result).
-  washout::WashoutChain probe(chain, dt);
   SimulatorCue cue(chain.cabin_point, dt);
 
   const double period = 2.0 * M_PI / omega;
@@ -115,9 +112,8 @@ SineRun RunSine(const washout::ChainSpec& chain, const platform::PlatformConfig&
       if (c == 5) { m.r = uk; m.psi = att; m.r_dot = acc; }
     }
     const auto& out = ms.Step(m);
-    (void)probe.Step(m);
     if (out.limited) ++run.platform_limited_ticks;
-    if (probe.nonlinear_active()) ++run.washout_limited_ticks;
+    if (ms.washout_nonlinear_active()) ++run.washout_limited_ticks;
     if (out.model_fault) ++run.fk_faults;
     SimCue sc;
     if (cue.Step(out.model_pose, &sc) && k - 1 >= first) {

@@ -1,38 +1,22 @@
-// The host's tick allocates nothing: operator new is counted per thread, and
+// The host's tick allocates nothing and locks nothing: operator new is counted per thread, and
 // the count on the loop thread must not change from one tick to the next
 // (measured between consecutive calls of the fault-injection hook, which runs
 // inside every tick: so the window covers the whole loop apart from a few
 // instructions). Engage, run and park ticks, with the simulated pilot and with
 // a live stick over memq:// LCM, and through a fault's safe park. The writer thread may allocate; it is not
 // counted.
+#include "common/rt_counters.h"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <cstdlib>
-#include <new>
 
 #include "cybercue/host/host_loop.h"
 #include "cybercue/host/run_setup.h"
 #include "cybercue/transport/lcm_bus.h"
 
-namespace {
-thread_local long long t_allocs = 0;
-}  // namespace
-
-void* operator new(std::size_t n) {
-  ++t_allocs;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  ++t_allocs;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+using rt_counters::t_allocs;
+using rt_counters::t_locks;
 
 namespace cybercue::host {
 namespace {
@@ -42,6 +26,8 @@ struct Counter {
   long long last = -1;
   long long ticks = 0;
   long long allocating_ticks = 0;
+  long long last_locks = -1;
+  long long locking_ticks = 0;
   long long states_seen[6] = {0, 0, 0, 0, 0, 0};
 };
 
@@ -50,6 +36,8 @@ void Count(void* c, HostState state, int64_t, int64_t run_k, task::RunRow& row, 
   if (run_k == x->nan_at) row.phi = __builtin_nan("");
   if (x->last >= 0 && t_allocs != x->last) ++x->allocating_ticks;
   x->last = t_allocs;
+  if (x->last_locks >= 0 && t_locks != x->last_locks) ++x->locking_ticks;
+  x->last_locks = t_locks;
   ++x->ticks;
   ++x->states_seen[static_cast<int>(state)];
 }
@@ -80,6 +68,7 @@ TEST(TickAlloc, PilotRunEngageAndParkAllocateNothing) {
   EXPECT_EQ(c.states_seen[static_cast<int>(HostState::kRunning)], 500);
   EXPECT_GT(c.states_seen[static_cast<int>(HostState::kParking)], 10);
   EXPECT_EQ(c.allocating_ticks, 0) << "of " << c.ticks << " ticks";
+  EXPECT_EQ(c.locking_ticks, 0) << "of " << c.ticks << " ticks";
 }
 
 TEST(TickAlloc, FaultAndSafeParkAllocateNothing) {
@@ -98,6 +87,7 @@ TEST(TickAlloc, FaultAndSafeParkAllocateNothing) {
   ASSERT_EQ(r.fault, FaultCode::kTaskNonFinite);
   EXPECT_GT(c.states_seen[static_cast<int>(HostState::kFault)], 10);
   EXPECT_EQ(c.allocating_ticks, 0) << "of " << c.ticks << " ticks";
+  EXPECT_EQ(c.locking_ticks, 0) << "of " << c.ticks << " ticks";
 }
 
 TEST(TickAlloc, LiveStickAllocatesNothing) {
@@ -116,6 +106,7 @@ TEST(TickAlloc, LiveStickAllocatesNothing) {
   const HostResult r = RunHost(s, p, io);
   EXPECT_EQ(r.fault, FaultCode::kNone);
   EXPECT_EQ(c.allocating_ticks, 0) << "of " << c.ticks << " ticks";
+  EXPECT_EQ(c.locking_ticks, 0) << "of " << c.ticks << " ticks";
 }
 
 }  // namespace

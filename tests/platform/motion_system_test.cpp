@@ -1,7 +1,6 @@
 // MotionSystem: the Eq. (1) facade equals the spine, engage/park ramps are
 // smooth and slow, and the motion-system model matches an independent
 // integration of its ODE.
-#include "cybercue/config/platform_file.h"
 #include "cybercue/platform/motion_system.h"
 
 #include <cmath>
@@ -12,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "cybercue/config/chain_file.h"
+#include "cybercue/config/platform_file.h"
 #include "cybercue/config/task_config.h"
 #include "cybercue/task/roll_tracking_task.h"
 
@@ -167,6 +168,27 @@ TEST(MotionSystemTest, ModelOnReportsModelledPlatformRoll) {
   // Settled: the modelled platform reaches the commanded roll.
   EXPECT_NEAR(ms.output().phi_w, ms.output().pose[3], 1e-8);
   EXPECT_NEAR(ms.output().pose[3], m.phi, 1e-15);
+}
+
+// washout_nonlinear_active() says, tick by tick, what a standalone chain of
+// the same spec fed the same motion says; a surge that grows past the tilt
+// rate limit makes it true, a small one leaves it false.
+TEST(MotionSystemTest, WashoutLimitActivityMatchesAStandaloneChain) {
+  const auto chain = washout::LoadChainSpec(config::DefaultConfigDir() + "/washout/classical.yaml");
+  MotionSystem ms(chain, LoadPlatformConfig(DefaultPlatformFile()), kDt);
+  washout::WashoutChain ref(chain, kDt);
+  int active = 0, quiet_active = 0;
+  for (int k = 0; k < 2000; ++k) {
+    washout::AircraftMotion m;
+    const double t = k * kDt;
+    m.fx = k < 1000 ? 0.05 * std::sin(1.0 * t) : 3.0;  // then a sustained 3 m/s^2 surge
+    (void)ms.Step(m);
+    (void)ref.Step(m);
+    ASSERT_EQ(ms.washout_nonlinear_active(), ref.nonlinear_active()) << k;
+    if (ms.washout_nonlinear_active()) (k < 1000 ? quiet_active : active)++;
+  }
+  EXPECT_EQ(quiet_active, 0);
+  EXPECT_GT(active, 10);
 }
 
 TEST(MotionSystemTest, BadConfigThrowsNamingKey) {

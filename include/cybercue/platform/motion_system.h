@@ -102,6 +102,10 @@ class MotionSystem {
   const StewartPlatform& platform() const { return sp_; }
   const PlatformConfig& config() const { return cfg_; }
   double dt() const { return dt_; }
+  // Whether a washout input, rate or magnitude limit acted in the last Step()
+  // (washout::WashoutChain::nonlinear_active): the chain's response was then
+  // not its linear one. Runs in the tick: no allocation, no locks.
+  bool washout_nonlinear_active() const noexcept { return chain_.nonlinear_active(); }
   // Ticks where the limiter's final gate held the setpoint (expected 0).
   int64_t gate_holds() const { return limiter_.gate_holds(); }
 

@@ -1,0 +1,76 @@
+#pragma once
+// Counts, per thread, what real-time code must never do: heap allocation
+// (the global operator new is replaced) and mutex locks (pthread_mutex_lock,
+// pthread_mutex_trylock and the rwlock locks are interposed: the test
+// executable's definitions win over libc's for every caller, static
+// libraries, libstdc++'s std::mutex and the middleware included, and forward
+// to the real ones found with dlsym(RTLD_NEXT)). Include this header in
+// exactly one translation unit of a test executable.
+#include <dlfcn.h>
+#include <pthread.h>
+
+#include <cstdlib>
+#include <new>
+
+namespace rt_counters {
+inline thread_local long long t_allocs = 0;
+inline thread_local long long t_locks = 0;
+
+// The real function, looked up once (a benign race: every thread finds the
+// same address). No function-local static: its guard could itself lock.
+template <typename F>
+F Real(F* slot, const char* name) {
+  F f = __atomic_load_n(slot, __ATOMIC_ACQUIRE);
+  if (!f) {
+    f = reinterpret_cast<F>(dlsym(RTLD_NEXT, name));
+    __atomic_store_n(slot, f, __ATOMIC_RELEASE);
+  }
+  return f;
+}
+inline int (*real_mutex_lock)(pthread_mutex_t*) = nullptr;
+inline int (*real_mutex_trylock)(pthread_mutex_t*) = nullptr;
+inline int (*real_rdlock)(pthread_rwlock_t*) = nullptr;
+inline int (*real_wrlock)(pthread_rwlock_t*) = nullptr;
+}  // namespace rt_counters
+
+void* operator new(std::size_t n) {
+  ++rt_counters::t_allocs;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  ++rt_counters::t_allocs;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  ++rt_counters::t_allocs;
+  return std::malloc(n ? n : 1);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  ++rt_counters::t_allocs;
+  return std::malloc(n ? n : 1);
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+extern "C" {
+int pthread_mutex_lock(pthread_mutex_t* m) {
+  ++rt_counters::t_locks;
+  return rt_counters::Real(&rt_counters::real_mutex_lock, "pthread_mutex_lock")(m);
+}
+int pthread_mutex_trylock(pthread_mutex_t* m) {
+  ++rt_counters::t_locks;
+  return rt_counters::Real(&rt_counters::real_mutex_trylock, "pthread_mutex_trylock")(m);
+}
+int pthread_rwlock_rdlock(pthread_rwlock_t* l) {
+  ++rt_counters::t_locks;
+  return rt_counters::Real(&rt_counters::real_rdlock, "pthread_rwlock_rdlock")(l);
+}
+int pthread_rwlock_wrlock(pthread_rwlock_t* l) {
+  ++rt_counters::t_locks;
+  return rt_counters::Real(&rt_counters::real_wrlock, "pthread_rwlock_wrlock")(l);
+}
+}
