@@ -76,7 +76,7 @@ add_library(cybercue::core ALIAS cybercue_core)
 target_link_libraries(cybercue_core INTERFACE cybercue::config)
 
 # --- offline identification (NLopt) ---
-cybercue_area(ident DEPS io pilot signal PRIVATE_LIBS NLopt::nlopt)
+cybercue_area(ident DEPS config io pilot signal PRIVATE_LIBS NLopt::nlopt)
 
 # --- real-time primitives: loop, timing statistics, lock-free queue ---
 cybercue_area(rt DEPS io task PUBLIC_LIBS Threads::Threads)
@@ -92,7 +92,7 @@ cybercue_area(experiment DEPS config fidelity ident io pilot task washout
   PUBLIC_LIBS Threads::Threads)
 
 # --- the simulator pilot's cue, the chain's linear response, OMCT ---
-cybercue_area(cueing DEPS config io platform task washout
+cybercue_area(cueing DEPS config fidelity io pilot platform task washout
   PRIVATE_LIBS NLopt::nlopt Threads::Threads)
 
 # --- the real-time host loop and its one state machine ---

@@ -20,10 +20,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include "command.h"
+#include "cybercue/config/pilot_file.h"
 #include "cybercue/cueing/tune.h"
 #include "cybercue/error.h"
 #include "cybercue/io/csv.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/pilot/simulated_pilot.h"
 
 namespace cybercue::app {
@@ -136,9 +137,9 @@ int RunTuneCommand(const TuneOptions& o) {
   // conditions, and a condition is an Eq. (1) pair).
   std::string exp_cfg_text, plan_text;
   const std::string exp_file =
-      spec.closed_loop.empty() ? io::DefaultExperimentFile() : spec.closed_loop.front().experiment_file;
+      spec.closed_loop.empty() ? config::DefaultTaskFile() : spec.closed_loop.front().experiment_file;
   if (is_eq1) {
-    const auto cfg = io::LoadExperimentConfig(exp_file);
+    const auto cfg = config::LoadTaskConfig(exp_file);
     YAML::Node n = YAML::LoadFile(exp_file);
     n["platform"] = Abs(spec.platform_file);
     n["criterion"] = Abs(cfg.criterion_file);
@@ -147,7 +148,7 @@ int RunTuneCommand(const TuneOptions& o) {
     em << n;
     exp_cfg_text = "# Written by cybercue tune: " + Abs(exp_file) + " with the tune's platform and absolute paths.\n" +
                    std::string(em.c_str()) + "\n";
-    const std::string pfile = io::DefaultPilotFile(cfg, eq1);
+    const std::string pfile = config::DefaultPilotFile(cfg, eq1);
     const auto pp = pilot::LoadPilotFile(pfile);
     std::ostringstream pl;
     pl << "# Written by cybercue tune: the tuned washout, Eq. (1) " << eq1.name << ", flown by the simulated\n"

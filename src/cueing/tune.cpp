@@ -15,10 +15,14 @@
 
 #include <nlopt.hpp>
 
+#include "cybercue/config/chain_file.h"
+#include "cybercue/config/criterion_file.h"
+#include "cybercue/config/pilot_file.h"
+#include "cybercue/config/platform_file.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/error.h"
 #include "cybercue/fidelity/schroeder.h"
 #include "cybercue/io/csv.h"
-#include "cybercue/io/experiment_config.h"
 #include "cybercue/io/run_csv.h"
 #include "cybercue/io/yaml_reader.h"
 #include "cybercue/pilot/simulated_pilot.h"
@@ -277,21 +281,21 @@ TuneSpec LoadTuneSpec(const std::string& file) {
     for (auto& c : m.MapList("closed_loop")) {
       ClosedLoopSource src;
       src.experiment_file = c.Has("experiment") ? io::ResolveRelative(c.String("experiment"), file)
-                                                : io::DefaultExperimentFile();
+                                                : config::DefaultTaskFile();
       if (!c.Has("experiment")) c.Raw("experiment");
       src.condition = c.String("condition");
       src.runs = static_cast<int>(c.Integer("runs", 1, io::Range::Closed(1, 100)));
       src.seed = static_cast<uint64_t>(c.Integer("seed", 1, io::Range::NonNegative()));
-      const auto cfg = io::LoadExperimentConfig(src.experiment_file);
+      const auto cfg = config::LoadTaskConfig(src.experiment_file);
       washout::Condition cond;
       try {
-        cond = io::ResolveCondition(cfg, src.condition);
+        cond = config::ResolveCondition(cfg, src.condition);
       } catch (const InputError& e) {
         c.Fail("condition", e.what());
       }
       if (std::abs(cfg.task.dt - s.dt) > 1e-12)
         c.Fail("experiment", "the task's sample period " + Fmt(cfg.task.dt) + " s is not the tune's " + Fmt(s.dt) + " s");
-      src.pilot_file = c.Has("pilot") ? io::ResolveRelative(c.String("pilot"), file) : io::DefaultPilotFile(cfg, cond);
+      src.pilot_file = c.Has("pilot") ? io::ResolveRelative(c.String("pilot"), file) : config::DefaultPilotFile(cfg, cond);
       if (!c.Has("pilot")) c.Raw("pilot");
       pilot::LoadPilotFile(src.pilot_file);  // errors now, not after the search
       c.Finish();
@@ -336,7 +340,7 @@ TuneSpec LoadTuneSpec(const std::string& file) {
     s.objective.phase_scale_deg = o.Number("phase_scale_deg", 30.0, io::Range::Positive());
     s.objective.criterion_file =
         o.Has("criterion") ? io::ResolveRelative(o.String("criterion"), file)
-                           : io::DefaultConfigDir() + "/criteria/schroeder-roll.yaml";
+                           : config::DefaultConfigDir() + "/criteria/schroeder-roll.yaml";
     if (!o.Has("criterion")) o.Raw("criterion");
     fidelity::LoadSchroederCriterion(s.objective.criterion_file);
     o.Raw("target");
@@ -463,9 +467,9 @@ std::vector<MotionRecord> BuildMotionSet(const TuneSpec& spec, int threads) {
   std::vector<MotionRecord> out(jobs.size());
   ParallelFor(jobs.size(), Threads(threads), [&](size_t j) {
     const auto& src = spec.closed_loop[jobs[j].source];
-    const auto cfg = io::LoadExperimentConfig(src.experiment_file);
-    const auto cond = io::ResolveCondition(cfg, src.condition);
-    const auto motion = io::LoadMotionSetup(cfg, spec.platform_file, "");
+    const auto cfg = config::LoadTaskConfig(src.experiment_file);
+    const auto cond = config::ResolveCondition(cfg, src.condition);
+    const auto motion = config::LoadMotionSetup(cfg, spec.platform_file, "");
     const uint64_t seed = src.seed + static_cast<uint64_t>(jobs[j].run);
     pilot::SimulatedPilot pilot(pilot::LoadPilotFile(src.pilot_file), cfg.task.dt, seed, true);
     task::RollTrackingTask t(cfg.task, cond, motion);

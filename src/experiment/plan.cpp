@@ -1,11 +1,11 @@
-#include "cybercue/config/pilot_file.h"
-#include "cybercue/config/task_config.h"
 #include "cybercue/experiment/plan.h"
 
 #include <algorithm>
 #include <filesystem>
 #include <set>
 
+#include "cybercue/config/pilot_file.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/error.h"
 #include "cybercue/io/yaml_reader.h"
 #include "cybercue/pilot/simulated_pilot.h"

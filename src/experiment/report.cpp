@@ -1,5 +1,3 @@
-#include "cybercue/config/criterion_file.h"
-#include "cybercue/config/task_config.h"
 #include "cybercue/experiment/report.h"
 
 #include <cmath>
@@ -7,6 +5,8 @@
 #include <map>
 #include <sstream>
 
+#include "cybercue/config/criterion_file.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/error.h"
 #include "cybercue/fidelity/schroeder.h"
 #include "cybercue/io/csv.h"

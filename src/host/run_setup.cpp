@@ -1,6 +1,7 @@
+#include "cybercue/host/run_setup.h"
+
 #include "cybercue/config/pilot_file.h"
 #include "cybercue/config/task_config.h"
-#include "cybercue/host/run_setup.h"
 
 namespace cybercue::host {
 

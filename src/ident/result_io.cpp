@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "cybercue/config/pilot_file.h"
 #include "cybercue/error.h"
 #include "cybercue/io/csv.h"
 #include "cybercue/io/yaml_reader.h"

@@ -1,5 +1,3 @@
-#include "cybercue/config/pilot_file.h"
-#include "cybercue/config/platform_file.h"
 #include "cybercue/session/session.h"
 
 #include <poll.h>
@@ -25,11 +23,13 @@
 #include <set>
 #include <thread>
 
+#include "cybercue/config/pilot_file.h"
+#include "cybercue/config/platform_file.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/error.h"
 #include "cybercue/host/host_loop.h"
 #include "cybercue/host/run_setup.h"
 #include "cybercue/io/csv.h"
-#include "cybercue/config/task_config.h"
 #include "cybercue/io/run_csv.h"
 #include "cybercue/pilot/simulated_pilot.h"
 #include "cybercue/platform/platform_config.h"

@@ -4,9 +4,6 @@
 // 0.1 dB and 0.5 deg; the roll test at 1 rad/s on the seed's conditions is
 // Schroeder's point times the actuator's response (exactly the point without
 // it); limited points are marked; bad test files get one-line errors.
-#include "cybercue/config/chain_file.h"
-#include "cybercue/config/criterion_file.h"
-#include "cybercue/config/platform_file.h"
 #include "cybercue/cueing/omct.h"
 
 #include <cmath>
@@ -19,8 +16,11 @@
 #include <gtest/gtest.h>
 
 #include "common/cli.h"
-#include "cybercue/fidelity/schroeder.h"
+#include "cybercue/config/chain_file.h"
+#include "cybercue/config/criterion_file.h"
+#include "cybercue/config/platform_file.h"
 #include "cybercue/config/task_config.h"
+#include "cybercue/fidelity/schroeder.h"
 #include "cybercue/platform/platform_config.h"
 
 namespace cybercue::cueing {

@@ -1,6 +1,5 @@
 // Schroeder criterion: analytic gain/phase of Eq. (1) at 1 rad/s and the
 // seed's published classification (Fig. 6).
-#include "cybercue/config/criterion_file.h"
 #include "cybercue/fidelity/schroeder.h"
 
 #include <cmath>
@@ -8,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "cybercue/config/criterion_file.h"
 #include "cybercue/config/task_config.h"
 
 namespace cybercue::fidelity {

@@ -11,9 +11,9 @@
 #include <numbers>
 #include <string>
 
+#include "cybercue/pilot/loop_analysis.h"
 #include "cybercue/config/pilot_file.h"
 #include "cybercue/config/task_config.h"
-#include "cybercue/pilot/loop_analysis.h"
 #include "cybercue/pilot/simulated_pilot.h"
 
 namespace cybercue::pilot {

@@ -1,7 +1,5 @@
 // The limiter: 1e5 random aggressive inputs produce zero out-of-range leg
 // setpoints and zero over-speed steps; limiting is smooth and flagged.
-#include "cybercue/config/chain_file.h"
-#include "cybercue/config/platform_file.h"
 #include "cybercue/platform/limiter.h"
 
 #include <cmath>
@@ -10,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "cybercue/config/chain_file.h"
+#include "cybercue/config/platform_file.h"
 #include "cybercue/platform/motion_system.h"
 #include "cybercue/washout/chain.h"
 

@@ -1,7 +1,6 @@
 // Stewart kinematics: IK against an independent formulation, Jacobian against
 // finite differences, IK <-> FK round trip, loud FK failure, and geometry
 // validation errors naming file and key.
-#include "cybercue/config/platform_file.h"
 #include "cybercue/platform/stewart.h"
 
 #include <cmath>
@@ -15,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include "cybercue/config/platform_file.h"
 #include "cybercue/platform/platform_config.h"
 
 namespace cybercue::platform {

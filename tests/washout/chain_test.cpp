@@ -1,7 +1,6 @@
 // The washout chain: Eq. (1) as a one-block chain equals the spine's washout
 // bit for bit, matches the independent reference run, and the YAML loader and
 // the classical configuration behave as specified.
-#include "cybercue/config/chain_file.h"
 #include "cybercue/washout/chain.h"
 
 #include <cmath>
@@ -15,8 +14,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include "cybercue/io/csv.h"
+#include "cybercue/config/chain_file.h"
 #include "cybercue/config/task_config.h"
+#include "cybercue/io/csv.h"
 #include "cybercue/task/roll_tracking_task.h"
 
 namespace cybercue::washout {

@@ -37,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "cybercue/config/chain_file.h"
 #include "cybercue/cueing/linear_response.h"
 #include "cybercue/platform/platform_config.h"
 #include "cybercue/washout/aircraft_motion.h"

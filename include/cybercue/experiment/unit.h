@@ -20,7 +20,7 @@
 #include "cybercue/experiment/runner.h"
 #include "cybercue/ident/frf.h"
 #include "cybercue/ident/identifier.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/io/run_csv.h"
 #include "cybercue/task/roll_tracking_task.h"
 #include "cybercue/task/run_loop.h"
@@ -34,7 +34,7 @@ using RunFileReader = std::function<io::RunData(const std::string& path)>;
 // Everything a unit's result depends on besides the Unit itself. Pointers
 // are not owned and outlive the batch.
 struct UnitSetup {
-  const io::ExperimentConfig* cfg = nullptr;
+  const config::TaskConfig* cfg = nullptr;
   const task::MotionSetup* motion = nullptr;  // as `cybercue simulate` without --platform/--washout
   uint64_t seed = 1;                          // the plan's master seed
   int repetitions = 0;                        // the plan's (simulated subjects)

@@ -5,6 +5,7 @@
 // `cybercue frf --pilot` and anything else that reads a result back).
 #include <string>
 
+#include "cybercue/config/pilot_file.h"
 #include "cybercue/ident/identifier.h"
 #include "cybercue/pilot/pilot_model.h"
 
