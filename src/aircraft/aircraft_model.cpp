@@ -38,9 +38,9 @@ signal::Multisine PreshapeDisturbance(const signal::Multisine& r, const signal::
 }
 
 // ---------------------------------------------------------------------------
-class Integrator {
+class IntegratorBackend {
  public:
-  virtual ~Integrator() = default;
+  virtual ~IntegratorBackend() = default;
   virtual void Reset() noexcept = 0;
   // Advance the state from t0 to t1 with the stick contribution v = Ks u held.
   // Runs in the tick. Returns false on solver failure.
@@ -78,7 +78,7 @@ int Rhs(double t, N_Vector y, N_Vector ydot, void* user) {
 
 void SilentErrHandler(int, const char*, const char*, char*, void*) {}
 
-class SundialsBase : public Integrator {
+class SundialsBase : public IntegratorBackend {
  protected:
   SundialsBase(const signal::StateSpace& ss, const signal::Multisine& fd) {
     data_.A = &ss.A;
@@ -160,7 +160,7 @@ class CvodeIntegrator final : public SundialsBase {
 };
 
 // z = [x; s_1, c_1, ..., s_N, c_N] with s_k = sin(w_k t + p_k), c_k = cos(...).
-class ExactIntegrator final : public Integrator {
+class ExactIntegrator final : public IntegratorBackend {
  public:
   ExactIntegrator(const signal::StateSpace& ss, const signal::Multisine& fd, double dt)
       : fd_(fd), n_(ss.order()) {

@@ -56,7 +56,7 @@ struct AircraftParams {
 signal::Multisine PreshapeDisturbance(const signal::Multisine& roll_equivalent,
                                       const signal::TransferFunction& tf);
 
-class Integrator;
+class IntegratorBackend;  // exact, ARKODE or CVODE (aircraft_model.cpp)
 
 class AircraftModel {
  public:
@@ -90,7 +90,7 @@ class AircraftModel {
   signal::StateSpace ss_;
   Eigen::RowVectorXd c_, ca_, ca2_;  // C, C A, C A^2 (dot products never allocate)
   double cb_ = 0.0, cab_ = 0.0;  // C B, C A B
-  std::unique_ptr<Integrator> integrator_;
+  std::unique_ptr<IntegratorBackend> integrator_;
   int64_t k_ = 0;
   double last_u_ = 0.0;
   double v_ = 0.0;  // aircraft input just before t_k
