@@ -54,7 +54,7 @@ BENCHMARK(BM_StickGuardLive);
 
 void BM_TaskStep(benchmark::State& s) {
   const auto cfg = config::LoadTaskConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
-  task::RollTrackingTask task(cfg.task, config::ResolveCondition(cfg, "k1-w0.5"));
+  task::RollTrackingTask task(cfg.task, config::ResolveCondition(cfg, "k1-w0.5"), config::DefaultMotionSetup());
   int64_t k = 0;
   for (auto _ : s) {
     const auto row = task.Row(0.01);

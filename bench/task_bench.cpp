@@ -26,7 +26,7 @@ std::vector<double> Stick(long long n) {
 
 void BM_Tick(benchmark::State& state) {
   const auto kind = static_cast<IntegratorKind>(state.range(0));
-  cybercue::task::RollTrackingTask task(Params(kind), {"k1-w0.5", 1.0, 0.5});
+  cybercue::task::RollTrackingTask task(Params(kind), {"k1-w0.5", 1.0, 0.5}, cybercue::config::DefaultMotionSetup());
   const auto u = Stick(9000);
   long long k = 0;
   for (auto _ : state) {
@@ -45,7 +45,7 @@ void BM_Tick(benchmark::State& state) {
 void BM_Replay90s(benchmark::State& state) {
   const auto kind = static_cast<IntegratorKind>(state.range(0));
   const auto p = Params(kind);
-  cybercue::task::RollTrackingTask task(p, {"k1-w0.5", 1.0, 0.5});
+  cybercue::task::RollTrackingTask task(p, {"k1-w0.5", 1.0, 0.5}, cybercue::config::DefaultMotionSetup());
   cybercue::task::RecordedStick stick(Stick(p.ticks()));
   for (auto _ : state) {
     auto rows = cybercue::task::RunOffline(task, stick, p.ticks());

@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "cybercue/error.h"
 #include "cybercue/host/host_loop.h"
 #include "cybercue/host/run_setup.h"
 #include "cybercue/platform/stewart.h"

@@ -26,7 +26,7 @@ inline RunSignals SimulateRun(const config::TaskConfig& cfg, const std::string& 
                               uint64_t seed, bool remnant) {
   task::TaskParams tp = cfg.task;
   tp.dt = dt_sim;
-  task::RollTrackingTask task(tp, config::ResolveCondition(cfg, condition));
+  task::RollTrackingTask task(tp, config::ResolveCondition(cfg, condition), config::DefaultMotionSetup());
   pilot::SimulatedPilot pilot(p, dt_sim, seed, remnant);
   const auto rows = task::RunOffline(task, pilot, tp.ticks());
   RunSignals r;

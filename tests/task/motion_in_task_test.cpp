@@ -70,7 +70,7 @@ TEST(MotionInTask, ChainFileReplacesEq1) {
   const auto cfg = Config();
   const auto setup = config::LoadMotionSetup(cfg, "", std::string(CYBERCUE_CONFIG_DIR) + "/washout/eq1-k1-w0.5.yaml");
   RollTrackingTask a(cfg.task, config::ResolveCondition(cfg, "one-to-one"), setup);
-  RollTrackingTask b(cfg.task, config::ResolveCondition(cfg, "k1-w0.5"));
+  RollTrackingTask b(cfg.task, config::ResolveCondition(cfg, "k1-w0.5"), config::DefaultMotionSetup());
   RecordedStick stick(std::vector<double>(9000, 0.001));
   const auto ra = RunOffline(a, stick, 9000);
   const auto rb = RunOffline(b, stick, 9000);
