@@ -50,6 +50,9 @@ foreach(src IN LISTS TEST_SRCS)
   if(tgt IN_LIST CYBERCUE_SLOW_TESTS)
     list(APPEND labels slow)
   endif()
+  # gtest_discover_tests passes PROPERTIES on as one flat list: escape the
+  # list separator so that LABELS keeps all its values.
+  string(REPLACE ";" "\\;" labels "${labels}")
   set(props ENVIRONMENT "SKIP_DEFAULT_XML_FILE=1" LABELS "${labels}")
   if(tgt IN_LIST CYBERCUE_SERIAL_TESTS)
     list(APPEND props RUN_SERIAL TRUE)

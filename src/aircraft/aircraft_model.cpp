@@ -115,6 +115,14 @@ class ArkodeIntegrator final : public SundialsBase {
     if (p.order > 0) ERKStepSetOrder(mem_, p.order);
   }
   ~ArkodeIntegrator() override { ERKStepFree(&mem_); }
+  // ERKStepReset (each tick) keeps the step-size history, so the first tick
+  // after a run would start from the last run's step: not the state of a new
+  // integrator. ERKStepSetInitStep(0) clears it (and allocates nothing;
+  // ERKStepReInit would clear it too but allocates, tests/host/tick_rules_test).
+  void Reset() noexcept override {
+    SundialsBase::Reset();
+    ERKStepSetInitStep(mem_, 0.0);
+  }
   bool Advance(double t0, double t1, double v) noexcept override {
     data_.v = v;
     if (ERKStepReset(mem_, t0, y_) < 0) return false;
@@ -237,6 +245,12 @@ AircraftModel::AircraftModel(const AircraftParams& params) : params_(params) {
           std::make_unique<CvodeIntegrator>(ss_, params_.input_disturbance, params_.integrator);
       break;
   }
+  // SUNDIALS allocates its workspace on the first step (~50 mallocs for
+  // ARKODE), which would fall into the first tick of a run. Take one step of
+  // zero input here, outside the tick, and come back to rest: Reset() gives
+  // the state of a fresh integrator bit for bit (tests/task/recorded_stick_test,
+  // TaskResetTest), and tests/host/tick_rules_test counts the mallocs.
+  if (params_.integrator.kind != IntegratorKind::kExact) (void)integrator_->Advance(0.0, params_.dt, 0.0);
   Reset();
 }
 

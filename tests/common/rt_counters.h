@@ -1,6 +1,9 @@
 #pragma once
 // Counts, per thread, what real-time code must never do: heap allocation
-// (the global operator new is replaced) and mutex locks (pthread_mutex_lock,
+// (malloc, calloc, realloc and the aligned forms are interposed, forwarding
+// to glibc's __libc_* entry points, so C libraries such as SUNDIALS count
+// too; the global operator new is replaced and allocates through malloc) and
+// mutex locks (pthread_mutex_lock,
 // pthread_mutex_trylock and the rwlock locks are interposed: the test
 // executable's definitions win over libc's for every caller, static
 // libraries, libstdc++'s std::mutex and the middleware included, and forward
@@ -33,24 +36,51 @@ inline int (*real_rdlock)(pthread_rwlock_t*) = nullptr;
 inline int (*real_wrlock)(pthread_rwlock_t*) = nullptr;
 }  // namespace rt_counters
 
-void* operator new(std::size_t n) {
+extern "C" {
+void* __libc_malloc(size_t) noexcept;
+void* __libc_calloc(size_t, size_t) noexcept;
+void* __libc_realloc(void*, size_t) noexcept;
+void* __libc_memalign(size_t, size_t) noexcept;
+
+void* malloc(size_t n) noexcept {
   ++rt_counters::t_allocs;
+  return __libc_malloc(n);
+}
+void* calloc(size_t n, size_t m) noexcept {
+  ++rt_counters::t_allocs;
+  return __libc_calloc(n, m);
+}
+void* realloc(void* p, size_t n) noexcept {
+  ++rt_counters::t_allocs;
+  return __libc_realloc(p, n);
+}
+void* aligned_alloc(size_t a, size_t n) noexcept {
+  ++rt_counters::t_allocs;
+  return __libc_memalign(a, n);
+}
+void* memalign(size_t a, size_t n) noexcept {
+  ++rt_counters::t_allocs;
+  return __libc_memalign(a, n);
+}
+int posix_memalign(void** out, size_t a, size_t n) noexcept {
+  ++rt_counters::t_allocs;
+  void* p = __libc_memalign(a, n);
+  if (!p) return 12;  // ENOMEM
+  *out = p;
+  return 0;
+}
+}
+
+void* operator new(std::size_t n) {
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
 void* operator new[](std::size_t n) {
-  ++rt_counters::t_allocs;
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  ++rt_counters::t_allocs;
-  return std::malloc(n ? n : 1);
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  ++rt_counters::t_allocs;
-  return std::malloc(n ? n : 1);
-}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return std::malloc(n ? n : 1); }
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return std::malloc(n ? n : 1); }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }

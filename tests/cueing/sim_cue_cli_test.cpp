@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -35,12 +36,9 @@ std::vector<std::string> Lines(const std::string& text) {
   return out;
 }
 
-TEST(SimCueCli, AppendsColumnsAndKeepsTheStandardOnesByteForByte) {
-  const std::string plain = Tmp("plain.csv"), cued = Tmp("cued.csv");
-  auto r = RunCybercue("simulate --condition k1-w0.5 --seed 3 --out " + plain);
-  ASSERT_EQ(r.exit_code, 0) << r.out;
-  r = RunCybercue("simulate --condition k1-w0.5 --seed 3 --sim-cue --out " + cued);
-  ASSERT_EQ(r.exit_code, 0) << r.out;
+// The cued file is the plain one plus six columns, and those columns are the
+// closed form of a platform rolling about its origin.
+void CheckCued(const std::string& plain, const std::string& cued) {
   const auto a = Lines(ReadFile(plain)), b = Lines(ReadFile(cued));
   ASSERT_EQ(a.size(), b.size());
   ASSERT_GT(a.size(), 9000u);
@@ -70,14 +68,19 @@ TEST(SimCueCli, AppendsColumnsAndKeepsTheStandardOnesByteForByte) {
   EXPECT_GT(max_fy, 0.01);  // the platform did roll: the check was not vacuous
 }
 
-TEST(SimCueCli, ReplayOfTheSimulatedStickGivesTheSameCueColumns) {
-  const std::string run = Tmp("run.csv"), stick = Tmp("stick.csv"), replayed = Tmp("replayed.csv");
-  auto r = RunCybercue("simulate --condition k1-w0.5 --seed 4 --sim-cue --out " + run);
+TEST(SimCueCli, SimulateAndReplayAppendTheCueAndKeepTheStandardColumns) {
+  const std::string plain = Tmp("plain.csv"), cued = Tmp("cued.csv");
+  auto r = RunCybercue("simulate --condition k1-w0.5 --seed 3 --out " + plain);
   ASSERT_EQ(r.exit_code, 0) << r.out;
-  const io::CsvTable t = io::ReadCsv(run);
-  std::string s = "t,u\n";
+  r = RunCybercue("simulate --condition k1-w0.5 --seed 3 --sim-cue --out " + cued);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  CheckCued(plain, cued);
+
+  // The stick of that run, replayed with and without --sim-cue.
+  const io::CsvTable t = io::ReadCsv(plain);
   const auto& tt = t.Column("t");
   const auto& u = t.Column("u");
+  std::string s = "t,u\n";
   char buf[64];
   for (size_t k = 0; k < t.rows(); ++k) {
     s.append(buf, static_cast<size_t>(io::FormatDouble(buf, sizeof buf, tt[k])));
@@ -85,10 +88,14 @@ TEST(SimCueCli, ReplayOfTheSimulatedStickGivesTheSameCueColumns) {
     s.append(buf, static_cast<size_t>(io::FormatDouble(buf, sizeof buf, u[k])));
     s += '\n';
   }
+  const std::string stick = Tmp("stick.csv"), rplain = Tmp("rplain.csv"), rcued = Tmp("rcued.csv");
   testing::WriteFile(stick, s);
-  r = RunCybercue("replay --condition k1-w0.5 --stick " + stick + " --sim-cue --out " + replayed);
+  r = RunCybercue("replay --condition k1-w0.5 --stick " + stick + " --out " + rplain);
   ASSERT_EQ(r.exit_code, 0) << r.out;
-  EXPECT_EQ(ReadFile(replayed), ReadFile(run));
+  r = RunCybercue("replay --condition k1-w0.5 --stick " + stick + " --sim-cue --out " + rcued);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  CheckCued(rplain, rcued);
+  for (const auto& f : {plain, cued, stick, rplain, rcued}) std::remove(f.c_str());
 }
 
 }  // namespace

@@ -46,7 +46,7 @@ void Count(void* c, HostState state, int64_t, int64_t run_k, task::RunRow& row, 
 // could not fail).
 TEST(TickAlloc, CounterSeesAllocations) {
   const long long before = t_allocs;
-  auto* p = new int(3);
+  int* volatile p = new int(3);  // volatile: the new/delete pair may not be elided
   delete p;
   EXPECT_EQ(t_allocs, before + 1);
 }

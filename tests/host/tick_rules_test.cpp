@@ -1,5 +1,6 @@
 // The real-time rules, proven: after warm-up, 9000 ticks (90 s at 100 Hz, a
-// whole seed run) of the task with its simulated pilot, of the MotionSystem
+// whole seed run) of the task with its simulated pilot (SUNDIALS ARKODE
+// integrating the aircraft), of the MotionSystem
 // with the 6-DOF classical chain and the actuator model, and of the host loop
 // allocate nothing and take no lock on the tick's thread. Allocations are
 // counted through the replaced global operator new, locks by interposing
@@ -9,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <mutex>
 #include <vector>
 
@@ -32,16 +34,24 @@ constexpr int kTicks = 9000;   // counted ticks
 // The counters must see what they count on this thread (else no test here
 // could fail): one new, one std::mutex lock, one allocation inside a vector.
 TEST(TickRules, CountersSeeAllocationsAndLocks) {
+  // Measured first, checked after: gtest's own reporting allocates and locks.
   const long long a0 = t_allocs, l0 = t_locks;
-  auto* p = new int(3);
+  int* volatile p = new int(3);  // volatile: the new/delete pair may not be elided
   delete p;
-  EXPECT_EQ(t_allocs, a0 + 1);
+  const long long after_new = t_allocs;
+  void* volatile q = std::malloc(24);  // a C library's allocation counts too
+  std::free(q);
+  const long long after_malloc = t_allocs;
   std::mutex m;
   { std::lock_guard<std::mutex> g(m); }
-  EXPECT_EQ(t_locks, l0 + 1);
+  const long long after_lock = t_locks;
   std::vector<double> v;
   v.push_back(1.0);
-  EXPECT_EQ(t_allocs, a0 + 2);
+  const long long after_vector = t_allocs;
+  EXPECT_EQ(after_new, a0 + 1);
+  EXPECT_EQ(after_malloc, a0 + 2);
+  EXPECT_EQ(after_lock, l0 + 1);
+  EXPECT_EQ(after_vector, a0 + 3);
 }
 
 TEST(TickRules, TaskWithSimulatedPilot) {

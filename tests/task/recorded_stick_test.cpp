@@ -50,7 +50,8 @@ TEST(RecordedStick, ReplayOfAPilotsRunIsBitIdentical) {
   std::vector<double> logged;
   for (const auto& r : a) logged.push_back(r.u);
   RecordedStick second(logged);
-  const auto b = RunOffline(task, second, 2000);
+  RollTrackingTask fresh(cfg.task, cond, config::DefaultMotionSetup());
+  const auto b = RunOffline(fresh, second, 2000);
   ASSERT_EQ(a.size(), b.size());
   for (size_t k = 0; k < a.size(); ++k) {
     ASSERT_EQ(a[k].phi, b[k].phi) << k;
@@ -58,6 +59,37 @@ TEST(RecordedStick, ReplayOfAPilotsRunIsBitIdentical) {
     ASSERT_EQ(a[k].e, b[k].e) << k;
   }
 }
+
+}  // namespace
+}  // namespace cybercue::task
+
+namespace cybercue::task {
+namespace {
+
+// Reset() restores the state a new task starts in, bit for bit, for each
+// integrator: a second run on the same task equals the first.
+class TaskResetTest : public ::testing::TestWithParam<aircraft::IntegratorKind> {};
+
+TEST_P(TaskResetTest, SecondRunOnTheSameTaskEqualsTheFirst) {
+  auto cfg = config::LoadTaskConfig(config::DefaultTaskFile());
+  cfg.task.integrator.kind = GetParam();
+  const auto cond = config::ResolveCondition(cfg, cfg.conditions.back().name);
+  RollTrackingTask task(cfg.task, cond, config::DefaultMotionSetup());
+  std::vector<double> u(1500);
+  for (size_t k = 0; k < u.size(); ++k) u[k] = 0.02 * std::sin(0.011 * static_cast<double>(k) * static_cast<double>(k % 7));
+  RecordedStick s1(u), s2(u);
+  const auto a = RunOffline(task, s1, 1500);
+  const auto b = RunOffline(task, s2, 1500);
+  for (size_t k = 0; k < a.size(); ++k) {
+    ASSERT_EQ(a[k].phi, b[k].phi) << k;
+    ASSERT_EQ(a[k].phi_w, b[k].phi_w) << k;
+    ASSERT_EQ(a[k].legs[0], b[k].legs[0]) << k;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Integrators, TaskResetTest,
+                         ::testing::Values(aircraft::IntegratorKind::kExact, aircraft::IntegratorKind::kArkode,
+                                           aircraft::IntegratorKind::kCvode));
 
 }  // namespace
 }  // namespace cybercue::task
