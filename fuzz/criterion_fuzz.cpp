@@ -1,4 +1,5 @@
 // libFuzzer target: the criterion's region polygons (fidelity::LoadSchroederCriterion) (fuzz/fuzz_common.h states the contract).
+#include "cybercue/config/criterion_file.h"
 #include "cybercue/fidelity/schroeder.h"
 #include "fuzz_common.h"
 

@@ -1,4 +1,5 @@
 // libFuzzer target: an identifier result JSON, the strict parser that --pilot uses (pilot::LoadPilotFile) (fuzz/fuzz_common.h states the contract).
+#include "cybercue/config/pilot_file.h"
 #include "cybercue/pilot/simulated_pilot.h"
 #include "fuzz_common.h"
 

@@ -1,4 +1,5 @@
 // libFuzzer target: a platform file (platform::LoadPlatformConfig) (fuzz/fuzz_common.h states the contract).
+#include "cybercue/config/platform_file.h"
 #include "cybercue/platform/platform_config.h"
 #include "fuzz_common.h"
 

@@ -1,4 +1,5 @@
 // libFuzzer target: a washout chain file (washout::LoadChainSpec) (fuzz/fuzz_common.h states the contract).
+#include "cybercue/config/chain_file.h"
 #include "cybercue/washout/chain.h"
 #include "fuzz_common.h"
 

@@ -28,13 +28,17 @@
 #include <vector>
 
 #include "cybercue/error.h"
+#include "cybercue/config/chain_file.h"
+#include "cybercue/config/criterion_file.h"
+#include "cybercue/config/pilot_file.h"
+#include "cybercue/config/platform_file.h"
 #include "cybercue/fidelity/schroeder.h"
 #include "cybercue/host/run_setup.h"
 #include "cybercue/ident/frf.h"
 #include "cybercue/ident/identifier.h"
 #include "cybercue/ident/runs.h"
 #include "cybercue/io/csv.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/io/run_csv.h"
 #include "cybercue/platform/platform_config.h"
 #include "cybercue/io/yaml_reader.h"
@@ -43,6 +47,7 @@
 #include "cybercue/platform/stewart.h"
 #include "cybercue/task/run_loop.h"
 #include "cybercue/washout/chain.h"
+#include "cybercue/units.h"
 
 namespace py = pybind11;
 
@@ -51,9 +56,6 @@ namespace {
 
 // The same constants as io/run_csv.cpp and apps/cybercue/ik.cpp, so the
 // conversions round identically.
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
-constexpr double kDegToRad = std::numbers::pi / 180.0;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // The run file's columns, in the order io::WriteRunCsv writes them.
 constexpr std::array<const char*, 20> kRunColumns = {
@@ -71,23 +73,23 @@ std::string PathArg(const py::object& o) {
 // ---- The shipped config directory ------------------------------------------
 // $CYBERCUE_CONFIG_DIR if set; else the config/ folder an installed wheel
 // carries (python/cybercue/__init__.py sets it once at import, before any
-// call); else io::DefaultConfigDir(), the source tree the build was
+// call); else config::DefaultConfigDir(), the source tree the build was
 // configured from. Every default file of the module is taken from here.
 std::string bundled_config_dir;  // written once at import, read-only after
 
 std::string ConfigDir() {
   if (const char* env = std::getenv("CYBERCUE_CONFIG_DIR"); env && *env) return env;
   if (!bundled_config_dir.empty()) return bundled_config_dir;
-  return io::DefaultConfigDir();
+  return config::DefaultConfigDir();
 }
 std::string DefaultExperimentFile() { return ConfigDir() + "/roll-tracking.yaml"; }
 std::string DefaultPlatformFile() { return ConfigDir() + "/platform/simona.yaml"; }
 
 // ---- Config objects: what the library's loaders read, read-only -----------
 
-// The experiment file (io::LoadExperimentConfig).
+// The experiment file (config::LoadTaskConfig).
 struct Config {
-  io::ExperimentConfig cfg;
+  config::TaskConfig cfg;
 };
 // The platform file (platform::LoadPlatformConfig).
 struct Platform {
@@ -112,7 +114,7 @@ bool IsPathLike(const py::handle& o) {
 
 std::shared_ptr<Config> LoadConfig(const py::object& path) {
   const std::string f = PathArg(path);
-  return std::make_shared<Config>(Config{io::LoadExperimentConfig(f.empty() ? DefaultExperimentFile() : f)});
+  return std::make_shared<Config>(Config{config::LoadTaskConfig(f.empty() ? DefaultExperimentFile() : f)});
 }
 std::shared_ptr<Platform> LoadPlatform(const py::object& path) {
   std::string f = PathArg(path);
@@ -144,12 +146,12 @@ std::shared_ptr<Pilot> LoadPilot(const py::object& o) {
 }
 
 // Arguments that take a config object or a file (None: the default).
-io::ExperimentConfig ConfigArg(const py::object& o) {
+config::TaskConfig ConfigArg(const py::object& o) {
   if (py::isinstance<Config>(o)) return o.cast<const Config&>().cfg;
   return LoadConfig(o)->cfg;
 }
 // None: the config's `platform` if given one, else the shipped platform.
-platform::PlatformConfig PlatformArg(const py::object& o, const io::ExperimentConfig* cfg = nullptr) {
+platform::PlatformConfig PlatformArg(const py::object& o, const config::TaskConfig* cfg = nullptr) {
   if (py::isinstance<Platform>(o)) return o.cast<const Platform&>().cfg;
   if (o.is_none() && cfg && !cfg->platform_file.empty()) return platform::LoadPlatformConfig(cfg->platform_file);
   return LoadPlatform(o)->cfg;
@@ -166,10 +168,10 @@ std::optional<washout::ChainSpec> WashoutArg(const py::object& o) {
   return LoadWashout(o)->spec;
 }
 // None: the config's pilot for the condition.
-Pilot PilotArg(const py::object& o, const io::ExperimentConfig& cfg, const washout::Condition& c) {
+Pilot PilotArg(const py::object& o, const config::TaskConfig& cfg, const washout::Condition& c) {
   if (py::isinstance<Pilot>(o)) return o.cast<const Pilot&>();
   if (o.is_none()) {
-    const std::string f = io::DefaultPilotFile(cfg, c);
+    const std::string f = config::DefaultPilotFile(cfg, c);
     return Pilot{pilot::LoadPilotFile(f), f};
   }
   return *LoadPilot(o);
@@ -181,7 +183,7 @@ host::RunSetup RunArgs(const py::object& config, const std::string& condition, c
                        const py::object& washout) {
   host::RunSetup r;
   r.cfg = ConfigArg(config);
-  r.condition = io::ResolveCondition(r.cfg, condition);
+  r.condition = config::ResolveCondition(r.cfg, condition);
   r.motion.platform = PlatformArg(platform, &r.cfg);
   r.motion.chain = WashoutArg(washout);
   return r;
@@ -397,7 +399,7 @@ py::array Ik(const py::object& poses, const py::object& platform) {
     for (py::ssize_t r = 0; r < in.n; ++r) {
       const double* p = v + r * 6;
       platform::Pose q;
-      q << p[0], p[1], p[2], p[3] * kDeg, p[4] * kDeg, p[5] * kDeg;
+      q << p[0], p[1], p[2], p[3] * kDegToRad, p[4] * kDegToRad, p[5] * kDegToRad;
       const auto legs = sp.InverseKinematics(q);
       if (!sp.InRange(legs)) ++outside;
       for (int i = 0; i < 6; ++i) l[r * 6 + i] = legs[i];
@@ -445,7 +447,7 @@ py::array Fk(const py::object& lengths, const py::object& platform) {
         failed = res;
         break;
       }
-      for (int i = 0; i < 6; ++i) q[r * 6 + i] = i < 3 ? res.pose[i] : res.pose[i] / kDeg;
+      for (int i = 0; i < 6; ++i) q[r * 6 + i] = i < 3 ? res.pose[i] : res.pose[i] / kDegToRad;
     }
   }
   if (failed_row >= 0)
@@ -589,7 +591,7 @@ py::dict Identify(const py::object& runs_arg, const std::optional<std::string>& 
   o.model = m.empty() ? ident::ModelKind::kAuto : ident::ParseModelKind(m);
   if (o.model == ident::ModelKind::kAuto && !m.empty())
     throw InputError("model: expected multimodal or visual");
-  const io::ExperimentConfig cfg = ConfigArg(config);
+  const config::TaskConfig cfg = ConfigArg(config);
   if (window_start && !(*window_start >= 0))
     throw InputError("window_start: expected a time >= 0 s");
   o.window_start_explicit = window_start.has_value();
@@ -683,7 +685,7 @@ py::dict MarginsDict(const pilot::LoopMargins& m) {
 // NaN and inf, which stay NaN and inf here).
 py::dict Loop(const std::string& condition, const py::object& pilot_arg, const py::object& config, bool hold) {
   const auto cfg = ConfigArg(config);
-  const auto cond = io::ResolveCondition(cfg, condition);
+  const auto cond = config::ResolveCondition(cfg, condition);
   const Pilot p = PilotArg(pilot_arg, cfg, cond);
   pilot::LoopOptions opt;
   if (hold) opt.hold_dt = cfg.task.dt;
@@ -785,10 +787,10 @@ PYBIND11_MODULE(_cybercue, m) {
             return l;
           },
           "Motion conditions [{'name', 'K' (-), 'omega' (rad/s, inf: no motion)}].")
-      .def("condition", [](const Config& c, const std::string& name) { return ConditionDict(io::ResolveCondition(c.cfg, name)); },
+      .def("condition", [](const Config& c, const std::string& name) { return ConditionDict(config::ResolveCondition(c.cfg, name)); },
            py::arg("name"), "A configured condition by name, or a k<K>-w<omega> pair, as --condition.")
       .def("pilot_file", [](const Config& c, const std::string& name) {
-             return io::DefaultPilotFile(c.cfg, io::ResolveCondition(c.cfg, name));
+             return config::DefaultPilotFile(c.cfg, config::ResolveCondition(c.cfg, name));
            }, py::arg("condition"), "The pilot file this config flies for a condition.")
       .def_property_readonly("criterion_file", [](const Config& c) { return c.cfg.criterion_file; })
       .def_property_readonly("pilot_files", [](const Config& c) { return c.cfg.pilot_files; },

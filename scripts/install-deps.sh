@@ -18,7 +18,7 @@ PKGS=(
   libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev libcli11-dev
   python3 python3-matplotlib python3-numpy python3-pip python3-venv
   libsdl2-dev openssl
-  pybind11-dev python3-dev python3-pytest
+  pybind11-dev python3-dev python3-pytest python3-yaml
   iproute2 util-linux
   clang-16 libclang-rt-16-dev libomp-16-dev
 )

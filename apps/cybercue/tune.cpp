@@ -25,6 +25,7 @@
 #include "cybercue/error.h"
 #include "cybercue/io/csv.h"
 #include "cybercue/config/task_config.h"
+#include "cybercue/io/json.h"
 #include "cybercue/pilot/simulated_pilot.h"
 
 namespace cybercue::app {
@@ -50,14 +51,7 @@ std::string F(double v, int prec = 4) {
   std::snprintf(buf, sizeof buf, "%.*f", prec, v);
   return buf;
 }
-std::string JsonString(const std::string& s) {
-  std::string q = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') q += '\\';
-    q += c;
-  }
-  return q + "\"";
-}
+using io::JsonString;
 std::string Quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);

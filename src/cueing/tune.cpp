@@ -28,12 +28,12 @@
 #include "cybercue/pilot/simulated_pilot.h"
 #include "cybercue/platform/motion_system.h"
 #include "cybercue/task/run_loop.h"
+#include "cybercue/units.h"
 
 namespace cybercue::cueing {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kDeg = 180.0 / M_PI;
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 std::string Fmt(double v) {
@@ -571,7 +571,7 @@ double FidelityCost(const TuneObjective& o, const washout::ChainSpec& chain, con
     for (const Channel c : o.channels) {
       const int i = static_cast<int>(c);
       const Complex h = LinearCueResponse(chain, model, c, o.frequency)[static_cast<size_t>(i)];
-      const double g = std::abs(h), ph = std::arg(h) * kDeg;
+      const double g = std::abs(h), ph = std::arg(h) * kRadToDeg;
       const double dg = (1.0 - g) / o.gain_scale, dp = ph / o.phase_scale_deg;
       const double d2 = dg * dg + dp * dp;
       f += d2;
@@ -589,7 +589,7 @@ double FidelityCost(const TuneObjective& o, const washout::ChainSpec& chain, con
   }
   for (const auto& t : o.target) {
     const Complex h = LinearCueResponse(chain, model, t.input, t.omega)[static_cast<size_t>(t.output)];
-    const double g = std::abs(h), ph = std::arg(h) * kDeg;
+    const double g = std::abs(h), ph = std::arg(h) * kRadToDeg;
     const double dg = 20.0 * std::log10(std::max(g, 1e-9) / t.gain) / o.gain_scale_db;
     const double dp = WrapDeg(ph - t.phase_deg) / o.phase_scale_deg;
     f += dg * dg + dp * dp;

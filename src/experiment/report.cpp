@@ -51,19 +51,6 @@ const std::map<std::string, std::string> kUnits = {
 
 }  // namespace
 
-std::string JsonNumber(double v) {
-  if (!std::isfinite(v)) return "null";
-  return Num(v);
-}
-
-std::string JsonString(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    o += c;
-  }
-  return o + "\"";
-}
 
 std::vector<ParameterStats> ComputeStats(const Plan& plan, const std::vector<UnitSummary>& units) {
   std::map<std::pair<std::string, std::string>, const UnitSummary*> by;

@@ -13,13 +13,13 @@
 #include "cybercue/io/csv.h"
 #include "cybercue/pilot/pilot_model.h"
 #include "cybercue/pilot/simulated_pilot.h"
+#include "cybercue/units.h"
 
 namespace cybercue::experiment {
 namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 using Clock = std::chrono::steady_clock;

@@ -9,6 +9,7 @@
 #include "cybercue/config/pilot_file.h"
 #include "cybercue/error.h"
 #include "cybercue/io/csv.h"
+#include "cybercue/io/json.h"
 #include "cybercue/io/yaml_reader.h"
 #include "cybercue/pilot/simulated_pilot.h"
 
@@ -30,22 +31,7 @@ std::string JsonNum(double v) {
   return Num(v);
 }
 
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
+using io::JsonString;
 
 // Eq. (1) fitted to the runs: the first run's K and omega (the runs agree
 // within SameWashout), null without phi.

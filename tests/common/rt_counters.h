@@ -15,7 +15,23 @@
 #include <cstdlib>
 #include <new>
 
+// Under AddressSanitizer or ThreadSanitizer (scripts/sanitize.sh) the
+// sanitizer owns malloc and the pthread locks (its interceptors must see
+// them), so only operator new is counted there; the normal build counts all.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define RT_COUNTERS_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define RT_COUNTERS_SANITIZED 1
+#endif
+#endif
+
 namespace rt_counters {
+#ifdef RT_COUNTERS_SANITIZED
+inline constexpr bool kCountsMallocAndLocks = false;
+#else
+inline constexpr bool kCountsMallocAndLocks = true;
+#endif
 inline thread_local long long t_allocs = 0;
 inline thread_local long long t_locks = 0;
 
@@ -36,6 +52,7 @@ inline int (*real_rdlock)(pthread_rwlock_t*) = nullptr;
 inline int (*real_wrlock)(pthread_rwlock_t*) = nullptr;
 }  // namespace rt_counters
 
+#ifndef RT_COUNTERS_SANITIZED
 extern "C" {
 void* __libc_malloc(size_t) noexcept;
 void* __libc_calloc(size_t, size_t) noexcept;
@@ -70,22 +87,37 @@ int posix_memalign(void** out, size_t a, size_t n) noexcept {
   return 0;
 }
 }
+#endif  // RT_COUNTERS_SANITIZED
 
+#ifdef RT_COUNTERS_SANITIZED
+#define RT_COUNT_NEW ++rt_counters::t_allocs
+#else
+#define RT_COUNT_NEW (void)0  // counted in malloc
+#endif
 void* operator new(std::size_t n) {
+  RT_COUNT_NEW;
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
 void* operator new[](std::size_t n) {
+  RT_COUNT_NEW;
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return std::malloc(n ? n : 1); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return std::malloc(n ? n : 1); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  RT_COUNT_NEW;
+  return std::malloc(n ? n : 1);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  RT_COUNT_NEW;
+  return std::malloc(n ? n : 1);
+}
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
+#ifndef RT_COUNTERS_SANITIZED
 extern "C" {
 int pthread_mutex_lock(pthread_mutex_t* m) {
   ++rt_counters::t_locks;
@@ -104,3 +136,4 @@ int pthread_rwlock_wrlock(pthread_rwlock_t* l) {
   return rt_counters::Real(&rt_counters::real_wrlock, "pthread_rwlock_wrlock")(l);
 }
 }
+#endif  // RT_COUNTERS_SANITIZED

@@ -14,6 +14,8 @@
 
 #include "common/cli.h"
 #include "cybercue/cueing/tune.h"
+#include "cybercue/config/chain_file.h"
+#include "cybercue/config/pilot_file.h"
 #include "cybercue/io/csv.h"
 #include "cybercue/io/run_csv.h"
 #include "cybercue/pilot/simulated_pilot.h"

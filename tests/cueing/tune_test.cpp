@@ -16,9 +16,13 @@
 #include <gtest/gtest.h>
 
 #include "common/cli.h"
+#include "cybercue/config/chain_file.h"
+#include "cybercue/config/criterion_file.h"
+#include "cybercue/config/pilot_file.h"
+#include "cybercue/config/platform_file.h"
 #include "cybercue/error.h"
 #include "cybercue/fidelity/schroeder.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/io/run_csv.h"
 #include "cybercue/pilot/simulated_pilot.h"
 #include "cybercue/platform/motion_system.h"
@@ -342,11 +346,11 @@ TEST(TuneShipped, ClosedLoopWithTunedWashoutKeepsLimiterIdle) {
   const auto& s = Shipped();
   const auto chain = ApplyParameters(s.spec.chain, s.spec.parameters, s.result.best.x);
   for (const auto& src : s.spec.closed_loop) {
-    const auto cfg = io::LoadExperimentConfig(src.experiment_file);
-    auto motion = io::LoadMotionSetup(cfg, s.spec.platform_file, "");
+    const auto cfg = config::LoadTaskConfig(src.experiment_file);
+    auto motion = config::LoadMotionSetup(cfg, s.spec.platform_file, "");
     motion.chain = chain;
     pilot::SimulatedPilot pilot(pilot::LoadPilotFile(src.pilot_file), cfg.task.dt, src.seed, true);
-    task::RollTrackingTask task(cfg.task, io::ResolveCondition(cfg, src.condition), motion);
+    task::RollTrackingTask task(cfg.task, config::ResolveCondition(cfg, src.condition), motion);
     const auto rows = task::RunOffline(task, pilot, cfg.task.ticks());
     int limited = 0;
     for (const auto& r : rows) limited += r.limited;

@@ -13,7 +13,7 @@
 #include "cybercue/error.h"
 #include "cybercue/experiment/cache.h"
 #include "cybercue/experiment/runner.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 
 namespace cybercue::experiment {
 namespace {
@@ -156,7 +156,7 @@ INSTANTIATE_TEST_SUITE_P(EveryIdentifierOption, BatchOption, ::testing::ValuesIn
 
 // The plan's and the config's inputs, at the hash.
 TEST(InputHash, EveryOtherInputChangesIt) {
-  const auto cfg = io::LoadExperimentConfig(io::DefaultExperimentFile());
+  const auto cfg = config::LoadTaskConfig(config::DefaultTaskFile());
   TempDir t;
   WriteFile(t / "plan.yaml", kPlan);
   const Plan plan = LoadPlan(t / "plan.yaml", cfg);

@@ -14,7 +14,7 @@
 #include "cybercue/error.h"
 #include "cybercue/experiment/runner.h"
 #include "cybercue/experiment/unit.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 
 namespace cybercue::experiment {
 namespace {
@@ -39,8 +39,8 @@ struct Fixture {
     setup.repetitions = plan.repetitions;
   }
   TempDir t;
-  io::ExperimentConfig cfg = io::LoadExperimentConfig(io::DefaultExperimentFile());
-  task::MotionSetup motion = io::LoadMotionSetup(cfg, "", "");
+  config::TaskConfig cfg = config::LoadTaskConfig(config::DefaultTaskFile());
+  task::MotionSetup motion = config::LoadMotionSetup(cfg, "", "");
   Plan plan;
   UnitSetup setup;
 };

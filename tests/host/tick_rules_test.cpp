@@ -48,6 +48,11 @@ TEST(TickRules, CountersSeeAllocationsAndLocks) {
   std::vector<double> v;
   v.push_back(1.0);
   const long long after_vector = t_allocs;
+  if (!rt_counters::kCountsMallocAndLocks) {  // a sanitizer build: operator new only
+    EXPECT_EQ(after_new, a0 + 1);
+    EXPECT_EQ(after_vector, a0 + 2);
+    return;
+  }
   EXPECT_EQ(after_new, a0 + 1);
   EXPECT_EQ(after_malloc, a0 + 2);
   EXPECT_EQ(after_lock, l0 + 1);

@@ -18,10 +18,14 @@
 
 #include "common/cli.h"
 #include "cybercue/cueing/omct.h"
+#include "cybercue/config/chain_file.h"
+#include "cybercue/config/criterion_file.h"
+#include "cybercue/config/pilot_file.h"
+#include "cybercue/config/platform_file.h"
 #include "cybercue/error.h"
 #include "cybercue/experiment/plan.h"
 #include "cybercue/fidelity/schroeder.h"
-#include "cybercue/io/experiment_config.h"
+#include "cybercue/config/task_config.h"
 #include "cybercue/io/run_csv.h"
 #include "cybercue/pilot/simulated_pilot.h"
 #include "cybercue/platform/platform_config.h"
@@ -46,7 +50,7 @@ struct Loader {
 
 const std::map<std::string, Loader>& Loaders() {
   static const std::map<std::string, Loader> m = {
-      {"experiment_config", {"", ".yaml", [](auto& f, auto&) { io::LoadExperimentConfig(f); }}},
+      {"experiment_config", {"", ".yaml", [](auto& f, auto&) { config::LoadTaskConfig(f); }}},
       {"pilot", {"pilots", ".yaml", [](auto& f, auto&) { pilot::LoadPilotFile(f); }}},
       {"identifier_json", {"pilots", ".json", [](auto& f, auto&) { pilot::LoadPilotFile(f); }}},
       {"platform", {"platform", ".yaml", [](auto& f, auto&) { platform::LoadPlatformConfig(f); }}},
@@ -56,7 +60,7 @@ const std::map<std::string, Loader>& Loaders() {
       {"plan",
        {"experiments", ".yaml",
         [](auto& f, auto& c) {
-          experiment::LoadPlan(f, io::LoadExperimentConfig(c + "/roll-tracking.yaml"));
+          experiment::LoadPlan(f, config::LoadTaskConfig(c + "/roll-tracking.yaml"));
         }}},
       {"protocol", {"protocols", ".yaml", [](auto& f, auto&) { session::LoadProtocol(f, {}); }}},
       {"stick_profile", {"sticks", ".yaml", [](auto& f, auto&) { stick::LoadStickProfile(f); }}},

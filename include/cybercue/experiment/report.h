@@ -43,8 +43,8 @@ void WriteReport(const std::string& path, const ExperimentOptions& options,
                  const ExperimentResult& result, const std::vector<ParameterStats>& stats,
                  const std::vector<std::string>& figures);
 
-// JSON number: shortest round-trip text, null for NaN/Inf.
-std::string JsonNumber(double v);
-std::string JsonString(const std::string& s);
+// JSON text: the one writer (io/json.h).
+using io::JsonNumber;
+using io::JsonString;
 
 }  // namespace cybercue::experiment
