@@ -94,6 +94,7 @@ if(BUILD_TESTING)
                COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t})
       set_tests_properties(python.${name} PROPERTIES
         ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;CYBERCUE_BIN=$<TARGET_FILE:cybercue>;CYBERCUE_CONFIG_DIR=${PROJECT_SOURCE_DIR}/config;CYBERCUE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+      set_tests_properties(python.${name} PROPERTIES LABELS "python;integration")
     endforeach()
   endif()
 endif()

@@ -11,7 +11,7 @@ set(CYBERCUE_PEER_TESTS host_host_peers_test transport_dds_test transport_dds_se
 set(CYBERCUE_SLOW_TESTS experiment_experiment_test ident_uncertainty_montecarlo_test
     ident_seed_robustness_test host_host_test host_host_loop_test transport_dds_security_test
     display_cockpit_cli_test)
-set(CYBERCUE_SERIAL_TESTS host_host_test host_host_peers_test transport_dds_test
+set(CYBERCUE_SERIAL_TESTS host_host_test host_host_loop_test host_host_peers_test transport_dds_test
     transport_dds_security_test session_session_messages_test session_operator_test
     display_cockpit_cli_test display_cockpit_session_test stick_stick_host_e2e_test)
 file(GLOB_RECURSE TEST_SRCS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
@@ -50,15 +50,18 @@ foreach(src IN LISTS TEST_SRCS)
   if(tgt IN_LIST CYBERCUE_SLOW_TESTS)
     list(APPEND labels slow)
   endif()
-  # gtest_discover_tests passes PROPERTIES on as one flat list: escape the
-  # list separator so that LABELS keeps all its values.
-  string(REPLACE ";" "\\;" labels "${labels}")
-  set(props ENVIRONMENT "SKIP_DEFAULT_XML_FILE=1" LABELS "${labels}")
+  set(props ENVIRONMENT "SKIP_DEFAULT_XML_FILE=1")
   if(tgt IN_LIST CYBERCUE_SERIAL_TESTS)
     list(APPEND props RUN_SERIAL TRUE)
   endif()
   gtest_discover_tests(${tgt} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${area}." TEST_PREFIX "${tgt}."
     PROPERTIES ${props})
+  # gtest_discover_tests flattens PROPERTIES into one list, which splits a
+  # LABELS list; so the labels are set by a script ctest runs after the
+  # discovered tests are defined (<target>_TESTS lists them).
+  set(label_file ${CMAKE_CURRENT_BINARY_DIR}/${tgt}_labels.cmake)
+  file(WRITE ${label_file} "foreach(t IN LISTS ${tgt}_TESTS)\n  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${labels}\")\nendforeach()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${label_file})
 endforeach()
 
 # The include graph matches the declared area graph (src/CMakeLists.txt).
