@@ -4,9 +4,10 @@
 #include <string>
 #include <vector>
 
+#include "cybercue/config/task_config.h"
 #include "cybercue/experiment/runner.h"
 #include "cybercue/experiment/stats.h"
-#include "cybercue/config/task_config.h"
+#include "cybercue/io/json.h"
 
 namespace cybercue::experiment {
 
