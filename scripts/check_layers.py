@@ -10,7 +10,12 @@ include/cybercue/ are `base`). It fails, naming file and line, when
   * an include reaches an area that is not the file's own, not `base`, and
     not a declared direct dependency of the file's area;
   * a folder under include/cybercue or src is not a declared area;
-  * the declared graph has a cycle.
+  * the declared graph has a cycle;
+  * a third-party or I/O header appears where the architecture forbids it:
+    model and step code (signal aircraft washout platform task pilot
+    fidelity) includes no yaml-cpp, middleware, SDL, NLopt, <fstream>,
+    <filesystem> or <iostream>; only transport includes LCM or Fast DDS
+    (and the generated IDL types); only display, stick and apps include SDL.
 Usage: check_layers.py --graph build/area_graph.txt --root .
        check_layers.py --self-test   (shows that each kind of problem is caught)
 """
@@ -20,6 +25,15 @@ import re
 import sys
 
 INCLUDE = re.compile(r'^\s*#\s*include\s+"cybercue/([^"]+)"', re.M)
+ANY_INCLUDE = re.compile(r'^\s*#\s*include\s+([<"])([^>"]+)[>"]', re.M)
+MODEL = {'signal', 'aircraft', 'washout', 'platform', 'task', 'pilot', 'fidelity'}
+MIDDLEWARE = re.compile(r'^(lcm/|fastdds/|fastrtps/|fastcdr/|.*PubSubTypes\.h$)')
+# (what, pattern on the included name, the areas that may include it)
+EXTERNAL_RULES = [
+    ('LCM / Fast DDS', MIDDLEWARE, {'transport'}),
+    ('SDL2', re.compile(r'^SDL2?/|^SDL\.h$|^SDL_'), {'display', 'stick', 'apps'}),
+]
+MODEL_FORBIDDEN = re.compile(r'^(yaml-cpp/|lcm/|fastdds/|fastrtps/|SDL|nlopt|pybind11/|CLI/|fstream$|filesystem$|iostream$)')
 
 
 def read_graph(path):
@@ -101,6 +115,15 @@ def self_test():
         ('an undeclared folder fails', 'base:\nb:\n', {'src/b/b.cpp': '', 'src/c/c.cpp': ''}, 1,
          'src/c: folder is not a declared area'),
         ('an unknown dependency fails', 'base:\na:zz\n', {'src/a/a.cpp': ''}, 1, "unknown area 'zz'"),
+        ('yaml-cpp in model code fails', 'base:\nwashout:\n',
+         {'src/washout/w.cpp': '#include <yaml-cpp/yaml.h>\n'}, 1, "model and step code ('washout')"),
+        ('file I/O in model code fails', 'base:\nplatform:\n',
+         {'src/platform/p.cpp': '#include <fstream>\n'}, 1, "includes <fstream>"),
+        ('LCM outside transport fails', 'base:\nhost:\n',
+         {'src/host/h.cpp': '#include <lcm/lcm-cpp.hpp>\n'}, 1, "only transport may include LCM"),
+        ('LCM in transport passes', 'base:\ntransport:\n',
+         {'src/transport/t.cpp': '#include <lcm/lcm-cpp.hpp>\n#include "StickPubSubTypes.h"\n'}, 0,
+         'no undeclared edge'),
     ]
     failed = 0
     for name, graph_text, files, want_rc, want_text in cases:
@@ -151,6 +174,18 @@ def main():
                     continue
                 n_files += 1
                 text = open(path, encoding='utf-8', errors='replace').read()
+                for m in ANY_INCLUDE.finditer(text):
+                    name = m.group(2)
+                    if name.startswith('cybercue/'):
+                        continue
+                    line = text.count('\n', 0, m.start()) + 1
+                    if area in MODEL and MODEL_FORBIDDEN.match(name):
+                        errors.append(f"{rel}:{line}: includes <{name}>: model and step code "
+                                      f"('{area}') does no I/O and uses no yaml-cpp, middleware, SDL or NLopt")
+                    for what, pat, allowed in EXTERNAL_RULES:
+                        if pat.match(name) and area not in allowed:
+                            errors.append(f"{rel}:{line}: includes {name}: only "
+                                          f"{', '.join(sorted(allowed))} may include {what}")
                 for m in INCLUDE.finditer(text):
                     target = m.group(1)
                     to = target.split('/')[0] if '/' in target else 'base'
