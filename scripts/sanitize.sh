@@ -76,7 +76,8 @@ stage_tsan() {
   echo "sanitize: tsan build took $((SECONDS - t0)) s"
   # host_tick_alloc_test is left out: it replaces the global operator new to
   # count allocations, which TSan's runtime interposes too; under TSan its own
-  # self-check (TickAlloc.CounterSeesAllocations) fails. The ASan stage runs it.
+  # self-check (TickAlloc.CounterSeesAllocations) failed (the counting now also
+  # steps aside under sanitizers, tests/common/rt_counters.h).
   TSAN_OPTIONS="suppressions=$SUPP/tsan.supp:halt_on_error=0:second_deadlock_stack=1:history_size=4" \
     ctest --test-dir build-tsan --output-on-failure -j "$JOBS" --timeout 600 -L '^(rt|host)$' \
       -E '^host_tick_alloc_test[.]'
