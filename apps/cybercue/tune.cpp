@@ -3,9 +3,9 @@
 //   cybercue tune --spec FILE --out DIR [--jobs N] [--no-plots]
 // Writes DIR/washout.yaml (the best chain: simulate, host and omct read it),
 // DIR/pareto.csv, DIR/tune.json, DIR/report.md, DIR/figures/*.png
-// (scripts/plot_tune.py) and, when the tuned chain is the seed's Eq. (1),
-// DIR/experiment/{config,plan}.yaml to fly it with `cybercue experiment` and a
-// simulated subject. Everything is computed before anything is written; bad
+// (scripts/plot_tune.py) and DIR/experiment/{config,plan}.yaml to fly it with
+// `cybercue experiment` and a simulated subject (an Eq. (1) result as that
+// condition, any other chain through the plan's `washouts` key). Everything is computed before anything is written; bad
 // input is one line, exit 1.
 #include <algorithm>
 #include <cmath>
@@ -127,13 +127,19 @@ int RunTuneCommand(const TuneOptions& o) {
   washout::Condition eq1;
   const bool is_eq1 = cueing::AsEq1Condition(best_chain, &eq1);
 
-  // Experiment files for the behavioural check (Eq. (1) only: a plan names
-  // conditions, and a condition is an Eq. (1) pair).
-  std::string exp_cfg_text, plan_text;
+  // Experiment files for the behavioural check: a plan with one condition
+  // flown by the experiment config's pilot. An Eq. (1) result is that
+  // condition itself; any other chain is flown in the spec's closed-loop
+  // condition (else one-to-one) through the plan's `washouts` key.
+  const fs::path dir(o.out);
   const std::string exp_file =
       spec.closed_loop.empty() ? config::DefaultTaskFile() : spec.closed_loop.front().experiment_file;
-  if (is_eq1) {
+  const std::string flight_condition =
+      is_eq1 ? eq1.name : (spec.closed_loop.empty() ? "one-to-one" : spec.closed_loop.front().condition);
+  std::string exp_cfg_text, plan_text;
+  {
     const auto cfg = config::LoadTaskConfig(exp_file);
+    const washout::Condition cond = is_eq1 ? eq1 : config::ResolveCondition(cfg, flight_condition);
     YAML::Node n = YAML::LoadFile(exp_file);
     n["platform"] = Abs(spec.platform_file);
     n["criterion"] = Abs(cfg.criterion_file);
@@ -142,13 +148,19 @@ int RunTuneCommand(const TuneOptions& o) {
     em << n;
     exp_cfg_text = "# Written by cybercue tune: " + Abs(exp_file) + " with the tune's platform and absolute paths.\n" +
                    std::string(em.c_str()) + "\n";
-    const std::string pfile = config::DefaultPilotFile(cfg, eq1);
+    const std::string pfile = config::DefaultPilotFile(cfg, cond);
     const auto pp = pilot::LoadPilotFile(pfile);
     std::ostringstream pl;
-    pl << "# Written by cybercue tune: the tuned washout, Eq. (1) " << eq1.name << ", flown by the simulated\n"
-       << "# pilot " << Abs(pfile) << " (the experiment config's pilot for a motion condition).\n"
-       << "conditions: [" << eq1.name << "]\nrepetitions: " << spec.check_repetitions << "\nseed: 1\nsubjects:\n  S1:\n    "
-       << eq1.name << ": {K_v: " << Num(pp.K_v) << ", T_L: " << Num(pp.T_L) << ", tau_v: " << Num(pp.tau_v)
+    if (is_eq1)
+      pl << "# Written by cybercue tune: the tuned washout, Eq. (1) " << cond.name << ", flown by the simulated\n";
+    else
+      pl << "# Written by cybercue tune: the tuned chain (washout.yaml) flown in condition " << cond.name
+         << " in place of\n# its Eq. (1) chain, by the simulated\n";
+    pl << "# pilot " << Abs(pfile) << " (the experiment config's pilot for a motion condition).\n"
+       << "conditions: [" << cond.name << "]\n";
+    if (!is_eq1) pl << "washouts: {" << cond.name << ": " << Abs((dir / "washout.yaml").string()) << "}\n";
+    pl << "repetitions: " << spec.check_repetitions << "\nseed: 1\nsubjects:\n  S1:\n    "
+       << cond.name << ": {K_v: " << Num(pp.K_v) << ", T_L: " << Num(pp.T_L) << ", tau_v: " << Num(pp.tau_v)
        << ", K_m: " << Num(pp.K_m) << ", tau_m: " << Num(pp.tau_m) << ", omega_nm: " << Num(pp.omega_nm)
        << ", zeta_nm: " << Num(pp.zeta_nm) << ", remnant: {K_n: " << Num(pp.remnant.K_n)
        << ", T_n: " << Num(pp.remnant.T_n) << "}}\n";
@@ -191,12 +203,9 @@ int RunTuneCommand(const TuneOptions& o) {
     csv << '\n';
   }
 
-  const fs::path dir(o.out);
   const std::string exp_cmd = "cybercue experiment --plan " + (dir / "experiment" / "plan.yaml").string() +
                               " --config " + (dir / "experiment" / "config.yaml").string() + " --out " +
                               (dir / "experiment" / "out").string();
-  const std::string flight_condition =
-      is_eq1 ? eq1.name : (spec.closed_loop.empty() ? "one-to-one" : spec.closed_loop.front().condition);
   const std::string sim_cmd = "cybercue simulate --condition " + flight_condition + " --platform " +
                               spec.platform_file + " --washout " + (dir / "washout.yaml").string() +
                               " --out run.csv";
@@ -275,8 +284,9 @@ int RunTuneCommand(const TuneOptions& o) {
     md << "The tuned washout is the seed's Eq. (1) condition `" << eq1.name << "`; it can be flown at once by a "
        << "simulated subject with\n\n    " << exp_cmd << "\n\n";
   else
-    md << "The tuned chain is not an Eq. (1) condition, and `cybercue experiment` plans name Eq. (1) conditions "
-          "only: fly it with `simulate` (below).\n\n";
+    md << "The tuned chain is not an Eq. (1) condition; the plan flies it in condition `" << flight_condition
+       << "` through its `washouts` key (in place of that condition's Eq. (1) chain), so it can be flown at once "
+       << "by a simulated subject with\n\n    " << exp_cmd << "\n\nor run by run:\n\n";
   md << "    " << sim_cmd << "\n    " << omct_cmd << "\n";
 
   // Write.
@@ -285,18 +295,16 @@ int RunTuneCommand(const TuneOptions& o) {
   io::WriteTextFile((dir / "pareto.csv").string(), csv.str());
   io::WriteTextFile((dir / "tune.json").string(), js.str());
   io::WriteTextFile((dir / "report.md").string(), md.str());
-  if (is_eq1) {
-    fs::create_directories(dir / "experiment");
-    io::WriteTextFile((dir / "experiment" / "config.yaml").string(), exp_cfg_text);
-    io::WriteTextFile((dir / "experiment" / "plan.yaml").string(), plan_text);
-  }
+  fs::create_directories(dir / "experiment");
+  io::WriteTextFile((dir / "experiment" / "config.yaml").string(), exp_cfg_text);
+  io::WriteTextFile((dir / "experiment" / "plan.yaml").string(), plan_text);
   std::printf("tune: %zu records, %lld evaluations on %d threads in %.1f s\n", records.size(),
               static_cast<long long>(res.evaluations), res.threads, res.seconds);
   std::printf("tune: best %s: fidelity cost %.4f, stroke used %.4f (limit %.3f), %s\n", Params(spec, res.best).c_str(),
               res.best.cost, res.best.stroke, res.stroke_limit, PointsText(res.best).c_str());
   std::printf("tune: Pareto front %zu points; wrote %s/{washout.yaml,pareto.csv,tune.json,report.md}\n",
               res.front.size(), o.out.c_str());
-  if (is_eq1) std::printf("tune: fly it: %s\n", exp_cmd.c_str());
+  std::printf("tune: fly it: %s\n", exp_cmd.c_str());
   if (!o.no_plots) {
     const char* py = std::getenv("CYBERCUE_PYTHON");
     const std::string python = py && *py ? py : (fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3");

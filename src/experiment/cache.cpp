@@ -84,6 +84,7 @@ uint64_t UnitInputHash(const UnitSetup& setup, const Unit& u) {
   os << kUnitFormat << "\nconfig:" << setup.config_bytes << "\ncondition:" << u.condition.name << ","
      << Num(u.condition.K) << "," << Num(u.condition.omega) << "\n";
   os << "identify:" << DescribeIdentifyOptions(UnitIdentifyOptions(setup, u)) << "\n";
+  if (!u.washout_file.empty()) os << "washout:" << ReadFileBytes(u.washout_file) << "\n";
   uint64_t h = Fnv1a(os.str());
   if (u.pilot) {
     const auto& p = *u.pilot;

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <set>
 
+#include "cybercue/config/chain_file.h"
 #include "cybercue/config/pilot_file.h"
 #include "cybercue/config/task_config.h"
 #include "cybercue/error.h"
@@ -113,6 +114,18 @@ Plan LoadPlan(const std::string& file, const config::TaskConfig& cfg) {
     }
   }
 
+  if (root.Has("washouts")) {
+    io::YamlMap w = root.Map("washouts");
+    for (const auto& k : w.Keys()) {
+      if (!seen.count(k)) w.Fail(k, "condition '" + k + "' is not in conditions [" + Join(names) + "]");
+      const std::string f = io::ResolveRelative(w.String(k), file);
+      if (!fs::is_regular_file(f)) w.Fail(k, "no such washout file " + f);
+      (void)washout::LoadChainSpec(f);  // a bad chain fails here, naming its own file and key
+      plan.washouts[k] = f;
+    }
+    w.Finish();
+  }
+
   const bool has_subjects = root.Has("subjects");
   const bool has_data = root.Has("data");
   if (has_subjects == has_data)
@@ -177,6 +190,10 @@ Plan LoadPlan(const std::string& file, const config::TaskConfig& cfg) {
       }
     }
   }
+  if (plan.recorded && !plan.washouts.empty())
+    root.Fail("washouts", "only with simulated subjects: recorded runs carry the motion they were flown with");
+  for (auto& u : plan.units)
+    if (const auto it = plan.washouts.find(u.condition.name); it != plan.washouts.end()) u.washout_file = it->second;
   root.Finish();
   return plan;
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <sstream>
 
@@ -141,6 +142,9 @@ ExperimentResult RunExperiment(const ExperimentOptions& options) {
   if (!cfg.platform_file.empty()) setup.config_bytes += "\nplatform:" + ReadFileBytes(cfg.platform_file);
   const task::MotionSetup motion = config::LoadMotionSetup(cfg, "", "");
   setup.motion = &motion;
+  std::map<std::string, task::MotionSetup> chain_motions;
+  for (const auto& [condition, f] : plan.washouts) chain_motions.emplace(f, config::LoadMotionSetup(cfg, "", f));
+  setup.chain_motions = &chain_motions;
 
   double total_work = 0;
   for (const auto& u : plan.units) total_work += UnitWork(plan, u);

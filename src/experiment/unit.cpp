@@ -99,7 +99,7 @@ Repetition SimulateRepetition(const UnitSetup& setup, const Unit& u, int repetit
   Repetition rep;
   rep.index = repetition;
   rep.seed = RunSeed(setup.seed, u.subject, u.condition.name, repetition);
-  task::RollTrackingTask tk(task, u.condition, *setup.motion);
+  task::RollTrackingTask tk(task, u.condition, setup.MotionFor(u));
   pilot::SimulatedPilot pilot(*u.pilot, task.dt, rep.seed, true);
   // Remnant part of u, for the true single-run VAF (diagnostic only).
   struct Recorder final : task::StickSource {

@@ -168,9 +168,10 @@ TEST_F(TuneCli, TunedWashoutFliesInCybercueExperiment) {
   EXPECT_GT(Cell(sum, 1, "vaf_total"), kMinVaf);
 }
 
-// A classical chain is not an Eq. (1) condition: no experiment plan, the
-// report says to fly it with simulate, and simulate does.
-TEST(TuneCliClassical, NoPlanAndSimulateFliesIt) {
+// A classical chain is not an Eq. (1) condition: the plan flies it in
+// one-to-one through its `washouts` key, `cybercue experiment` runs that plan
+// (the behavioural check), and simulate flies the chain too.
+TEST(TuneCliClassical, PlanFliesTheChainInCybercueExperiment) {
   testing::TempDir t;
   std::string csv = "t,fx,fy,fz,p,q,r\n";
   for (int k = 0; k <= 500; ++k)
@@ -183,13 +184,49 @@ TEST(TuneCliClassical, NoPlanAndSimulateFliesIt) {
                                           "search: {global_evals: 15, local_evals: 5, pareto_points: 2}\n");
   const auto r = RunCybercue("tune --spec " + (t / "spec.yaml") + " --out " + (t / "out") + " --no-plots --jobs 2");
   ASSERT_EQ(r.exit_code, 0) << r.out;
-  EXPECT_FALSE(fs::exists(t / "out/experiment"));
   const std::string report = testing::ReadFile(t / "out/report.md");
   EXPECT_NE(report.find("not an Eq. (1) condition"), std::string::npos);
+  EXPECT_NE(report.find("cybercue experiment --plan"), std::string::npos);
   EXPECT_NE(report.find("cybercue simulate --condition"), std::string::npos);
-  const auto sim = RunCybercue("simulate --condition one-to-one --platform " + Cfg("platform/simona-half-stroke.yaml") +
-                               " --washout " + (t / "out/washout.yaml") + " --out " + (t / "run.csv"));
-  EXPECT_EQ(sim.exit_code, 0) << sim.out;
+  const std::string plan = testing::ReadFile(t / "out/experiment/plan.yaml");
+  EXPECT_NE(plan.find("washouts: {one-to-one: "), std::string::npos) << plan;
+
+  const auto e = RunCybercue("experiment --plan " + (t / "out/experiment/plan.yaml") + " --config " +
+                             (t / "out/experiment/config.yaml") + " --out " + (t / "out/experiment/out") +
+                             " --no-figures --progress 0 --jobs 2");
+  ASSERT_EQ(e.exit_code, 0) << e.out;
+  const auto sum = ReadTextCsv(t / "out/experiment/out/summary.csv");
+  ASSERT_EQ(sum.size(), 2u);
+  EXPECT_GT(Cell(sum, 1, "vaf_total"), kMinVaf);
+  // The experiment flew the tuned chain, not one-to-one's Eq. (1) (which
+  // gives phi_w = phi): replaying the experiment run's stick through
+  // `replay --washout washout.yaml` reproduces its phi_w, and phi_w is far
+  // from phi.
+  const std::string run = t / "out/experiment/out/units/S1/one-to-one/rep1.csv";
+  const io::CsvTable flown = io::ReadCsv(run);
+  std::string stick = "t,u\n";
+  char buf[64];
+  for (size_t k = 0; k < flown.rows(); ++k) {
+    stick.append(buf, static_cast<size_t>(io::FormatDouble(buf, sizeof buf, flown.Column("t")[k])));
+    stick += ',';
+    stick.append(buf, static_cast<size_t>(io::FormatDouble(buf, sizeof buf, flown.Column("u")[k])));
+    stick += '\n';
+  }
+  testing::WriteFile(t / "stick.csv", stick);
+  const auto rp = RunCybercue("replay --condition one-to-one --platform " + Cfg("platform/simona-half-stroke.yaml") +
+                              " --washout " + (t / "out/washout.yaml") + " --stick " + (t / "stick.csv") +
+                              " --out " + (t / "replayed.csv"));
+  ASSERT_EQ(rp.exit_code, 0) << rp.out;
+  const io::CsvTable replayed = io::ReadCsv(t / "replayed.csv");
+  ASSERT_EQ(replayed.rows(), flown.rows());
+  constexpr double kReplayTolDeg = 1e-6;  // u read back from degrees: last-bit differences only
+  double max_dev = 0, max_phi = 0;
+  for (size_t k = 0; k < flown.rows(); ++k) {
+    ASSERT_NEAR(replayed.Column("phi_w")[k], flown.Column("phi_w")[k], kReplayTolDeg) << k;
+    max_dev = std::max(max_dev, std::abs(flown.Column("phi_w")[k] - flown.Column("phi")[k]));
+    max_phi = std::max(max_phi, std::abs(flown.Column("phi")[k]));
+  }
+  EXPECT_GT(max_dev, 0.1 * max_phi);  // not the one-to-one Eq. (1) chain
 }
 
 TEST(TuneCliBad, OneLineExitOneNothingWritten) {

@@ -183,6 +183,14 @@ TEST(InputHash, EveryOtherInputChangesIt) {
   differs([](UnitSetup&, Unit& v) { v.pilot->K_v = 1.41; }, "pilot K_v");
   differs([](UnitSetup&, Unit& v) { v.pilot->remnant.K_n = 0.006; }, "pilot K_n");
   differs([](UnitSetup& x, Unit&) { x.identify.noise_ar_order = 2; }, "identifier option");
+  // The plan's washouts: the chain file's bytes.
+  WriteFile(t / "chain.yaml", "chain a");
+  Unit wu = u;
+  wu.washout_file = t / "chain.yaml";
+  const uint64_t hw = UnitInputHash(s, wu);
+  EXPECT_NE(hw, h) << "a washouts entry";
+  WriteFile(t / "chain.yaml", "chain b");
+  EXPECT_NE(UnitInputHash(s, wu), hw) << "washout file bytes";
   // Recorded runs: the name and the bytes of every file.
   WriteFile(t / "r1.csv", "a");
   WriteFile(t / "r2.csv", "a");

@@ -119,3 +119,25 @@ TEST(ExperimentPlan, CsvAndLcmRunsAreNotMixedInOneFolder) {
 }
 
 }  // namespace
+
+namespace {
+
+// `washouts: {<condition>: FILE}`: a chain flown in a condition in place of
+// its Eq. (1) chain. Its errors come before any work, one line each.
+TEST(ExperimentPlan, WashoutsErrors) {
+  const std::string head = "conditions: [one-to-one]\nrepetitions: 1\nsubjects:\n" + Subject("S1", {"one-to-one"});
+  ExpectPlanError(head + "washouts: {k1-w0.5: " CYBERCUE_CONFIG_DIR "/washout/classical.yaml}\n",
+                  "key 'washouts.k1-w0.5': condition 'k1-w0.5' is not in conditions");
+  ExpectPlanError(head + "washouts: {one-to-one: missing.yaml}\n", "no such washout file");
+  ExpectPlanError(head + "washouts: {one-to-one: bad.yaml}\n", "bad.yaml", [](const TempDir& t) {
+    WriteFile(t / "bad.yaml", "channels:\n  - {name: r, input: p, output: roll, blocks: [{type: nope}]}\n");
+  });
+  ExpectPlanError("conditions: [one-to-one]\ndata: runs\nwashouts: {one-to-one: " CYBERCUE_CONFIG_DIR
+                  "/washout/classical.yaml}\n",
+                  "only with simulated subjects", [](const TempDir& t) {
+                    fs::create_directories(t / "runs/S1/one-to-one");
+                    WriteFile(t / "runs/S1/one-to-one/a.csv", "t,ft,fd,phi,e,phi_w,u\n0,0,0,0,0,0,0\n");
+                  });
+}
+
+}  // namespace

@@ -11,12 +11,20 @@
 //   data:        DIR           instead of subjects: recorded runs as
 //                              DIR/<subject>/<condition>/*.csv (relative to
 //                              the plan file unless absolute)
+//   washouts:    {<condition>: FILE}   optional, simulated subjects only: a
+//                              washout chain file (config/washout/ format,
+//                              relative to the plan file unless absolute)
+//                              flown in that condition in place of its
+//                              Eq. (1) chain, as `simulate --washout FILE`;
+//                              the condition keeps its name (and its K, omega
+//                              for the criterion figures)
 // Exactly one of subjects and data. With data, repetitions is optional; when
 // given, every folder must hold exactly that many runs. Everything is checked
 // here, before any work: unknown keys, unknown conditions, a subject missing a
 // condition or having an extra one, empty or missing folders, LCM logs (not
 // readable yet). Errors are one line: <file>:<line>: key '<path>': <problem>.
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,6 +41,7 @@ struct Unit {
   washout::Condition condition;
   std::optional<pilot::PilotParams> pilot;  // simulated subjects
   std::vector<std::string> files;           // recorded runs, sorted by name
+  std::string washout_file;                 // the plan's washouts entry ("" = Eq. (1))
 };
 
 struct Plan {
@@ -43,6 +52,7 @@ struct Plan {
   std::vector<std::string> subjects;           // plan (or folder name) order
   bool recorded = false;
   std::string data_dir;                        // resolved, recorded only
+  std::map<std::string, std::string> washouts; // condition -> chain file (resolved)
   std::vector<Unit> units;                     // subject-major, condition order
 };
 

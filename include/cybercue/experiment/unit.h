@@ -13,6 +13,7 @@
 // Offline only.
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,14 @@ using RunFileReader = std::function<io::RunData(const std::string& path)>;
 struct UnitSetup {
   const config::TaskConfig* cfg = nullptr;
   const task::MotionSetup* motion = nullptr;  // as `cybercue simulate` without --platform/--washout
+  // The plan's washouts: chain file -> the motion setup flying it.
+  const std::map<std::string, task::MotionSetup>* chain_motions = nullptr;
+  // u's motion: its washouts entry, else `motion`.
+  const task::MotionSetup& MotionFor(const Unit& u) const {
+    if (!u.washout_file.empty() && chain_motions)
+      if (const auto it = chain_motions->find(u.washout_file); it != chain_motions->end()) return it->second;
+    return *motion;
+  }
   uint64_t seed = 1;                          // the plan's master seed
   int repetitions = 0;                        // the plan's (simulated subjects)
   ident::Options identify;                    // base options (UnitIdentifyOptions)
