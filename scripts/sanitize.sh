@@ -74,13 +74,14 @@ stage_tsan() {
   done
   cmake --build build-tsan -j "$JOBS" --target "${targets[@]}"
   echo "sanitize: tsan build took $((SECONDS - t0)) s"
-  # host_tick_alloc_test is left out: it replaces the global operator new to
-  # count allocations, which TSan's runtime interposes too; under TSan its own
-  # self-check (TickAlloc.CounterSeesAllocations) failed (the counting now also
-  # steps aside under sanitizers, tests/common/rt_counters.h).
+  # host_tick_alloc_test and host_tick_rules_test are left out: they replace
+  # the global operator new to count allocations (tests/common/rt_counters.h),
+  # which TSan's runtime interposes too; under TSan the alloc test's own
+  # self-check (TickAlloc.CounterSeesAllocations) failed. They run in the
+  # normal stage, which counts malloc and locks as well.
   TSAN_OPTIONS="suppressions=$SUPP/tsan.supp:halt_on_error=0:second_deadlock_stack=1:history_size=4" \
     ctest --test-dir build-tsan --output-on-failure -j "$JOBS" --timeout 600 -L '^(rt|host)$' \
-      -E '^host_tick_alloc_test[.]'
+      -E '^host_tick_(alloc|rules)_test[.]'
   echo "sanitize: tsan stage took $((SECONDS - t0)) s"
 }
 
