@@ -31,13 +31,7 @@ std::string Hex(uint64_t h) {
   return buf;
 }
 
-std::string ReadFileBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot read");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
+using io::ReadFileBytes;
 
 // A number, or NaN for null (how the marker writes NaN); missing is an error.
 double NumberOrNull(io::YamlMap& m, const std::string& key) {

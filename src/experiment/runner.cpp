@@ -29,13 +29,7 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-std::string ReadFileBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot read");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
+using io::ReadFileBytes;
 
 // Counts the work and hands events to the caller's callback one at a time.
 class ProgressReporter {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 #include <unistd.h>
 
 namespace cybercue::io {
@@ -132,6 +133,14 @@ void WriteTextFile(const std::string& path, const std::string& text) {
   if (std::fwrite(text.data(), 1, text.size(), f.get()) != text.size())
     throw InputError(path + ": write failed: " + std::strerror(errno));
   f.Commit();
+}
+
+std::string ReadFileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot read");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
 }
 
 int FormatDouble(char* buf, size_t size, double v) {

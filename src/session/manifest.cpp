@@ -11,6 +11,7 @@
 
 #include "cybercue/error.h"
 #include "cybercue/io/csv.h"
+#include "cybercue/io/json.h"
 
 #ifndef CYBERCUE_VERSION
 // Keep equal to project(cybercue VERSION ...) in CMakeLists.txt and main.cpp's
@@ -21,26 +22,8 @@
 namespace cybercue::session {
 namespace {
 
-std::string Quote(const std::string& s) {
-  std::string o = "\"";
-  for (unsigned char c : s) {
-    switch (c) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\t': o += "\\t"; break;
-      default:
-        if (c < 0x20) {
-          char b[8];
-          std::snprintf(b, sizeof b, "\\u%04x", c);
-          o += b;
-        } else {
-          o += static_cast<char>(c);
-        }
-    }
-  }
-  return o + "\"";
-}
+// JSON strings through the one writer (io/json.h).
+std::string Quote(const std::string& s) { return io::JsonString(s); }
 
 std::string Number(double v) {
   if (!std::isfinite(v)) return "null";

@@ -53,6 +53,8 @@ class AtomicFile {
 
 // Writes `text` to `path` through AtomicFile: the whole file or none of it.
 void WriteTextFile(const std::string& path, const std::string& text);
+// The whole file as bytes. Throws InputError "<path>: cannot read".
+std::string ReadFileBytes(const std::string& path);
 
 // Shortest round-trip decimal text for a double ("%.17g" trimmed via
 // std::to_chars), so written runs reproduce bit for bit when read back.
