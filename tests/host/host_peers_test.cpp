@@ -120,11 +120,15 @@ TEST(HostPeers, FastDdsReaderMatchesLogAndCsv) {
     ++run;
   }
   EXPECT_EQ(run, got.state.size());
-  // 100 Hz: the sender's stamps 10 ms apart, and the samples arrive over
-  // about 1 s (99 periods), not in a burst.
-  for (size_t k = 1; k < got.state.size(); ++k) {
-    EXPECT_NEAR(got.state[k].utime - got.state[k - 1].utime, 10'000, 5'000) << k;
-  }
+  // 100 Hz: the sender's stamps advance and are 10 ms apart on average (the
+  // loop keeps absolute deadlines, so a late wake-up on a loaded machine is
+  // followed by a short gap; single gaps are not a property of the code),
+  // and the samples arrive over about 1 s (99 periods), not in a burst.
+  ASSERT_GE(got.state.size(), 2u);
+  for (size_t k = 1; k < got.state.size(); ++k) EXPECT_GT(got.state[k].utime, got.state[k - 1].utime) << k;
+  const double mean_us = static_cast<double>(got.state.back().utime - got.state.front().utime) /
+                         static_cast<double>(got.state.size() - 1);
+  EXPECT_NEAR(mean_us, 10'000, 1'000);
   const double span_s = (got.state_rx_ns.back() - got.state_rx_ns.front()) * 1e-9;
   EXPECT_GT(span_s, 0.9);
   EXPECT_LT(span_s, 1.5);
