@@ -46,6 +46,12 @@ std::string WriteInput(const std::string& subdir, const std::string& ext, const 
                        size_t size) {
   const fs::path dir = subdir.empty() ? fs::path(ConfigCopy()) : fs::path(ConfigCopy()) / subdir;
   const std::string path = (dir / ("fuzz-input" + ext)).string();
+  static std::string made;  // a folder the shipped tree lacks (sessions/), made once
+  if (made != dir.string()) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    made = dir.string();
+  }
   std::ofstream f(path, std::ios::binary | std::ios::trunc);
   f.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   f.close();

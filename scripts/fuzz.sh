@@ -9,6 +9,9 @@
 #   scripts/fuzz.sh [SECONDS]            (default 10)
 #   FUZZ_TARGETS="pilot plan" scripts/fuzz.sh 60   (a subset)
 #   FUZZ_JOBS=2 scripts/fuzz.sh 600      (targets run two at a time)
+#   FUZZ_CPU=1 scripts/fuzz.sh 600       (SECONDS of CPU time per target, not
+#                                         wall: for long runs on a shared machine,
+#                                         e.g. under `chrt -i 0`; see below)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 REPO=$(pwd)
@@ -17,6 +20,7 @@ B=$REPO/build-fuzz
 CXX=${FUZZ_CXX:-clang++-16}
 CC=${FUZZ_CC:-clang-16}
 JOBS=${FUZZ_JOBS:-1}
+CPU_BUDGET=${FUZZ_CPU:-0}
 
 command -v "$CXX" >/dev/null || { echo "fuzz: $CXX not found (apt-get install clang-16 libclang-rt-16-dev)" >&2; exit 1; }
 
@@ -54,9 +58,37 @@ run_one() {  # loader
   cp fuzz/corpus/"$name"/* "$work"/
   if [ -d fuzz/regressions/"$name" ]; then cp fuzz/regressions/"$name"/* "$work"/; fi
   local log=$B/logs/$name.log
-  if "$exe" "$work" -max_total_time="$SECONDS_EACH" -timeout=5 -rss_limit_mb=2048 \
-       -artifact_prefix="$out/" -print_final_stats=1 >"$log" 2>&1; then
-    echo "fuzz: $name ok ($(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$') inputs in ${SECONDS_EACH} s, corpus $(ls "$work" | wc -l))"
+  # bash's time keyword: wall and CPU seconds of the target (the CPU time is
+  # what a run got on a shared machine; -max_total_time counts wall time).
+  local TIMEFORMAT='%R %U %S' rc=0
+  if [ "$CPU_BUDGET" = 1 ]; then
+    # A CPU-time budget: no wall limit; a watchdog reads the target's CPU time
+    # (/proc/PID/stat utime + stime) every second and interrupts it (SIGINT)
+    # once it has had SECONDS of CPU. libFuzzer then prints its final stats
+    # and exits 72 (its -interrupted_exitcode), which counts as a clean run.
+    { time {
+        "$exe" "$work" -max_total_time=0 -timeout=5 -rss_limit_mb=2048 \
+          -artifact_prefix="$out/" -print_final_stats=1 >"$log" 2>&1 &
+        local pid=$! tck cpu
+        tck=$(getconf CLK_TCK)
+        while kill -0 "$pid" 2>/dev/null; do
+          sleep 1
+          cpu=$(awk '{print int(($14 + $15) / '"$tck"')}' /proc/"$pid"/stat 2>/dev/null || echo 0)
+          if [ "$cpu" -ge "$SECONDS_EACH" ]; then kill -INT "$pid" 2>/dev/null || true; break; fi
+        done
+        wait "$pid" || rc=$?
+        [ $rc -eq 72 ] && rc=0
+        return_rc() { return "$rc"; }
+        return_rc
+      }; } 2>"$B/logs/$name.time" || rc=$?
+  else
+    { time "$exe" "$work" -max_total_time="$SECONDS_EACH" -timeout=5 -rss_limit_mb=2048 \
+        -artifact_prefix="$out/" -print_final_stats=1 >"$log" 2>&1; } 2>"$B/logs/$name.time" || rc=$?
+  fi
+  if [ $rc -eq 0 ]; then
+    local wall user sys
+    read -r wall user sys <"$B/logs/$name.time"
+    echo "fuzz: $name ok ($(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$') inputs in ${wall} s wall, $(awk -v u="$user" -v s="$sys" 'BEGIN{printf "%.1f", u+s}') s CPU, corpus $(ls "$work" | wc -l))"
   else
     echo "fuzz: $name FAILED; log $log, reproducer in $out/:" >&2
     grep -E "ERROR|SUMMARY|uncaught|fuzz:|Test unit written" "$log" | head -20 >&2

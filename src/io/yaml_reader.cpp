@@ -9,24 +9,6 @@
 namespace cybercue::io {
 namespace {
 
-// Error messages are one line (error.h): control characters that come from
-// the input (a parse error quoting the offending byte, a quoted key or scalar
-// with "\n" in it) are written as \xNN.
-std::string OneLine(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    const auto u = static_cast<unsigned char>(c);
-    if (u < 0x20 || u == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", u);
-      out += buf;
-    } else {
-      out.push_back(c);
-    }
-  }
-  return out;
-}
-
 // A key as text. A key that is a list or a map ({[a]: 1}) is an input error,
 // not a YAML::BadConversion escaping the loader; a null key reads "null" as
 // yaml-cpp's as<std::string>() gives it.
@@ -34,9 +16,9 @@ std::string KeyText(const YAML::Node& k, const std::string& file, const std::str
   if (k.IsNull()) return "null";
   if (!k.IsScalar()) {
     const auto m = k.Mark();
-    throw InputError(OneLine(file + (m.line >= 0 ? ":" + std::to_string(m.line + 1) : "") + ": " +
+    throw InputError(file + (m.line >= 0 ? ":" + std::to_string(m.line + 1) : "") + ": " +
                              (path.empty() ? "top level" : "'" + path + "'") +
-                             ": keys must be plain strings, not lists or maps"));
+                             ": keys must be plain strings, not lists or maps");
   }
   return k.Scalar();
 }
@@ -70,8 +52,8 @@ YamlMap YamlMap::FromString(const std::string& text, const std::string& file_lab
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw InputError(OneLine(file_label + ":" + std::to_string(e.mark.line + 1) +
-                             ": YAML parse error: " + e.msg));
+    throw InputError(file_label + ":" + std::to_string(e.mark.line + 1) +
+                             ": YAML parse error: " + e.msg);
   }
   if (!root.IsMap()) throw InputError(file_label + ": top level must be a mapping of keys");
   return YamlMap(root, file_label, "");
@@ -98,7 +80,7 @@ std::string YamlMap::KeyPath(const std::string& key) const {
 void YamlMap::Fail(const std::string& key, const std::string& problem) const {
   YAML::Node n = node_[key];
   const std::string where = (n && n.IsDefined()) ? Where(n) : Where(node_);
-  throw InputError(OneLine(where + ": key '" + KeyPath(key) + "': " + problem));
+  throw InputError(where + ": key '" + KeyPath(key) + "': " + problem);
 }
 
 bool YamlMap::Has(const std::string& key) const {
@@ -282,7 +264,7 @@ void YamlMap::Finish() const {
   for (const auto& kv : node_) {
     const std::string k = KeyText(kv.first, file_, path_);
     if (!read_.count(k))
-      throw InputError(OneLine(Where(kv.first) + ": key '" + KeyPath(k) + "': unknown key"));
+      throw InputError(Where(kv.first) + ": key '" + KeyPath(k) + "': unknown key");
   }
 }
 
@@ -291,7 +273,7 @@ void YamlMap::RequireExactly(const std::vector<std::string>& keys) const {
   for (const auto& kv : node_) {
     const std::string k = KeyText(kv.first, file_, path_);
     if (!allowed.count(k))
-      throw InputError(OneLine(Where(kv.first) + ": key '" + KeyPath(k) + "': unknown key"));
+      throw InputError(Where(kv.first) + ": key '" + KeyPath(k) + "': unknown key");
   }
   for (const auto& k : keys)
     if (!node_[k].IsDefined()) Fail(k, "missing required key");

@@ -54,6 +54,9 @@ std::string RunJson(const RunRecord& r, const std::string& ind, bool with_score)
 
 template <class T>
 T Get(const YAML::Node& n, const char* key, const std::string& file, const std::string& where) {
+  // A list element that is not an object ("inputs": [1]) used to escape as
+  // YAML::BadSubscript (found by fuzz/session_manifest_fuzz.cpp).
+  if (!n.IsMap()) Bad(file, where + "expected an object");
   const YAML::Node v = n[key];
   if (!v.IsDefined()) Bad(file, where + "missing field '" + key + "'");
   try {

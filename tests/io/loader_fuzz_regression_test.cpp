@@ -18,6 +18,9 @@
 
 #include "common/cli.h"
 #include "cybercue/cueing/omct.h"
+#include "cybercue/cueing/tune.h"
+#include "cybercue/ident/result_io.h"
+#include "cybercue/session/manifest.h"
 #include "cybercue/config/chain_file.h"
 #include "cybercue/config/criterion_file.h"
 #include "cybercue/config/pilot_file.h"
@@ -68,6 +71,18 @@ const std::map<std::string, Loader>& Loaders() {
       {"stick_csv", {"", ".csv", [](auto& f, auto&) { io::LoadStickCsv(f, 0.01, 50); }}},
       {"run_csv", {"", ".csv", [](auto& f, auto&) { io::ReadRunCsv(f); }}},
       {"host_log", {"", ".lcm", [](auto& f, auto&) { transport::ReadHostLog(f); }}},
+      {"tune_spec", {"tune", ".yaml", [](auto& f, auto&) { cueing::LoadTuneSpec(f); }}},
+      {"omct_target",
+       {"tune", ".yaml",
+        [](auto& f, auto&) {
+          cueing::TuneObjective o;
+          cueing::LoadOmctTarget(f, &o);
+        }}},
+      {"aircraft_motion",
+       {"tune", ".csv", [](auto& f, auto&) { cueing::ReadAircraftMotionCsv(f, 0.01); }}},
+      {"result_file", {"pilots", ".json", [](auto& f, auto&) { ident::LoadResultFile(f); }}},
+      {"session_manifest",
+       {"sessions", ".json", [](auto& f, auto&) { session::ReadManifest(f); }}},
   };
   return m;
 }
@@ -81,6 +96,11 @@ const std::map<std::string, std::string> kExpected = {
     {"platform/parse-error-control-char.yaml", "YAML parse error: unknown escape character: \\x0a"},
     {"protocol/parse-error-control-char.yaml", "YAML parse error: unknown escape character: \\x0a"},
     {"washout_chain/parse-error-control-char.yaml", "YAML parse error: unknown escape character: \\x0a"},
+    // The session manifest quoted yaml-cpp's message itself (not through
+    // YamlMap): InputError now escapes control characters for every thrower.
+    {"session_manifest/yaml-escape-control-char.json", "unknown escape character: \\x0a"},
+    // An element of "inputs" that is a scalar used to escape as YAML::BadSubscript.
+    {"session_manifest/input-not-an-object.json", "inputs[2]: expected an object"},
     // A quoted key "a\nb" is echoed escaped.
     {"pilot/newline-in-key.yaml", "key 'a\\x0ab': unknown key"},
     // Keys that are lists or maps used to escape as YAML::TypedBadConversion.
@@ -116,6 +136,7 @@ TEST_P(LoaderFuzzRegression, LoadsOrThrowsOneLineInputError) {
   testing::TempDir scratch;
   const fs::path config = scratch.path() / "config";
   fs::copy(CYBERCUE_CONFIG_DIR, config, fs::copy_options::recursive);
+  fs::create_directories(config / loader.subdir);  // sessions/ is not in config/
   const std::string input =
       (config / loader.subdir / ("fuzz-input" + loader.ext)).lexically_normal().string();
   fs::copy_file(kRegressions / rel, input);
