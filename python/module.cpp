@@ -488,7 +488,7 @@ py::dict Criterion(const py::object& config) {
 // replay return): converted to rad as io::ReadRunCsv converts a file.
 io::RunData RunFromDict(const py::dict& d, const std::string& name) {
   io::RunData r;
-  r.file = name;
+  r.name = name;
   size_t n = 0;
   auto column = [&](const char* key, std::vector<double>& out, bool deg) {
     if (!d.contains(key)) return;

@@ -76,13 +76,13 @@ add_library(cybercue::core ALIAS cybercue_core)
 target_link_libraries(cybercue_core INTERFACE cybercue::config)
 
 # --- offline identification (NLopt) ---
-cybercue_area(ident DEPS config io pilot signal PRIVATE_LIBS NLopt::nlopt)
+cybercue_area(ident DEPS config io pilot signal task PRIVATE_LIBS NLopt::nlopt)
 
 # --- real-time primitives: loop, timing statistics, lock-free queue ---
 cybercue_area(rt DEPS io task PUBLIC_LIBS Threads::Threads)
 
 # --- transport: the only code that knows about LCM and Fast DDS ---
-cybercue_area(transport DEPS io
+cybercue_area(transport DEPS io task
   PUBLIC_LIBS cybercue_lcm_types cybercue_dds_types Threads::Threads)
 
 # --- batch runs, statistics, report ---

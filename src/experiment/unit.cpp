@@ -43,22 +43,6 @@ std::string PilotYaml(const pilot::PilotParams& p) {
   return os.str();
 }
 
-std::vector<task::RunRow> ToRows(const io::RunData& d) {
-  std::vector<task::RunRow> rows(d.size());
-  for (size_t k = 0; k < d.size(); ++k) {
-    auto& r = rows[k];
-    r.k = static_cast<int64_t>(k);
-    r.t = d.t[k];
-    r.ft = d.ft[k];
-    r.fd = d.fd[k];
-    r.phi = d.phi[k];
-    r.e = d.e[k];
-    r.phi_w = d.phi_w[k];
-    r.u = d.u[k];
-  }
-  return rows;
-}
-
 // The fitted model's frequency responses on a log grid, 0.1..30 rad/s.
 std::string ModelBodeCsv(const pilot::PilotParams& p, bool motion) {
   std::ostringstream os;
@@ -139,9 +123,9 @@ UnitAnalysis AnalyzeUnit(const UnitSetup& setup, const Unit& u, const std::vecto
   std::vector<std::string> files;
   std::vector<ident::WashoutEstimate> washouts;
   for (const auto& r : runs) {
-    files.push_back(r.file);
+    files.push_back(r.name);
     if (static_cast<int64_t>(r.size()) < task.ticks())
-      throw InputError(r.file + ": " + std::to_string(r.size()) + " samples, fewer than the " +
+      throw InputError(r.name + ": " + std::to_string(r.size()) + " samples, fewer than the " +
                        std::to_string(task.ticks()) + " of the experiment config's run (a truncated run?)");
     washouts.push_back(ident::EstimateWashout(r.phi, r.phi_w, task.dt));
   }
@@ -231,7 +215,7 @@ UnitSummary RunUnit(const UnitSetup& setup, const Unit& u, const std::string& di
   // 2. Check, average, identify.
   const UnitAnalysis a = AnalyzeUnit(setup, u, runs);
   const bool motion = a.result.model == ident::ModelKind::kMultimodal;
-  io::WriteRunCsv((dir / "average.csv").string(), ToRows(a.average));
+  io::WriteRunCsv((dir / "average.csv").string(), task::ToRunRows(a.average));
   ident::WriteResultJson((dir / "ident.json").string(), a.result);
   done(kIdentifyWeight);
   // 3. The describing functions and the fitted model's curves, for the figures.

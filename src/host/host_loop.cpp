@@ -192,18 +192,7 @@ class Writer {
     if (log_ && sp_n >= 0) log_->Write(transport::kSetpointsChannel, r.utime, buf, sp_n);
     if (dds_) DdsResult(dds_->Publish(sp));
     if (r.has_state) {
-      transport::StateMsg m;
-      m.utime = r.utime;
-      m.seq = w.k;
-      m.t = w.t;
-      m.ft = w.ft * kRadToDeg;
-      m.fd = w.fd * kRadToDeg;
-      m.phi = w.phi * kRadToDeg;
-      m.e = w.e * kRadToDeg;
-      m.phi_w = w.phi_w * kRadToDeg;
-      m.u = w.u * kRadToDeg;
-      m.status = r.status;
-      m.fault = r.fault;
+      const transport::StateMsg m = transport::ToStateMsg(w, r.utime, r.status, r.fault);
       Emit(transport::kStateChannel, r.utime, buf, transport::Encode(m, buf, sizeof buf));
       if (state_sink_) Result(state_sink_(m));
       if (dds_) DdsResult(dds_->Publish(m));

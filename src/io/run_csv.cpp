@@ -84,7 +84,7 @@ std::vector<double> LoadStickCsv(const std::string& path, double dt, long long t
 
 RunData ReadRunCsv(const std::string& path) {
   RunData d;
-  d.file = path;
+  d.name = path;
   d.table = ReadCsv(path);
   d.t = d.table.Column("t");
   auto deg = [&](const char* name, std::vector<double>& out) {

@@ -156,7 +156,7 @@ TEST(Batch, HostLogsOnlyThroughTheCallersReader) {
   o.read_host_log = [&](const std::string& path) {
     asked.push_back(fs::path(path).filename().string());
     io::RunData d = io::ReadRunCsv(t / "source.csv");
-    d.file = path;
+    d.name = path;
     return d;
   };
   const auto r = RunExperiment(o);

@@ -106,19 +106,12 @@ TEST(Average, ExperimentAverageRunsIsTheSame) {
   for (double s : {1.0, 3.0, 4.5}) {
     sig.push_back(MakeRun("r" + std::to_string(s), s));
     io::RunData d;
-    d.file = sig.back().name;
-    d.t = sig.back().t;
-    d.ft = sig.back().ft;
-    d.fd = sig.back().fd;
-    d.phi = sig.back().phi;
-    d.e = sig.back().e;
-    d.phi_w = sig.back().phi_w;
-    d.u = sig.back().u;
+    static_cast<task::RunRecord&>(d) = sig.back();
     runs.push_back(d);
   }
   const RunSignals a = AverageRunSignals(sig);
   const io::RunData e = experiment::AverageRuns(runs);
-  EXPECT_EQ(e.file, runs[0].file);
+  EXPECT_EQ(e.name, runs[0].name);
   EXPECT_EQ(e.e, a.e);
   EXPECT_EQ(e.phi, a.phi);
   EXPECT_EQ(e.u, a.u);

@@ -31,6 +31,7 @@
 #include "cybercue/ident/param_layout.h"
 #include "cybercue/ident/washout_fit.h"
 #include "cybercue/pilot/pilot_model.h"
+#include "cybercue/task/run_record.h"
 
 namespace cybercue::ident {
 
@@ -97,12 +98,9 @@ struct Data {
   size_t window_samples() const { return e.size() - window_begin; }
 };
 
-// One run as plain vectors (rad), for callers that do not use io::RunData.
-struct RunSignals {
-  std::string name;  // file or label, used in error messages
-  std::vector<double> t, ft, fd, e, phi_w, u;  // ft, fd may be empty
-  std::vector<double> phi;  // aircraft roll, rad; may be empty (no washout check)
-};
+// One run as columns (rad): the project's one run record (task/run_record.h),
+// which io::RunData extends with the file's table.
+using RunSignals = task::RunRecord;
 
 // Runs of one condition that may be averaged (the one averaging of the
 // project: `identify` through PrepareData, `experiment` through

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cybercue/io/csv.h"
+#include "cybercue/task/run_record.h"
 #include "cybercue/task/run_row.h"
 
 namespace cybercue::io {
@@ -29,12 +30,10 @@ void WriteRunCsv(const std::string& path, const std::vector<task::RunRow>& rows,
 // other than 1/dt, t not starting at 0, and NaN or Inf anywhere.
 std::vector<double> LoadStickCsv(const std::string& path, double dt, long long ticks);
 
-// A run read back (angles and u converted to rad).
-struct RunData {
-  std::string file;
-  std::vector<double> t, ft, fd, phi, e, phi_w, u;
-  CsvTable table;  // every column as written
-  size_t size() const { return t.size(); }
+// A run read back: the record (task/run_record.h; name = the file, angles
+// and u converted to rad) and every column as written.
+struct RunData : task::RunRecord {
+  CsvTable table;
 };
 RunData ReadRunCsv(const std::string& path);
 

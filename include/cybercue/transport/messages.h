@@ -1,11 +1,17 @@
 #pragma once
+// Plain mirrors of the msg/*.lcm types, so code above transport never sees a
+// middleware header. Units as in the .lcm files (degrees, us since the Unix
+// epoch); status bits as in actuator_setpoints_t.lcm. The run record's
+// converters to and from the state message (ToStateMsg, AppendToRecord) are
+// here too; the LCM and DDS codecs of these mirrors are in lcm_bus.cpp and
+// dds_publisher.cpp.
 #include <cstddef>
 #include <cstdint>
 #include <string>
-// Plain mirrors of the msg/*.lcm types, so code above transport never sees a
-// middleware header. Units as in the .lcm files (degrees, us since the Unix
-// epoch); status bits as in actuator_setpoints_t.lcm.
-#include <cstdint>
+
+#include "cybercue/task/run_record.h"
+#include "cybercue/task/run_row.h"
+#include "cybercue/units.h"
 
 namespace cybercue::transport {
 
@@ -52,6 +58,38 @@ struct StateMsg {
   double t = 0, ft = 0, fd = 0, phi = 0, e = 0, phi_w = 0, u = 0;  // s, deg
   int32_t status = 0, fault = 0;  // as in SetpointsMsg
 };
+
+// The state message of one logged tick: seq = k, t, and the row's angles and
+// u (rad) in the message's degrees. Runs in the host's writer thread: no
+// allocation, no locks.
+inline StateMsg ToStateMsg(const task::RunRow& w, int64_t utime, int32_t status,
+                           int32_t fault) noexcept {
+  StateMsg m;
+  m.utime = utime;
+  m.seq = w.k;
+  m.t = w.t;
+  m.ft = w.ft * kRadToDeg;
+  m.fd = w.fd * kRadToDeg;
+  m.phi = w.phi * kRadToDeg;
+  m.e = w.e * kRadToDeg;
+  m.phi_w = w.phi_w * kRadToDeg;
+  m.u = w.u * kRadToDeg;
+  m.status = status;
+  m.fault = fault;
+  return m;
+}
+
+// Appends a state message's columns (degrees -> rad) to a run record: how a
+// host log is read back (host_log.h). Allocates.
+inline void AppendToRecord(const StateMsg& m, task::RunRecord& r) {
+  r.t.push_back(m.t);
+  r.ft.push_back(m.ft * kDegToRad);
+  r.fd.push_back(m.fd * kDegToRad);
+  r.phi.push_back(m.phi * kDegToRad);
+  r.e.push_back(m.e * kDegToRad);
+  r.phi_w.push_back(m.phi_w * kDegToRad);
+  r.u.push_back(m.u * kDegToRad);
+}
 struct SetpointsMsg {
   int64_t utime = 0, seq = 0;
   double pose[6] = {0, 0, 0, 0, 0, 0};    // m, deg
