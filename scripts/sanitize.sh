@@ -2,7 +2,8 @@
 # The sanitizer stages of CI (docs/hardening.md), each in a clean build folder
 # of its own, nothing reused from build/:
 #   asan  build-asan: every target under AddressSanitizer + UndefinedBehaviorSanitizer
-#         (undefined behaviour aborts), the whole ctest suite;
+#         (undefined behaviour aborts), the whole ctest suite but the five
+#         scale tests listed in stage_asan (CYBERCUE_ASAN_ALL=1: all of it);
 #   tsan  build-tsan: ThreadSanitizer, only the rt/host tests and the cybercue
 #         binary they spawn (ctest -L '^(rt|host)$').
 # Usage: scripts/sanitize.sh [asan|tsan|all]     (default: all)
@@ -49,8 +50,18 @@ stage_asan() {
   export LSAN_OPTIONS="suppressions=$SUPP/lsan.supp:print_suppressions=0"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:print_summary=1"
   local rc=0
+  # Left out here, run in the normal stage (scripts/test.sh): the tests that
+  # repeat, for statistics or for a whole shipped output, code the rest of the
+  # suite already runs under ASan, and that ASan makes 4-13x slower (sum over
+  # the tests, measured: 596 of 1284 s of the stage's test time). Each has
+  # cheaper tests of the same code in this stage: experiment_unit_test and the
+  # rest of experiment_test (the shipped plan is still run, once), tune_cli_test,
+  # identify_test. CYBERCUE_ASAN_ALL=1 runs them too.
+  local scale='^(experiment_experiment_test\.(ShippedPlan\.RecordedRunsGiveTheSameSummary|LowRemnantPlan\.)|cueing_tune_test\.TuneShipped\.|ident_uncertainty_montecarlo_test\.|ident_seed_robustness_test\.)'
+  local skip=(-E "$scale")
+  if [ "${CYBERCUE_ASAN_ALL:-0}" = 1 ]; then skip=(); fi
   ASAN_OPTIONS="$asan" \
-    ctest --test-dir build-asan --output-on-failure -j "$JOBS" --timeout 600 -LE '^display$' || rc=1
+    ctest --test-dir build-asan --output-on-failure -j "$JOBS" --timeout 600 -LE '^display$' "${skip[@]}" || rc=1
   # The display tests draw with SDL's offscreen driver, whose EGL/Mesa libraries
   # SDL loads and unloads: their leaks (5323 bytes in 255 strdup's and 1608
   # bytes, also for a bare SDL_CreateWindow/SDL_CreateRenderer/SDL_Quit

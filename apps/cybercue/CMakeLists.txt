@@ -12,4 +12,8 @@ foreach(area IN LISTS CYBERCUE_APP_AREAS)
   target_compile_definitions(cybercue PRIVATE HAVE_${AREA_U}=1)
 endforeach()
 target_link_libraries(cybercue PRIVATE CLI11::CLI11 Threads::Threads)
+# CLI11 alone is ~7 s of each subcommand file's compile (measured: a TU with
+# only <CLI/CLI.hpp>, -O3); parsed once here instead of 17 times.
+target_precompile_headers(cybercue PRIVATE <CLI/CLI.hpp> <cmath> <cstdio> <cstdlib> <filesystem>
+  <functional> <memory> <string> <vector>)
 cybercue_declare_area(apps ${CYBERCUE_APP_AREAS})
