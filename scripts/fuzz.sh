@@ -11,7 +11,9 @@
 #   FUZZ_JOBS=2 scripts/fuzz.sh 600      (targets run two at a time)
 #   FUZZ_CPU=1 scripts/fuzz.sh 600       (SECONDS of CPU time per target, not
 #                                         wall: for long runs on a shared machine,
-#                                         e.g. under `chrt -i 0`; see below)
+#                                         e.g. under `nice -n 19`; a hang is then
+#                                         one input over FUZZ_TIMEOUT s of wall
+#                                         time, default 120, instead of 5)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 REPO=$(pwd)
@@ -63,11 +65,13 @@ run_one() {  # loader
   local TIMEFORMAT='%R %U %S' rc=0
   if [ "$CPU_BUDGET" = 1 ]; then
     # A CPU-time budget: no wall limit; a watchdog reads the target's CPU time
+    # (libFuzzer's -timeout is wall time: a fuzzer starved by other work on a
+    # shared machine took 7 s for a 15 ms input, hence the longer timeout)
     # (/proc/PID/stat utime + stime) every second and interrupts it (SIGINT)
     # once it has had SECONDS of CPU. libFuzzer then prints its final stats
     # and exits 72 (its -interrupted_exitcode), which counts as a clean run.
     { time {
-        "$exe" "$work" -max_total_time=0 -timeout=5 -rss_limit_mb=2048 \
+        "$exe" "$work" -max_total_time=0 -timeout="${FUZZ_TIMEOUT:-120}" -rss_limit_mb=2048 \
           -artifact_prefix="$out/" -print_final_stats=1 >"$log" 2>&1 &
         local pid=$! tck cpu
         tck=$(getconf CLK_TCK)
