@@ -9,6 +9,7 @@
 #   scripts/fuzz.sh [SECONDS]            (default 10)
 #   FUZZ_TARGETS="pilot plan" scripts/fuzz.sh 60   (a subset)
 #   FUZZ_JOBS=2 scripts/fuzz.sh 600      (targets run two at a time)
+#   FUZZ_BUILD_ONLY=1 scripts/fuzz.sh    (configure and build only)
 #   FUZZ_CPU=1 scripts/fuzz.sh 600       (SECONDS of CPU time per target, not
 #                                         wall: for long runs on a shared machine,
 #                                         e.g. under `nice -n 19`; a hang is then
@@ -33,6 +34,7 @@ cmake -S . -B "$B" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCYBERCUE_FUZZ=ON -DBUILD_TESTING=OFF -DCYBERCUE_BUILD_BENCH=OFF -DCYBERCUE_BUILD_PYTHON=OFF >/dev/null
 cmake --build "$B" -j "$(nproc)" --target cybercue_fuzzers
 echo "fuzz: built in $((SECONDS - t0)) s"
+if [ "${FUZZ_BUILD_ONLY:-0}" = 1 ]; then exit 0; fi  # .ci/run builds ahead, runs later
 
 targets=()
 if [ -n "${FUZZ_TARGETS:-}" ]; then

@@ -7,6 +7,9 @@
 #   tsan  build-tsan: ThreadSanitizer, only the rt/host tests and the cybercue
 #         binary they spawn (ctest -L '^(rt|host)$').
 # Usage: scripts/sanitize.sh [asan|tsan|all]     (default: all)
+#        scripts/sanitize.sh asan-build|asan-test|tsan-build|tsan-test
+#          (the halves of a stage, which .ci/run overlaps: a build at nice 19
+#          while the other stage's tests run)
 # Run after scripts/test.sh (which installs the dependencies and the Python
 # venv of foreign peers in build/pyenv that the host tests use).
 # Sanitizer builds are -O1 -g1 (faster to build, stacks still readable), without
@@ -20,10 +23,14 @@ WHAT=${1:-all}
 JOBS=$(nproc)
 SUPP=$REPO/scripts/sanitizers
 
-case "$WHAT" in asan|tsan|all) ;; *) echo "usage: $0 [asan|tsan|all]" >&2; exit 2 ;; esac
+case "$WHAT" in
+  asan|tsan|all|asan-build|asan-test|tsan-build|tsan-test) ;;
+  *) echo "usage: $0 [asan|tsan|all|asan-build|asan-test|tsan-build|tsan-test]" >&2; exit 2 ;;
+esac
 
-# The foreign-peer venv that scripts/test.sh made (tests/host/host_test_util.h).
-if [ -z "${CYBERCUE_PYTHON:-}" ]; then
+# The foreign-peer venv that scripts/test.sh made (tests/host/host_test_util.h);
+# builds do not need it (and must not race test.sh's install-deps for it).
+if [ -z "${CYBERCUE_PYTHON:-}" ] && [[ "$WHAT" != *-build ]]; then
   if [ ! -x "$REPO/build/pyenv/bin/python" ]; then ./scripts/install-deps.sh "$REPO/build"; fi
   export CYBERCUE_PYTHON=$REPO/build/pyenv/bin/python
 fi
@@ -36,12 +43,16 @@ configure() {  # dir sanitizers
     -DCYBERCUE_SANITIZE="$2" -DCYBERCUE_BUILD_BENCH=OFF -DCYBERCUE_BUILD_PYTHON=OFF
 }
 
-stage_asan() {
+build_asan() {
   local t0=$SECONDS
   echo "sanitize: asan+ubsan in build-asan"
   configure build-asan address,undefined
   cmake --build build-asan -j "$JOBS"
   echo "sanitize: asan build took $((SECONDS - t0)) s"
+}
+
+test_asan() {
+  local t0=$SECONDS
   # new_delete_type_mismatch=0: Fast DDS 2.9 deletes its writers' history
   # through a base of another size (~RTPSWriter, every frame in libfastrtps);
   # ASan cannot suppress that report by library, so the check is off. GCC's
@@ -69,11 +80,11 @@ stage_asan() {
   # by name, so these tests run without leak detection (ASan and UBSan stay on).
   ASAN_OPTIONS="$asan:detect_leaks=0" \
     ctest --test-dir build-asan --output-on-failure -j "$JOBS" --timeout 600 -L '^display$' || rc=1
-  [ $rc -eq 0 ] || { echo "sanitize: asan stage FAILED" >&2; return 1; }
-  echo "sanitize: asan stage took $((SECONDS - t0)) s"
+  [ $rc -eq 0 ] || { echo "sanitize: asan tests FAILED" >&2; return 1; }
+  echo "sanitize: asan tests took $((SECONDS - t0)) s"
 }
 
-stage_tsan() {
+build_tsan() {
   local t0=$SECONDS
   echo "sanitize: tsan in build-tsan (rt and host tests)"
   configure build-tsan thread
@@ -85,6 +96,10 @@ stage_tsan() {
   done
   cmake --build build-tsan -j "$JOBS" --target "${targets[@]}"
   echo "sanitize: tsan build took $((SECONDS - t0)) s"
+}
+
+test_tsan() {
+  local t0=$SECONDS
   # host_tick_alloc_test and host_tick_rules_test are left out: they replace
   # the global operator new to count allocations (tests/common/rt_counters.h),
   # which TSan's runtime interposes too; under TSan the alloc test's own
@@ -93,11 +108,15 @@ stage_tsan() {
   TSAN_OPTIONS="suppressions=$SUPP/tsan.supp:halt_on_error=0:second_deadlock_stack=1:history_size=4" \
     ctest --test-dir build-tsan --output-on-failure -j "$JOBS" --timeout 600 -L '^(rt|host)$' \
       -E '^host_tick_(alloc|rules)_test[.]'
-  echo "sanitize: tsan stage took $((SECONDS - t0)) s"
+  echo "sanitize: tsan tests took $((SECONDS - t0)) s"
 }
 
 case "$WHAT" in
-  asan) stage_asan ;;
-  tsan) stage_tsan ;;
-  all) stage_asan; stage_tsan ;;
+  asan) build_asan; test_asan ;;
+  tsan) build_tsan; test_tsan ;;
+  all) build_asan; test_asan; build_tsan; test_tsan ;;
+  asan-build) build_asan ;;
+  asan-test) test_asan ;;
+  tsan-build) build_tsan ;;
+  tsan-test) test_tsan ;;
 esac
