@@ -27,6 +27,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <numbers>
@@ -492,15 +493,37 @@ TEST(DdsSecurity, StickSamplesAreEncryptedOnTheWire) {
 // --dds` as the cockpit (a 5 deg, 0.5 Hz sine) and `cybercue host --stick dds`,
 // both secured with the lab's files. Every stick sample the host logs carries
 // the cockpit's publisher id and the sine's value for its seq; the run CSV's u
-// is the latest of those samples on every tick once the first has arrived, and
-// follows the sine (least-squares amplitude and residual).
+// is one of those samples on every tick once the first has arrived, never an
+// older one than the tick before's, and follows the sine: the least-squares
+// amplitude, and the age of the sample each tick used (the tick's utime minus
+// the cockpit's utime for that sample), which stays within one sample period
+// plus transport on nearly every tick.
+//
+// Why an age and not a residual: the two processes share a two-core machine
+// with whatever else runs (CI builds the next stage beside the tests). One
+// stall of ~100 ms in either process holds u for ten ticks; the RMS residual
+// against the fitted sine (it was bounded by 0.25 deg) then grows to ~0.26
+// deg, as CI saw once, although the host did the right thing. The age check
+// tolerates a few stalls and still fails when the host falls behind for good
+// (a growing backlog of samples), holds a stale sample, or goes back to an
+// older one.
 constexpr double kSineAmpDeg = 5.0;
 constexpr double kSineHz = 0.5;
 constexpr double kStickRateHz = 100.0;
 constexpr double kFieldTol = 1e-12;  // deg: the sine recomputed here vs. the cockpit's
 constexpr double kCsvTol = 1e-9;     // deg: u through the host's deg -> rad -> deg and the CSV
 constexpr double kAmpRelTol = 0.02;  // fitted amplitude vs. the sine's
-constexpr double kResidualRmsDeg = 0.25;  // one tick of sample-and-hold at 0.5 Hz is at most 0.16 deg
+// Latency: each row's sample is told by its value. The sine repeats a value at
+// seq s and 100 - s (mod 200), so near a peak the match may be a few seqs
+// early; the earliest candidate not older than the last row's is taken.
+// Sample-and-hold of a 100 Hz stick at a 100 Hz host, over loopback, gives an
+// age of 0-10 ms plus the transport's fraction of a ms.
+constexpr double kMaxMedianLatencyS = 0.020;  // both clocks are this machine's CLOCK_REALTIME
+constexpr double kOnTimeLatencyS = 0.050;     // a row is late past this: a stall of either process
+constexpr double kMinOnTimeFraction = 0.9;    // of the checked rows: 10 % (~30 ticks) may be stalls
+// The tick's utime is read before the slot, so a sample can be up to the
+// tick's own few us younger than it; more than this is a stall inside the tick.
+constexpr double kClockSkewS = 0.001;
 constexpr int kRunTicks = 400;            // host --duration 4 at 100 Hz
 // The host ticks from its start; the cockpit's samples arrive once discovery
 // and the PKI-DH handshake are done (about 1 s, tick 97, measured here). Before the stick
@@ -557,14 +580,45 @@ TEST(DdsSecurity, HostFollowsSecuredCockpitEndToEnd) {
   while (first < u.size() && u[first] == 0.0) ++first;
   ASSERT_LT(first, kMaxTicksBeforeFirstSample) << "the host's u stayed 0 for " << first << " ticks";
   std::printf("first cockpit sample in the run CSV at tick %zu (discovery + handshake)\n", first);
-  size_t matched = 0;
+  // Each row's sample: the earliest logged sample with that value whose seq is
+  // not below the previous row's. Its latency: the tick's wake time (the state
+  // message's utime for that seq) minus the time the cockpit took the sample.
+  std::map<int64_t, int64_t> tick_utime;  // seq -> us
+  for (const auto& m : log.state) tick_utime[m.seq] = m.utime;
+  std::vector<double> latency_s;
+  int64_t prev_seq = std::numeric_limits<int64_t>::min();
   for (size_t k = first; k < u.size(); ++k) {
-    bool found = false;
-    for (const auto& m : log.stick) found = found || std::abs(m.u - u[k]) <= kCsvTol;
-    if (found) ++matched;
-    else ADD_FAILURE() << "row " << k << " u " << u[k] << " is no sample of the cockpit";
+    const StickMsg* hit = nullptr;
+    const StickMsg* older = nullptr;
+    for (const auto& m : log.stick) {
+      if (std::abs(m.u - u[k]) > kCsvTol) continue;
+      if (m.seq < prev_seq) older = &m;
+      else if (hit == nullptr || m.seq < hit->seq) hit = &m;
+    }
+    if (hit == nullptr) {
+      ADD_FAILURE() << "row " << k << " u " << u[k]
+                    << (older != nullptr ? " is an older sample than the row before's" : " is no sample of the cockpit");
+      continue;
+    }
+    prev_seq = hit->seq;
+    const auto tick = tick_utime.find(static_cast<int64_t>(k));
+    if (tick == tick_utime.end()) {
+      ADD_FAILURE() << "no state message for tick " << k;
+      continue;
+    }
+    latency_s.push_back(1e-6 * static_cast<double>(tick->second - hit->utime));
   }
-  EXPECT_EQ(matched, u.size() - first);
+  ASSERT_EQ(latency_s.size(), u.size() - first);
+  std::vector<double> sorted = latency_s;
+  std::sort(sorted.begin(), sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  const auto on_time = static_cast<size_t>(std::count_if(
+      latency_s.begin(), latency_s.end(), [](double l) { return l >= -kClockSkewS && l <= kOnTimeLatencyS; }));
+  const double on_time_fraction = static_cast<double>(on_time) / static_cast<double>(latency_s.size());
+  std::printf("stick sample age at the host's tick: median %.1f ms, max %.1f ms, %.1f %% of %zu rows <= %.0f ms\n",
+              1e3 * median, 1e3 * sorted.back(), 100.0 * on_time_fraction, latency_s.size(), 1e3 * kOnTimeLatencyS);
+  EXPECT_LE(median, kMaxMedianLatencyS);
+  EXPECT_GE(on_time_fraction, kMinOnTimeFraction);
   // u follows the sine: fit a sin(wt) + b cos(wt) + c over those rows.
   const double w = 2.0 * std::numbers::pi * kSineHz;
   double S[3][3] = {}, r[3] = {};
@@ -591,12 +645,6 @@ TEST(DdsSecurity, HostFollowsSecuredCockpitEndToEnd) {
   }
   const double amp = std::hypot(x[0], x[1]);
   EXPECT_NEAR(amp, kSineAmpDeg, kAmpRelTol * kSineAmpDeg);
-  double ss = 0;
-  for (size_t k = first; k < u.size(); ++k) {
-    const double e = u[k] - (x[0] * std::sin(w * t[k]) + x[1] * std::cos(w * t[k]) + x[2]);
-    ss += e * e;
-  }
-  EXPECT_LT(std::sqrt(ss / static_cast<double>(u.size() - first)), kResidualRmsDeg);
   const std::string err = Slurp(d / "host.err");
   EXPECT_NE(err.find("foreign rejected 0"), std::string::npos) << err;
 }
