@@ -1,7 +1,6 @@
 #include "cybercue/transport/host_log.h"
 
 #include <cmath>
-#include <numbers>
 
 #include <lcm/lcm-cpp.hpp>
 

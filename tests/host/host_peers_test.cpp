@@ -4,6 +4,7 @@
 // Everything runs in a private loopback-only network namespace.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -115,20 +116,25 @@ TEST(HostPeers, FastDdsReaderMatchesLogAndCsv) {
     EXPECT_TRUE(SameBits(s.u, csv.Column("u")[run])) << run;
     EXPECT_TRUE(SameBits(sp.pose[3], csv.Column("roll")[run])) << run;
     EXPECT_TRUE(SameBits(sp.pose[1], csv.Column("y")[run])) << run;
-    for (int i = 0; i < 6; ++i)
-      EXPECT_TRUE(SameBits(sp.length[i], csv.Column("l" + std::to_string(i + 1))[run])) << run;
+    constexpr const char* kLegColumns[6] = {"l1", "l2", "l3", "l4", "l5", "l6"};
+    for (int i = 0; i < 6; ++i) EXPECT_TRUE(SameBits(sp.length[i], csv.Column(kLegColumns[i])[run])) << run;
     ++run;
   }
   EXPECT_EQ(run, got.state.size());
-  // 100 Hz: the sender's stamps advance and are 10 ms apart on average (the
-  // loop keeps absolute deadlines, so a late wake-up on a loaded machine is
-  // followed by a short gap; single gaps are not a property of the code),
-  // and the samples arrive over about 1 s (99 periods), not in a burst.
+  // 100 Hz: the sender's stamps advance, and the median gap between them is
+  // 10 ms. Not the mean: the loop keeps absolute deadlines, so a late wake-up
+  // on a loaded machine is followed by a short gap, but a stall past the next
+  // deadline skips deadlines (rt_loop.h), and one 100 ms stall would move the
+  // mean of 99 gaps by 1 ms. The samples arrive over about 1 s (99 periods),
+  // not in a burst.
   ASSERT_GE(got.state.size(), 2u);
-  for (size_t k = 1; k < got.state.size(); ++k) EXPECT_GT(got.state[k].utime, got.state[k - 1].utime) << k;
-  const double mean_us = static_cast<double>(got.state.back().utime - got.state.front().utime) /
-                         static_cast<double>(got.state.size() - 1);
-  EXPECT_NEAR(mean_us, 10'000, 1'000);
+  std::vector<int64_t> gaps_us;
+  for (size_t k = 1; k < got.state.size(); ++k) {
+    EXPECT_GT(got.state[k].utime, got.state[k - 1].utime) << k;
+    gaps_us.push_back(got.state[k].utime - got.state[k - 1].utime);
+  }
+  std::nth_element(gaps_us.begin(), gaps_us.begin() + gaps_us.size() / 2, gaps_us.end());
+  EXPECT_NEAR(static_cast<double>(gaps_us[gaps_us.size() / 2]), 10'000, 1'000);
   const double span_s = (got.state_rx_ns.back() - got.state_rx_ns.front()) * 1e-9;
   EXPECT_GT(span_s, 0.9);
   EXPECT_LT(span_s, 1.5);
@@ -214,9 +220,8 @@ TEST(HostPeers, LcmLogplayerPlaysTheLog) {
   const int rc = RunInNetns(
       "set -e\n"
       "$BIN host --condition k1-w0.5 --stick " + kRef + " --duration 1 --no-platform --lcm-url memq:// "
-      "--log " + d / "host.lcm" + " > /dev/null 2> " + d / "stderr\n"
-      "lcm-logger -q " + d / "capture.lcm" + " & L=$!\n"
-      "sleep 1\n"  // the logger must be subscribed before the first event (slow under load)
+      "--log " + d / "host.lcm" + " > /dev/null 2> " + d / "stderr\n" +
+      StartLcmLogger(d / "capture.lcm") +
       "lcm-logplayer -s 4 " + d / "host.lcm" + "\n"
       "sleep 1; kill -INT $L; wait $L || true\n",
       d / "run.sh");

@@ -85,8 +85,7 @@ TEST(Host, LiveStickOverLcm) {
   // Stick: 5 deg sine at 0.5 Hz for 2 s (201 samples), NaN from 1.5 s on (51
   // samples), then silence.
   const int rc = RunInNetns(
-      "lcm-logger -q " + d / "capture.lcm" + " & L=$!\n"
-      "sleep 0.3\n"
+      StartLcmLogger(d / "capture.lcm") +
       // --no-platform: no engage ramp, so the run starts at once and the stick
       // timing below lines up (the ramps are covered by EqualsReplayBitwise).
       "$BIN host --condition k1-w0.5 --stick lcm --no-platform --duration 4 --log " + d / "host.lcm" +
@@ -153,7 +152,26 @@ TEST(Host, LiveStickOverLcm) {
   const std::string err = Slurp(d / "stderr");
   EXPECT_NE(err.find("received 201"), std::string::npos) << err;
   EXPECT_NE(err.find("rejected non-finite 51"), std::string::npos) << err;
-  EXPECT_NE(err.find("stale events 2"), std::string::npos) << err;
+  // Stale events: the host's count is the number of ticks whose status turns
+  // stale. Two are the script's (no stick yet; 100 ms into the NaN tail). Any
+  // other must follow a gap of over kStaleGapUs between valid samples as the
+  // host received them (its own log's stamps): a stall of the stick process or
+  // of the host's receive thread on a loaded machine, which the guard must
+  // flag, not a defect. A spurious stale event with no such gap still fails.
+  int stale_transitions = 0;
+  for (size_t k = 0; k < 400; ++k) {
+    const bool now_stale = cap.setpoints[k].status & st::kStickStale;
+    const bool was_stale = k > 0 && (cap.setpoints[k - 1].status & st::kStickStale);
+    if (now_stale && !was_stale) ++stale_transitions;
+  }
+  constexpr int64_t kStaleGapUs = 90'000;  // the 100 ms stale timeout less one tick of the guard's sampling
+  int arrival_gaps = 0;
+  for (size_t i = 1; i < own.stick.size() && std::isfinite(own.stick[i].u); ++i)
+    if (own.stick_t[i] - own.stick_t[i - 1] > kStaleGapUs) ++arrival_gaps;
+  EXPECT_GE(stale_transitions, 2);
+  EXPECT_LE(stale_transitions, 2 + arrival_gaps) << "stale events that no gap in the stick's arrivals explains";
+  EXPECT_NE(err.find("stale events " + std::to_string(stale_transitions) + " "), std::string::npos)
+      << stale_transitions << " stale transitions in the status; " << err;
   // The timing JSON: the keys first, unchanged, then the host's own
   // stick arrival -> setpoint latency, counted once per message a tick used.
   const std::string j = Slurp(d / "t.json");

@@ -105,6 +105,16 @@ inline std::string PeerPython() {
 
 inline std::string ScriptsDir() { return std::string(CYBERCUE_CONFIG_DIR) + "/../scripts"; }
 
+// Script lines that start lcm-logger on `file` in the background ($L) and
+// return once it is running: it has opened its file (it does before it
+// subscribes), plus a margin. A fixed sleep was not enough on a loaded machine
+// (lcm-logger once took over 1 s to start), and a logger that subscribes late
+// misses the first events the counts rely on.
+inline std::string StartLcmLogger(const std::string& file, const std::string& options = "") {
+  return "lcm-logger -q " + options + (options.empty() ? "" : " ") + file + " & L=$!\n" +
+         "for i in $(seq 200); do [ -e " + file + " ] && break; sleep 0.05; done\nsleep 0.3\n";
+}
+
 // Runs `script` with bash, no namespace (for runs that use memq:// and so
 // send nothing anywhere).
 inline int RunLocal(const std::string& script, const std::string& script_file) {
