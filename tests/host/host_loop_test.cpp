@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -390,27 +391,49 @@ TEST(HostLoop, WriterQueueFullFaults) {
   EXPECT_LT(r.run_ticks, 30000);
 }
 
-// Publish errors that last longer than publish_error_s (real clock).
+// Publish errors that last longer than publish_error_s (real clock). The
+// sinks fail from run tick kFailFromTick on, set by the tick's own hook, so
+// the count does not depend on how fast the host started on a loaded machine;
+// the hook also stamps every run tick, so the time from the first failing tick
+// to the fault is measured, not inferred from a tick count (stalls skip
+// deadlines: rt_loop.h).
+constexpr int64_t kFailFromTick = 50;
+constexpr int64_t kPublishRunTicks = 300;
+constexpr int64_t kTickNs = 10'000'000;
+struct PublishFailure {
+  Capture* cap = nullptr;
+  std::array<int64_t, kPublishRunTicks> tick_ns{};  // MonotonicNs of each run tick
+};
+void FailPublishFromTick(void* ctx, HostState, int64_t, int64_t run_k, task::RunRow&, InjectedFaults&) noexcept {
+  auto* f = static_cast<PublishFailure*>(ctx);
+  if (run_k < 0 || run_k >= kPublishRunTicks) return;
+  f->tick_ns[static_cast<size_t>(run_k)] = rt::MonotonicNs();
+  if (run_k == kFailFromTick) f->cap->fail_from_now.store(true);
+}
 TEST(HostLoop, LastingPublishErrorsFault) {
   RunSetup s = LoadRun();
   auto pilot = MakePilot(s, "", 2, true);
   HostParams p;
-  p.run_ticks = 300;
+  p.run_ticks = kPublishRunTicks;
   p.platform_on = false;
   HostIo io;
   Capture cap;
   cap.Attach(io);
   io.source = pilot.get();
-  std::thread breaker([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    cap.fail_from_now = true;
-  });
+  PublishFailure f;
+  f.cap = &cap;
+  io.inject = FailPublishFromTick;
+  io.inject_ctx = &f;
   const HostResult r = RunHost(s, p, io);
-  breaker.join();
   EXPECT_EQ(r.fault, FaultCode::kPublish);
   EXPECT_GT(r.publish_errors, 0);
-  EXPECT_LT(r.run_ticks, 300);
-  EXPECT_GE(r.run_ticks, 50);  // it took the allowed 100 ms (and then some) to fault
+  ASSERT_GT(r.run_ticks, kFailFromTick);  // no fault before the errors began
+  ASSERT_LT(r.run_ticks, kPublishRunTicks);
+  // It took the allowed publish_error_s to fault: from the first failing tick
+  // to the last run tick, less two ticks of granularity (the errors are seen
+  // on the writer thread, the fault in a later tick).
+  const int64_t elapsed_ns = f.tick_ns[static_cast<size_t>(r.run_ticks - 1)] - f.tick_ns[kFailFromTick];
+  EXPECT_GE(elapsed_ns, std::llround(p.publish_error_s * 1e9) - 2 * kTickNs) << r.run_ticks;
 }
 
 // Overruns: a tick that takes 15 ms at 100 Hz, ten in a row, faults.
@@ -430,10 +453,26 @@ TEST(HostLoop, ConsecutiveOverrunsFault) {
   HostIo io;
   io.source = pilot.get();
   io.inject = SlowTicks;
+  Capture cap;
+  cap.Attach(io);
   const HostResult r = RunHost(s, p, io);
   EXPECT_EQ(r.fault, FaultCode::kOverruns);
-  EXPECT_GE(r.run_ticks, 30);
+  // Normally tick 30 (the 10th overrun flag is on tick 30); a late tick of a
+  // loaded machine just before tick 20 starts the streak early, so the bound
+  // is only: after the slow ticks began, and not long after ten of them.
+  EXPECT_GT(r.run_ticks, 20);
   EXPECT_LE(r.run_ticks, 40);
+  // The fault came on the tick that carried the overrun_fault_count-th
+  // consecutive overrun flag: that tick and the ones before it all have it.
+  std::lock_guard<std::mutex> l(cap.m);
+  const auto first_fault = std::find_if(cap.sp.begin(), cap.sp.end(), [](const auto& m) { return m.fault != 0; });
+  ASSERT_NE(first_fault, cap.sp.end());
+  EXPECT_EQ(first_fault->fault, static_cast<int32_t>(FaultCode::kOverruns));
+  ASSERT_GE(first_fault - cap.sp.begin(), p.overrun_fault_count - 1);
+  for (auto it = first_fault - (p.overrun_fault_count - 1); it <= first_fault; ++it)
+    EXPECT_TRUE(it->status & st::kOverrun) << "setpoint " << (it - cap.sp.begin());
+  if (first_fault - cap.sp.begin() >= p.overrun_fault_count)
+    EXPECT_FALSE((first_fault - p.overrun_fault_count)->status & st::kOverrun) << "the streak was longer";
 }
 
 // ---- The live stick over memq:// (real clock).
@@ -460,13 +499,20 @@ TEST(HostLoop, StickLostParks) {
   cap.Attach(io);
   io.bus = &bus;
   io.live_stick = true;
-  // A stick that sends for a while, then is unplugged (invalid samples).
+  // A stick that sends through the engage ramp and the first kPluggedRunTicks
+  // run ticks (counted from the published state, so not from a start time
+  // that a slow start on a loaded machine would eat into), then is unplugged
+  // (invalid samples).
+  constexpr size_t kPluggedRunTicks = 50;
   std::atomic<bool> done{false};
   std::thread stick([&] {
     int64_t seq = 0;
-    const int64_t t0 = rt::MonotonicNs();
     while (!done) {
-      const bool plugged = rt::MonotonicNs() - t0 < 2'500'000'000LL;  // engage ~1-2 s, then ~1 s of run
+      bool plugged;
+      {
+        std::lock_guard<std::mutex> l(cap.m);
+        plugged = cap.state.size() < kPluggedRunTicks;
+      }
       bus.Publish(Stick(5, seq++, plugged ? 2.0 : 0.0, plugged ? 0 : transport::stick_flags::kInvalid));
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }

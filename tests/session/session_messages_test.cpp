@@ -42,6 +42,15 @@ std::ostream& operator<<(std::ostream& os, const Step& s) {
             << s.condition << ", '" << s.text << "'}";
 }
 
+// Script text for the operator's keys: waits (up to 20 s) until the session
+// in front of it prints its "press Enter" prompt, so the keys' timing counts
+// from a session that is up, not from a start that can take over a second on a
+// loaded machine (an Enter typed before the session had seen the stick only
+// warned, and the run never started).
+std::string AfterPrompt(const std::string& out) {
+  return "for i in $(seq 400); do grep -q 'press Enter' " + out + " 2>/dev/null && break; sleep 0.05; done; ";
+}
+
 TEST(SessionMessages, PilotStationSeesEveryRunAndTheOperatorWait) {
   cybercue::testing::ScratchDir t("session_msgs");
   WriteFile(t / "p.yaml",
@@ -61,12 +70,13 @@ TEST(SessionMessages, PilotStationSeesEveryRunAndTheOperatorWait) {
       "L=$!\nfor i in $(seq 100); do [ -e " + (t / "cap.lcm") + " ] && break; sleep 0.1; done\nsleep 1\n"
       "$BIN session --protocol " + (t / "p.yaml") + " --subject S1 --pilot " + kPilot + " --fast-clock" + common +
       " </dev/null >" + (t / "pilot.out") + " 2>&1; echo $? >" + (t / "pilot.rc") + "\n"
-      "(sleep 1.5; echo q) | $BIN session --protocol " + (t / "h.yaml") + " --subject H1" + common + " >" +
-      (t / "human.out") + " 2>&1; echo $? >" + (t / "human.rc") + "\n"
+      "(" + AfterPrompt(t / "human.out") + "sleep 1.5; echo q) | $BIN session --protocol " + (t / "h.yaml") +
+      " --subject H1" + common + " >" + (t / "human.out") + " 2>&1; echo $? >" + (t / "human.rc") + "\n"
       // A human with a stick on the bus (cybercue stick standing in for the
       // cockpit): Enter starts at once, `a` aborts mid-run, q quits.
       "$BIN stick --sine-amp 2 --sine-freq 0.5 --duration 20 --lcm-url " + url + " >/dev/null 2>&1 &\nS=$!\n"
-      "(sleep 1; echo; sleep 2; echo a; sleep 0.5; echo q) | $BIN session --protocol " + (t / "h.yaml") +
+      "(" + AfterPrompt(t / "human2.out") + "sleep 1; echo; sleep 2; echo a; sleep 0.5; echo q) | $BIN session --protocol " +
+      (t / "h.yaml") +
       " --subject H2" + common + " >" + (t / "human2.out") + " 2>&1; echo $? >" + (t / "human2.rc") + "\n"
       "kill $S; wait $S\n"
       "sleep 0.5\nkill -INT $L\nwait $L\ntrue\n";
