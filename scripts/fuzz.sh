@@ -69,9 +69,13 @@ run_one() {  # loader
     # A CPU-time budget: no wall limit; a watchdog reads the target's CPU time
     # (libFuzzer's -timeout is wall time: a fuzzer starved by other work on a
     # shared machine took 7 s for a 15 ms input, hence the longer timeout)
-    # (/proc/PID/stat utime + stime) every second and interrupts it (SIGINT)
-    # once it has had SECONDS of CPU. libFuzzer then prints its final stats
-    # and exits 72 (its -interrupted_exitcode), which counts as a clean run.
+    # (/proc/PID/stat utime + stime) every second and, once it has had SECONDS
+    # of CPU, asks it to stop with SIGUSR1: libFuzzer's graceful exit, which
+    # ends the loop after the current input, prints the final stats and exits
+    # 0. Not SIGINT: libFuzzer's SIGINT handler allocates, and once it landed
+    # while the target was inside the allocator and deadlocked (stick_profile,
+    # after 600 CPU-s and 812 422 clean inputs; gdb: InterruptCallback ->
+    # DirPlusFile -> operator new waiting on the allocator's lock).
     { time {
         "$exe" "$work" -max_total_time=0 -timeout="${FUZZ_TIMEOUT:-120}" -rss_limit_mb=2048 \
           -artifact_prefix="$out/" -print_final_stats=1 >"$log" 2>&1 &
@@ -80,10 +84,9 @@ run_one() {  # loader
         while kill -0 "$pid" 2>/dev/null; do
           sleep 1
           cpu=$(awk '{print int(($14 + $15) / '"$tck"')}' /proc/"$pid"/stat 2>/dev/null || echo 0)
-          if [ "$cpu" -ge "$SECONDS_EACH" ]; then kill -INT "$pid" 2>/dev/null || true; break; fi
+          if [ "$cpu" -ge "$SECONDS_EACH" ]; then kill -USR1 "$pid" 2>/dev/null || true; break; fi
         done
         wait "$pid" || rc=$?
-        [ $rc -eq 72 ] && rc=0
         return_rc() { return "$rc"; }
         return_rc
       }; } 2>"$B/logs/$name.time" || rc=$?
