@@ -226,7 +226,7 @@ int RunCockpit(const CockpitOptions& o) {
                win.refresh_known() ? "" : " (refresh unknown, assumed)",
                paced ? "frames paced by the cockpit (no vsync)" : "vsync");
   rt::Histogram state_to_present, frame_period, render_cpu;
-  int64_t missed = 0, frames = 0, states_shown = 0, last_count = 0;
+  int64_t missed = 0, frames = 0, states_shown = 0, last_count = 0, stale_episodes = 0;
   int64_t last_present = -1;
   display::DisplayModel model;
   const display::FaultNameFn fault_names = FaultNames();
@@ -318,6 +318,7 @@ int RunCockpit(const CockpitOptions& o) {
 
     // ---- Console: changes only. ----
     if (snap.running != was_running) Say(snap.running ? "run started (state arriving)" : "run ended");
+    if (snap.stale && !was_stale) ++stale_episodes;
     if (snap.stale != was_stale)
       Say(snap.stale ? "WARNING: STATE STALE: no CYBERCUE_STATE for %s during a run"
                      : "state no longer stale", "200 ms");
@@ -374,11 +375,13 @@ int RunCockpit(const CockpitOptions& o) {
   const int64_t states_received = last.has_state ? last.state.count : 0;
   std::fprintf(stderr,
                "cybercue cockpit: timing: %lld frames in %.1f s at %.0f Hz (%s); state->present us %s over %lld "
-               "states shown of %lld received; frame period us %s; %lld missed vsyncs; render CPU us %s%s\n",
+               "states shown of %lld received; frame period us %s; %lld missed vsyncs; render CPU us %s; %lld stale "
+               "warnings, longest state silence in a run %.1f ms%s\n",
                static_cast<long long>(frames), elapsed_s, refresh, paced ? "paced" : "vsync",
                hist(state_to_present).c_str(), static_cast<long long>(states_shown),
                static_cast<long long>(states_received), hist(frame_period).c_str(),
-               static_cast<long long>(missed), hist(render_cpu).c_str(),
+               static_cast<long long>(missed), hist(render_cpu).c_str(), static_cast<long long>(stale_episodes),
+               last.state_gap_max_ns * 1e-6,
 #ifdef CYBERCUE_COCKPIT_STICK
                stick_line.c_str()
 #else
@@ -400,6 +403,11 @@ int RunCockpit(const CockpitOptions& o) {
     j += std::string("  \"paced\": ") + (paced ? "true" : "false") + ",\n";
     j += "  \"states_received\": " + std::to_string(states_received) + ",\n";
     j += "  \"states_shown\": " + std::to_string(states_shown) + ",\n";
+    // Stale warnings said, and the longest silence of state during a run (by
+    // the receiver's arrival stamps): a warning with a silence under 200 ms
+    // would be a defect; one over it is a host, network or machine stall.
+    j += "  \"stale_episodes\": " + std::to_string(stale_episodes) + ",\n";
+    j += "  \"state_gap_max_us\": " + std::to_string(last.state_gap_max_ns / 1000) + ",\n";
     j += "  " + rt::HistogramJsonMember("state_to_present_us", state_to_present) + ",\n";
     j += "  " + rt::HistogramJsonMember("frame_period_us", frame_period) + ",\n";
     j += "  \"missed_vsyncs\": " + std::to_string(missed) + ",\n";

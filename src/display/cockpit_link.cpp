@@ -16,7 +16,15 @@ void CockpitLink::StartRun(int64_t arrival_ns) noexcept {
   }
 }
 
+void CockpitLink::NoteSilence(int64_t arrival_ns) noexcept {
+  if (!f_.run_going) return;
+  const int64_t gap = arrival_ns - std::max(last_state_arrival_ns_, f_.run_start_ns);
+  f_.state_gap_max_ns = std::max(f_.state_gap_max_ns, gap);
+}
+
 void CockpitLink::OnState(const transport::StateMsg& m, int64_t arrival_ns) noexcept {
+  NoteSilence(arrival_ns);
+  last_state_arrival_ns_ = arrival_ns;
   StateSample s;
   s.arrival_ns = arrival_ns;
   s.count = ++state_count_;
@@ -39,6 +47,7 @@ void CockpitLink::OnSetpoints(const transport::SetpointsMsg& m, int64_t arrival_
   // Parking, parked or a fault (the safe park): the run is over and no more
   // state will come, so silence is not "stale".
   if (m.status & (st::kParking | st::kParked | kFaultBits)) {
+    NoteSilence(arrival_ns);
     f_.run_going = false;
   } else if (m.status & st::kRunning) {
     StartRun(arrival_ns);
@@ -64,7 +73,10 @@ void CockpitLink::OnSession(const transport::SessionMsg& m, int64_t arrival_ns) 
   const bool running = m.phase == transport::session_phase::kRunning;
   if (running && !f_.session_running) f_.session_running_since_ns = arrival_ns;
   f_.session_running = running;
-  if (!running) f_.run_going = false;  // the session says the run is over (or not begun)
+  if (!running) {  // the session says the run is over (or not begun)
+    NoteSilence(arrival_ns);
+    f_.run_going = false;
+  }
   flags_.Write(f_);
 }
 
@@ -79,6 +91,7 @@ LinkSnapshot CockpitLink::Read(int64_t now_ns) const noexcept {
   s.setpoints_arrival_ns = f.setpoints_arrival_ns;
   s.status = f.status;
   s.fault_code = f.fault_code;
+  s.state_gap_max_ns = f.state_gap_max_ns;
   s.fault = f.has_setpoints && ((f.status & kFaultBits) != 0 || f.fault_code != 0);
   const bool session_fresh = s.has_session && now_ns - s.session.arrival_ns <= kSessionFreshNs;
   const bool session_running = f.session_running && session_fresh;

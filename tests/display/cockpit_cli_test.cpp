@@ -11,6 +11,7 @@
 #include <SDL.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -82,6 +83,40 @@ int Lines(const std::string& s) {
   return n;
 }
 
+int Count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + what.size())) ++n;
+  return n;
+}
+
+// The number after `"key": ` in the timing JSON; fails the test if absent.
+long JsonLong(const std::string& j, const std::string& key) {
+  const std::string k = "\"" + key + "\": ";
+  const auto pos = j.find(k);
+  EXPECT_NE(pos, std::string::npos) << key << "\n" << j;
+  return pos == std::string::npos ? -1 : std::stol(j.substr(pos + k.size()));
+}
+
+// A run that should show no stale warning may show one only when the state
+// really stopped for over 200 ms: a host, receiver or machine stall (CI runs
+// a build beside these tests), not the cockpit's judgement. So: every
+// warning counted in the timing file, each backed by a measured silence of
+// state over 200 ms (the receiver's arrival stamps, not the warning's clock),
+// each cleared again, and none after the run's end.
+void ExpectStaleOnlyAfterARealSilence(const std::string& err, const std::string& timing) {
+  const int warnings = Count(err, "WARNING: STATE STALE");
+  EXPECT_EQ(JsonLong(timing, "stale_episodes"), warnings) << err;
+  const long gap_us = JsonLong(timing, "state_gap_max_us");
+  EXPECT_GT(gap_us, 0) << timing;  // states came at 100 Hz: the first waited at least a tick
+  if (warnings == 0) return;
+  std::printf("note: %d stale warning(s); the longest silence of state in the run: %.1f ms\n", warnings,
+              gap_us * 1e-3);
+  EXPECT_GT(gap_us, 200'000) << "a stale warning without a silence over 200 ms\n" << err;
+  EXPECT_EQ(Count(err, "state no longer stale"), warnings) << err;
+  const auto end = err.rfind("run ended");
+  if (end != std::string::npos) EXPECT_EQ(err.find("WARNING: STATE STALE", end), std::string::npos) << err;
+}
+
 // A normal run: the display ends on the host's last e, says the run ended,
 // and shows no warning.
 TEST(CockpitCli, ShowsTheHostsStateAndANormalEnd) {
@@ -108,12 +143,12 @@ TEST(CockpitCli, ShowsTheHostsStateAndANormalEnd) {
   ASSERT_EQ(rc, 0) << err << Slurp(d / "host.err");
   EXPECT_TRUE(Has(err, "run started")) << err;
   EXPECT_TRUE(Has(err, "run ended")) << err;
-  EXPECT_FALSE(Has(err, "STALE")) << err;
   EXPECT_TRUE(Has(err, "timing:")) << err;
 
   // The timing file has the keys, and it saw the run's states: 200
   // ticks at 100 Hz (UDP on loopback; allow a few lost).
   const std::string j = Slurp(d / "t.json");
+  ExpectStaleOnlyAfterARealSilence(err, j);
   for (const char* key : {"\"state_to_present_us\"", "\"frame_period_us\"", "\"missed_vsyncs\"",
                           "\"render_cpu_us\"", "\"refresh_hz\"", "\"p50\"", "\"p99\"", "\"max\""})
     EXPECT_TRUE(Has(j, key)) << key << "\n" << j;
@@ -176,7 +211,7 @@ TEST(CockpitCli, HostFaultIsShown) {
   const int rc = RunInNetns(
       "export SDL_VIDEODRIVER=offscreen\n"
       "$BIN cockpit --no-stick --lcm-url " + kUrl + " --duration 5 --width 800 --height 600 --screenshot " +
-          d / "end.bmp" + " 2> " + d / "cockpit.err & C=$!\n"
+          d / "end.bmp" + " --timing-out " + d / "t.json" + " 2> " + d / "cockpit.err & C=$!\n"
       "for i in $(seq 200); do grep -q renderer " + d / "cockpit.err" + " && break; sleep 0.05; done\n"
       "$BIN host --condition k1-w0.5 --stick lcm --no-platform --duration 20 --stick-loss park --stick-loss-s 0.3 "
       "--lcm-url " + kUrl + " > /dev/null 2> " + d / "host.err\n"
@@ -188,7 +223,7 @@ TEST(CockpitCli, HostFaultIsShown) {
   EXPECT_EQ(rc, 3) << "the host's fault exit code\n" << Slurp(d / "host.err");
   EXPECT_TRUE(Has(err, "WARNING: HOST FAULT: fault 6 (stick_lost)")) << err;
   EXPECT_TRUE(Has(err, "the host sees no valid stick")) << err;
-  EXPECT_FALSE(Has(err, "STALE")) << err;
+  ExpectStaleOnlyAfterARealSilence(err, Slurp(d / "t.json"));
   const Picture pic(d / "end.bmp");
   ASSERT_EQ(pic.w, 800);
   EXPECT_GT(pic.Find(colour::kWarningBox).size(), 800u * 600u / 10);

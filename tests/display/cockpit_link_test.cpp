@@ -84,6 +84,35 @@ TEST(CockpitLink, NormalEndIsNotStale) {
   }
 }
 
+// The longest silence during a run, against silences laid out by hand: the
+// wait for the first state after the run's start, a gap between states, the
+// gap before the message that ends the run, and none between runs.
+TEST(CockpitLink, StateGapMaxIsTheLongestSilenceInARun) {
+  struct Case {
+    const char* what;
+    int64_t first_state_ms, mid_gap_ms, end_gap_ms, expected_ms;
+  };
+  for (const Case c : {Case{"first state late", 240, 30, 10, 240}, Case{"gap between states", 10, 230, 10, 230},
+                       Case{"silence before the end", 10, 30, 260, 260}, Case{"no long silence", 10, 10, 10, 10}}) {
+    SCOPED_TRACE(c.what);
+    CockpitLink link;
+    int64_t t = 1000 * kMs;
+    link.OnSetpoints(Setpoints(st::kRunning), t);
+    t += c.first_state_ms * kMs;
+    link.OnState(State(0, 0), t);
+    for (int k = 1; k < 5; ++k) link.OnState(State(0, k), t += 10 * kMs);
+    link.OnState(State(0, 5), t += c.mid_gap_ms * kMs);
+    link.OnSetpoints(Setpoints(st::kParking), t += c.end_gap_ms * kMs);
+    EXPECT_EQ(link.Read(t).state_gap_max_ns, c.expected_ms * kMs);
+    // A long pause between runs is not a silence in a run; the next run's
+    // 10 ms spacing leaves the maximum where it was.
+    t += 5000 * kMs;
+    link.OnSetpoints(Setpoints(st::kRunning), t);
+    for (int k = 0; k < 3; ++k) link.OnState(State(0, k), t += 10 * kMs);
+    EXPECT_EQ(link.Read(t).state_gap_max_ns, c.expected_ms * kMs);
+  }
+}
+
 // Running setpoints without any state: stale 200 ms after the run began
 // (the state messages are being lost).
 TEST(CockpitLink, RunningSetpointsButNoState) {

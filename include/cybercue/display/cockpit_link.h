@@ -13,6 +13,12 @@
 // A FAULT is shown while the newest setpoints carry STATUS_FAULT (safe park
 // under way) or STATUS_FAULTED (latched), or a nonzero fault code.
 //
+// The link also keeps the longest SILENCE seen during a run: the longest
+// time, by the receiver's arrival stamps, from the newest state (or the run's
+// start) to the next state or to the message that ends the run. A STALE
+// warning implies a silence over kStaleNs; the cockpit writes it to its
+// timing file so a stale episode can be told from a machine that stalled.
+//
 // On* are called by one receiver thread; Read by any thread. No allocation,
 // no locks.
 #include <cstdint>
@@ -54,6 +60,7 @@ struct LinkSnapshot {
   int32_t status = 0;      // newest setpoints status bits
   int32_t fault_code = 0;  // newest setpoints fault code (host::FaultCode; 0 none)
   bool running = false, stale = false, fault = false;
+  int64_t state_gap_max_ns = 0;  // the longest silence during a run so far (see above)
   bool has_session = false;
   SessionView session;
 };
@@ -75,8 +82,12 @@ class CockpitLink {
     int32_t fault_code = 0;
     bool session_running = false;
     int64_t session_running_since_ns = 0;
+    int64_t state_gap_max_ns = 0;
   };
   void StartRun(int64_t arrival_ns) noexcept;
+  // A state, or the end of the run, arrives: the silence before it counts.
+  void NoteSilence(int64_t arrival_ns) noexcept;
+  int64_t last_state_arrival_ns_ = INT64_MIN;
   Flags f_;  // the receiver's own copy
   int64_t state_count_ = 0;
   LatestValue<StateSample> state_;
