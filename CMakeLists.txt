@@ -23,6 +23,12 @@ include(CTest)
 # Undefined behaviour aborts (-fno-sanitize-recover) so that it fails the test.
 set(CYBERCUE_SANITIZE "" CACHE STRING
     "Sanitizers for every target, comma-separated (address,undefined | thread); empty: none")
+# UBSan checks to leave out of CYBERCUE_SANITIZE (-fno-sanitize=<list>).
+# scripts/sanitize.sh asan passes null,alignment: they double GCC's compile
+# time of the Eigen-heavy files (docs/hardening.md, "Measured stage times"),
+# ASan still reports a null dereference, and the fuzz stage keeps them.
+set(CYBERCUE_SANITIZE_SKIP "" CACHE STRING
+    "Sanitizer checks to leave out of CYBERCUE_SANITIZE, comma-separated (e.g. null,alignment); empty: none")
 option(CYBERCUE_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 set(cybercue_san "${CYBERCUE_SANITIZE}")
 if(CYBERCUE_FUZZ)
@@ -43,6 +49,9 @@ if(cybercue_san)
       # alone and is clean without it and under clang's vptr check (build-fuzz).
       add_compile_options(-fno-sanitize=vptr)
     endif()
+  endif()
+  if(CYBERCUE_SANITIZE_SKIP AND NOT CYBERCUE_FUZZ)
+    add_compile_options(-fno-sanitize=${CYBERCUE_SANITIZE_SKIP})
   endif()
 endif()
 

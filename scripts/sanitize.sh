@@ -2,7 +2,8 @@
 # The sanitizer stages of CI (docs/hardening.md), each in a clean build folder
 # of its own, nothing reused from build/:
 #   asan  build-asan: every target under AddressSanitizer + UndefinedBehaviorSanitizer
-#         (undefined behaviour aborts), the whole ctest suite but the five
+#         (undefined behaviour aborts; without UBSan's null and alignment checks
+#         unless CYBERCUE_UBSAN_FULL=1, see build_asan), the whole ctest suite but the five
 #         scale tests listed in stage_asan (CYBERCUE_ASAN_ALL=1: all of it);
 #   tsan  build-tsan: ThreadSanitizer, only the rt/host tests and the cybercue
 #         binary they spawn (ctest -L '^(rt|host)$').
@@ -36,17 +37,25 @@ if [ -z "${CYBERCUE_PYTHON:-}" ] && [[ "$WHAT" != *-build ]]; then
 fi
 
 FLAGS="-O1 -g1 -DNDEBUG"
-configure() {  # dir sanitizers
+configure() {  # dir sanitizers [checks left out]
   rm -rf "$1"
   cmake -S . -B "$1" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_C_FLAGS_RELWITHDEBINFO="$FLAGS" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$FLAGS" \
+    -DCYBERCUE_SANITIZE_SKIP="${3:-}" \
     -DCYBERCUE_SANITIZE="$2" -DCYBERCUE_BUILD_BENCH=OFF -DCYBERCUE_BUILD_PYTHON=OFF
 }
 
 build_asan() {
   local t0=$SECONDS
   echo "sanitize: asan+ubsan in build-asan"
-  configure build-asan address,undefined
+  # UBSan without its null and alignment checks: with them GCC takes twice as
+  # long on the Eigen-heavy files (34.6 s vs 15.6 s for loop_analysis.cpp;
+  # docs/hardening.md), the stage's build is CI's longest step, and ASan
+  # still reports a null dereference. The fuzz stage (clang) keeps both.
+  # CYBERCUE_UBSAN_FULL=1: every UBSan check.
+  local skip=null,alignment
+  if [ "${CYBERCUE_UBSAN_FULL:-0}" = 1 ]; then skip=; fi
+  configure build-asan address,undefined "$skip"
   cmake --build build-asan -j "$JOBS"
   echo "sanitize: asan build took $((SECONDS - t0)) s"
 }

@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include "host/host_test_util.h"
@@ -225,19 +227,25 @@ TEST(Host, Kill9LeavesAReadableLog) {
       "$BIN host --condition k1-w0.5 --stick " + kRef + " --lcm-url memq:// --duration 60 --log " +
       d / "h.lcm" + " 2> /dev/null & H=$!\n"
       "sleep 4.5\n"  // past the ~3 s engage ramp
-      "date +%s%6N > " + d / "killed_us" + "; kill -9 $H; wait $H\n"
+      // Wall-clock stamps (us) just before and just after kill -9, by bash
+      // builtins: no process start between them and the signal.
+      "a=$EPOCHREALTIME; kill -9 $H; b=$EPOCHREALTIME\n"
+      "echo ${a//[.,]/} ${b//[.,]/} > " + d / "killed_us" + "; wait $H\n"
       "exit 0\n",
       d / "run.sh");
   ASSERT_EQ(rc, 0);
   const auto log = DecodeLog(d / "h.lcm");
   ASSERT_GT(log.state.size(), 50u);
-  const int64_t killed = std::stoll(Slurp(d / "killed_us"));
-  const int64_t lost_us = killed - log.state_t.back();
-  // The stamp is taken just before kill -9 is sent: the host may still log a
-  // tick or two in between (seen: 1.3 ms), so allow a small negative value.
-  EXPECT_GT(lost_us, -20000);
+  std::istringstream stamps(Slurp(d / "killed_us"));
+  int64_t before_kill = 0, after_kill = 0;
+  ASSERT_TRUE(stamps >> before_kill >> after_kill) << Slurp(d / "killed_us");
+  const int64_t last = log.state_t.back();
+  // Nothing is logged after the host is dead (same CLOCK_REALTIME).
+  EXPECT_LE(last, after_kill);
   // Issue 4: after kill -9 the log is readable up to its last flush, at most
   // 100 ms earlier (the writer flushes every 20 ms; measured 6-25 ms).
+  const int64_t lost_us = before_kill - last;
+  std::printf("lost before kill -9: %.1f ms\n", lost_us * 1e-3);
   EXPECT_LT(lost_us, 100'000);
   // No gaps in the log.
   for (size_t k = 0; k < log.state.size(); ++k)

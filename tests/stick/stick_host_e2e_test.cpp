@@ -88,7 +88,7 @@ TEST(StickToHost, AxisSignalReachesTheRunCsvAndUnplugFadesAndRecovers) {
       {130, 2000, 0.0},    // d 0.05: inside the deadband
       {160, 13000, -4.0},  // d 0.6 -> 0.5
   };
-  constexpr int64_t kUnplugAt = 200, kReplugAt = 280, kRunTicks = 360;
+  constexpr int64_t kUnplugAt = 200, kReplugAt = 300, kRunTicks = 420;
   const Level after_replug{kReplugAt, -4000, 3.0};
 
   std::mutex mu;
@@ -108,6 +108,14 @@ TEST(StickToHost, AxisSignalReachesTheRunCsvAndUnplugFadesAndRecovers) {
   host::HostParams p;
   p.run_ticks = kRunTicks;
   p.platform_on = false;  // no engage ramp: the run starts at once
+  // A stale timeout well above any stall of this shared machine (CI runs a
+  // build beside the tests; ~200 ms stalls were seen), so that only the
+  // unplug makes the stick stale; the 100 ms default is tested on a
+  // synthetic clock (tests/rt/stick_guard_test.cpp). A short fade reaches 0
+  // well before the replug: stale 0.5 s after the unplug, 0 by 0.6 s, replug
+  // at 1.0 s.
+  p.stick_guard.stale_timeout = 0.5;
+  p.stick_guard.fade_time = 0.1;
   const host::RunSetup setup = host::ResolveRun("", "k1-w0.5");
 
   // The operator: moves the axis, unplugs, replugs -- keyed to run ticks.

@@ -29,6 +29,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <set>
 #include <mutex>
 #include <numbers>
 #include <sstream>
@@ -136,6 +137,7 @@ class Collector {
           back.publisher_id != m->publisher_id || back.session_nonce != m->session_nonce ||
           back.flags != m->flags || back.utime != m->utime)
         ++bad_encoding_;
+      if (m->seq < 0 && warmed_.count(m->publisher_id)) return;
       by_id_[m->publisher_id].push_back(*m);
     });
     t_ = std::thread([this] {
@@ -152,6 +154,13 @@ class Collector {
     return by_id_[id];
   }
   size_t Count(int64_t id) { return Of(id).size(); }
+  // Drops what arrived from `id`, and from now on its warm-up samples (seq <
+  // 0; see ReadyFor) that were still in flight.
+  void Forget(int64_t id) {
+    std::lock_guard<std::mutex> l(mu_);
+    by_id_.erase(id);
+    warmed_.insert(id);
+  }
   std::map<int64_t, size_t> Counts() {
     std::lock_guard<std::mutex> l(mu_);
     std::map<int64_t, size_t> c;
@@ -172,6 +181,7 @@ class Collector {
   DdsStickReader& r_;
   std::mutex mu_;
   std::map<int64_t, std::vector<StickMsg>> by_id_;
+  std::set<int64_t> warmed_;
   int undecodable_ = 0, bad_encoding_ = 0;
   std::atomic<int> errors_{0};
   std::atomic<bool> stop_{false};
@@ -190,6 +200,22 @@ std::vector<int> PublishAll(const std::vector<DdsStickWriter*>& ws, const std::v
       if (ws[i]->Publish(SampleOf(ids[i], k))) ++ok[i];
   }
   return ok;
+}
+
+// Matching is not the end of the secure handshake: the data keys follow, and
+// a sample sent before they arrive is dropped. Under a sanitizer on a loaded
+// machine that took longer than a fixed 300 ms, so the measured burst starts
+// once a warm-up sample of `id` (seq < 0, sent every 10 ms) has arrived; the
+// warm-up's samples are then forgotten. False if none came in kMatchTimeoutS.
+bool ReadyFor(DdsStickWriter& w, Collector& c, int64_t id) {
+  const auto until = Clock::now() + std::chrono::seconds(static_cast<int>(kMatchTimeoutS));
+  for (int64_t k = -1; c.Count(id) == 0; --k) {
+    if (Clock::now() > until) return false;
+    w.Publish(SampleOf(id, k));
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  c.Forget(id);
+  return true;
 }
 
 std::string CountsText(Collector& c) {
@@ -249,9 +275,9 @@ TEST(DdsSecurity, AuthorisedCockpitReachesHost) {
   DdsStickWriter cockpit(Secure(61, sec, "cockpit"));
   ASSERT_TRUE(WaitFor([&] { return cockpit.matched() >= 1 && reader.matched() >= 1; }, kMatchTimeoutS))
       << "the cockpit and the host did not match within " << kMatchTimeoutS << " s";
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // both sides' keys exchanged
-
   constexpr int64_t kCockpit = 11;
+  ASSERT_TRUE(ReadyFor(cockpit, got, kCockpit)) << "no sample got through within " << kMatchTimeoutS << " s";
+
   constexpr double kSeconds = 1.0;
   const auto sent = PublishAll({&cockpit}, {kCockpit}, kSeconds);
   const int n = static_cast<int>(kSeconds * kRateHz);
@@ -289,9 +315,12 @@ TEST(DdsSecurity, UnauthenticatedParticipantNeverAccepted) {
   ASSERT_TRUE(WaitFor([&] { return cockpit.matched() >= 1 && reader.matched() >= 1; }, kMatchTimeoutS));
   ASSERT_TRUE(WaitFor([&] { return intruder.matched() >= 1; }, kMatchTimeoutS))
       << "the intruder did not even match the unsecured control reader";
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-
   constexpr int64_t kCockpit = 21, kIntruder = 666;
+  // (The intruder's warm-up reaches the control; were any of it to reach the
+  // secured reader, that would stay in got's count of kIntruder.)
+  ASSERT_TRUE(ReadyFor(cockpit, got, kCockpit));
+  ASSERT_TRUE(ReadyFor(intruder, control, kIntruder));
+
   const auto sent = PublishAll({&cockpit, &intruder}, {kCockpit, kIntruder}, kAttackS);
   const int n = static_cast<int>(kAttackS * kRateHz);
   EXPECT_EQ(sent[1], n) << "the intruder's writes failed locally";
@@ -338,8 +367,8 @@ TEST(DdsSecurity, ValidIdentityWithoutWritePermissionGetsNoWriter) {
   // cockpit flies.
   DdsStickWriter cockpit(Secure(kDomain, sec, "cockpit"));
   ASSERT_TRUE(WaitFor([&] { return cockpit.matched() >= 1 && reader.matched() >= 1; }, kMatchTimeoutS));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   constexpr int64_t kCockpit = 31, kRogue = 667;
+  ASSERT_TRUE(ReadyFor(cockpit, got, kCockpit));
   std::vector<DdsStickWriter*> ws{&cockpit};
   std::vector<int64_t> ids{kCockpit};
   if (rogue) {
@@ -377,8 +406,8 @@ TEST(DdsSecurity, ForgedPermissionsNeverAccepted) {
       << "the forger must get a writer locally, or this test shows nothing about the host's side";
   DdsStickWriter cockpit(Secure(kDomain, sec, "cockpit"));
   ASSERT_TRUE(WaitFor([&] { return cockpit.matched() >= 1 && reader.matched() >= 1; }, kMatchTimeoutS));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   constexpr int64_t kCockpit = 41, kForger = 668;
+  ASSERT_TRUE(ReadyFor(cockpit, got, kCockpit));
   const auto sent = PublishAll({&cockpit, forger.get()}, {kCockpit, kForger}, kAttackS);
   const int n = static_cast<int>(kAttackS * kRateHz);
   EXPECT_EQ(sent[1], n) << "the forger's writes failed locally";
@@ -708,12 +737,13 @@ TEST(DdsSecurity, HostStateAndSetpointsOnlyToAuthenticatedReaders) {
       transport::DdsOptions{kDomain, true, {}}, [&](const transport::StateMsg&) { ++open_state; },
       [&](const transport::SetpointsMsg&) { ++open_sp; });
   const std::string cmd = std::string(CYBERCUE_BIN) +
-                          " host --condition k1-w0.5 --stick pilot --no-platform --duration 4 --lcm-url memq:// "
+                          " host --condition k1-w0.5 --stick pilot --no-platform --duration 6 --lcm-url memq:// "
                           "--dds --dds-loopback --dds-domain " + std::to_string(kDomain) + " --dds-security " + sec +
                           " > " + d / "host.out" + " 2> " + d / "host.err";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << Slurp(d / "host.err");
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  // 400 run ticks; the handshake takes ~1 s of them.
+  // 600 run ticks; the handshake takes ~1 s of them here, longer under a
+  // sanitizer on a loaded machine: 100 still leaves it 5 s.
   EXPECT_GT(secure_state.load(), 100) << Slurp(d / "host.err");
   EXPECT_GT(secure_sp.load(), 100);
   EXPECT_EQ(open_state.load(), 0);
