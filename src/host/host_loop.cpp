@@ -315,6 +315,8 @@ void HostParams::Validate() const {
   if (run_ticks < 1) throw InputError("host: run length " + std::to_string(run_ticks) + " ticks: must be >= 1");
   if (!(stick_guard.stale_timeout > 0.0)) throw InputError("--stick-timeout-ms: must be > 0");
   if (!(stick_guard.fade_time >= 0.0)) throw InputError("--stick-fade-s: must be >= 0");
+  if (!(fast_clock_writer_wait_s >= 0.0 && fast_clock_writer_wait_s <= 3600.0))
+    throw InputError("fast_clock_writer_wait_s: must be in [0, 3600] s");
   if (!(stick_loss_s >= 0.0 && std::isfinite(stick_loss_s)))
     throw InputError("--stick-loss-s: must be >= 0 and finite");
   if (!(second_stick_s >= 0.0 && std::isfinite(second_stick_s)))
@@ -424,6 +426,8 @@ HostResult RunHost(const RunSetup& setup, const HostParams& p, const HostIo& io)
   int64_t fault_tick = -1;
   int64_t run_k = 0;
   int64_t dropped = 0;
+  int64_t writer_waits = 0;  // fast clock: ticks that waited for room in the writer's queue
+  const int64_t fast_wait_ns = std::llround(p.fast_clock_writer_wait_s * 1e9);
   bool interrupted = false;
   int stop_value = 0;
   int consecutive_overruns = 0;
@@ -698,7 +702,24 @@ HostResult RunHost(const RunSetup& setup, const HostParams& p, const HostIo& io)
     rec.status = status;
     rec.fault = static_cast<int32_t>(fault);
     rec.pushed_ns = rt::MonotonicNs();
-    if (!writer.ticks().Push(rec)) ++dropped;
+    if (!writer.ticks().Push(rec)) {
+      // Real time: a full queue is a fault (the records are lost). With the
+      // fast clock there is no deadline, and its ticks outrun any writer
+      // (9000 ticks in well under a second): the tick waits for the writer,
+      // up to fast_clock_writer_wait_s, rather than drop. The only place a
+      // tick may wait, and only with the fast clock (tests and dry runs).
+      bool pushed = false;
+      if (p.fast_clock && fast_wait_ns > 0) {
+        ++writer_waits;
+        const int64_t give_up = rt::MonotonicNs() + fast_wait_ns;
+        while (!pushed && rt::MonotonicNs() < give_up) {
+          writer.Notify();
+          std::this_thread::sleep_for(std::chrono::microseconds(100));
+          pushed = writer.ticks().Push(rec);
+        }
+      }
+      if (!pushed) ++dropped;
+    }
     writer.Notify();
     return !last_tick;
   });
@@ -717,6 +738,7 @@ HostResult RunHost(const RunSetup& setup, const HostParams& p, const HostIo& io)
   res.final_state = state;
   res.rms_e = run_k > 0 ? std::sqrt(sum_e2 / static_cast<double>(run_k)) : 0.0;
   res.dropped = dropped;
+  res.writer_waits = writer_waits;
   res.publish_errors = writer.publish_errors();
   res.dds_errors = writer.dds_errors();
   res.stick.received = lock.received;
@@ -746,7 +768,8 @@ HostResult RunHost(const RunSetup& setup, const HostParams& p, const HostIo& io)
   extra += ", \"state\": \"" + std::string(StateName(state)) + "\", \"fault_code\": " +
            std::to_string(static_cast<int>(fault)) + ", \"fault\": \"" + FaultName(fault) +
            "\", \"fault_tick\": " + std::to_string(fault_tick) + ", \"run_ticks\": " + std::to_string(run_k) +
-           ", \"dropped\": " + std::to_string(dropped) + ", \"publish_errors\": " +
+           ", \"dropped\": " + std::to_string(dropped) + ", \"writer_waits\": " + std::to_string(writer_waits) +
+           ", \"publish_errors\": " +
            std::to_string(res.publish_errors) + ", \"dds_errors\": " + std::to_string(res.dds_errors);
   res.timing_extra = extra;
   // The latency histograms, for the app's report lines.

@@ -363,13 +363,16 @@ TEST(HostLoop, FailingParkRampHoldsAndLatches) {
   EXPECT_TRUE(a.status & st::kFaulted);
 }
 
-// A transport that stalls: the writer queue fills (fast clock), a fault.
+// A transport that stalls: the writer queue fills (fast clock, which fills
+// it in a fraction of a second), a fault. The fast clock would wait for the
+// writer (FastClockWaitsForASlowWriter, below); no wait is what real time does.
 TEST(HostLoop, WriterQueueFullFaults) {
   RunSetup s = LoadRun();
   auto pilot = MakePilot(s, "", 2, true);
   HostParams p;
   p.run_ticks = 30000;
   p.fast_clock = true;
+  p.fast_clock_writer_wait_s = 0.0;
   HostIo io;
   io.source = pilot.get();
   std::atomic<bool> release{false};
@@ -434,6 +437,62 @@ TEST(HostLoop, LastingPublishErrorsFault) {
   // on the writer thread, the fault in a later tick).
   const int64_t elapsed_ns = f.tick_ns[static_cast<size_t>(r.run_ticks - 1)] - f.tick_ns[kFailFromTick];
   EXPECT_GE(elapsed_ns, std::llround(p.publish_error_s * 1e9) - 2 * kTickNs) << r.run_ticks;
+}
+
+// The fast clock has no deadline, and its ticks outrun any writer: a writer
+// that falls behind makes the tick wait for room instead of faulting
+// writer_queue_full, and no record is lost. Here the writer's first state
+// publish blocks until the run has passed tick 8000, then 0.5 s more, so the
+// 8192-record queue fills (CI once saw a fast-clock session fault so, under
+// ASan with a build beside it).
+constexpr int64_t kSlowWriterRunTicks = 9000;
+constexpr int64_t kSlowWriterUntilTick = 8000;
+struct SlowWriter {
+  std::atomic<int64_t> run_k{-1};
+};
+void NoteRunTick(void* ctx, HostState, int64_t, int64_t run_k, task::RunRow&, InjectedFaults&) noexcept {
+  static_cast<SlowWriter*>(ctx)->run_k.store(run_k, std::memory_order_relaxed);
+}
+TEST(HostLoop, FastClockWaitsForASlowWriter) {
+  RunSetup s = LoadRun();
+  auto pilot = MakePilot(s, "", 2, true);
+  HostParams p;
+  p.run_ticks = kSlowWriterRunTicks;
+  p.platform_on = false;
+  p.fast_clock = true;
+  HostIo io;
+  io.source = pilot.get();
+  SlowWriter w;
+  io.inject = NoteRunTick;
+  io.inject_ctx = &w;
+  std::vector<int64_t> seqs;
+  bool first = true;
+  io.state_sink = [&](const transport::StateMsg& m) {  // the writer thread
+    if (first) {
+      first = false;
+      const auto guard = std::chrono::steady_clock::now() + std::chrono::seconds(30);  // hang guard
+      while (w.run_k.load(std::memory_order_relaxed) < kSlowWriterUntilTick &&
+             std::chrono::steady_clock::now() < guard)
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    }
+    seqs.push_back(m.seq);
+    return true;
+  };
+  for (const double bad : {-1.0, std::numeric_limits<double>::quiet_NaN(), 1e9}) {
+    HostParams q = p;
+    q.fast_clock_writer_wait_s = bad;
+    EXPECT_THROW(RunHost(s, q, io), InputError) << bad;  // checked before anything runs
+  }
+  const HostResult r = RunHost(s, p, io);
+  EXPECT_EQ(r.fault, FaultCode::kNone) << FaultName(r.fault);
+  EXPECT_TRUE(r.completed);
+  EXPECT_EQ(r.dropped, 0);
+  EXPECT_GT(r.writer_waits, 0) << "the queue never filled: the test shows nothing";
+  EXPECT_NE(r.timing_extra.find("\"writer_waits\": " + std::to_string(r.writer_waits)), std::string::npos);
+  // Every run tick's state, once, in order (the writer thread has joined).
+  ASSERT_GE(seqs.size(), static_cast<size_t>(kSlowWriterRunTicks));
+  for (int64_t k = 0; k < kSlowWriterRunTicks; ++k) ASSERT_EQ(seqs[static_cast<size_t>(k)], k);
 }
 
 // Overruns: a tick that takes 15 ms at 100 Hz, ten in a row, faults.

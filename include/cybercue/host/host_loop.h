@@ -91,7 +91,11 @@ struct HostParams {
   bool platform_on = true;      // false: no ramps, setpoints published as zero + no-platform bit
   bool fast_clock = false;      // no sleeping between ticks: tests and dry runs only; with
                                 // platform_on only when no setpoint can reach a platform
-                                // (no DDS, LCM bus absent or memq:// / file://)
+                                // (no DDS, LCM bus absent or memq:// / file://). A full
+                                // writer queue then makes the tick wait for the writer (up to
+                                // fast_clock_writer_wait_s) instead of faulting writer_queue_full
+  double fast_clock_writer_wait_s = 10.0;  // fast clock: s a tick waits for room in the writer's
+                                           // queue before the record is dropped (a fault); 0: at once
   rt::StickGuardParams stick_guard;       // live stick: stale timeout and fade
   StickLossAction stick_loss = StickLossAction::kPark;
   double stick_loss_s = 2.0;    // s stale/invalid after the fade before stick_loss acts
@@ -157,6 +161,7 @@ struct HostResult {
   std::string timing_extra;     // further JSON members for rt::TimingJson
   StickCounts stick;
   int64_t dropped = 0, publish_errors = 0, dds_errors = 0;
+  int64_t writer_waits = 0;     // fast clock: ticks that waited for room in the writer's queue
   bool fifo = false;
   std::vector<std::string> warnings;  // scheduling settings refused (one line each)
   // Live stick latencies (see docs/realtime.md): arrival at the host ->
