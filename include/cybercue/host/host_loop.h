@@ -30,9 +30,11 @@
 // published: the previous setpoint is re-published and the safe park begins
 // from it.
 //
-// Threads: the loop (the tick: no allocation, no locks, no blocking), a
-// writer (encodes, publishes LCM/DDS, writes the LCM log; fed by an SPSC
-// queue), and, with a live stick, a receiver (CYBERCUE_STICK -> seqlock).
+// Threads: the loop (the tick: no allocation, no locks, no blocking; the one
+// exception is the fast clock, which has no deadline and waits for room in a
+// full writer queue: fast_clock_writer_wait_s), a writer (encodes, publishes
+// LCM/DDS, writes the LCM log; fed by an SPSC queue), and, with a live stick,
+// a receiver (CYBERCUE_STICK -> seqlock).
 #include <atomic>
 #include <cstdint>
 #include <functional>
