@@ -90,6 +90,18 @@ class Writer {
     wake_.notify_one();
   }
   rt::SpscQueue<TickRecord>& ticks() { return ticks_; }
+  // Fast clock only (wait_ns > 0; the tick has no deadline then): retries a
+  // push that found the queue full, waking the writer, for up to wait_ns.
+  // No allocation or lock; it sleeps, which a real-time tick never does.
+  bool PushWaiting(const TickRecord& rec, int64_t wait_ns) noexcept {
+    const int64_t give_up = rt::MonotonicNs() + wait_ns;
+    while (rt::MonotonicNs() < give_up) {
+      Notify();
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
+      if (ticks_.Push(rec)) return true;
+    }
+    return false;
+  }
   rt::SpscQueue<StickLogRecord>& sticks() { return sticks_; }
   // CLOCK_MONOTONIC of the first publish error of the current unbroken run
   // of errors, -1 when the last publish succeeded. Read by the tick.
@@ -427,7 +439,7 @@ HostResult RunHost(const RunSetup& setup, const HostParams& p, const HostIo& io)
   int64_t run_k = 0;
   int64_t dropped = 0;
   int64_t writer_waits = 0;  // fast clock: ticks that waited for room in the writer's queue
-  const int64_t fast_wait_ns = std::llround(p.fast_clock_writer_wait_s * 1e9);
+  const int64_t fast_wait_ns = p.fast_clock ? std::llround(p.fast_clock_writer_wait_s * 1e9) : 0;
   bool interrupted = false;
   int stop_value = 0;
   int consecutive_overruns = 0;
@@ -708,17 +720,8 @@ HostResult RunHost(const RunSetup& setup, const HostParams& p, const HostIo& io)
       // (9000 ticks in well under a second): the tick waits for the writer,
       // up to fast_clock_writer_wait_s, rather than drop. The only place a
       // tick may wait, and only with the fast clock (tests and dry runs).
-      bool pushed = false;
-      if (p.fast_clock && fast_wait_ns > 0) {
-        ++writer_waits;
-        const int64_t give_up = rt::MonotonicNs() + fast_wait_ns;
-        while (!pushed && rt::MonotonicNs() < give_up) {
-          writer.Notify();
-          std::this_thread::sleep_for(std::chrono::microseconds(100));
-          pushed = writer.ticks().Push(rec);
-        }
-      }
-      if (!pushed) ++dropped;
+      if (fast_wait_ns > 0) ++writer_waits;
+      if (!writer.PushWaiting(rec, fast_wait_ns)) ++dropped;
     }
     writer.Notify();
     return !last_tick;

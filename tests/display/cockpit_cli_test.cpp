@@ -152,9 +152,7 @@ TEST(CockpitCli, ShowsTheHostsStateAndANormalEnd) {
   for (const char* key : {"\"state_to_present_us\"", "\"frame_period_us\"", "\"missed_vsyncs\"",
                           "\"render_cpu_us\"", "\"refresh_hz\"", "\"p50\"", "\"p99\"", "\"max\""})
     EXPECT_TRUE(Has(j, key)) << key << "\n" << j;
-  const auto pos = j.find("\"states_received\": ");
-  ASSERT_NE(pos, std::string::npos);
-  const long received = std::stol(j.substr(pos + 19));
+  const long received = JsonLong(j, "states_received");
   EXPECT_GE(received, 190);
   EXPECT_LE(received, 200);
 
