@@ -102,3 +102,6 @@ add_test(NAME layers.include_graph
 add_test(NAME layers.check_catches_bad_graphs
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py --self-test)
 set_tests_properties(layers.include_graph layers.check_catches_bad_graphs PROPERTIES LABELS "unit;layers")
+
+# dds_test drops packets with Fast DDS's own test transport.
+target_link_libraries(transport_dds_test PRIVATE fastrtps)

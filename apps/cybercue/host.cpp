@@ -133,7 +133,7 @@ int RunHost(const HostOptions& o) {
   if (o.dds) {
     // With --dds-security the state and setpoints go out under the host's
     // identity too (only the host may write them: the lab's permissions).
-    transport::DdsOptions dopt{o.dds_domain, o.dds_loopback, {}};
+    transport::DdsOptions dopt{o.dds_domain, o.dds_loopback, {}, nullptr};
     if (!o.dds_security.empty()) {
       const auto sec = transport::DdsSecurity::FromDir(o.dds_security, o.dds_identity);
       transport::CheckSecurityFiles(sec);

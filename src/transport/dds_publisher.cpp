@@ -1,5 +1,6 @@
 #include "cybercue/transport/dds_publisher.h"
 
+#include <atomic>
 #include <memory>
 #include <string>
 
@@ -13,6 +14,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/transport/TransportDescriptorInterface.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
 #include "ActuatorSetpoints.h"
@@ -31,7 +33,10 @@ dds::DomainParticipant* MakeParticipant(const DdsOptions& o, const char* name) {
   dds::DomainParticipantQos pqos = dds::PARTICIPANT_QOS_DEFAULT;
   pqos.name(name);
   for (const auto& [k, v] : o.properties) pqos.properties().properties().emplace_back(k, v);
-  if (o.loopback_only) {
+  if (o.transport) {
+    pqos.transport().use_builtin_transports = false;
+    pqos.transport().user_transports.push_back(o.transport);
+  } else if (o.loopback_only) {
     pqos.transport().use_builtin_transports = false;
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
     udp->interfaceWhiteList.emplace_back("127.0.0.1");
@@ -45,12 +50,25 @@ dds::DomainParticipant* MakeParticipant(const DdsOptions& o, const char* name) {
   return p;
 }
 
-dds::TopicQos TopicQos(dds::DomainParticipant* p) {
-  dds::TopicQos q = p->get_default_topic_qos();
+// Issue 4's QoS: reliable, keep-last 10, volatile. Reliable repairs come from
+// the writer's history, so a reader that misses samples (its side of
+// discovery completing after the writer's, a stall, lost datagrams) gets back
+// at most the newest 10 written (tests/transport/dds_test.cpp measures it).
+// Keep-last never blocks the writer.
+constexpr int kHistoryDepth = 10;
+
+// The one QoS of both topics, their writers and their readers.
+template <typename Qos>
+void SetQos(Qos& q) {
   q.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
   q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = 10;
+  q.history().depth = kHistoryDepth;
   q.durability().kind = dds::VOLATILE_DURABILITY_QOS;
+}
+
+dds::TopicQos TopicQos(dds::DomainParticipant* p) {
+  dds::TopicQos q = p->get_default_topic_qos();
+  SetQos(q);
   return q;
 }
 
@@ -148,11 +166,10 @@ struct DdsPublisher::Impl {
     pub = ep.p->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     if (!pub) ep.Fail("cannot create a publisher");
     dds::DataWriterQos wq = dds::DATAWRITER_QOS_DEFAULT;
-    wq.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
-    wq.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-    wq.history().depth = 10;
-    wq.durability().kind = dds::VOLATILE_DURABILITY_QOS;
-    if (!o.properties.empty()) wq.data_sharing().off();  // secured: every sample through the crypto plugin
+    SetQos(wq);
+    // Secured: every sample through the crypto plugin. A transport of the
+    // caller's: every sample through it (data sharing would pass it by).
+    if (!o.properties.empty() || o.transport) wq.data_sharing().off();
     state_w = pub->create_datawriter(ep.state_topic, wq, &state_l);
     setpoints_w = pub->create_datawriter(ep.setpoints_topic, wq, &setpoints_l);
     if (!state_w || !setpoints_w) ep.Fail("cannot create the data writers");
@@ -203,6 +220,10 @@ class Forwarder : public dds::DataReaderListener {
       if (f_) f_(m);
     }
   }
+  void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) override {
+    matched = s.current_count;
+  }
+  std::atomic<int> matched{0};
 
  private:
   std::function<void(const Msg&)> f_;
@@ -216,10 +237,8 @@ struct DdsSubscriber::Impl {
     sub = ep.p->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
     if (!sub) ep.Fail("cannot create a subscriber");
     dds::DataReaderQos rq = dds::DATAREADER_QOS_DEFAULT;
-    rq.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
-    rq.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-    rq.history().depth = 10;
-    rq.durability().kind = dds::VOLATILE_DURABILITY_QOS;
+    SetQos(rq);
+    if (o.transport) rq.data_sharing().off();
     if (!sub->create_datareader(ep.state_topic, rq, &state_f) ||
         !sub->create_datareader(ep.setpoints_topic, rq, &setpoints_f))
       ep.Fail("cannot create the data readers");
@@ -235,5 +254,7 @@ DdsSubscriber::DdsSubscriber(const DdsOptions& o, std::function<void(const State
                              std::function<void(const SetpointsMsg&)> on_setpoints)
     : impl_(std::make_unique<Impl>(o, std::move(on_state), std::move(on_setpoints))) {}
 DdsSubscriber::~DdsSubscriber() = default;
+int DdsSubscriber::matched_state() const { return impl_->state_f.matched; }
+int DdsSubscriber::matched_setpoints() const { return impl_->setpoints_f.matched; }
 
 }  // namespace cybercue::transport

@@ -734,7 +734,7 @@ TEST(DdsSecurity, HostStateAndSetpointsOnlyToAuthenticatedReaders) {
   transport::DdsSubscriber secure(
       so, [&](const transport::StateMsg&) { ++secure_state; }, [&](const transport::SetpointsMsg&) { ++secure_sp; });
   transport::DdsSubscriber open(
-      transport::DdsOptions{kDomain, true, {}}, [&](const transport::StateMsg&) { ++open_state; },
+      transport::DdsOptions{kDomain, true, {}, nullptr}, [&](const transport::StateMsg&) { ++open_state; },
       [&](const transport::SetpointsMsg&) { ++open_sp; });
   const std::string cmd = std::string(CYBERCUE_BIN) +
                           " host --condition k1-w0.5 --stick pilot --no-platform --duration 6 --lcm-url memq:// "

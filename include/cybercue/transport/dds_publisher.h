@@ -3,7 +3,8 @@
 // rt/cybercue/state and rt/cybercue/setpoints (types cybercue::msg::
 // TrackingState and ActuatorSetpoints, generated with fastddsgen -typeros2, so
 // registered as cybercue::msg::dds_::TrackingState_ etc.; ROS 2 tools see
-// them). QoS: reliable, keep-last 10, volatile. Not for the tick: the host
+// them). QoS: reliable, keep-last 10, volatile: a reader that misses samples
+// gets at most the newest 10 written repaired. Not for the tick: the host
 // writes from its writer thread.
 #include <functional>
 #include <memory>
@@ -12,6 +13,10 @@
 #include <vector>
 
 #include "cybercue/transport/messages.h"
+
+namespace eprosima::fastdds::rtps {
+struct TransportDescriptorInterface;
+}
 
 namespace cybercue::transport {
 
@@ -25,6 +30,10 @@ struct DdsOptions {
   // controlled and encrypted, and data sharing is switched off so same-host
   // samples cannot bypass the crypto plugin).
   std::vector<std::pair<std::string, std::string>> properties;
+  // The participant's only transport when set, in place of loopback_only's
+  // UDPv4 (tests give Fast DDS's test_UDPv4TransportDescriptor to drop
+  // packets). Data sharing is then off, so every sample goes through it.
+  std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> transport;
 };
 
 class DdsPublisher {
@@ -54,6 +63,11 @@ class DdsSubscriber {
   ~DdsSubscriber();
   DdsSubscriber(const DdsSubscriber&) = delete;
   DdsSubscriber& operator=(const DdsSubscriber&) = delete;
+  // Writers this reader has matched, per topic. A writer matches its reader
+  // first or second; a sample it writes before both sides have matched can
+  // only arrive as a repair from its history.
+  int matched_state() const;
+  int matched_setpoints() const;
 
  private:
   struct Impl;
