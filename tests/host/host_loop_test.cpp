@@ -15,6 +15,7 @@
 #include <cmath>
 #include <csignal>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <random>
 #include <thread>
@@ -58,6 +59,27 @@ struct Capture {
       return !fail_from_now.load();
     };
   }
+};
+
+// The setup most tests share: a run of `condition` on the fast clock (no bus,
+// so nothing can reach a platform), a simulated pilot (noise on) with `seed`,
+// the fake transports, and a stop flag. A test changes p or io, then Run()s.
+struct FastRun {
+  explicit FastRun(int64_t run_ticks, const std::string& condition = "k1-w0.5", uint64_t seed = 2)
+      : s(LoadRun(condition)), pilot(MakePilot(s, "", seed, true)) {
+    p.run_ticks = run_ticks;
+    p.fast_clock = true;
+    cap.Attach(io);
+    io.source = pilot.get();
+    io.stop = &stop;
+  }
+  HostResult Run() { return RunHost(s, p, io); }
+  RunSetup s;
+  std::unique_ptr<pilot::SimulatedPilot> pilot;
+  HostParams p;
+  std::atomic<int> stop{0};
+  HostIo io;
+  Capture cap;
 };
 
 // Independent of the loop: every published leg setpoint within [min, max]
@@ -186,19 +208,13 @@ class FaultTest : public ::testing::TestWithParam<FaultCase> {};
 
 TEST_P(FaultTest, SafeParkFromTheLastGoodSetpoint) {
   const FaultCase& c = GetParam();
-  RunSetup s = LoadRun("one-to-one");
-  auto pilot = MakePilot(s, "", 3, true);
-  HostParams p;
-  p.run_ticks = 2000;
-  p.fast_clock = true;
-  HostIo io;
-  Capture cap;
-  cap.Attach(io);
-  io.source = pilot.get();
+  FastRun f(2000, "one-to-one", 3);
+  const RunSetup& s = f.s;
+  const Capture& cap = f.cap;
   InjectCtx ctx{c.what};
-  io.inject = DoInject;
-  io.inject_ctx = &ctx;
-  const HostResult r = RunHost(s, p, io);
+  f.io.inject = DoInject;
+  f.io.inject_ctx = &ctx;
+  const HostResult r = f.Run();
 
   EXPECT_EQ(r.fault, c.expect) << FaultName(r.fault);
   EXPECT_EQ(r.final_state, HostState::kFaulted);
@@ -270,28 +286,18 @@ TEST(HostLoop, DivergingAircraftFaults) {
 
 // SIGTERM during a fault park: the fault park goes on, ends parked, faulted.
 TEST(HostLoop, StopDuringFaultParkStillParks) {
-  RunSetup s = LoadRun();
-  auto pilot = MakePilot(s, "", 2, true);
-  HostParams p;
-  p.run_ticks = 1000;
-  p.fast_clock = true;
-  std::atomic<int> stop{0};
-  HostIo io;
-  Capture cap;
-  cap.Attach(io);
-  io.source = pilot.get();
-  io.stop = &stop;
+  FastRun f(1000);
   InjectCtx ctx{Inject::kNan};
   ctx.at = 50;
-  ctx.set_stop = &stop;
+  ctx.set_stop = &f.stop;
   ctx.stop_at = 50;  // the same tick
-  io.inject = DoInject;
-  io.inject_ctx = &ctx;
-  const HostResult r = RunHost(s, p, io);
+  f.io.inject = DoInject;
+  f.io.inject_ctx = &ctx;
+  const HostResult r = f.Run();
   EXPECT_EQ(r.fault, FaultCode::kTaskNonFinite);
   EXPECT_EQ(r.final_state, HostState::kFaulted);
-  EXPECT_EQ(Violations(s, cap.sp), 0);
-  EXPECT_TRUE(Settled(s, cap.sp.back()));
+  EXPECT_EQ(Violations(f.s, f.cap.sp), 0);
+  EXPECT_TRUE(Settled(f.s, f.cap.sp.back()));
 }
 
 // A fault during a SIGTERM park: re-planned from the last good setpoint,
@@ -307,27 +313,17 @@ void FaultWhileParking(void* c, HostState state, int64_t, int64_t run_k, task::R
   if (state == HostState::kParking && ++x->parking_ticks == 30) f.gate_hold = true;
 }
 TEST(HostLoop, FaultDuringSignalParkStillParks) {
-  RunSetup s = LoadRun("one-to-one");
-  auto pilot = MakePilot(s, "", 2, true);
-  HostParams p;
-  p.run_ticks = 1000;
-  p.fast_clock = true;
-  std::atomic<int> stop{0};
-  HostIo io;
-  Capture cap;
-  cap.Attach(io);
-  io.source = pilot.get();
-  io.stop = &stop;
-  ParkFaultCtx ctx{&stop};
-  io.inject = FaultWhileParking;
-  io.inject_ctx = &ctx;
-  const HostResult r = RunHost(s, p, io);
+  FastRun f(1000, "one-to-one");
+  ParkFaultCtx ctx{&f.stop};
+  f.io.inject = FaultWhileParking;
+  f.io.inject_ctx = &ctx;
+  const HostResult r = f.Run();
   EXPECT_TRUE(r.interrupted);
   EXPECT_EQ(r.fault, FaultCode::kLimiterGate);
   EXPECT_EQ(r.final_state, HostState::kFaulted);
   EXPECT_EQ(r.rows.size(), 81u);
-  EXPECT_EQ(Violations(s, cap.sp), 0);
-  EXPECT_TRUE(Settled(s, cap.sp.back()));
+  EXPECT_EQ(Violations(f.s, f.cap.sp), 0);
+  EXPECT_TRUE(Settled(f.s, f.cap.sp.back()));
 }
 
 // The safe path itself failing: a corrupted ramp setpoint is never published;
@@ -339,23 +335,14 @@ void CorruptRamp(void* c, HostState state, int64_t, int64_t run_k, task::RunRow&
   if (state == HostState::kParking) row.legs[0] = std::numeric_limits<double>::infinity();
 }
 TEST(HostLoop, FailingParkRampHoldsAndLatches) {
-  RunSetup s = LoadRun();
-  auto pilot = MakePilot(s, "", 2, true);
-  HostParams p;
-  p.run_ticks = 1000;
-  p.fast_clock = true;
-  std::atomic<int> stop{0};
-  HostIo io;
-  Capture cap;
-  cap.Attach(io);
-  io.source = pilot.get();
-  io.stop = &stop;
-  io.inject = CorruptRamp;
-  io.inject_ctx = &stop;
-  const HostResult r = RunHost(s, p, io);
+  FastRun f(1000);
+  f.io.inject = CorruptRamp;
+  f.io.inject_ctx = &f.stop;
+  const HostResult r = f.Run();
+  const Capture& cap = f.cap;
   EXPECT_EQ(r.fault, FaultCode::kParkRamp);
   EXPECT_EQ(r.final_state, HostState::kFaulted);
-  EXPECT_EQ(Violations(s, cap.sp), 0);
+  EXPECT_EQ(Violations(f.s, cap.sp), 0);
   ASSERT_GE(cap.sp.size(), 2u);
   const auto& a = cap.sp[cap.sp.size() - 1];
   const auto& b = cap.sp[cap.sp.size() - 2];
