@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "common/cli.h"
+#include "common/json_number.h"
 #include "cybercue/config/chain_file.h"
 #include "cybercue/config/criterion_file.h"
 #include "cybercue/config/platform_file.h"
@@ -182,6 +183,7 @@ TEST(SineFitTest, RecoversAmplitudeAndPhaseOverAnyWindow) {
 
 // --- the CLI ---
 
+using cybercue::testing::JsonNumber;
 using cybercue::testing::ReadFile;
 using cybercue::testing::RunCybercue;
 using cybercue::testing::TempDir;
@@ -201,12 +203,6 @@ TEST(OmctCliTest, WritesCsvAndJsonWithTheIssueColumns) {
   EXPECT_NE(ReadFile(d / "o/omct.json").find("\"analytic_gain\""), std::string::npos);
 }
 
-double JsonField(const std::string& text, size_t from, const std::string& key) {
-  const size_t at = text.find("\"" + key + "\": ", from);
-  EXPECT_NE(at, std::string::npos) << key;
-  return std::stod(text.substr(at + key.size() + 4));
-}
-
 TEST(OmctCliTest, RollAtOneRadPerSecondEqualsCybercueCriterion) {
   // `cybercue criterion --json` against `cybercue omct` with a one-point
   // roll test, per seed condition, with and without the actuator model.
@@ -222,7 +218,7 @@ TEST(OmctCliTest, RollAtOneRadPerSecondEqualsCybercueCriterion) {
   for (const char* name : {"k0.5-w0.5", "k1-w0.5", "one-to-one"}) {
     const size_t at = crit.out.find(std::string("\"name\": \"") + name + "\"");
     ASSERT_NE(at, std::string::npos) << name;
-    const Complex point = std::polar(JsonField(crit.out, at, "gain"), JsonField(crit.out, at, "phase_deg") / kDeg);
+    const Complex point = std::polar(JsonNumber(crit.out, "gain", at), JsonNumber(crit.out, "phase_deg", at) / kDeg);
     for (bool actuator : {false, true}) {
       const std::string out = d / (std::string(name) + (actuator ? "-a" : "-n"));
       const auto r = RunCybercue(std::string("omct --washout ") + name + " --tests " + (d / "roll1.yaml") +

@@ -21,10 +21,12 @@
 
 #include "cybercue/display/compensatory_display.h"
 #include "cybercue/io/run_csv.h"
+#include "common/json_number.h"
 #include "host/host_test_util.h"
 
 namespace cybercue::display {
 namespace {
+using cybercue::testing::JsonNumber;
 using cybercue::testing::RunInNetns;
 using cybercue::testing::RunLocal;
 using cybercue::testing::ScratchDir;
@@ -89,14 +91,6 @@ int Count(const std::string& text, const std::string& what) {
   return n;
 }
 
-// The number after `"key": ` in the timing JSON; fails the test if absent.
-long JsonLong(const std::string& j, const std::string& key) {
-  const std::string k = "\"" + key + "\": ";
-  const auto pos = j.find(k);
-  EXPECT_NE(pos, std::string::npos) << key << "\n" << j;
-  return pos == std::string::npos ? -1 : std::stol(j.substr(pos + k.size()));
-}
-
 // A run that should show no stale warning may show one only when the state
 // really stopped for over 200 ms: a host, receiver or machine stall (CI runs
 // a build beside these tests), not the cockpit's judgement. So: every
@@ -105,8 +99,8 @@ long JsonLong(const std::string& j, const std::string& key) {
 // each cleared again, and none after the run's end.
 void ExpectStaleOnlyAfterARealSilence(const std::string& err, const std::string& timing) {
   const int warnings = Count(err, "WARNING: STATE STALE");
-  EXPECT_EQ(JsonLong(timing, "stale_episodes"), warnings) << err;
-  const long gap_us = JsonLong(timing, "state_gap_max_us");
+  EXPECT_EQ(JsonNumber(timing, "stale_episodes"), warnings) << err;
+  const double gap_us = JsonNumber(timing, "state_gap_max_us");
   EXPECT_GT(gap_us, 0) << timing;  // states came at 100 Hz: the first waited at least a tick
   if (warnings == 0) return;
   std::printf("note: %d stale warning(s); the longest silence of state in the run: %.1f ms\n", warnings,
@@ -152,7 +146,7 @@ TEST(CockpitCli, ShowsTheHostsStateAndANormalEnd) {
   for (const char* key : {"\"state_to_present_us\"", "\"frame_period_us\"", "\"missed_vsyncs\"",
                           "\"render_cpu_us\"", "\"refresh_hz\"", "\"p50\"", "\"p99\"", "\"max\""})
     EXPECT_TRUE(Has(j, key)) << key << "\n" << j;
-  const long received = JsonLong(j, "states_received");
+  const double received = JsonNumber(j, "states_received");
   EXPECT_GE(received, 190);
   EXPECT_LE(received, 200);
 

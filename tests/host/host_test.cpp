@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "common/json_number.h"
 #include "host/host_test_util.h"
 
 namespace cybercue::testing {
@@ -186,9 +187,7 @@ TEST(Host, LiveStickOverLcm) {
   for (const char* key : {"\"stick_wait_us\"", "\"stick_processing_us\"", "\"stick_to_setpoint_over_bound\"",
                           "\"stick_to_setpoint_bound_us\": 11000", "\"setpoint_publish_us\"", "\"sender_to_setpoint_us\""})
     EXPECT_NE(j.find(key), std::string::npos) << key << " in " << j;
-  const auto count_at = j.find("\"count\": ", lat);
-  ASSERT_NE(count_at, std::string::npos);
-  const int used = std::stoi(j.substr(count_at + 9));
+  const double used = cybercue::testing::JsonNumber(j, "count", lat);
   EXPECT_GT(used, 100) << j;  // most valid samples; each counted once, on the first tick that reads it
   EXPECT_LE(used, 151) << j;  // 151 valid samples (t = 0 .. 1.5 s)
   EXPECT_EQ(Slurp(d / "stdout"), j);
