@@ -109,10 +109,11 @@ inline std::string ScriptsDir() { return std::string(CYBERCUE_CONFIG_DIR) + "/..
 // return once it is running: it has opened its file (it does before it
 // subscribes), plus a margin. A fixed sleep was not enough on a loaded machine
 // (lcm-logger once took over 1 s to start), and a logger that subscribes late
-// misses the first events the counts rely on.
-inline std::string StartLcmLogger(const std::string& file, const std::string& options = "") {
+// misses the first events the counts rely on. margin_s: seconds, for sleep.
+inline std::string StartLcmLogger(const std::string& file, const std::string& options = "",
+                                  const std::string& margin_s = "0.3") {
   return "lcm-logger -q " + options + (options.empty() ? "" : " ") + file + " & L=$!\n" +
-         "for i in $(seq 200); do [ -e " + file + " ] && break; sleep 0.05; done\nsleep 0.3\n";
+         "for i in $(seq 200); do [ -e " + file + " ] && break; sleep 0.05; done\nsleep " + margin_s + "\n";
 }
 
 // Runs `script` with bash, no namespace (for runs that use memq:// and so

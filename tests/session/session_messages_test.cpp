@@ -63,11 +63,11 @@ TEST(SessionMessages, PilotStationSeesEveryRunAndTheOperatorWait) {
   const std::string common = " --data " + (t / "data") + " --no-platform --lcm-url " + url +
                              " --rt-priority 0 --no-mlock";
   const std::string script =
-      "lcm-logger -q -c CYBERCUE_SESSION " + (t / "cap.lcm") + " &\n"  // LCM's default URL, = url
-      // The fast-clock session announces its first countdown once: wait
-      // until the logger has opened its file (it is then running), plus a
-      // margin, also on a loaded machine (a 1 s sleep once missed it).
-      "L=$!\nfor i in $(seq 100); do [ -e " + (t / "cap.lcm") + " ] && break; sleep 0.1; done\nsleep 1\n"
+      // On LCM's default URL (= url). The fast-clock session announces its
+      // first countdown once: wait until the logger has opened its file (it
+      // is then running), plus a 1 s margin, also on a loaded machine (a 1 s
+      // sleep without the wait for the file once missed it).
+      cybercue::testing::StartLcmLogger(t / "cap.lcm", "-c CYBERCUE_SESSION", "1") +
       "$BIN session --protocol " + (t / "p.yaml") + " --subject S1 --pilot " + kPilot + " --fast-clock" + common +
       " </dev/null >" + (t / "pilot.out") + " 2>&1; echo $? >" + (t / "pilot.rc") + "\n"
       "(" + AfterPrompt(t / "human.out") + "sleep 1.5; echo q) | $BIN session --protocol " + (t / "h.yaml") +

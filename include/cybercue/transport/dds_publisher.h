@@ -3,9 +3,9 @@
 // rt/cybercue/state and rt/cybercue/setpoints (types cybercue::msg::
 // TrackingState and ActuatorSetpoints, generated with fastddsgen -typeros2, so
 // registered as cybercue::msg::dds_::TrackingState_ etc.; ROS 2 tools see
-// them). QoS: reliable, keep-last 10, volatile: a reader that misses samples
-// gets at most the newest 10 written repaired. Not for the tick: the host
-// writes from its writer thread.
+// them). QoS: reliable, keep-last 10, volatile (issue 4). Repairs come from
+// the writer's history, so a reader that misses samples gets back at most the
+// newest 10 written. Not for the tick: the host writes from its writer thread.
 #include <functional>
 #include <memory>
 #include <string>
