@@ -62,10 +62,11 @@ struct Capture {
 };
 
 // The setup most tests share: a run of `condition` on the fast clock (no bus,
-// so nothing can reach a platform), a simulated pilot (noise on) with `seed`,
-// the fake transports, and a stop flag. A test changes p or io, then Run()s.
-struct FastRun {
-  explicit FastRun(int64_t run_ticks, const std::string& condition = "k1-w0.5", uint64_t seed = 2)
+// so nothing can reach a platform) unless the test turns it off, a simulated
+// pilot (noise on) with `seed`, the fake transports, and a stop flag. A test
+// changes p or io, then Run()s.
+struct LoopRun {
+  explicit LoopRun(int64_t run_ticks, const std::string& condition = "k1-w0.5", uint64_t seed = 2)
       : s(LoadRun(condition)), pilot(MakePilot(s, "", seed, true)) {
     p.run_ticks = run_ticks;
     p.fast_clock = true;
@@ -208,7 +209,7 @@ class FaultTest : public ::testing::TestWithParam<FaultCase> {};
 
 TEST_P(FaultTest, SafeParkFromTheLastGoodSetpoint) {
   const FaultCase& c = GetParam();
-  FastRun f(2000, "one-to-one", 3);
+  LoopRun f(2000, "one-to-one", 3);
   const RunSetup& s = f.s;
   const Capture& cap = f.cap;
   InjectCtx ctx{c.what};
@@ -286,7 +287,7 @@ TEST(HostLoop, DivergingAircraftFaults) {
 
 // SIGTERM during a fault park: the fault park goes on, ends parked, faulted.
 TEST(HostLoop, StopDuringFaultParkStillParks) {
-  FastRun f(1000);
+  LoopRun f(1000);
   InjectCtx ctx{Inject::kNan};
   ctx.at = 50;
   ctx.set_stop = &f.stop;
@@ -313,7 +314,7 @@ void FaultWhileParking(void* c, HostState state, int64_t, int64_t run_k, task::R
   if (state == HostState::kParking && ++x->parking_ticks == 30) f.gate_hold = true;
 }
 TEST(HostLoop, FaultDuringSignalParkStillParks) {
-  FastRun f(1000, "one-to-one");
+  LoopRun f(1000, "one-to-one");
   ParkFaultCtx ctx{&f.stop};
   f.io.inject = FaultWhileParking;
   f.io.inject_ctx = &ctx;
@@ -335,7 +336,7 @@ void CorruptRamp(void* c, HostState state, int64_t, int64_t run_k, task::RunRow&
   if (state == HostState::kParking) row.legs[0] = std::numeric_limits<double>::infinity();
 }
 TEST(HostLoop, FailingParkRampHoldsAndLatches) {
-  FastRun f(1000);
+  LoopRun f(1000);
   f.io.inject = CorruptRamp;
   f.io.inject_ctx = &f.stop;
   const HostResult r = f.Run();
@@ -401,20 +402,15 @@ void FailPublishFromTick(void* ctx, HostState, int64_t, int64_t run_k, task::Run
   if (run_k == kFailFromTick) f->cap->fail_from_now.store(true);
 }
 TEST(HostLoop, LastingPublishErrorsFault) {
-  RunSetup s = LoadRun();
-  auto pilot = MakePilot(s, "", 2, true);
-  HostParams p;
-  p.run_ticks = kPublishRunTicks;
-  p.platform_on = false;
-  HostIo io;
-  Capture cap;
-  cap.Attach(io);
-  io.source = pilot.get();
+  LoopRun run(kPublishRunTicks);
+  run.p.fast_clock = false;  // publish_error_s is real time
+  run.p.platform_on = false;
+  const HostParams& p = run.p;
   PublishFailure f;
-  f.cap = &cap;
-  io.inject = FailPublishFromTick;
-  io.inject_ctx = &f;
-  const HostResult r = RunHost(s, p, io);
+  f.cap = &run.cap;
+  run.io.inject = FailPublishFromTick;
+  run.io.inject_ctx = &f;
+  const HostResult r = run.Run();
   EXPECT_EQ(r.fault, FaultCode::kPublish);
   EXPECT_GT(r.publish_errors, 0);
   ASSERT_GT(r.run_ticks, kFailFromTick);  // no fault before the errors began
@@ -441,14 +437,11 @@ void NoteRunTick(void* ctx, HostState, int64_t, int64_t run_k, task::RunRow&, In
   static_cast<SlowWriter*>(ctx)->run_k.store(run_k, std::memory_order_relaxed);
 }
 TEST(HostLoop, FastClockWaitsForASlowWriter) {
-  RunSetup s = LoadRun();
-  auto pilot = MakePilot(s, "", 2, true);
-  HostParams p;
-  p.run_ticks = kSlowWriterRunTicks;
-  p.platform_on = false;
-  p.fast_clock = true;
-  HostIo io;
-  io.source = pilot.get();
+  LoopRun run(kSlowWriterRunTicks);
+  run.p.platform_on = false;
+  const RunSetup& s = run.s;
+  const HostParams& p = run.p;
+  HostIo& io = run.io;
   SlowWriter w;
   io.inject = NoteRunTick;
   io.inject_ctx = &w;
@@ -471,7 +464,7 @@ TEST(HostLoop, FastClockWaitsForASlowWriter) {
     q.fast_clock_writer_wait_s = bad;
     EXPECT_THROW(RunHost(s, q, io), InputError) << bad;  // checked before anything runs
   }
-  const HostResult r = RunHost(s, p, io);
+  const HostResult r = run.Run();
   EXPECT_EQ(r.fault, FaultCode::kNone) << FaultName(r.fault);
   EXPECT_TRUE(r.completed);
   EXPECT_EQ(r.dropped, 0);

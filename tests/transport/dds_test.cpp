@@ -128,11 +128,10 @@ TEST_P(DdsOutage, RepairsComeFromTheHistory) {
   constexpr int kBefore = 20;
   constexpr int kAfter = 5;
   const int outage = GetParam();
-  static std::atomic<bool> down{false};  // the filter is copied into the transport
-  down = false;
+  std::atomic<bool> down{false};  // declared first: outlives the participant's transport
   auto udp = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
   udp->interfaceWhiteList.emplace_back("127.0.0.1");
-  udp->drop_data_messages_filter_ = [](eprosima::fastrtps::rtps::CDRMessage_t&) { return down.load(); };
+  udp->drop_data_messages_filter_ = [&down](eprosima::fastrtps::rtps::CDRMessage_t&) { return down.load(); };
   DdsOptions wo{45, true};
   wo.transport = udp;
   const DdsOptions ro{45, true};
