@@ -1243,6 +1243,16 @@ double LargestArRoot(const std::vector<double>& a) {
 
 Result Identify(const Data& data, const Options& o) {
   if (o.structure) return internal::IdentifyWithStructure(data, o);
+  // A motion channel cannot be identified from a record without motion: it is
+  // dropped with a note, as a model file's is, so one --model serves a plan's
+  // motion and no-motion runs alike.
+  if (o.model == ModelKind::kMultimodal && !data.motion_present()) {
+    Options visual = o;
+    visual.model = ModelKind::kVisual;
+    Result r = Identify(data, visual);
+    r.notes.insert(r.notes.begin(), "motion channel (K_m, tau_m) dropped: phi_w is zero throughout");
+    return r;
+  }
   const auto t_start = std::chrono::steady_clock::now();
   const ModelChoice model = ChooseModel(data, o);
   const bool canal = model.canal;

@@ -303,8 +303,21 @@ TEST_F(Cli, DifferentForcing) {
   ExpectError(Path("good.csv") + " " + Path("otherforcing.csv"), "different forcing functions");
 }
 TEST_F(Cli, NaN) { ExpectError(Path("nan.csv"), "nan.csv:4001"); }
-TEST_F(Cli, MultimodalWithoutMotion) {
-  ExpectError("--model multimodal " + Path("nomotion.csv"), "phi_w is zero throughout");
+// --model multimodal on a record without motion: the motion channel is
+// dropped with a note (as a model file's is), and the fit is the visual
+// model's, bit for bit.
+TEST_F(Cli, MultimodalWithoutMotionDropsTheMotionChannel) {
+  std::string out, err, vout, verr;
+  const std::string json = Path("mm-nomotion.json"), vjson = Path("v-nomotion.json");
+  ASSERT_EQ(Run("identify --model multimodal --out " + json + " " + Path("nomotion.csv"), &out, &err), 0) << err;
+  EXPECT_EQ(err, "cybercue identify: note: motion channel (K_m, tau_m) dropped: phi_w is zero throughout\n");
+  ASSERT_EQ(Run("identify --model visual --out " + vjson + " " + Path("nomotion.csv"), &vout, &verr), 0) << verr;
+  const YAML::Node j = YAML::LoadFile(json), v = YAML::LoadFile(vjson);
+  EXPECT_EQ(j["model"].as<std::string>(), "visual");
+  ASSERT_TRUE(j["notes"] && j["notes"].size() == 1);
+  EXPECT_EQ(j["notes"][0].as<std::string>(), "motion channel (K_m, tau_m) dropped: phi_w is zero throughout");
+  for (const char* k : {"K_v", "T_L", "tau_v", "K_m", "tau_m", "omega_nm", "zeta_nm"})
+    EXPECT_EQ(j["parameters"][k].as<double>(), v["parameters"][k].as<double>()) << k;
 }
 TEST_F(Cli, UnknownModel) { ExpectError("--model vestibular " + Path("good.csv"), "--model"); }
 // --model with a pilot-model file: the motion channel of lead-lag.yaml is
