@@ -307,14 +307,15 @@ void WriteResultJson(const std::string& path, const Result& r) { io::WriteTextFi
 namespace {
 
 // "quality" as QualityJson writes it: exactly its six keys, parameter names
-// from kParamNames, and `flagged` consistent with the flags.
-Quality ParseQuality(io::YamlMap m) {
+// from `known` (the seed's kParamNames, or a structure's own names), and
+// `flagged` consistent with the flags.
+Quality ParseQuality(io::YamlMap m, const std::vector<std::string>& known) {
   m.RequireExactly({"flagged", "at_bound", "near_bound", "nonfinite_se", "low_vaf", "min_vaf"});
   Quality q;
   auto names = [&](const char* key) {
     std::vector<std::string> v = m.Strings(key);
     for (const auto& n : v)
-      if (std::find(kParamNames.begin(), kParamNames.end(), n) == kParamNames.end())
+      if (std::find(known.begin(), known.end(), n) == known.end())
         m.Fail(key, "unknown parameter '" + n + "'");
     return v;
   };
@@ -413,7 +414,8 @@ ResultFile ParseResult(io::YamlMap root) {
     root.Fail("parameters", "missing required key (not a `cybercue identify --out` result)");
   ResultFile r;
   if (root.Has("structure")) {
-    ParseStructureResult(root, &r);  // its quality flags name its own parameters: not read
+    ParseStructureResult(root, &r);
+    if (root.Has("quality")) r.quality = ParseQuality(root.Map("quality"), r.structure->Names());
     return r;
   }
   const std::string model = root.String("model");
@@ -421,7 +423,8 @@ ResultFile ParseResult(io::YamlMap root) {
   else if (model == "visual") r.model = ModelKind::kVisual;
   else root.Fail("model", "expected multimodal or visual, got '" + model + "'");
   r.params = pilot::ParsePilotMap(root);
-  if (root.Has("quality")) r.quality = ParseQuality(root.Map("quality"));
+  if (root.Has("quality"))
+    r.quality = ParseQuality(root.Map("quality"), std::vector<std::string>(kParamNames.begin(), kParamNames.end()));
   return r;
 }
 

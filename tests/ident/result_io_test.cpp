@@ -7,6 +7,7 @@
 
 #include "common/cli.h"
 #include "cybercue/error.h"
+#include "cybercue/config/model_file.h"
 #include "cybercue/ident/result_io.h"
 
 namespace cybercue::ident {
@@ -64,6 +65,41 @@ TEST(ResultFile, QualityReadsBack) {
   EXPECT_FALSE(ParseResultText(old.substr(0, p) + "}\n", "r.json").quality.has_value());
 }
 
+std::string Replace(std::string s, const std::string& from, const std::string& to) {
+  const auto p = s.find(from);
+  EXPECT_NE(p, std::string::npos) << from;
+  return s.replace(p, from.size(), to);
+}
+
+// A structure's result (lead-lag.yaml) carries flags by the structure's own
+// names (T_I); they read back, and a name outside the structure is refused.
+TEST(ResultFile, StructureQualityReadsBackByTheStructuresNames) {
+  Result r = SomeResult(ModelKind::kMultimodal);
+  Result::StructureEstimate s;
+  s.model = config::LoadModelFile(std::string(CYBERCUE_CONFIG_DIR) + "/models/lead-lag.yaml");
+  for (const auto& p : s.model.params) s.values.push_back(p.start);
+  s.std_errors.assign(s.values.size(), 0.01);
+  s.std_errors_white = s.std_errors;
+  r.structure = s;
+  r.quality.at_bound = {"T_I"};
+  r.quality.near_bound = {"tau_m"};
+  const std::string json = ToJson(r);
+  const ResultFile f = ParseResultText(json, "ll.json");
+  ASSERT_TRUE(f.structure.has_value());
+  ASSERT_TRUE(f.quality.has_value());
+  EXPECT_EQ(f.quality->at_bound, std::vector<std::string>{"T_I"});
+  EXPECT_EQ(f.quality->near_bound, std::vector<std::string>{"tau_m"});
+  EXPECT_TRUE(f.quality->flagged());
+  try {
+    ParseResultText(Replace(json, "\"at_bound\": [\"T_I\"], \"near_bound\"", "\"at_bound\": [\"T_X\"], \"near_bound\""),
+                    "ll.json");
+    ADD_FAILURE() << "accepted a flag on a parameter the structure does not have";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'quality.at_bound': unknown parameter 'T_X'"), std::string::npos)
+        << e.what();
+  }
+}
+
 // One line naming the label and the key.
 void ExpectError(const std::string& text, const std::string& key, const std::string& problem) {
   try {
@@ -78,12 +114,6 @@ void ExpectError(const std::string& text, const std::string& key, const std::str
     }
     EXPECT_NE(m.find(problem), std::string::npos) << m;
   }
-}
-
-std::string Replace(std::string s, const std::string& from, const std::string& to) {
-  const auto p = s.find(from);
-  EXPECT_NE(p, std::string::npos) << from;
-  return s.replace(p, from.size(), to);
 }
 
 TEST(ResultFile, MalformedResultsAreOneLineNamingTheKey) {

@@ -34,7 +34,8 @@ void WriteResultJson(const std::string& path, const Result& r);
 // blocks, parameter names and bounds) is read into `structure` and `values`
 // (the structure's order; `parameters` must hold exactly its names, finite);
 // `params` then holds the seed's parameters by role (SeedFromValues) and
-// `model` is multimodal when it has a motion channel.
+// `model` is multimodal when it has a motion channel; its `quality` is read
+// as above, the flags naming the structure's own parameters (e.g. T_I).
 struct ResultFile {
   ModelKind model = ModelKind::kMultimodal;
   pilot::PilotParams params;
