@@ -184,6 +184,11 @@ namespace {
 
 constexpr double kNonlinearPolishStep = 0.02;  // as the seed's evaluator (identifier.cpp)
 constexpr double kNoisePolishFirstStep = 0.01;
+// A structure's noise-model refits step at most kNoisePolishRelStep of each
+// value (of 0.01 of the range for a value near zero): a lag T_I near its
+// lower bound (0.01 of a 10 s range) is far smaller than 0.01 of the range,
+// and BOBYQA spent hundreds of evaluations shrinking that step back down.
+constexpr double kNoisePolishRelStep = 0.03;
 
 bool IsNonlinear(ParamRole r) {
   return r == ParamRole::kDelay || r == ParamRole::kLag || r == ParamRole::kOmegaNm || r == ParamRole::kZetaNm;
@@ -599,16 +604,24 @@ class StructureEvaluator {
 struct StructureFit {
   StructureFit(StructureEvaluator& e, const ModelStructure& m) : ev(e), model(m) {
     for (size_t i = 0; i < m.params.size(); ++i)
-      if (IsNonlinear(m.params[i].role)) nonlinear.push_back(static_cast<int>(i));
+      if (IsNonlinear(m.params[i].role)) {
+        nonlinear.push_back(static_cast<int>(i));
+        log_scale.push_back(m.params[i].role == ParamRole::kLag);  // lo > 0 (the loader's rule)
+      }
     theta.assign(static_cast<size_t>(e.p()), 0.0);
     vp_theta.assign(static_cast<size_t>(e.p()), 0.0);
     base = m.Starts();
     scale = 1.0 / std::max(e.uu(), 1e-300);
   }
 
+  // The nonlinear search space: each delay and Hnm parameter as itself, each
+  // lag as log T_I (it spans decades, and its effect scales with 1/T_I: a
+  // linear step of 0.02 of the range is larger than a lag near its lower
+  // bound, where BOBYQA then crawled for ~500 evaluations).
   std::vector<double> Expand(const std::vector<double>& xn) const {
     std::vector<double> v = base;
-    for (size_t i = 0; i < nonlinear.size(); ++i) v[static_cast<size_t>(nonlinear[i])] = xn[i];
+    for (size_t i = 0; i < nonlinear.size(); ++i)
+      v[static_cast<size_t>(nonlinear[i])] = log_scale[i] ? std::exp(xn[i]) : xn[i];
     return v;
   }
   double VpCost(const std::vector<double>& xn) {
@@ -660,6 +673,7 @@ struct StructureFit {
   StructureEvaluator& ev;
   const ModelStructure& model;
   std::vector<int> nonlinear;
+  std::vector<bool> log_scale;  // per nonlinear parameter: searched as its log
   std::vector<double> base, theta, vp_theta;
   double scale;
   std::vector<double> last, last_ar;  // the point the columns are at (ComputeAt)
@@ -684,9 +698,10 @@ std::vector<double> FitWhite(StructureFit& fit, const Options& o, std::vector<do
   std::vector<double> x(static_cast<size_t>(nn));
   for (int i = 0; i < nn; ++i) {
     const ModelParam& p = m.params[static_cast<size_t>(fit.nonlinear[static_cast<size_t>(i)])];
-    nb.lo.push_back(p.lo);
-    nb.hi.push_back(p.hi);
-    x[static_cast<size_t>(i)] = p.start;
+    const bool lg = fit.log_scale[static_cast<size_t>(i)];
+    nb.lo.push_back(lg ? std::log(p.lo) : p.lo);
+    nb.hi.push_back(lg ? std::log(p.hi) : p.hi);
+    x[static_cast<size_t>(i)] = lg ? std::log(p.start) : p.start;
   }
   const Objective f = fit.VpObjective();
   if (o.global_search) x = GlobalSearch(f, nb, {o.global_method, o.max_global_evaluations, o.seed});
@@ -746,8 +761,11 @@ std::vector<double> FitNoise(StructureFit& fit, const Options& o, std::vector<do
     fit.scale = 1.0 / std::max(fit.ev.uu(), 1e-300);
     if (iter > 0 && change < 1e-5) break;
     std::vector<double> step(v->size());
-    for (size_t i = 0; i < v->size(); ++i)
-      step[i] = (iter == 0 ? kNoisePolishFirstStep : 0.001) * (box.hi[i] - box.lo[i]);
+    for (size_t i = 0; i < v->size(); ++i) {
+      const double range = box.hi[i] - box.lo[i];
+      step[i] = std::min((iter == 0 ? kNoisePolishFirstStep : 0.001) * range,
+                         kNoisePolishRelStep * std::max(std::abs((*v)[i]), 0.01 * range));
+    }
     *v = Polish(fit.FullObjective(), box, *v, step, 3000);
   }
   return ar;
