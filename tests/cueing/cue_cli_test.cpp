@@ -97,6 +97,7 @@ std::string Replace(std::string s, const std::string& from, const std::string& t
   return s;
 }
 
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
 class CueBadInputTest : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(CueBadInputTest, OneLineExitOneNothingWritten) {

@@ -23,6 +23,12 @@
 #include "cybercue/units.h"
 #include "cybercue/washout/chain.h"
 
+namespace cybercue::washout {
+// gtest prints the hold's name (not its bytes); the anonymous namespace below
+// is not searched for a washout:: type's PrintTo.
+static void PrintTo(Hold h, std::ostream* os) { *os << HoldName(h); }
+}  // namespace cybercue::washout
+
 namespace cybercue::cueing {
 namespace {
 
@@ -100,6 +106,7 @@ struct Reference {
 
 enum class Sig { kStep, kRamp, kSine };
 const char* SigName(Sig s) { return s == Sig::kStep ? "step" : s == Sig::kRamp ? "ramp" : "sine"; }
+void PrintTo(Sig s, std::ostream* os) { *os << SigName(s); }
 
 // The response at each tick to u(t) (`held`: the chain's view of the samples
 // under `hold`, else the true continuous input).

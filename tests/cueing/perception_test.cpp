@@ -117,6 +117,7 @@ struct BadFile {
   std::string text;
   std::string expect;
 };
+void PrintTo(const BadFile& c, std::ostream* os) { *os << c.name; }
 class PerceptionBadFileTest : public ::testing::TestWithParam<BadFile> {};
 
 const std::string kThr = "thresholds: {rotation_deg_s: [2, 2, 1.6], translation_m_s2: [0.06, 0.06, 0.15]}\n";

@@ -205,6 +205,8 @@ void DoInject(void* c, HostState, int64_t, int64_t run_k, task::RunRow& row, Inj
   }
 }
 
+void PrintTo(const FaultCase& c, std::ostream* os) { *os << c.name; }
+
 class FaultTest : public ::testing::TestWithParam<FaultCase> {};
 
 TEST_P(FaultTest, SafeParkFromTheLastGoodSetpoint) {

@@ -85,6 +85,8 @@ struct BadCase {
   const char* expect;  // the one-line message contains this
 };
 
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+
 class BadModelFile : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(BadModelFile, OneLineNamingFileLineAndKey) {

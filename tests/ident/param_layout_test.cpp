@@ -38,6 +38,8 @@ struct Case {
   std::vector<std::string> free, nonlinear;
 };
 
+void PrintTo(const Case& c, std::ostream* os) { *os << (c.motion ? "multimodal" : "visual"); }
+
 class Layout : public ::testing::TestWithParam<Case> {};
 
 TEST_P(Layout, NamesAreTheModelsFreeParametersInOrder) {

@@ -51,6 +51,8 @@ struct BoundCase {
   bool at, near;
 };
 
+void PrintTo(const BoundCase& c, std::ostream* os) { *os << c.name; }
+
 class QualityBound : public ::testing::TestWithParam<BoundCase> {};
 
 TEST_P(QualityBound, FlagsAtAndNearABound) {

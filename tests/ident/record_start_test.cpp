@@ -68,6 +68,8 @@ struct MidFlightCase {
   uint64_t seed;
 };
 
+void PrintTo(const MidFlightCase& c, std::ostream* os) { *os << c.condition << " seed " << c.seed; }
+
 class MidFlight : public ::testing::TestWithParam<MidFlightCase> {};
 
 // The last 81.92 s of a 90 s run, restarted at t = 0 and identified over the

@@ -81,6 +81,10 @@ struct Case {
   int runs;
 };
 
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.condition << ", " << c.runs << (c.runs == 1 ? " run" : " runs");
+}
+
 class ClosedLoop : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ClosedLoop, MatchesTheInjectedRemnant) {

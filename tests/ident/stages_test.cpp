@@ -8,11 +8,27 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "cybercue/ident/stages.h"
 #include "cybercue/pilot/simulated_pilot.h"
 #include "ident_test_support.h"
+
+namespace cybercue::ident {
+// The global method's name, for gtest's test names and its printer (not the
+// enum's bytes); the anonymous namespaces below are not searched for an
+// ident:: type's PrintTo.
+static std::string MethodName(GlobalMethod m) {
+  switch (m) {
+    case GlobalMethod::kMlslLds: return "mlsl_lds";
+    case GlobalMethod::kMlsl: return "mlsl";
+    case GlobalMethod::kCrs2: return "crs2";
+  }
+  return "unknown";
+}
+static void PrintTo(GlobalMethod m, std::ostream* os) { *os << MethodName(m); }
+}  // namespace cybercue::ident
 
 namespace cybercue::ident {
 namespace {
@@ -72,7 +88,8 @@ TEST_P(Global, FindsTheGlobalMinimumOfABimodalFunction) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, Global,
-                         ::testing::Values(GlobalMethod::kMlsl, GlobalMethod::kMlslLds, GlobalMethod::kCrs2));
+                         ::testing::Values(GlobalMethod::kMlsl, GlobalMethod::kMlslLds, GlobalMethod::kCrs2),
+                         [](const auto& info) { return MethodName(info.param); });
 
 // AR(p) process x[k] = sum a_i x[k-i] + e[k] from the project's seeded
 // Gaussian generator.
@@ -249,6 +266,8 @@ struct OutsideStart {
   const char* name;
   double x0;  // start of the one coordinate, box [0.02, 1.5]
 };
+
+void PrintTo(const OutsideStart& c, std::ostream* os) { *os << c.name; }
 
 class PolishOutsideStart : public ::testing::TestWithParam<OutsideStart> {};
 

@@ -26,6 +26,8 @@ struct Case {
   uint64_t seed;
 };
 
+void PrintTo(const Case& c, std::ostream* os) { *os << c.condition << " seed " << c.seed; }
+
 class SlowRemnant : public ::testing::TestWithParam<Case> {};
 
 TEST_P(SlowRemnant, UnitRootDetectedBothReportedBetterChosen) {

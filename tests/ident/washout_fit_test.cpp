@@ -9,6 +9,7 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,7 @@ constexpr double kPeriodTol = 1e-9;       // s
 struct Case {
   double K, omega;
 };
+void PrintTo(const Case& c, std::ostream* os) { *os << "K " << c.K << ", omega " << c.omega; }
 
 class Analytic : public ::testing::TestWithParam<Case> {};
 
@@ -69,7 +71,15 @@ TEST_P(Analytic, RecoversKAndOmega) {
 
 INSTANTIATE_TEST_SUITE_P(Eq1, Analytic,
                          ::testing::Values(Case{1.0, 0.0}, Case{1.0, 0.5}, Case{0.5, 0.5},
-                                           Case{0.7, 0.3}, Case{2.0, 1.5}, Case{0.2, 3.0}));
+                                           Case{0.7, 0.3}, Case{2.0, 1.5}, Case{0.2, 3.0}),
+                         [](const auto& i) {  // k0_7_w0_3: K 0.7, omega 0.3 rad/s
+                           std::ostringstream o;
+                           o << "k" << i.param.K << "_w" << i.param.omega;
+                           std::string s = o.str();
+                           for (char& ch : s)
+                             if (ch == '.') ch = '_';
+                           return s;
+                         });
 
 TEST(WashoutFit, ZeroPhiWIsNoMotion) {
   std::vector<double> phi(kSamples), phi_w(kSamples, 0.0);

@@ -31,6 +31,8 @@ struct ConfigCase {
   const char* expect;  // regex the one-line error must match
 };
 
+void PrintTo(const ConfigCase& c, std::ostream* os) { *os << c.name; }
+
 class BadConfigTest : public ::testing::TestWithParam<ConfigCase> {};
 
 TEST_P(BadConfigTest, FailsCleanly) {
@@ -77,6 +79,8 @@ struct StickCase {
   const char* content;  // replacement for that row ("" deletes), or special
   const char* expect;
 };
+
+void PrintTo(const StickCase& c, std::ostream* os) { *os << c.name; }
 
 class BadStickTest : public ::testing::TestWithParam<StickCase> {};
 

@@ -69,6 +69,8 @@ struct Case {
   bool motion;
 };
 
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
 class DelayedChannel : public ::testing::TestWithParam<Case> {};
 
 TEST_P(DelayedChannel, SteadyStateSineMatchesAnalytic) {

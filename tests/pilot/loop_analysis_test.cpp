@@ -116,6 +116,8 @@ struct ShippedCase {
   bool hold;
 };
 
+void PrintTo(const ShippedCase& c, std::ostream* os) { *os << c.condition << (c.hold ? ", hold" : ""); }
+
 class PilotShippedLoop : public ::testing::TestWithParam<ShippedCase> {};
 
 TEST_P(PilotShippedLoop, CrossoverInRangeAndStable) {

@@ -156,6 +156,8 @@ struct Bad {
   std::string config = "";  // written as c.yaml next to p.yaml when not empty
 };
 
+void PrintTo(const Bad& c, std::ostream* os) { *os << c.name; }
+
 class BadInput : public ::testing::TestWithParam<Bad> {};
 
 TEST_P(BadInput, OneLineAndNothingWritten) {

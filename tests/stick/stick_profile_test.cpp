@@ -46,6 +46,8 @@ const StickProfile kAsymInv = Profile(8.0, true, 0.0, 1000, -9000, 21000);
 const StickProfile kAsymDbInv = Profile(8.0, true, 0.2, 1000, -9000, 21000);
 const StickProfile kFull = Profile(10.0, false, 0.0, 0, kRawMin, kRawMax);
 
+void PrintTo(const MapCase& c, std::ostream* os) { *os << c.name; }
+
 class MapAxisTest : public ::testing::TestWithParam<MapCase> {};
 
 TEST_P(MapAxisTest, MatchesHandComputedValue) {
@@ -144,6 +146,8 @@ struct BadCase {
   int line;          // the line it must name (0: no line, e.g. a missing key)
   const char* what;  // a fragment of the problem
 };
+
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
 
 class BadProfileTest : public ::testing::TestWithParam<BadCase> {};
 

@@ -12,6 +12,12 @@
 #include "cybercue/pilot/simulated_pilot.h"
 #include "cybercue/task/run_loop.h"
 
+namespace cybercue::aircraft {
+// gtest prints the integrator's name (not its bytes); the anonymous namespaces
+// below are not searched for an aircraft:: type's PrintTo.
+static void PrintTo(IntegratorKind k, std::ostream* os) { *os << ToString(k); }
+}  // namespace cybercue::aircraft
+
 namespace cybercue::task {
 namespace {
 
@@ -89,7 +95,8 @@ TEST_P(TaskResetTest, SecondRunOnTheSameTaskEqualsTheFirst) {
 
 INSTANTIATE_TEST_SUITE_P(Integrators, TaskResetTest,
                          ::testing::Values(aircraft::IntegratorKind::kExact, aircraft::IntegratorKind::kArkode,
-                                           aircraft::IntegratorKind::kCvode));
+                                           aircraft::IntegratorKind::kCvode),
+                         [](const auto& info) { return aircraft::ToString(info.param); });
 
 }  // namespace
 }  // namespace cybercue::task

@@ -264,6 +264,7 @@ struct CheckCase {
   MotionSample s;
   SampleCheck want;
 };
+void PrintTo(const CheckCase& c, std::ostream* os) { *os << c.name; }
 class SampleChecks : public ::testing::TestWithParam<CheckCase> {};
 TEST_P(SampleChecks, Classified) {
   MotionSample last;
