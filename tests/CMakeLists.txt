@@ -136,5 +136,13 @@ add_test(NAME layers.check_catches_bad_graphs
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py --self-test)
 set_tests_properties(layers.include_graph layers.check_catches_bad_graphs PROPERTIES LABELS "unit;layers")
 
+# Every value-parameterised test prints its parameter (a PrintTo beside the
+# struct): gtest lists an unprintable one as "N-byte object <..>", pointer bytes
+# included, and gtest_discover_tests copies that text into the ctest name, which
+# then changes from build to build. Checks the tests built so far.
+add_test(NAME tests.readable_param_names COMMAND ${CMAKE_CTEST_COMMAND} --test-dir ${CMAKE_BINARY_DIR} -N)
+set_tests_properties(tests.readable_param_names PROPERTIES
+                     FAIL_REGULAR_EXPRESSION "[0-9]+-byte object" LABELS "unit")
+
 # dds_test drops packets with Fast DDS's own test transport.
 target_link_libraries(transport_dds_test PRIVATE fastrtps)
