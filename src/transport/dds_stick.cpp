@@ -1,26 +1,16 @@
 #include "cybercue/transport/dds_stick.h"
 
-#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <string>
 
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/publisher/DataWriterListener.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
-#include "Stick.h"
 #include "StickPubSubTypes.h"
 #include "cybercue/error.h"
+#include "dds_codec.h"
+#include "dds_endpoint.h"
 
 namespace cybercue::transport {
 namespace dds = eprosima::fastdds::dds;
@@ -64,118 +54,55 @@ std::vector<std::pair<std::string, std::string>> SecurityProperties(const DdsSec
 
 namespace {
 
-constexpr int kDepth = 16;
+// Best effort, keep-last 16, volatile on the topic, the reader and the writer
+// (dds_stick.h says why).
+constexpr dds_endpoint::TopicQos kQos{false, 16};
 // Data sharing off on both sides: Fast DDS's default (AUTO) would hand the
 // samples of a writer and reader on one host through /dev/shm, past the
 // transport, and so past the crypto plugin. Every stick sample takes the same
 // authenticated, encrypted path, on one host or across machines
 // (tests/transport/dds_security_test.cpp captures it on the wire).
+constexpr bool kOwnPath = true;
 
-void Fill(const StickMsg& m, cybercue::msg::Stick& d) {
-  d.utime(m.utime);
-  d.seq(m.seq);
-  d.u(m.u);
-  d.publisher_id(m.publisher_id);
-  d.session_nonce(m.session_nonce);
-  d.flags(m.flags);
-}
-void Read(const cybercue::msg::Stick& d, StickMsg& m) {
-  m.utime = d.utime();
-  m.seq = d.seq();
-  m.u = d.u();
-  m.publisher_id = d.publisher_id();
-  m.session_nonce = d.session_nonce();
-  m.flags = d.flags();
-}
-
-class WriterMatch : public dds::DataWriterListener {
- public:
-  void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& s) override {
-    matched = s.current_count;
+// A participant secured unless the options say insecure: the domain is
+// checked first, then the security files, then Fast DDS is asked.
+dds_endpoint::ParticipantOptions Options(const DdsStickOptions& o) {
+  dds_endpoint::CheckDomain(o.domain);
+  dds_endpoint::ParticipantOptions p;
+  p.domain = o.domain;
+  p.loopback_only = o.loopback_only;
+  if (o.insecure) {
+    p.what = "the participant";
+  } else {
+    p.where = o.flag + " (identity " + o.security.identity_certificate + ")";
+    p.what =
+        "the secured participant (its log above says why: a certificate or signed document that does not verify "
+        "against its CA, a key that does not match, or DDS Security not built in)";
+    CheckSecurityFiles(o.security, o.flag);
+    p.properties = SecurityProperties(o.security);
   }
-  std::atomic<int> matched{0};
-};
-class ReaderMatch : public dds::DataReaderListener {
- public:
-  void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) override {
-    matched = s.current_count;
-  }
-  std::atomic<int> matched{0};
-};
+  return p;
+}
 
-// A participant (secured unless the options say insecure), the stick type and
-// topic.
+// The participant and the stick topic.
 struct Endpoint {
-  dds::DomainParticipant* p = nullptr;
-  dds::TypeSupport ts{new cybercue::msg::StickPubSubType()};
+  Endpoint(const DdsStickOptions& o, const char* name) : p(Options(o), name) {
+    topic = p.MakeTopic<cybercue::msg::StickPubSubType>(kDdsStickTopic, kQos, " (not permitted?)");
+  }
+  dds_endpoint::Participant p;
   dds::Topic* topic = nullptr;
-  std::string where;
-
-  Endpoint(const DdsStickOptions& o, const char* name) {
-    if (o.domain < 0 || o.domain > 232)
-      throw InputError("--dds-domain " + std::to_string(o.domain) + ": must be in 0..232");
-    where = o.insecure ? "--dds-domain " + std::to_string(o.domain) : o.flag + " (identity " + o.security.identity_certificate + ")";
-    dds::DomainParticipantQos pqos = dds::PARTICIPANT_QOS_DEFAULT;
-    pqos.name(name);
-    if (!o.insecure) {
-      CheckSecurityFiles(o.security, o.flag);
-      for (auto& [k, v] : SecurityProperties(o.security)) pqos.properties().properties().emplace_back(k, v);
-    }
-    if (o.loopback_only) {
-      pqos.transport().use_builtin_transports = false;
-      auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-      udp->interfaceWhiteList.emplace_back("127.0.0.1");
-      pqos.transport().user_transports.push_back(udp);
-    }
-    p = dds::DomainParticipantFactory::get_instance()->create_participant(static_cast<dds::DomainId_t>(o.domain),
-                                                                           pqos);
-    if (!p)
-      throw InputError(where + ": Fast DDS cannot create the " +
-                       std::string(o.insecure ? "participant" :
-                                   "secured participant (its log above says why: a certificate or signed document "
-                                   "that does not verify against its CA, a key that does not match, or DDS "
-                                   "Security not built in)"));
-    if (ts.register_type(p) != ReturnCode_t::RETCODE_OK) Fail("cannot register the stick type");
-    dds::TopicQos q = p->get_default_topic_qos();
-    q.reliability().kind = dds::BEST_EFFORT_RELIABILITY_QOS;
-    q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-    q.history().depth = kDepth;
-    q.durability().kind = dds::VOLATILE_DURABILITY_QOS;
-    topic = p->create_topic(kDdsStickTopic, ts.get_type_name(), q);
-    if (!topic) Fail(std::string("cannot create the topic ") + kDdsStickTopic + " (not permitted?)");
-  }
-  [[noreturn]] void Fail(const std::string& what) {
-    Teardown();
-    throw InputError(where + ": Fast DDS " + what);
-  }
-  void Teardown() {
-    if (!p) return;
-    p->delete_contained_entities();
-    dds::DomainParticipantFactory::get_instance()->delete_participant(p);
-    p = nullptr;
-  }
-  ~Endpoint() { Teardown(); }
 };
 
 }  // namespace
 
 struct DdsStickReader::Impl {
   explicit Impl(const DdsStickOptions& o) : ep(o, "cybercue_host_stick") {
-    sub = ep.p->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-    if (!sub) ep.Fail("cannot create a subscriber");
-    dds::DataReaderQos rq = dds::DATAREADER_QOS_DEFAULT;
-    rq.reliability().kind = dds::BEST_EFFORT_RELIABILITY_QOS;
-    rq.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-    rq.history().depth = kDepth;
-    rq.durability().kind = dds::VOLATILE_DURABILITY_QOS;
-    rq.data_sharing().off();  // see the note by kDepth
-    reader = sub->create_datareader(ep.topic, rq, &match, dds::StatusMask::subscription_matched());
-    if (!reader) ep.Fail(std::string("cannot create a reader of ") + kDdsStickTopic + " (not permitted?)");
+    reader = ep.p.MakeReader(ep.topic, kQos, kOwnPath, &match, dds::StatusMask::subscription_matched(),
+                             " (not permitted?)");
   }
-  ~Impl() { ep.Teardown(); }  // the reader goes before its listener
-  ReaderMatch match;
+  ~Impl() { ep.p.Teardown(); }  // the reader goes before its listener
+  dds_endpoint::MatchCount match;
   Endpoint ep;
-  dds::Subscriber* sub = nullptr;
   dds::DataReader* reader = nullptr;
   cybercue::msg::Stick sample;
   dds::SampleInfo info;
@@ -188,16 +115,12 @@ void DdsStickReader::SubscribeStick(StickHandler h) { handler_ = std::move(h); }
 
 int DdsStickReader::Handle(int timeout_ms) {
   dds::DataReader* r = impl_->reader;
-  if (r->get_unread_count() == 0) {
-    const int ms = timeout_ms < 0 ? 0 : timeout_ms;
-    if (!r->wait_for_unread_message(eprosima::fastrtps::Duration_t(ms / 1000, static_cast<uint32_t>(ms % 1000) * 1'000'000u)))
-      return 0;
-  }
+  if (!dds_endpoint::WaitForUnread(r, timeout_ms)) return 0;
   int n = 0;
   while (r->take_next_sample(&impl_->sample, &impl_->info) == ReturnCode_t::RETCODE_OK) {
     if (!impl_->info.valid_data) continue;  // a writer went away
     StickMsg m;
-    Read(impl_->sample, m);
+    dds_codec::FromDds(impl_->sample, m);
     unsigned char buf[kMaxEncoded];
     const int size = Encode(m, buf, sizeof buf);
     ++taken_;
@@ -211,23 +134,12 @@ int DdsStickReader::matched() const { return impl_->match.matched; }
 
 struct DdsStickWriter::Impl {
   explicit Impl(const DdsStickOptions& o) : ep(o, "cybercue_cockpit_stick") {
-    pub = ep.p->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-    if (!pub) ep.Fail("cannot create a publisher");
-    dds::DataWriterQos wq = dds::DATAWRITER_QOS_DEFAULT;
-    wq.reliability().kind = dds::BEST_EFFORT_RELIABILITY_QOS;
-    wq.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-    wq.history().depth = kDepth;
-    wq.durability().kind = dds::VOLATILE_DURABILITY_QOS;
-    wq.data_sharing().off();  // see the note by kDepth
-    writer = pub->create_datawriter(ep.topic, wq, &match, dds::StatusMask::publication_matched());
-    if (!writer)
-      ep.Fail(std::string("cannot create a writer of ") + kDdsStickTopic +
-              " (this identity's permissions do not grant it?)");
+    writer = ep.p.MakeWriter(ep.topic, kQos, kOwnPath, &match, dds::StatusMask::publication_matched(),
+                             " (this identity's permissions do not grant it?)");
   }
-  ~Impl() { ep.Teardown(); }
-  WriterMatch match;
+  ~Impl() { ep.p.Teardown(); }  // the writer goes before its listener
+  dds_endpoint::MatchCount match;
   Endpoint ep;
-  dds::Publisher* pub = nullptr;
   dds::DataWriter* writer = nullptr;
   cybercue::msg::Stick sample;
 };
@@ -236,7 +148,7 @@ DdsStickWriter::DdsStickWriter(const DdsStickOptions& o) : impl_(std::make_uniqu
 DdsStickWriter::~DdsStickWriter() = default;
 
 bool DdsStickWriter::Publish(const StickMsg& m) {
-  Fill(m, impl_->sample);
+  dds_codec::ToDds(m, impl_->sample);
   return impl_->writer->write(&impl_->sample);
 }
 

@@ -104,12 +104,7 @@ class LcmMotionSource final : public MotionSource {
         p.result = PacketResult::kBadSize;
       } else {
         p.result = PacketResult::kOk;
-        p.s.seq = m.seq;
-        p.s.t = m.t;
-        p.s.fx = m.f[0], p.s.fy = m.f[1], p.s.fz = m.f[2];
-        p.s.p = m.omega[0], p.s.q = m.omega[1], p.s.r = m.omega[2];
-        p.s.has_attitude = (m.flags & motion_flags::kAttitude) != 0;
-        if (p.s.has_attitude) p.s.phi = m.euler[0], p.s.theta = m.euler[1], p.s.psi = m.euler[2];
+        p.s = ToMotionSample(m);
       }
       pending_.push_back(p);
     });
@@ -139,6 +134,17 @@ class LcmMotionSource final : public MotionSource {
 };
 
 }  // namespace
+
+MotionSample ToMotionSample(const AircraftMotionMsg& m) noexcept {
+  MotionSample s;
+  s.seq = m.seq;
+  s.t = m.t;
+  s.fx = m.f[0], s.fy = m.f[1], s.fz = m.f[2];
+  s.p = m.omega[0], s.q = m.omega[1], s.r = m.omega[2];
+  s.has_attitude = (m.flags & motion_flags::kAttitude) != 0;
+  if (s.has_attitude) s.phi = m.euler[0], s.theta = m.euler[1], s.psi = m.euler[2];
+  return s;
+}
 
 const char* PacketResultName(PacketResult r) {
   switch (r) {

@@ -3,8 +3,9 @@
 // middleware header. Units as in the .lcm files (degrees, us since the Unix
 // epoch); status bits as in actuator_setpoints_t.lcm. The run record's
 // converters to and from the state message (ToStateMsg, AppendToRecord) are
-// here too; the LCM and DDS codecs of these mirrors are in lcm_bus.cpp and
-// dds_publisher.cpp.
+// here too. Each mirror's fields are copied once per middleware: to and from
+// the LCM types in src/transport/lcm_codec.cpp, to and from the Fast DDS
+// types in src/transport/dds_codec.cpp. == compares every field.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -56,6 +57,7 @@ struct StickMsg {
   int64_t publisher_id = 0;   // random per publishing process; 0: unidentified
   int64_t session_nonce = 0;  // random per sample stream
   int32_t flags = 0;          // stick_flags::*
+  bool operator==(const StickMsg&) const = default;
 };
 // stick_info_t (msg/stick_info_t.lcm): who publishes the stick, on
 // CYBERCUE_STICK_INFO at 2 Hz and on every change.
@@ -77,12 +79,14 @@ struct StickInfoMsg {
   std::string device_guid;   // 32 hex digits; "" when synthetic
   std::string profile_file;  // as given to the publisher; "" none
   std::string profile_hash;  // "fnv1a64:<16 hex>" of the profile's bytes; "" none
+  bool operator==(const StickInfoMsg&) const = default;
 };
 
 struct StateMsg {
   int64_t utime = 0, seq = 0;
   double t = 0, ft = 0, fd = 0, phi = 0, e = 0, phi_w = 0, u = 0;  // s, deg
   int32_t status = 0, fault = 0;  // as in SetpointsMsg
+  bool operator==(const StateMsg&) const = default;
 };
 
 // The state message of one logged tick: seq = k, t, and the row's angles and
@@ -122,11 +126,13 @@ struct SetpointsMsg {
   double length[6] = {0, 0, 0, 0, 0, 0};  // m
   int32_t status = 0;
   int32_t fault = 0;  // host::FaultCode, 0 = none
+  bool operator==(const SetpointsMsg&) const = default;
 };
 struct TimingMsg {
   int64_t utime = 0, ticks = 0, overruns = 0;
   double wake_latency_p50_us = 0, wake_latency_p99_us = 0, wake_latency_max_us = 0;
   double step_time_p99_us = 0;
+  bool operator==(const TimingMsg&) const = default;
 };
 
 // session_t (msg/session_t.lcm): the experiment session's view for the
@@ -165,6 +171,7 @@ struct SessionMsg {
   // station that sees a new one drops what it latched from the old (a fault).
   int64_t session_id = 0;
   int32_t flags = 0;  // session_flags::*
+  bool operator==(const SessionMsg&) const = default;
 };
 
 }  // namespace cybercue::transport

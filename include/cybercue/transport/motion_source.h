@@ -56,9 +56,13 @@ struct AircraftMotionMsg {
   double omega[3] = {0.0, 0.0, 0.0};  // rad/s
   double euler[3] = {0.0, 0.0, 0.0};  // rad
   int32_t flags = 0;
+  bool operator==(const AircraftMotionMsg&) const = default;
 };
 int Encode(const AircraftMotionMsg& m, void* buf, int max);
 bool Decode(const void* data, int size, AircraftMotionMsg* out);
+// The sample an aircraft_motion_t carries (the lcm and dds sources): seq, t,
+// f, omega, and euler only when flags has kAttitude.
+MotionSample ToMotionSample(const AircraftMotionMsg& m) noexcept;
 
 // The simulator_motion_t message (msg/simulator_motion_t.lcm), plain: the
 // simulator pilot's cue of one run tick.
@@ -67,6 +71,7 @@ struct SimulatorMotionMsg {
   double t = 0.0;
   double f[3] = {0.0, 0.0, 0.0};      // m/s^2, cabin axes, minus level 1 g
   double omega[3] = {0.0, 0.0, 0.0};  // rad/s
+  bool operator==(const SimulatorMotionMsg&) const = default;
 };
 int Encode(const SimulatorMotionMsg& m, void* buf, int max);
 bool Decode(const void* data, int size, SimulatorMotionMsg* out);

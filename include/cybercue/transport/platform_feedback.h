@@ -17,6 +17,7 @@ struct PlatformFeedbackMsg {
   double pose[6] = {0, 0, 0, 0, 0, 0};  // m, deg (cybercue frame)
   double dof[6] = {0, 0, 0, 0, 0, 0};   // rad, m (the base's order and frame)
   int32_t driver_state = 0, driver_fault = 0;
+  bool operator==(const PlatformFeedbackMsg&) const = default;
 };
 
 // Encoded size or -1 if buf is too small (kMaxEncoded bytes suffice).
