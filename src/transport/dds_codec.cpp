@@ -1,95 +1,44 @@
 #include "dds_codec.h"
 
-#include <cstddef>
+#include "field_copy.h"
 
 namespace cybercue::transport::dds_codec {
+namespace {
 
-void ToDds(const StickMsg& m, cybercue::msg::Stick& d) {
-  d.utime(m.utime);
-  d.seq(m.seq);
-  d.u(m.u);
-  d.publisher_id(m.publisher_id);
-  d.session_nonce(m.session_nonce);
-  d.flags(m.flags);
-}
-void FromDds(const cybercue::msg::Stick& d, StickMsg& m) {
-  m.utime = d.utime();
-  m.seq = d.seq();
-  m.u = d.u();
-  m.publisher_id = d.publisher_id();
-  m.session_nonce = d.session_nonce();
-  m.flags = d.flags();
-}
+using field_copy::Is;
+using field_copy::kIn;
+using field_copy::kOut;
 
-void ToDds(const StateMsg& m, cybercue::msg::TrackingState& d) {
-  d.utime(m.utime);
-  d.seq(m.seq);
-  d.t(m.t);
-  d.ft(m.ft);
-  d.fd(m.fd);
-  d.phi(m.phi);
-  d.e(m.e);
-  d.phi_w(m.phi_w);
-  d.u(m.u);
-  d.status(m.status);
-  d.fault(m.fault);
+// Each message's field list, written once for both directions: f(mirror
+// field, DDS field), in the order of the .idl file. The generated accessors
+// return a reference on a sample being filled and a value (or a const
+// reference) on one being read.
+void Fields(Is<StickMsg> auto& m, Is<cybercue::msg::Stick> auto& d, auto f) {
+  f(m.utime, d.utime()), f(m.seq, d.seq()), f(m.u, d.u()), f(m.publisher_id, d.publisher_id());
+  f(m.session_nonce, d.session_nonce()), f(m.flags, d.flags());
 }
-void FromDds(const cybercue::msg::TrackingState& d, StateMsg& m) {
-  m.utime = d.utime();
-  m.seq = d.seq();
-  m.t = d.t();
-  m.ft = d.ft();
-  m.fd = d.fd();
-  m.phi = d.phi();
-  m.e = d.e();
-  m.phi_w = d.phi_w();
-  m.u = d.u();
-  m.status = d.status();
-  m.fault = d.fault();
+void Fields(Is<StateMsg> auto& m, Is<cybercue::msg::TrackingState> auto& d, auto f) {
+  f(m.utime, d.utime()), f(m.seq, d.seq()), f(m.t, d.t()), f(m.ft, d.ft()), f(m.fd, d.fd()), f(m.phi, d.phi());
+  f(m.e, d.e()), f(m.phi_w, d.phi_w()), f(m.u, d.u()), f(m.status, d.status()), f(m.fault, d.fault());
+}
+void Fields(Is<SetpointsMsg> auto& m, Is<cybercue::msg::ActuatorSetpoints> auto& d, auto f) {
+  f(m.utime, d.utime()), f(m.seq, d.seq()), f(m.pose, d.pose()), f(m.length, d.length());
+  f(m.status, d.status()), f(m.fault, d.fault());
+}
+void Fields(Is<AircraftMotionMsg> auto& m, Is<cybercue::msg::AircraftMotion> auto& d, auto f) {
+  f(m.utime, d.utime()), f(m.seq, d.seq()), f(m.t, d.t()), f(m.f, d.f()), f(m.omega, d.omega());
+  f(m.euler, d.euler()), f(m.flags, d.flags());
 }
 
-void ToDds(const SetpointsMsg& m, cybercue::msg::ActuatorSetpoints& d) {
-  d.utime(m.utime);
-  d.seq(m.seq);
-  for (size_t i = 0; i < 6; ++i) {
-    d.pose()[i] = m.pose[i];
-    d.length()[i] = m.length[i];
-  }
-  d.status(m.status);
-  d.fault(m.fault);
-}
-void FromDds(const cybercue::msg::ActuatorSetpoints& d, SetpointsMsg& m) {
-  m.utime = d.utime();
-  m.seq = d.seq();
-  for (size_t i = 0; i < 6; ++i) {
-    m.pose[i] = d.pose()[i];
-    m.length[i] = d.length()[i];
-  }
-  m.status = d.status();
-  m.fault = d.fault();
-}
+}  // namespace
 
-void ToDds(const AircraftMotionMsg& m, cybercue::msg::AircraftMotion& d) {
-  d.utime(m.utime);
-  d.seq(m.seq);
-  d.t(m.t);
-  for (size_t i = 0; i < 3; ++i) {
-    d.f()[i] = m.f[i];
-    d.omega()[i] = m.omega[i];
-    d.euler()[i] = m.euler[i];
-  }
-  d.flags(m.flags);
-}
-void FromDds(const cybercue::msg::AircraftMotion& d, AircraftMotionMsg& m) {
-  m.utime = d.utime();
-  m.seq = d.seq();
-  m.t = d.t();
-  for (size_t i = 0; i < 3; ++i) {
-    m.f[i] = d.f()[i];
-    m.omega[i] = d.omega()[i];
-    m.euler[i] = d.euler()[i];
-  }
-  m.flags = d.flags();
-}
+void ToDds(const StickMsg& m, cybercue::msg::Stick& d) { Fields(m, d, kOut); }
+void FromDds(const cybercue::msg::Stick& d, StickMsg& m) { Fields(m, d, kIn); }
+void ToDds(const StateMsg& m, cybercue::msg::TrackingState& d) { Fields(m, d, kOut); }
+void FromDds(const cybercue::msg::TrackingState& d, StateMsg& m) { Fields(m, d, kIn); }
+void ToDds(const SetpointsMsg& m, cybercue::msg::ActuatorSetpoints& d) { Fields(m, d, kOut); }
+void FromDds(const cybercue::msg::ActuatorSetpoints& d, SetpointsMsg& m) { Fields(m, d, kIn); }
+void ToDds(const AircraftMotionMsg& m, cybercue::msg::AircraftMotion& d) { Fields(m, d, kOut); }
+void FromDds(const cybercue::msg::AircraftMotion& d, AircraftMotionMsg& m) { Fields(m, d, kIn); }
 
 }  // namespace cybercue::transport::dds_codec

@@ -2,8 +2,9 @@
 // The Fast DDS codec: every conversion between the plain message mirrors
 // (transport/messages.h, motion_source.h) and the types fastddsgen makes from
 // msg/*.idl (the twins of the .lcm types: same fields, names, order and
-// units), each field copied once. Private to transport: the generated headers
-// live in the build folder and are not installed.
+// units): one field list a message serves both ways (field_copy.h). Private
+// to transport: the generated headers live in the build folder and are not
+// installed.
 //
 // ToDds fills a sample the caller keeps (the writers reuse one per topic), so
 // none of these allocate.

@@ -1,7 +1,8 @@
 #pragma once
 // One Fast DDS 2.9 participant with its topics, writers and readers: the
 // set-up every DDS endpoint of transport shares (dds_publisher.cpp,
-// dds_stick.cpp, dds_motion.cpp), and the one match listener. Private to
+// dds_stick.cpp, dds_motion.cpp), the one match listener, and the typed
+// single-topic Writer and Reader of the stick and aircraft motion. Private to
 // transport. Nothing here runs in the tick: endpoints are made and torn down
 // by the threads that own them.
 //
@@ -20,8 +21,11 @@
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "dds_codec.h"
 
 namespace eprosima::fastdds::rtps {
 struct TransportDescriptorInterface;
@@ -116,5 +120,82 @@ class Participant {
 // Waits up to timeout_ms (< 0: not at all) until r holds an unread sample;
 // false on a timeout.
 bool WaitForUnread(dds::DataReader* r, int timeout_ms);
+
+// A participant of its own with one topic of the generated type PubSub: the
+// stick's and the aircraft motion's endpoints.
+template <typename PubSub>
+struct OneTopic {
+  OneTopic(const ParticipantOptions& o, const char* name, const char* topic_name, const TopicQos& q,
+           const char* hint)
+      : p(o, name), topic(p.MakeTopic<PubSub>(topic_name, q, hint)) {}
+  Participant p;
+  dds::Topic* topic;
+};
+
+// What a single-topic endpoint is made with; the hints end the error line
+// when Fast DDS refuses the topic or the writer/reader.
+struct OneTopicOptions {
+  const char* topic = "";
+  TopicQos qos;
+  bool own_path = true;  // data sharing off (Participant::MakeWriter)
+  const char* topic_hint = "";
+  const char* endpoint_hint = "";
+};
+
+// The one writer of a OneTopic. Write() fills the one sample it keeps from a
+// message mirror (dds_codec.h) and writes it; matched() counts the readers.
+template <typename PubSub>
+class Writer {
+ public:
+  Writer(const ParticipantOptions& po, const char* participant_name, const OneTopicOptions& o)
+      : ep_(po, participant_name, o.topic, o.qos, o.topic_hint) {
+    w_ = ep_.p.MakeWriter(ep_.topic, o.qos, o.own_path, &match_, dds::StatusMask::publication_matched(),
+                          o.endpoint_hint);
+  }
+  ~Writer() { ep_.p.Teardown(); }  // the writer goes before its listener
+  template <typename Msg>
+  bool Write(const Msg& m) {
+    dds_codec::ToDds(m, sample_);
+    return w_->write(&sample_);
+  }
+  int matched() const { return match_.matched; }
+
+ private:
+  MatchCount match_;
+  OneTopic<PubSub> ep_;
+  dds::DataWriter* w_ = nullptr;
+  typename PubSub::type sample_;
+};
+
+// The one reader of a OneTopic, taken from by one thread. matched() counts
+// the writers.
+template <typename PubSub>
+class Reader {
+ public:
+  Reader(const ParticipantOptions& po, const char* participant_name, const OneTopicOptions& o)
+      : ep_(po, participant_name, o.topic, o.qos, o.topic_hint) {
+    r_ = ep_.p.MakeReader(ep_.topic, o.qos, o.own_path, &match_, dds::StatusMask::subscription_matched(),
+                          o.endpoint_hint);
+  }
+  ~Reader() { ep_.p.Teardown(); }  // the reader goes before its listener
+  bool Wait(int timeout_ms) { return WaitForUnread(r_, timeout_ms); }
+  // Takes the next sample. RETCODE_OK with *valid false: no data (a writer
+  // went away); with *valid true: m holds the sample, decoded.
+  template <typename Msg>
+  ReturnCode_t TakeNext(Msg& m, bool* valid) {
+    const ReturnCode_t rc = r_->take_next_sample(&sample_, &info_);
+    *valid = rc == ReturnCode_t::RETCODE_OK && info_.valid_data;
+    if (*valid) dds_codec::FromDds(sample_, m);
+    return rc;
+  }
+  int matched() const { return match_.matched; }
+
+ private:
+  MatchCount match_;
+  OneTopic<PubSub> ep_;
+  dds::DataReader* r_ = nullptr;
+  typename PubSub::type sample_;
+  dds::SampleInfo info_;
+};
 
 }  // namespace cybercue::transport::dds_endpoint

@@ -3,14 +3,10 @@
 #include <memory>
 #include <string>
 
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-
 #include "AircraftMotionPubSubTypes.h"
-#include "dds_codec.h"
 #include "dds_endpoint.h"
 
 namespace cybercue::transport {
-namespace dds = eprosima::fastdds::dds;
 namespace {
 
 // The one QoS of the topic, its reader and its writer: best effort, keep-last
@@ -19,40 +15,30 @@ namespace {
 constexpr dds_endpoint::TopicQos kQos{false, 16};
 constexpr bool kOwnPath = true;
 
-// The participant and the aircraft motion topic.
-struct Endpoint {
-  Endpoint(const DdsMotionOptions& o, const char* name) : p(Options(o), name) {
-    topic = p.MakeTopic<cybercue::msg::AircraftMotionPubSubType>(kDdsAircraftMotionTopic, kQos);
-  }
-  static dds_endpoint::ParticipantOptions Options(const DdsMotionOptions& o) {
-    dds_endpoint::ParticipantOptions p;
-    p.domain = o.domain;
-    p.prefix = "--motion dds: ";
-    p.loopback_only = o.loopback_only;
-    return p;
-  }
-  dds_endpoint::Participant p;
-  dds::Topic* topic = nullptr;
-};
+dds_endpoint::ParticipantOptions Options(const DdsMotionOptions& o) {
+  dds_endpoint::ParticipantOptions p;
+  p.domain = o.domain;
+  p.prefix = "--motion dds: ";
+  p.loopback_only = o.loopback_only;
+  return p;
+}
+constexpr dds_endpoint::OneTopicOptions kEndpoint{.topic = kDdsAircraftMotionTopic, .qos = kQos, .own_path = kOwnPath};
 
 class DdsMotionSource final : public MotionSource {
  public:
-  explicit DdsMotionSource(const DdsMotionOptions& o) : ep_(o, "cybercue_host_motion") {
-    reader_ = ep_.p.MakeReader(ep_.topic, kQos, kOwnPath);
-  }
-  ~DdsMotionSource() override { ep_.p.Teardown(); }
+  explicit DdsMotionSource(const DdsMotionOptions& o) : r_(Options(o), "cybercue_host_motion", kEndpoint) {}
   const std::string& name() const override { return name_; }
   // Receiver thread: one sample per call, in the order the writer wrote
   // them (a typed sample always decodes: *result is kOk).
   int Receive(int timeout_ms, MotionSample* out, PacketResult* result, uint32_t* version) override {
     for (;;) {
-      if (!dds_endpoint::WaitForUnread(reader_, timeout_ms)) return 0;
-      const ReturnCode_t rc = reader_->take_next_sample(&d_, &info_);
+      if (!r_.Wait(timeout_ms)) return 0;
+      AircraftMotionMsg m;
+      bool valid = false;
+      const ReturnCode_t rc = r_.TakeNext(m, &valid);
       if (rc == ReturnCode_t::RETCODE_NO_DATA) return 0;
       if (rc != ReturnCode_t::RETCODE_OK) return -1;
-      if (!info_.valid_data) continue;  // a writer went away: not a sample
-      AircraftMotionMsg m;
-      dds_codec::FromDds(d_, m);
+      if (!valid) continue;  // a writer went away: not a sample
       *out = ToMotionSample(m);
       *result = PacketResult::kOk;
       *version = 0;
@@ -62,10 +48,7 @@ class DdsMotionSource final : public MotionSource {
 
  private:
   std::string name_ = "dds";
-  Endpoint ep_;
-  dds::DataReader* reader_ = nullptr;
-  cybercue::msg::AircraftMotion d_;
-  dds::SampleInfo info_;
+  dds_endpoint::Reader<cybercue::msg::AircraftMotionPubSubType> r_;
 };
 
 }  // namespace
@@ -74,25 +57,15 @@ std::unique_ptr<MotionSource> OpenDdsMotionSource(const DdsMotionOptions& o) {
   return std::make_unique<DdsMotionSource>(o);
 }
 
-struct DdsMotionWriter::Impl {
-  explicit Impl(const DdsMotionOptions& o) : ep(o, "cybercue_flight_model") {
-    writer = ep.p.MakeWriter(ep.topic, kQos, kOwnPath, &match, dds::StatusMask::publication_matched());
-  }
-  ~Impl() { ep.p.Teardown(); }  // the writer goes before its listener
-  dds_endpoint::MatchCount match;
-  Endpoint ep;
-  dds::DataWriter* writer = nullptr;
-  cybercue::msg::AircraftMotion d;
+struct DdsMotionWriter::Impl : dds_endpoint::Writer<cybercue::msg::AircraftMotionPubSubType> {
+  explicit Impl(const DdsMotionOptions& o) : Writer(Options(o), "cybercue_flight_model", kEndpoint) {}
 };
 
 DdsMotionWriter::DdsMotionWriter(const DdsMotionOptions& o) : impl_(std::make_unique<Impl>(o)) {}
 DdsMotionWriter::~DdsMotionWriter() = default;
 
-bool DdsMotionWriter::Publish(const AircraftMotionMsg& m) {
-  dds_codec::ToDds(m, impl_->d);
-  return impl_->writer->write(&impl_->d);
-}
+bool DdsMotionWriter::Publish(const AircraftMotionMsg& m) { return impl_->Write(m); }
 
-int DdsMotionWriter::matched() const { return impl_->match.matched; }
+int DdsMotionWriter::matched() const { return impl_->matched(); }
 
 }  // namespace cybercue::transport

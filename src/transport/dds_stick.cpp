@@ -5,15 +5,11 @@
 #include <memory>
 #include <string>
 
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-
 #include "StickPubSubTypes.h"
 #include "cybercue/error.h"
-#include "dds_codec.h"
 #include "dds_endpoint.h"
 
 namespace cybercue::transport {
-namespace dds = eprosima::fastdds::dds;
 
 DdsSecurity DdsSecurity::FromDir(const std::string& dir, const std::string& name) {
   const std::filesystem::path d(dir);
@@ -84,28 +80,19 @@ dds_endpoint::ParticipantOptions Options(const DdsStickOptions& o) {
   return p;
 }
 
-// The participant and the stick topic.
-struct Endpoint {
-  Endpoint(const DdsStickOptions& o, const char* name) : p(Options(o), name) {
-    topic = p.MakeTopic<cybercue::msg::StickPubSubType>(kDdsStickTopic, kQos, " (not permitted?)");
-  }
-  dds_endpoint::Participant p;
-  dds::Topic* topic = nullptr;
-};
+// Fast DDS's refusals of the topic or an endpoint point at the permissions
+// (governance or permissions documents that deny them).
+constexpr dds_endpoint::OneTopicOptions kReader{.topic = kDdsStickTopic, .qos = kQos, .own_path = kOwnPath,
+                                               .topic_hint = " (not permitted?)",
+                                               .endpoint_hint = " (not permitted?)"};
+constexpr dds_endpoint::OneTopicOptions kWriter{.topic = kDdsStickTopic, .qos = kQos, .own_path = kOwnPath,
+                                               .topic_hint = " (not permitted?)",
+                                               .endpoint_hint = " (this identity's permissions do not grant it?)"};
 
 }  // namespace
 
-struct DdsStickReader::Impl {
-  explicit Impl(const DdsStickOptions& o) : ep(o, "cybercue_host_stick") {
-    reader = ep.p.MakeReader(ep.topic, kQos, kOwnPath, &match, dds::StatusMask::subscription_matched(),
-                             " (not permitted?)");
-  }
-  ~Impl() { ep.p.Teardown(); }  // the reader goes before its listener
-  dds_endpoint::MatchCount match;
-  Endpoint ep;
-  dds::DataReader* reader = nullptr;
-  cybercue::msg::Stick sample;
-  dds::SampleInfo info;
+struct DdsStickReader::Impl : dds_endpoint::Reader<cybercue::msg::StickPubSubType> {
+  explicit Impl(const DdsStickOptions& o) : Reader(Options(o), "cybercue_host_stick", kReader) {}
 };
 
 DdsStickReader::DdsStickReader(const DdsStickOptions& o) : impl_(std::make_unique<Impl>(o)) {}
@@ -114,13 +101,12 @@ DdsStickReader::~DdsStickReader() = default;
 void DdsStickReader::SubscribeStick(StickHandler h) { handler_ = std::move(h); }
 
 int DdsStickReader::Handle(int timeout_ms) {
-  dds::DataReader* r = impl_->reader;
-  if (!dds_endpoint::WaitForUnread(r, timeout_ms)) return 0;
+  if (!impl_->Wait(timeout_ms)) return 0;
   int n = 0;
-  while (r->take_next_sample(&impl_->sample, &impl_->info) == ReturnCode_t::RETCODE_OK) {
-    if (!impl_->info.valid_data) continue;  // a writer went away
-    StickMsg m;
-    dds_codec::FromDds(impl_->sample, m);
+  StickMsg m;
+  bool valid = false;
+  while (impl_->TakeNext(m, &valid) == ReturnCode_t::RETCODE_OK) {
+    if (!valid) continue;  // a writer went away
     unsigned char buf[kMaxEncoded];
     const int size = Encode(m, buf, sizeof buf);
     ++taken_;
@@ -130,28 +116,17 @@ int DdsStickReader::Handle(int timeout_ms) {
   return n;
 }
 
-int DdsStickReader::matched() const { return impl_->match.matched; }
+int DdsStickReader::matched() const { return impl_->matched(); }
 
-struct DdsStickWriter::Impl {
-  explicit Impl(const DdsStickOptions& o) : ep(o, "cybercue_cockpit_stick") {
-    writer = ep.p.MakeWriter(ep.topic, kQos, kOwnPath, &match, dds::StatusMask::publication_matched(),
-                             " (this identity's permissions do not grant it?)");
-  }
-  ~Impl() { ep.p.Teardown(); }  // the writer goes before its listener
-  dds_endpoint::MatchCount match;
-  Endpoint ep;
-  dds::DataWriter* writer = nullptr;
-  cybercue::msg::Stick sample;
+struct DdsStickWriter::Impl : dds_endpoint::Writer<cybercue::msg::StickPubSubType> {
+  explicit Impl(const DdsStickOptions& o) : Writer(Options(o), "cybercue_cockpit_stick", kWriter) {}
 };
 
 DdsStickWriter::DdsStickWriter(const DdsStickOptions& o) : impl_(std::make_unique<Impl>(o)) {}
 DdsStickWriter::~DdsStickWriter() = default;
 
-bool DdsStickWriter::Publish(const StickMsg& m) {
-  dds_codec::ToDds(m, impl_->sample);
-  return impl_->writer->write(&impl_->sample);
-}
+bool DdsStickWriter::Publish(const StickMsg& m) { return impl_->Write(m); }
 
-int DdsStickWriter::matched() const { return impl_->match.matched; }
+int DdsStickWriter::matched() const { return impl_->matched(); }
 
 }  // namespace cybercue::transport

@@ -1,6 +1,6 @@
 #include "lcm_codec.h"
 
-#include <cstring>
+#include "field_copy.h"
 
 namespace cybercue::transport {
 
@@ -42,252 +42,86 @@ static_assert(session_kind::kTraining == cybercue::session_t::KIND_TRAINING);
 static_assert(session_kind::kMeasurement == cybercue::session_t::KIND_MEASUREMENT);
 
 namespace lcm_codec {
-
-cybercue::stick_t ToLcm(const StickMsg& m) {
-  cybercue::stick_t o;
-  o.utime = m.utime;
-  o.seq = m.seq;
-  o.u = m.u;
-  o.publisher_id = m.publisher_id;
-  o.session_nonce = m.session_nonce;
-  o.flags = m.flags;
-  return o;
-}
-void FromLcm(const cybercue::stick_t& o, StickMsg& m) {
-  m.utime = o.utime;
-  m.seq = o.seq;
-  m.u = o.u;
-  m.publisher_id = o.publisher_id;
-  m.session_nonce = o.session_nonce;
-  m.flags = o.flags;
-}
-
-cybercue::stick_info_t ToLcm(const StickInfoMsg& m) {
-  cybercue::stick_info_t o;
-  o.utime = m.utime;
-  o.publisher_id = m.publisher_id;
-  o.session_nonce = m.session_nonce;
-  o.source = m.source;
-  o.flags = m.flags;
-  o.publisher = m.publisher;
-  o.device_name = m.device_name;
-  o.device_guid = m.device_guid;
-  o.profile_file = m.profile_file;
-  o.profile_hash = m.profile_hash;
-  return o;
-}
-void FromLcm(const cybercue::stick_info_t& o, StickInfoMsg& m) {
-  m.utime = o.utime;
-  m.publisher_id = o.publisher_id;
-  m.session_nonce = o.session_nonce;
-  m.source = o.source;
-  m.flags = o.flags;
-  m.publisher = o.publisher;
-  m.device_name = o.device_name;
-  m.device_guid = o.device_guid;
-  m.profile_file = o.profile_file;
-  m.profile_hash = o.profile_hash;
-}
-
-cybercue::tracking_state_t ToLcm(const StateMsg& m) {
-  cybercue::tracking_state_t o;
-  o.utime = m.utime;
-  o.seq = m.seq;
-  o.t = m.t;
-  o.ft = m.ft;
-  o.fd = m.fd;
-  o.phi = m.phi;
-  o.e = m.e;
-  o.phi_w = m.phi_w;
-  o.u = m.u;
-  o.status = m.status;
-  o.fault = m.fault;
-  return o;
-}
-void FromLcm(const cybercue::tracking_state_t& o, StateMsg& m) {
-  m.utime = o.utime;
-  m.seq = o.seq;
-  m.t = o.t;
-  m.ft = o.ft;
-  m.fd = o.fd;
-  m.phi = o.phi;
-  m.e = o.e;
-  m.phi_w = o.phi_w;
-  m.u = o.u;
-  m.status = o.status;
-  m.fault = o.fault;
-}
-
-cybercue::actuator_setpoints_t ToLcm(const SetpointsMsg& m) {
-  cybercue::actuator_setpoints_t o;
-  o.utime = m.utime;
-  o.seq = m.seq;
-  for (int i = 0; i < 6; ++i) {
-    o.pose[i] = m.pose[i];
-    o.length[i] = m.length[i];
-  }
-  o.status = m.status;
-  o.fault = m.fault;
-  return o;
-}
-void FromLcm(const cybercue::actuator_setpoints_t& o, SetpointsMsg& m) {
-  m.utime = o.utime;
-  m.seq = o.seq;
-  for (int i = 0; i < 6; ++i) {
-    m.pose[i] = o.pose[i];
-    m.length[i] = o.length[i];
-  }
-  m.status = o.status;
-  m.fault = o.fault;
-}
-
-cybercue::loop_timing_t ToLcm(const TimingMsg& m) {
-  cybercue::loop_timing_t o;
-  o.utime = m.utime;
-  o.ticks = m.ticks;
-  o.overruns = m.overruns;
-  o.wake_latency_p50_us = m.wake_latency_p50_us;
-  o.wake_latency_p99_us = m.wake_latency_p99_us;
-  o.wake_latency_max_us = m.wake_latency_max_us;
-  o.step_time_p99_us = m.step_time_p99_us;
-  return o;
-}
-void FromLcm(const cybercue::loop_timing_t& o, TimingMsg& m) {
-  m.utime = o.utime;
-  m.ticks = o.ticks;
-  m.overruns = o.overruns;
-  m.wake_latency_p50_us = o.wake_latency_p50_us;
-  m.wake_latency_p99_us = o.wake_latency_p99_us;
-  m.wake_latency_max_us = o.wake_latency_max_us;
-  m.step_time_p99_us = o.step_time_p99_us;
-}
-
-cybercue::session_t ToLcm(const SessionMsg& m) {
-  cybercue::session_t o;
-  o.utime = m.utime;
-  o.seq = m.seq;
-  o.phase = m.phase;
-  o.subject = m.subject;
-  o.condition = m.condition;
-  o.kind = m.kind;
-  o.run = m.run;
-  o.runs = m.runs;
-  o.countdown_s = m.countdown_s;
-  o.score = m.score;
-  o.text = m.text.substr(0, kSessionTextMax);
-  o.session_id = m.session_id;
-  o.flags = m.flags;
-  return o;
-}
-void FromLcm(const cybercue::session_t& o, SessionMsg& m) {
-  m.utime = o.utime;
-  m.seq = o.seq;
-  m.phase = o.phase;
-  m.subject = o.subject;
-  m.condition = o.condition;
-  m.kind = o.kind;
-  m.run = o.run;
-  m.runs = o.runs;
-  m.countdown_s = o.countdown_s;
-  m.score = o.score;
-  m.text = o.text;
-  m.session_id = o.session_id;
-  m.flags = o.flags;
-}
-
-cybercue::aircraft_motion_t ToLcm(const AircraftMotionMsg& m) {
-  cybercue::aircraft_motion_t o;
-  o.utime = m.utime;
-  o.seq = m.seq;
-  o.t = m.t;
-  for (int i = 0; i < 3; ++i) {
-    o.f[i] = m.f[i];
-    o.omega[i] = m.omega[i];
-    o.euler[i] = m.euler[i];
-  }
-  o.flags = m.flags;
-  return o;
-}
-void FromLcm(const cybercue::aircraft_motion_t& o, AircraftMotionMsg& m) {
-  m.utime = o.utime;
-  m.seq = o.seq;
-  m.t = o.t;
-  for (int i = 0; i < 3; ++i) {
-    m.f[i] = o.f[i];
-    m.omega[i] = o.omega[i];
-    m.euler[i] = o.euler[i];
-  }
-  m.flags = o.flags;
-}
-
-cybercue::simulator_motion_t ToLcm(const SimulatorMotionMsg& m) {
-  cybercue::simulator_motion_t o;
-  o.utime = m.utime;
-  o.seq = m.seq;
-  o.t = m.t;
-  for (int i = 0; i < 3; ++i) {
-    o.f[i] = m.f[i];
-    o.omega[i] = m.omega[i];
-  }
-  return o;
-}
-void FromLcm(const cybercue::simulator_motion_t& o, SimulatorMotionMsg& m) {
-  m.utime = o.utime;
-  m.seq = o.seq;
-  m.t = o.t;
-  for (int i = 0; i < 3; ++i) {
-    m.f[i] = o.f[i];
-    m.omega[i] = o.omega[i];
-  }
-}
-
 namespace {
-int32_t AsI32(uint32_t v) {
-  int32_t o;
-  std::memcpy(&o, &v, sizeof o);
+
+using field_copy::Is;
+using field_copy::kIn;
+using field_copy::kOut;
+
+// Each message's field list, written once for both directions: f(mirror
+// field, LCM field), in the order of the .lcm file.
+void Fields(Is<StickMsg> auto& m, Is<cybercue::stick_t> auto& o, auto f) {
+  f(m.utime, o.utime), f(m.seq, o.seq), f(m.u, o.u), f(m.publisher_id, o.publisher_id);
+  f(m.session_nonce, o.session_nonce), f(m.flags, o.flags);
+}
+void Fields(Is<StickInfoMsg> auto& m, Is<cybercue::stick_info_t> auto& o, auto f) {
+  f(m.utime, o.utime), f(m.publisher_id, o.publisher_id), f(m.session_nonce, o.session_nonce);
+  f(m.source, o.source), f(m.flags, o.flags), f(m.publisher, o.publisher), f(m.device_name, o.device_name);
+  f(m.device_guid, o.device_guid), f(m.profile_file, o.profile_file), f(m.profile_hash, o.profile_hash);
+}
+void Fields(Is<StateMsg> auto& m, Is<cybercue::tracking_state_t> auto& o, auto f) {
+  f(m.utime, o.utime), f(m.seq, o.seq), f(m.t, o.t), f(m.ft, o.ft), f(m.fd, o.fd), f(m.phi, o.phi);
+  f(m.e, o.e), f(m.phi_w, o.phi_w), f(m.u, o.u), f(m.status, o.status), f(m.fault, o.fault);
+}
+void Fields(Is<SetpointsMsg> auto& m, Is<cybercue::actuator_setpoints_t> auto& o, auto f) {
+  f(m.utime, o.utime), f(m.seq, o.seq), f(m.pose, o.pose), f(m.length, o.length);
+  f(m.status, o.status), f(m.fault, o.fault);
+}
+void Fields(Is<TimingMsg> auto& m, Is<cybercue::loop_timing_t> auto& o, auto f) {
+  f(m.utime, o.utime), f(m.ticks, o.ticks), f(m.overruns, o.overruns);
+  f(m.wake_latency_p50_us, o.wake_latency_p50_us), f(m.wake_latency_p99_us, o.wake_latency_p99_us);
+  f(m.wake_latency_max_us, o.wake_latency_max_us), f(m.step_time_p99_us, o.step_time_p99_us);
+}
+void Fields(Is<SessionMsg> auto& m, Is<cybercue::session_t> auto& o, auto f) {
+  f(m.utime, o.utime), f(m.seq, o.seq), f(m.phase, o.phase), f(m.subject, o.subject);
+  f(m.condition, o.condition), f(m.kind, o.kind), f(m.run, o.run), f(m.runs, o.runs);
+  f(m.countdown_s, o.countdown_s), f(m.score, o.score), f(m.text, o.text), f(m.session_id, o.session_id);
+  f(m.flags, o.flags);
+}
+void Fields(Is<AircraftMotionMsg> auto& m, Is<cybercue::aircraft_motion_t> auto& o, auto f) {
+  f(m.utime, o.utime), f(m.seq, o.seq), f(m.t, o.t), f(m.f, o.f), f(m.omega, o.omega), f(m.euler, o.euler);
+  f(m.flags, o.flags);
+}
+void Fields(Is<SimulatorMotionMsg> auto& m, Is<cybercue::simulator_motion_t> auto& o, auto f) {
+  f(m.utime, o.utime), f(m.seq, o.seq), f(m.t, o.t), f(m.f, o.f), f(m.omega, o.omega);
+}
+void Fields(Is<PlatformFeedbackMsg> auto& m, Is<cybercue::platform_feedback_t> auto& o, auto f) {
+  f(m.utime, o.utime), f(m.seq, o.seq), f(m.arrival_utime, o.arrival_utime), f(m.output, o.output);
+  f(m.state, o.state), f(m.state_word, o.state_word), f(m.fault_word, o.fault_word), f(m.io_word, o.io_word);
+  f(m.pose, o.pose), f(m.dof, o.dof), f(m.driver_state, o.driver_state), f(m.driver_fault, o.driver_fault);
+}
+
+template <typename L, typename M>
+L Out(const M& m) {
+  L o;
+  Fields(m, o, kOut);
   return o;
 }
-uint32_t AsU32(int32_t v) {
-  uint32_t o;
-  std::memcpy(&o, &v, sizeof o);
-  return o;
-}
+
 }  // namespace
 
-cybercue::platform_feedback_t ToLcm(const PlatformFeedbackMsg& m) {
-  cybercue::platform_feedback_t o;
-  o.utime = m.utime;
-  o.seq = m.seq;
-  o.arrival_utime = m.arrival_utime;
-  o.output = m.output;
-  o.state = m.state;
-  o.state_word = AsI32(m.state_word);
-  o.fault_word = AsI32(m.fault_word);
-  o.io_word = AsI32(m.io_word);
-  for (int i = 0; i < 6; ++i) {
-    o.pose[i] = m.pose[i];
-    o.dof[i] = m.dof[i];
-  }
-  o.driver_state = m.driver_state;
-  o.driver_fault = m.driver_fault;
+cybercue::stick_t ToLcm(const StickMsg& m) { return Out<cybercue::stick_t>(m); }
+void FromLcm(const cybercue::stick_t& o, StickMsg& m) { Fields(m, o, kIn); }
+cybercue::stick_info_t ToLcm(const StickInfoMsg& m) { return Out<cybercue::stick_info_t>(m); }
+void FromLcm(const cybercue::stick_info_t& o, StickInfoMsg& m) { Fields(m, o, kIn); }
+cybercue::tracking_state_t ToLcm(const StateMsg& m) { return Out<cybercue::tracking_state_t>(m); }
+void FromLcm(const cybercue::tracking_state_t& o, StateMsg& m) { Fields(m, o, kIn); }
+cybercue::actuator_setpoints_t ToLcm(const SetpointsMsg& m) { return Out<cybercue::actuator_setpoints_t>(m); }
+void FromLcm(const cybercue::actuator_setpoints_t& o, SetpointsMsg& m) { Fields(m, o, kIn); }
+cybercue::loop_timing_t ToLcm(const TimingMsg& m) { return Out<cybercue::loop_timing_t>(m); }
+void FromLcm(const cybercue::loop_timing_t& o, TimingMsg& m) { Fields(m, o, kIn); }
+cybercue::session_t ToLcm(const SessionMsg& m) {
+  auto o = Out<cybercue::session_t>(m);
+  if (o.text.size() > kSessionTextMax) o.text.resize(kSessionTextMax);
   return o;
 }
-void FromLcm(const cybercue::platform_feedback_t& o, PlatformFeedbackMsg& m) {
-  m.utime = o.utime;
-  m.seq = o.seq;
-  m.arrival_utime = o.arrival_utime;
-  m.output = o.output;
-  m.state = o.state;
-  m.state_word = AsU32(o.state_word);
-  m.fault_word = AsU32(o.fault_word);
-  m.io_word = AsU32(o.io_word);
-  for (int i = 0; i < 6; ++i) {
-    m.pose[i] = o.pose[i];
-    m.dof[i] = o.dof[i];
-  }
-  m.driver_state = o.driver_state;
-  m.driver_fault = o.driver_fault;
-}
+void FromLcm(const cybercue::session_t& o, SessionMsg& m) { Fields(m, o, kIn); }
+cybercue::aircraft_motion_t ToLcm(const AircraftMotionMsg& m) { return Out<cybercue::aircraft_motion_t>(m); }
+void FromLcm(const cybercue::aircraft_motion_t& o, AircraftMotionMsg& m) { Fields(m, o, kIn); }
+cybercue::simulator_motion_t ToLcm(const SimulatorMotionMsg& m) { return Out<cybercue::simulator_motion_t>(m); }
+void FromLcm(const cybercue::simulator_motion_t& o, SimulatorMotionMsg& m) { Fields(m, o, kIn); }
+cybercue::platform_feedback_t ToLcm(const PlatformFeedbackMsg& m) { return Out<cybercue::platform_feedback_t>(m); }
+void FromLcm(const cybercue::platform_feedback_t& o, PlatformFeedbackMsg& m) { Fields(m, o, kIn); }
 
 }  // namespace lcm_codec
 

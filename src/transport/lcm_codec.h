@@ -1,10 +1,11 @@
 #pragma once
 // The LCM codec: every conversion between the plain message mirrors
 // (transport/messages.h, motion_source.h, platform_feedback.h) and the types
-// lcm-gen makes from msg/*.lcm, each field copied once. Private to transport:
-// the generated headers live in the build folder and are not installed. The
-// byte-level Encode/Decode of lcm_bus.h, motion_source.h and
-// platform_feedback.h are defined in lcm_codec.cpp on top of these.
+// lcm-gen makes from msg/*.lcm: one field list a message serves both ways
+// (field_copy.h). Private to transport: the generated headers live in the
+// build folder and are not installed. The byte-level Encode/Decode of
+// lcm_bus.h, motion_source.h and platform_feedback.h are defined in
+// lcm_codec.cpp on top of these.
 //
 // Field for field, same names and order as the .lcm files; the only changes
 // of value are SessionMsg::text, cut at kSessionTextMax on the way out, and

@@ -3,12 +3,14 @@
 // from its lcm-gen type, and from that type's encoded bytes, equal to what
 // went in. Where transport has a public Encode/Decode for the message, its
 // bytes are those of the generated type's encode(). One test a message;
-// checked against the input itself: a field dropped, swapped or narrowed fails.
+// checked against the input itself and against the .lcm field names: a field
+// dropped, swapped or narrowed fails.
 #include "lcm_codec.h"
 
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <cstddef>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -39,6 +41,56 @@ M FromWire(const std::vector<uint8_t>& b) {
   return m;
 }
 
+// The field of the generated type that the .lcm file names as the mirror's
+// field holds the mirror's value: what a round trip alone cannot show (a
+// field list that swapped two fields would swap them back).
+template <typename T>
+void Same(const T& wire, const T& mirror, const char* name) {
+  EXPECT_EQ(wire, mirror) << name;
+}
+template <typename T, size_t N>
+void Same(const T (&wire)[N], const T (&mirror)[N], const char* name) {
+  for (size_t i = 0; i < N; ++i) EXPECT_EQ(wire[i], mirror[i]) << name << "[" << i << "]";
+}
+void Same(int32_t wire, uint32_t mirror, const char* name) {
+  EXPECT_EQ(static_cast<uint32_t>(wire), mirror) << name;
+}
+#define SAME(field) Same(o.field, m.field, #field)
+void ExpectNamed(const StickMsg& m, const cybercue::stick_t& o) {
+  SAME(utime), SAME(seq), SAME(u), SAME(publisher_id), SAME(session_nonce), SAME(flags);
+}
+void ExpectNamed(const StickInfoMsg& m, const cybercue::stick_info_t& o) {
+  SAME(utime), SAME(publisher_id), SAME(session_nonce), SAME(source), SAME(flags), SAME(publisher);
+  SAME(device_name), SAME(device_guid), SAME(profile_file), SAME(profile_hash);
+}
+void ExpectNamed(const StateMsg& m, const cybercue::tracking_state_t& o) {
+  SAME(utime), SAME(seq), SAME(t), SAME(ft), SAME(fd), SAME(phi), SAME(e), SAME(phi_w), SAME(u);
+  SAME(status), SAME(fault);
+}
+void ExpectNamed(const SetpointsMsg& m, const cybercue::actuator_setpoints_t& o) {
+  SAME(utime), SAME(seq), SAME(pose), SAME(length), SAME(status), SAME(fault);
+}
+void ExpectNamed(const TimingMsg& m, const cybercue::loop_timing_t& o) {
+  SAME(utime), SAME(ticks), SAME(overruns), SAME(wake_latency_p50_us), SAME(wake_latency_p99_us);
+  SAME(wake_latency_max_us), SAME(step_time_p99_us);
+}
+void ExpectNamed(const SessionMsg& m, const cybercue::session_t& o) {
+  SAME(utime), SAME(seq), SAME(phase), SAME(subject), SAME(condition), SAME(kind), SAME(run), SAME(runs);
+  SAME(countdown_s), SAME(score), SAME(text), SAME(session_id), SAME(flags);
+}
+void ExpectNamed(const AircraftMotionMsg& m, const cybercue::aircraft_motion_t& o) {
+  SAME(utime), SAME(seq), SAME(t), SAME(f), SAME(omega), SAME(euler), SAME(flags);
+}
+void ExpectNamed(const SimulatorMotionMsg& m, const cybercue::simulator_motion_t& o) {
+  SAME(utime), SAME(seq), SAME(t), SAME(f), SAME(omega);
+}
+void ExpectNamed(const PlatformFeedbackMsg& m, const cybercue::platform_feedback_t& o) {
+  SAME(utime), SAME(seq), SAME(arrival_utime), SAME(output), SAME(state), SAME(state_word), SAME(fault_word);
+  SAME(io_word), SAME(pose), SAME(dof), SAME(driver_state), SAME(driver_fault);
+}
+#undef SAME
+
+// Struct -> generated type: each field where the .lcm file names it.
 // Struct -> generated type -> struct, and struct -> generated type -> bytes
 // -> generated type -> struct: both equal to the input. Where transport
 // declares Encode/Decode for the message (lcm_bus.h, motion_source.h,
@@ -48,6 +100,7 @@ template <typename M>
 void ExpectRoundTrips() {
   const M in = Filled<M>();
   ASSERT_NE(in, M{});
+  ExpectNamed(in, lcm_codec::ToLcm(in));
   M typed;
   lcm_codec::FromLcm(lcm_codec::ToLcm(in), typed);
   EXPECT_EQ(typed, in) << "through the generated type";
