@@ -47,14 +47,19 @@ PilotParams Parse(io::YamlMap root) {
   keys.push_back("remnant");
   root.RequireExactly(keys);
   ReadModel(root, &p);
-  io::YamlMap rem = root.Map("remnant");
-  rem.RequireExactly({"K_n", "T_n"});
-  p.remnant.K_n = rem.Number("K_n", {}, kRemnantGainRange);
-  p.remnant.T_n = rem.Number("T_n", {}, kRemnantTimeRange);
+  p.remnant = ReadRemnant(root.Map("remnant"));
   return p;
 }
 
 }  // namespace
+
+RemnantParams ReadRemnant(io::YamlMap rem) {
+  rem.RequireExactly({"K_n", "T_n"});
+  RemnantParams r;
+  r.K_n = rem.Number("K_n", {}, kRemnantGainRange);
+  r.T_n = rem.Number("T_n", {}, kRemnantTimeRange);
+  return r;
+}
 
 PilotParams ParsePilotText(const std::string& text, const std::string& label) {
   return Parse(io::YamlMap::FromString(text, label));

@@ -96,6 +96,11 @@ uint64_t UnitInputHash(const UnitSetup& setup, const Unit& u) {
        << Num(p.tau_m) << "," << Num(p.omega_nm) << "," << Num(p.zeta_nm) << "," << Num(p.remnant.K_n) << ","
        << Num(p.remnant.T_n) << "\nreps:" << setup.repetitions;
     for (int r = 1; r <= setup.repetitions; ++r) ps << "," << RunSeed(setup.seed, u.subject, u.condition.name, r);
+    // (Only a pilot-model subject has these: every other hash stays as it was.)
+    if (u.pilot_model) {
+      ps << "\npilot_model:" << ReadFileBytes(u.pilot_model->source) << "\nvalues:";
+      for (double x : u.pilot_values) ps << Num(x) << ",";
+    }
     h = Fnv1a(ps.str(), h);
   } else {
     for (const auto& f : u.files) {

@@ -5,9 +5,11 @@
 #include <set>
 
 #include "cybercue/config/chain_file.h"
+#include "cybercue/config/model_file.h"
 #include "cybercue/config/pilot_file.h"
 #include "cybercue/config/task_config.h"
 #include "cybercue/error.h"
+#include "cybercue/ident/structure.h"
 #include "cybercue/io/csv.h"
 #include "cybercue/io/yaml_reader.h"
 #include "cybercue/pilot/simulated_pilot.h"
@@ -164,6 +166,36 @@ std::vector<std::string> LoadConditions(io::YamlMap& root, const std::string& fi
   return names;
 }
 
+// A simulated subject in one condition: a pilot file's keys (the seed's
+// Fig. 4 pilot), or a pilot-model file and its parameters by the file's names.
+void ReadSubjectPilot(io::YamlMap m, const std::string& plan_file, Unit* u) {
+  if (!m.Has("model")) {
+    u->pilot = pilot::ParsePilotMap(m);
+    return;
+  }
+  const std::string f = io::ResolveRelative(m.String("model"), plan_file);
+  if (!fs::is_regular_file(f)) m.Fail("model", "no such pilot-model file " + f);
+  auto model = std::make_shared<pilot::ModelStructure>(config::LoadModelFile(f));
+  std::vector<std::string> keys = model->Names();
+  keys.push_back("model");
+  keys.push_back("remnant");
+  m.RequireExactly(keys);
+  std::vector<double> v;
+  // Within the file's bounds: a truth the identifier's box excludes could
+  // never be recovered, and a lag or delay below zero is no pilot.
+  for (const auto& p : model->params) v.push_back(m.Number(p.name, std::nullopt, io::Range::Closed(p.lo, p.hi)));
+  const pilot::RemnantParams remnant = pilot::ReadRemnant(m.Map("remnant"));
+  try {  // the structure's own checks of the values (finite, proper)
+    pilot::StructuredPilot check(*model, v, remnant, 0.01, 1, false);
+  } catch (const std::invalid_argument& e) {
+    m.Fail("model", std::string("parameters of ") + f + ": " + e.what());
+  }
+  u->pilot = ident::SeedFromValues(*model, v);
+  u->pilot->remnant = remnant;
+  u->pilot_values = std::move(v);
+  u->pilot_model = std::move(model);
+}
+
 }  // namespace
 
 std::string ConditionSettings::ElementText() const {
@@ -247,7 +279,7 @@ Plan LoadPlan(const std::string& file, const config::TaskConfig& cfg) {
         Unit u;
         u.subject = s;
         u.condition = c;
-        u.pilot = pilot::ParsePilotMap(sm.Map(c.name));
+        ReadSubjectPilot(sm.Map(c.name), file, &u);
         plan.units.push_back(std::move(u));
       }
       sm.Finish();

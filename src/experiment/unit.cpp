@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "cybercue/error.h"
@@ -40,6 +41,18 @@ std::string PilotYaml(const pilot::PilotParams& p) {
      << "\nK_m: " << Num(p.K_m) << "\ntau_m: " << Num(p.tau_m) << "\nomega_nm: " << Num(p.omega_nm)
      << "\nzeta_nm: " << Num(p.zeta_nm) << "\nremnant:\n  K_n: " << Num(p.remnant.K_n)
      << "\n  T_n: " << Num(p.remnant.T_n) << "\n";
+  return os.str();
+}
+
+// The same for a pilot-model file's subject: the file and its parameters by
+// the file's names.
+std::string StructuredPilotYaml(const pilot::ModelStructure& m, const std::vector<double>& v,
+                                const pilot::RemnantParams& remnant) {
+  std::ostringstream os;
+  os << "# True parameters of this simulated subject and condition (from the plan).\n"
+     << "model: " << m.source << "\n";
+  for (size_t i = 0; i < m.params.size(); ++i) os << m.params[i].name << ": " << Num(v[i]) << "\n";
+  os << "remnant:\n  K_n: " << Num(remnant.K_n) << "\n  T_n: " << Num(remnant.T_n) << "\n";
   return os.str();
 }
 
@@ -114,11 +127,17 @@ Repetition SimulateRepetition(const UnitSetup& setup, const Unit& u, int repetit
   rep.index = repetition;
   rep.seed = RunSeed(setup.seed, u.subject, u.condition.name, repetition);
   task::RollTrackingTask tk(task, u.condition, setup.MotionFor(u));
-  pilot::SimulatedPilot pilot(*u.pilot, task.dt, rep.seed, true);
+  // The plan's pilot: the seed's Fig. 4, or a pilot-model file's structure.
+  std::optional<pilot::SimulatedPilot> seed_pilot;
+  std::optional<pilot::StructuredPilot> structured;
+  if (u.pilot_model) structured.emplace(*u.pilot_model, u.pilot_values, u.pilot->remnant, task.dt, rep.seed, true);
+  else seed_pilot.emplace(*u.pilot, task.dt, rep.seed, true);
   // Remnant part of u, for the true single-run VAF (diagnostic only).
   // The condition's display shows display_gain * e: the pilot perceives that.
   struct Recorder final : task::StickSource {
-    pilot::SimulatedPilot* p;
+    task::StickSource* p = nullptr;
+    const pilot::SimulatedPilot* sp = nullptr;  // one of the two, for its remnant
+    const pilot::StructuredPilot* st = nullptr;
     double display_gain = 1.0;
     std::vector<double> n;
     void Reset() override {
@@ -134,11 +153,17 @@ Repetition SimulateRepetition(const UnitSetup& setup, const Unit& u, int repetit
         shown.e = display_gain * o.e;
         v = p->Next(shown);
       }
-      n.push_back(p->last_remnant());
+      n.push_back(st ? st->last_remnant() : sp->last_remnant());
       return v;
     }
   } rec;
-  rec.p = &pilot;
+  if (structured) {
+    rec.p = &*structured;
+    rec.st = &*structured;
+  } else {
+    rec.p = &*seed_pilot;
+    rec.sp = &*seed_pilot;
+  }
   if (u.settings) rec.display_gain = u.settings->display_gain;
   rec.n.reserve(static_cast<size_t>(task.ticks()));
   rep.rows = task::RunOffline(tk, rec, task.ticks());
@@ -254,7 +279,9 @@ UnitSummary RunUnit(const UnitSetup& setup, const Unit& u, const std::string& di
   std::vector<double> true_vaf;
   seeds->clear();
   if (u.pilot) {
-    io::WriteTextFile((dir / "pilot.yaml").string(), PilotYaml(*u.pilot));
+    io::WriteTextFile((dir / "pilot.yaml").string(),
+                      u.pilot_model ? StructuredPilotYaml(*u.pilot_model, u.pilot_values, u.pilot->remnant)
+                                    : PilotYaml(*u.pilot));
     for (int r = 1; r <= setup.repetitions; ++r) {
       const Repetition rep = SimulateRepetition(setup, u, r);
       const std::string f = (dir / ("rep" + std::to_string(r) + ".csv")).string();

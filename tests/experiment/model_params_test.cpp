@@ -6,6 +6,8 @@
 // the column back.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -63,6 +65,63 @@ TEST(ModelParams, LagOfALeadLagFileIsASummaryColumn) {
   ASSERT_EQ(rows[0].model_params.size(), 1u);
   EXPECT_EQ(rows[0].model_params[0].first, "T_I");
   EXPECT_NEAR(rows[0].model_params[0].second, ti, kCsvTol * std::abs(ti));
+}
+
+// A plan's simulated subject of a pilot-model file: a lag-lead pilot (the
+// course's gain-element finding, T_I 2.5 s) flown by its structure, whose
+// lag the identifier with the same file gives back within 3 standard
+// errors (the identifier does not know the plan's values); pilot.yaml has
+// the truth by the file's names.
+constexpr double kWithinSe = 3.0;
+const char* kLagLeadSubject =
+    "{model: %s, K_v: 4, T_L: 0.3, T_I: 2.5, tau_v: 0.25, K_m: 0, tau_m: 0.18, omega_nm: 10, zeta_nm: 0.3, "
+    "remnant: {K_n: 0.006, T_n: 0.2}}";
+
+std::string LagLeadPlan(const std::string& subject_format, const std::string& model) {
+  char subject[512];
+  std::snprintf(subject, sizeof subject, subject_format.c_str(), model.c_str());
+  return "repetitions: 2\nseed: 3\nconditions:\n"
+         "  - {name: gain, washout: no-motion, controlled_element: {num: [1], den: [0.01, 1]}}\n"
+         "subjects:\n  S1:\n    gain: " + std::string(subject) + "\n";
+}
+
+TEST(ModelParams, PlanSubjectOfAModelFileIsFlownByItsStructure) {
+  TempDir t;
+  const std::string model = std::string(CYBERCUE_CONFIG_DIR) + "/models/lead-lag.yaml";
+  WriteFile(t / "plan.yaml", LagLeadPlan(kLagLeadSubject, model));
+  const auto e = RunCybercue("experiment --plan " + (t / "plan.yaml") + " --out " + (t / "out") +
+                             " --no-figures --progress 0 --model " + model);
+  ASSERT_EQ(e.exit_code, 0) << e.out;
+  const YAML::Node truth = YAML::LoadFile(t / "out/units/S1/gain/pilot.yaml");
+  EXPECT_EQ(truth["model"].as<std::string>(), model);
+  EXPECT_EQ(truth["T_I"].as<double>(), 2.5);
+  EXPECT_EQ(truth["remnant"]["K_n"].as<double>(), 0.006);
+  const YAML::Node j = YAML::LoadFile(t / "out/units/S1/gain/ident.json");
+  for (const char* k : {"K_v", "T_L", "T_I", "tau_v"}) {
+    const double est = j["parameters"][k].as<double>(), se = j["std_errors"][k].as<double>();
+    EXPECT_NEAR(est, truth[k].as<double>(), kWithinSe * se) << k << " " << est << " +- " << se;
+  }
+  EXPECT_FALSE(j["quality"]["flagged"].as<bool>());
+}
+
+// Bad subjects fail before any work, one line naming the key.
+TEST(ModelParams, PlanSubjectOfAModelFileRefusesBadInput) {
+  TempDir t;
+  const std::string model = std::string(CYBERCUE_CONFIG_DIR) + "/models/lead-lag.yaml";
+  auto expect = [&](const std::string& subject, const std::string& path, const std::string& needle) {
+    WriteFile(t / "plan.yaml", LagLeadPlan(subject, path));
+    const auto e = RunCybercue("experiment --plan " + (t / "plan.yaml") + " --out " + (t / "out") +
+                               " --no-figures --progress 0");
+    EXPECT_EQ(e.exit_code, 1) << e.out;
+    EXPECT_NE(e.out.find(needle), std::string::npos) << e.out;
+    EXPECT_EQ(std::count(e.out.begin(), e.out.end(), '\n'), 1) << e.out;
+    EXPECT_FALSE(fs::exists(t / "out/summary.csv"));
+  };
+  const std::string s = kLagLeadSubject;
+  expect(s, model + ".missing", "key 'subjects.S1.gain.model': no such pilot-model file");
+  expect(std::string(s).replace(s.find("T_I: 2.5, "), 10, ""), model, "subjects.S1.gain.T_I");
+  expect(std::string(s).replace(s.find("T_I: 2.5"), 8, "T_I: 2.5, T_X: 1"), model, "subjects.S1.gain.T_X");
+  expect(std::string(s).replace(s.find("T_I: 2.5"), 8, "T_I: -1"), model, "key 'subjects.S1.gain.T_I': value -1 is outside");
 }
 
 TEST(ModelParams, BuiltInModelsAddNoColumn) {

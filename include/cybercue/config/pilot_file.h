@@ -22,5 +22,8 @@ PilotParams ParsePilotText(const std::string& text, const std::string& label);
 // The same from a map inside another file (e.g. an experiment plan's
 // subjects.<S>.<condition>); errors name that file, line and key path.
 PilotParams ParsePilotMap(const io::YamlMap& map);
+// A pilot's `remnant: {K_n, T_n}` map (exactly those keys, in the ranges
+// above), e.g. beside a pilot-model file's parameters in an experiment plan.
+RemnantParams ReadRemnant(io::YamlMap map);
 
 }  // namespace cybercue::pilot

@@ -10,7 +10,11 @@
 //   seed:        S             master seed (unsigned 64-bit), default 1
 //   subjects:    {S1: {<condition>: <pilot>, ...}, ...}   simulated subjects;
 //                <pilot> has exactly the keys of a pilot file (K_v, T_L,
-//                tau_v, K_m, tau_m, omega_nm, zeta_nm, remnant: {K_n, T_n})
+//                tau_v, K_m, tau_m, omega_nm, zeta_nm, remnant: {K_n, T_n}),
+//                or {model: FILE, <each of the model file's parameters>,
+//                remnant: {K_n, T_n}}: a pilot of that structure
+//                (config/models/, relative to the plan unless absolute),
+//                flown by pilot::StructuredPilot
 //   data:        DIR           instead of subjects: recorded runs as
 //                              DIR/<subject>/<condition>/*.csv (relative to
 //                              the plan file unless absolute)
@@ -34,6 +38,7 @@
 #include <vector>
 
 #include "cybercue/config/task_config.h"
+#include "cybercue/pilot/model_structure.h"
 #include "cybercue/pilot/pilot_model.h"
 #include "cybercue/washout/roll_washout.h"
 
@@ -73,6 +78,11 @@ struct Unit {
   // experiment config's task as it is (a condition given by name).
   std::shared_ptr<const ConditionSettings> settings;
   std::optional<pilot::PilotParams> pilot;  // simulated subjects
+  // A simulated subject of a pilot-model file: its structure and values (the
+  // structure's order); `pilot` then holds them by role (ident::SeedFromValues)
+  // and the remnant. Null: the seed's Fig. 4 pilot `pilot`.
+  std::shared_ptr<const pilot::ModelStructure> pilot_model;
+  std::vector<double> pilot_values;
   std::vector<std::string> files;           // recorded runs, sorted by name
   std::string washout_file;                 // the plan's washouts entry ("" = Eq. (1))
 };
