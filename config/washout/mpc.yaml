@@ -19,7 +19,9 @@ limits:
   velocity: {x: 0.8, y: 0.8, z: 0.6, roll: 0.5, pitch: 0.5, yaw: 0.5}       # m/s, rad/s
   acceleration: {x: 5.0, y: 5.0, z: 5.0, roll: 3.0, pitch: 3.0, yaw: 3.0, roll_t: 0.5, pitch_t: 0.5}
   tilt_angle: 0.3        # rad, the tilt DOFs' angle
-  tilt_rate: 0.05        # rad/s (2.9 deg/s), below the rotation threshold
+  # tilt_rate (rad/s): must be below the perception file's rotation threshold
+  # (the lower of roll and pitch, 2.0 deg/s here); without the key it is 0.8
+  # times it, 0.0279 rad/s (1.6 deg/s), so the tilt is not felt as rotation.
   leg_margin: 0.12       # m: the limiter's knee starts at 80 % of the 0.575 m half-stroke
                          # (0.115 m from each end); it also covers the linearisation at neutral
   leg_speed_margin: 0.25 # m/s: below the limiter's speed knee (80 % of leg_speed_max)

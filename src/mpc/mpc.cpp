@@ -2,16 +2,49 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Dense>
 #include <unsupported/Eigen/MatrixFunctions>
+#include <proxsuite/linalg/dense/core.hpp>
+
+// ProxQP 0.8's dense LDLT row/column insertion (several constraints entering
+// the active set at once) updates its factor with
+//   dst += factor * lhs * rhs   (util::noalias_mul_add)
+// on strided maps. When dst has one row or one column, Eigen 3.4 runs that
+// product as a GEMV that evaluates factor * rhs into a heap temporary: an
+// allocation inside the tick (seen on the allocation test's input). This
+// explicit specialization, for the one map type the solver passes, does those
+// shapes as plain loops (no temporary) and the rest exactly as ProxQP does.
+// It must be declared before dense.hpp instantiates the solver.
+namespace proxsuite::linalg::dense::_detail {
+using MpcMapMut = Eigen::Map<Eigen::MatrixXd, Eigen::Unaligned, Eigen::Stride<Eigen::Dynamic, 1>>;
+using MpcMap = Eigen::Map<const Eigen::MatrixXd, Eigen::Unaligned, Eigen::Stride<Eigen::Dynamic, 1>>;
+template <>
+inline void noalias_mul_add_impl<MpcMapMut, MpcMap, MpcMap, double>(MpcMapMut dst, MpcMap lhs, MpcMap rhs,
+                                                                   double factor) {
+  const isize nrows = dst.rows(), ncols = dst.cols(), depth = lhs.cols();
+  if (nrows == 0 || ncols == 0 || depth == 0) return;
+  if (nrows == 1 || ncols == 1) {
+    for (isize j = 0; j < ncols; ++j)
+      for (isize k = 0; k < depth; ++k) {
+        const double b = factor * rhs(k, j);
+        for (isize i = 0; i < nrows; ++i) dst(i, j) += lhs(i, k) * b;
+      }
+    return;
+  }
+  dst.noalias() += factor * (lhs * rhs);
+}
+}  // namespace proxsuite::linalg::dense::_detail
+
 #include <proxsuite/proxqp/dense/dense.hpp>
 
 #include "cybercue/config/chain_file.h"
 #include "cybercue/config/platform_file.h"
+#include "cybercue/cueing/cue.h"
 #include "cybercue/cueing/perception.h"
 #include "cybercue/error.h"
 #include "cybercue/platform/stewart.h"
@@ -64,6 +97,14 @@ DiscreteSs Discretise(const signal::TransferFunction& tf, double dt) {
   return {E.topLeftCorner(n, n), E.topRightCorner(n, 1), C, D};
 }
 
+std::string Num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
 // Output rows of the model, per tick.
 constexpr int kYPerc = 0, kYPos = 6, kYVel = 12, kYTiltPos = 18, kYTiltVel = 20, kNy = 22;
 
@@ -104,6 +145,16 @@ void MpcSpec::Validate() const {
   pos("limits.acceleration", acceleration.data(), kInputs);
   if (!(tilt_angle > 0.0)) fail("limits.tilt_angle", "must be > 0");
   if (!(tilt_rate > 0.0)) fail("limits.tilt_rate", "must be > 0");
+  if (rotation_threshold > 0.0 && !(tilt_rate < rotation_threshold))
+    fail("limits.tilt_rate", Num(tilt_rate) + " rad/s (" + Num(tilt_rate * kRadToDeg) +
+                                 " deg/s) is not below the perception file's rotation threshold " +
+                                 Num(rotation_threshold) + " rad/s (" + Num(rotation_threshold * kRadToDeg) +
+                                 " deg/s, the lower of roll and pitch): the tilt would be felt as rotation");
+  if (reference == Reference::kOracle) {
+    if (!oracle || oracle->cols() < 1) fail("reference.file", "the oracle has no recorded motion");
+    if (!(oracle_dt > 0.0)) fail("reference.file", "the recording's sample period must be > 0");
+    if (!oracle->allFinite()) fail("reference.file", "the recording has a non-finite value");
+  }
   if (!(leg_margin >= 0.0)) fail("limits.leg_margin", "must be >= 0");
   if (!(leg_speed_margin >= 0.0)) fail("limits.leg_speed_margin", "must be >= 0");
   for (int i = 0; i < 6; ++i)
@@ -132,6 +183,7 @@ struct MpcPlanner::Impl {
   VectorXd lo, hi;
   VectorXd x, z_ac, z_tmp, z_pred, z_commit, s_ac, s_k, r, g, l, u, x_tmp, y_tmp, plan_tick, warm;
   MatrixXd plan;           // kInputs x T: the last solved plan, per tick
+  const Eigen::Matrix<double, 6, Eigen::Dynamic>* oracle = nullptr;  // spec_.oracle's, or null
   int plan_index = 0;      // ticks since the plan was made
   bool plan_valid = false;
   double du_prev_w[kInputs]{};
@@ -149,6 +201,13 @@ MpcPlanner::MpcPlanner(const MpcSpec& spec, double dt) : impl_(std::make_unique<
                      " s is not a multiple of the chain's period " + std::to_string(dt) + " s");
   N_ = spec.steps;
   T_ = N_ * m_;
+  if (spec_.reference == Reference::kOracle) {
+    // The oracle indexes the recording by tick: it must be at the chain's rate.
+    if (std::abs(spec_.oracle_dt - dt) > 1e-6 * dt)
+      throw InputError(spec.source + ": reference.file: the recording's period " + Num(spec_.oracle_dt) +
+                       " s is not the chain's " + Num(dt) + " s (the oracle reads row k at tick k)");
+    impl_->oracle = spec_.oracle.get();
+  }
   const int np = BuildModel();
   // Stacked predictions: Y = Phi x0 + Gamma U (kNy T rows).
   MatrixXd Phi(kNy * T_, nx_), Gam = MatrixXd::Zero(kNy * T_, nu_);
@@ -468,16 +527,59 @@ washout::Pose MpcPlanner::velocity() const {
   return v;
 }
 
+Eigen::Vector2d MpcPlanner::tilt_rate() const { return impl_->x.segment<2>(14); }
+
+namespace {
+
+// Whether the oracle's row `k` is this tick's input (within rounding): a
+// recording cued at its own rate gives exactly the file's values.
+bool OracleRowMatches(const Eigen::Matrix<double, 6, Eigen::Dynamic>& o, Eigen::Index k,
+                      const Eigen::VectorXd& s) noexcept {
+  for (int a = 0; a < kAxes; ++a)
+    if (!(std::abs(o(a, k) - s(a)) <= 1e-9 * (1.0 + std::abs(s(a))))) return false;
+  return true;
+}
+
+}  // namespace
+
+// The aircraft input at horizon tick t (0 = this tick's `now`), by the
+// reference mode; `oracle_row` is this tick's row of the recording, or -1 when
+// the oracle does not apply (held instead). Writes `out` in place.
+void MpcPlanner::ReferenceInput(int t, const Eigen::VectorXd& now, Eigen::Index oracle_row,
+                                Eigen::VectorXd* out) const noexcept {
+  if (oracle_row >= 0 && t > 0) {
+    const auto& o = *impl_->oracle;
+    *out = o.col(std::min<Eigen::Index>(oracle_row + t, o.cols() - 1));  // past its end: its last row
+  } else if (spec_.reference == Reference::kDecay) {
+    *out = std::exp(-t * dt_ / spec_.tau_s) * now;
+  } else {
+    *out = now;
+  }
+}
+
+Eigen::Index MpcPlanner::OracleRow(const Eigen::VectorXd& now) const noexcept {
+  if (!impl_->oracle) return -1;
+  const Eigen::Index k = static_cast<Eigen::Index>(counters_.ticks) - 1;  // this tick's index
+  if (k >= impl_->oracle->cols() || !OracleRowMatches(*impl_->oracle, k, now)) return -1;
+  return k;
+}
+
 Eigen::VectorXd MpcPlanner::UnconstrainedFirstMove(const washout::AircraftMotion& in) const {
-  // Reproduces Step()'s gradient on copies (allocates: tests only).
+  // Reproduces Step()'s gradient on copies (allocates: tests only); called
+  // before the Step() of the same input, so this tick is counters_.ticks.
   const Impl& I = *impl_;
-  VectorXd s(kAxes);
+  VectorXd s(kAxes), sk(kAxes);
   s << in.fx, in.fy, in.fz, in.p, in.q, in.r;
+  Eigen::Index row = -1;
+  if (I.oracle) {
+    const Eigen::Index k = static_cast<Eigen::Index>(counters_.ticks);
+    if (k < I.oracle->cols() && OracleRowMatches(*I.oracle, k, s)) row = k;
+  }
   VectorXd z = I.z_ac, r(kAxes * T_);
   for (int t = 0; t < T_; ++t) {
-    const double k = (spec_.reference == Reference::kDecay) ? std::exp(-t * dt_ / spec_.tau_s) : 1.0;
-    z = I.Ap * z + I.Bp * (k * s);
-    r.segment(kAxes * t, kAxes) = I.Cp * z + I.Dp * (k * s);
+    ReferenceInput(t, s, row, &sk);
+    z = I.Ap * z + I.Bp * sk;
+    r.segment(kAxes * t, kAxes) = I.Cp * z + I.Dp * sk;
   }
   VectorXd g = I.M * I.x - I.Gr * r;
   for (int j = 0; j < kInputs; ++j) g(j) -= I.du_prev_w[j] * u_applied_(j);
@@ -490,10 +592,12 @@ washout::Pose MpcPlanner::Step(const washout::AircraftMotion& in) noexcept {
   ++counters_.ticks;
   // Aircraft perceived motion: this tick's, then predicted over the horizon.
   I.s_ac << in.fx, in.fy, in.fz, in.p, in.q, in.r;
+  const Eigen::Index row = OracleRow(I.s_ac);
+  if (I.oracle && row < 0 && static_cast<Eigen::Index>(counters_.ticks) <= I.oracle->cols())
+    ++counters_.oracle_mismatches;
   I.z_pred = I.z_ac;
   for (int t = 0; t < T_; ++t) {
-    const double k = (spec_.reference == Reference::kDecay) ? std::exp(-t * dt_ / spec_.tau_s) : 1.0;
-    I.s_k = k * I.s_ac;
+    ReferenceInput(t, I.s_ac, row, &I.s_k);
     I.z_tmp.noalias() = I.Ap * I.z_pred;
     I.z_tmp.noalias() += I.Bp * I.s_k;
     I.z_pred.swap(I.z_tmp);  // swaps the buffers, no copy, no allocation
@@ -594,6 +698,10 @@ MpcSpec MpcSpecFromYaml(io::YamlMap& map) {
   const auto perc = cueing::LoadPerceptionFile(perc_file);
   s.canal = cueing::CanalTf(perc.canals);
   s.otolith = cueing::OtolithTf(perc.otoliths);
+  // The tilt DOFs rotate the cabin in roll and pitch: their rate must stay
+  // below what the pilot notices there.
+  s.rotation_threshold = std::min(perc.rotation_threshold[0], perc.rotation_threshold[1]);
+  s.tilt_rate = 0.8 * s.rotation_threshold;
   const io::Range nonneg = io::Range::NonNegative(), pos = io::Range::Positive();
   if (map.Has("horizon")) {
     auto h = map.Map("horizon");
@@ -609,8 +717,47 @@ MpcSpec MpcSpecFromYaml(io::YamlMap& map) {
     } else if (mode == "decay") {
       s.reference = Reference::kDecay;
       s.tau_s = r.Number("tau_s", s.tau_s, pos);
+    } else if (mode == "oracle") {
+      s.reference = Reference::kOracle;
+      if (!r.Has("file")) r.Fail("file", "missing: the oracle reads the recorded motion file (cue --motion's)");
+      s.oracle_file = io::ResolveRelative(r.String("file"), map.file());
+      cueing::MotionSeries mo;
+      try {
+        mo = cueing::ReadMotionCsv(s.oracle_file);
+      } catch (const InputError& e) {
+        r.Fail("file", e.what());
+      }
+      cueing::SpecificForce sf = mo.declared;
+      if (r.Has("specific_force")) {
+        const std::string v = r.String("specific_force");
+        cueing::SpecificForce given{};
+        if (!cueing::ParseSpecificForce(v, &given)) r.Fail("specific_force", "'" + v + "' is not total or incremental");
+        if (sf != cueing::SpecificForce::kUndeclared && sf != given)
+          r.Fail("specific_force", v + " disagrees with the recording's header comment (" +
+                                       cueing::SpecificForceName(sf) + ")");
+        sf = given;
+      }
+      if (sf == cueing::SpecificForce::kUndeclared)
+        r.Fail("specific_force", "missing: " + s.oracle_file +
+                                     " does not declare its specific force (total or incremental)");
+      const size_t n = mo.t.size();
+      if (n < 2) r.Fail("file", s.oracle_file + " has fewer than 2 rows");
+      s.oracle_dt = (mo.t.back() - mo.t.front()) / static_cast<double>(n - 1);
+      // The chain's input: fz minus the level 1 g, as cue gives it.
+      const double g_off = sf == cueing::SpecificForce::kTotal ? kGravity : 0.0;
+      auto o = std::make_shared<Eigen::Matrix<double, 6, Eigen::Dynamic>>(6, static_cast<Eigen::Index>(n));
+      for (size_t k = 0; k < n; ++k) {
+        const auto c = static_cast<Eigen::Index>(k);
+        (*o)(0, c) = mo.fx[k];
+        (*o)(1, c) = mo.fy[k];
+        (*o)(2, c) = mo.fz[k] + g_off;
+        (*o)(3, c) = mo.p[k];
+        (*o)(4, c) = mo.q[k];
+        (*o)(5, c) = mo.r[k];
+      }
+      s.oracle = std::move(o);
     } else {
-      r.Fail("mode", "unknown reference '" + mode + "' (held, decay)");
+      r.Fail("mode", "unknown reference '" + mode + "' (held, decay, oracle)");
     }
     r.Finish();
   }
@@ -660,6 +807,11 @@ void RegisterMpcChainType() { washout::RegisterChainType("mpc", &MpcChainFromYam
 
 const MpcPlanner* PlannerOf(const washout::WashoutChain& chain) {
   return dynamic_cast<const MpcPlanner*>(chain.stage());
+}
+
+bool FallbackFault(const washout::WashoutChain& chain) noexcept {
+  const MpcPlanner* p = PlannerOf(chain);  // a dynamic_cast: no allocation
+  return p != nullptr && p->fault();
 }
 
 }  // namespace cybercue::mpc

@@ -17,8 +17,12 @@
 //   per axis (cueing/perception.h), discretised exactly for a zero-order hold,
 //   as state-space blocks inside the model.
 // The tilt DOFs carry the sustained specific force; their rate is a
-// constraint (`limits.tilt_rate`, below the rotation threshold), their angle
-// adds to the rotational DOF of the same axis, whose own rate is free.
+// constraint (`limits.tilt_rate`), their angle adds to the rotational DOF of
+// the same axis, whose own rate is free. The tilt rate must be below the
+// rotation threshold of the perception file the cost uses (the lower of its
+// roll and pitch thresholds), so the tilt is not felt as rotation: a larger
+// `limits.tilt_rate` is refused at load; without the key it is 0.8 times that
+// threshold (2.0 deg/s in the shipped files: 0.0279 rad/s, 1.6 deg/s).
 //
 // Inputs: 8 accelerations (m/s^2, rad/s^2), constant over each of N control
 // steps of `step_s` (move blocking); the cost is evaluated every tick.
@@ -29,7 +33,11 @@
 //   + sum_k sum_j w_du,j (a_j,k - a_j,k-1)^2 / step_s        input rate
 // with y_ac the aircraft's perceived motion predicted by the reference
 // (`reference.mode`): held (the current aircraft input stays constant),
-// decay (it decays to 0 with time constant tau_s).
+// decay (it decays to 0 with time constant tau_s), oracle (the aircraft input
+// of the coming ticks read from the recorded motion file `reference.file`,
+// offline only: tick k of the chain is row k of the file, at the chain's
+// period; a tick whose input is not the file's row falls back to held and is
+// counted in oracle_mismatches).
 // Constraints at the end of every control step:
 //   |pose_i| <= position_i, |pose_dot_i| <= velocity_i, |a_j| <= acceleration_j,
 //   |roll_t|, |pitch_t| <= tilt_angle, |roll_t_dot|, |pitch_t_dot| <= tilt_rate,
@@ -42,7 +50,8 @@
 // A solve that does not converge within `solver.max_iter` iterations falls
 // back to the previous plan shifted by one tick (then to braking at the
 // acceleration limits once it runs out); fallbacks are counted, and
-// `solver.fault_ticks` consecutive ones latch fault().
+// `solver.fault_ticks` consecutive ones latch fault() (until Reset()): the
+// fallback has persisted, the caller's fault.
 //
 // YAML (config/washout/mpc.yaml; unknown keys are errors; file paths are
 // relative to the chain file):
@@ -50,7 +59,9 @@
 //   platform: ../platform/simona.yaml
 //   perception: ../perception/telban-cardullo-2005.yaml
 //   horizon: {steps: 10, step_s: 0.1}
-//   reference: {mode: held}            # held | decay (+ tau_s)
+//   reference: {mode: held}            # held | decay (+ tau_s) | oracle (+ file,
+//                                      #   specific_force: total|incremental when
+//                                      #   the file's header comment does not say)
 //   weights:
 //     perceived: {fx, fy, fz, p, q, r}          # per (m/s^2)^2 s, (rad/s)^2 s
 //     position: {x, y, z, roll, pitch, yaw}     # per m^2 s, rad^2 s
@@ -59,7 +70,7 @@
 //     input_rate: {x, ..., pitch_t}
 //   limits:
 //     position: {x, ..., yaw}  velocity: {...}  acceleration: {x, ..., pitch_t}
-//     tilt_angle, tilt_rate, leg_margin, leg_speed_margin
+//     tilt_angle, tilt_rate (< the rotation threshold), leg_margin, leg_speed_margin
 //   solver: {max_iter: 40, eps_abs: 1.0e-6, fault_ticks: 50}
 #include <array>
 #include <cstdint>
@@ -78,7 +89,7 @@ inline constexpr int kDofs = 6;     // x y z roll pitch yaw
 inline constexpr int kInputs = 8;   // the 6 DOFs, roll_t, pitch_t
 inline constexpr int kAxes = 6;     // perceived fx fy fz p q r
 
-enum class Reference { kHeld, kDecay };
+enum class Reference { kHeld, kDecay, kOracle };
 
 struct MpcSpec {
   std::string source;  // file, for messages
@@ -93,6 +104,11 @@ struct MpcSpec {
   double step_s = 0.1;   // s, a multiple of the chain's dt
   Reference reference = Reference::kHeld;
   double tau_s = 1.0;    // s, decay
+  // oracle: the aircraft input (fx fy fz minus level 1 g, p q r; SI) of every
+  // row of the recorded file, one column per row, sampled at oracle_dt.
+  std::string oracle_file;
+  std::shared_ptr<const Eigen::Matrix<double, 6, Eigen::Dynamic>> oracle;
+  double oracle_dt = 0.0;  // s
   std::array<double, kAxes> w_perceived{1, 1, 1, 10, 10, 10};
   std::array<double, kDofs> w_position{0.5, 0.5, 0.5, 0.5, 0.5, 0.5};
   std::array<double, kDofs> w_velocity{0.1, 0.1, 0.1, 0.1, 0.1, 0.1};
@@ -102,7 +118,11 @@ struct MpcSpec {
   std::array<double, kDofs> velocity{0.8, 0.8, 0.6, 0.5, 0.5, 0.5};   // m/s, rad/s
   std::array<double, kInputs> acceleration{5, 5, 5, 3, 3, 3, 0.5, 0.5};  // m/s^2, rad/s^2
   double tilt_angle = 0.3;       // rad
-  double tilt_rate = 0.05;       // rad/s (2.9 deg/s)
+  double tilt_rate = 0.8 * 2.0 * 3.14159265358979323846 / 180.0;  // rad/s (1.6 deg/s)
+  // rad/s: the lower of the perception file's roll and pitch rotation
+  // thresholds; tilt_rate must be below it. 0: unchecked (a spec built in
+  // code without a perception file; the YAML loader always sets it).
+  double rotation_threshold = 0.0;
   double leg_margin = 0.05;      // m
   double leg_speed_margin = 0.1; // m/s
   int max_iter = 40;
@@ -120,6 +140,7 @@ struct MpcCounters {
   std::uint64_t fallbacks = 0;        // ticks that used the shifted previous plan
   std::uint64_t consecutive_fallbacks = 0;
   std::uint64_t max_iterations = 0;   // largest iteration count of a solve
+  std::uint64_t oracle_mismatches = 0;  // oracle ticks whose input was not the file's row
   bool fault = false;                 // fault_ticks consecutive fallbacks (latched)
 };
 
@@ -141,13 +162,20 @@ class MpcPlanner final : public washout::PoseStage {
   washout::Pose Step(const washout::AircraftMotion& in) noexcept override;
   bool Active() const noexcept override { return active_; }
 
-  const MpcCounters& counters() const { return counters_; }
-  bool fault() const { return counters_.fault; }
+  // Safe to read every tick (no allocation, no lock).
+  const MpcCounters& counters() const noexcept { return counters_; }
+  // True once solver.fault_ticks consecutive ticks have fallen back to the
+  // shifted plan (latched until Reset()).
+  bool fault() const noexcept { return counters_.fault; }
+  std::uint64_t consecutive_fallbacks() const noexcept { return counters_.consecutive_fallbacks; }
+  int fault_ticks() const noexcept { return spec_.fault_ticks; }
   // The model's state after the last Step(): pose velocity (SI) and the
   // simulator's perceived motion (fx fy fz p q r), and the aircraft's.
   washout::Pose velocity() const;
   Eigen::Matrix<double, kAxes, 1> perceived_sim() const { return y_sim_; }
   Eigen::Matrix<double, kAxes, 1> perceived_aircraft() const { return y_ac_; }
+  // The tilt DOFs' rates (roll_t, pitch_t; rad/s) after the last Step().
+  Eigen::Vector2d tilt_rate() const;
   // The last applied accelerations (8).
   Eigen::Matrix<double, kInputs, 1> acceleration() const { return u_applied_; }
   int variables() const { return nu_; }
@@ -168,6 +196,11 @@ class MpcPlanner final : public washout::PoseStage {
   void BuildConstraints(const Eigen::MatrixXd& Phi, const Eigen::MatrixXd& Gam);
   void AllocateWorkspace(int perception_states);
   void SetUpQp();
+  // The reference's aircraft input at horizon tick t (mpc.cpp); in the tick.
+  void ReferenceInput(int t, const Eigen::VectorXd& now, Eigen::Index oracle_row, Eigen::VectorXd* out) const noexcept;
+  // This tick's row of the oracle's recording, or -1 (not an oracle, past its
+  // end, or the input is not the row's); in the tick.
+  Eigen::Index OracleRow(const Eigen::VectorXd& now) const noexcept;
   std::unique_ptr<Impl> impl_;
   MpcSpec spec_;
   double dt_;
@@ -199,5 +232,9 @@ washout::ChainSpec MpcChainFromYaml(io::YamlMap& map);
 void RegisterMpcChainType();
 // The MPC planner of a chain, or null when it is not an MPC chain.
 const MpcPlanner* PlannerOf(const washout::WashoutChain& chain);
+// The persistent-fallback fault of a chain: true when it is an MPC chain whose
+// planner has latched fault() (solver.fault_ticks consecutive fallbacks);
+// false for any other chain. Runs in the tick: no allocation, no lock.
+bool FallbackFault(const washout::WashoutChain& chain) noexcept;
 
 }  // namespace cybercue::mpc
