@@ -9,7 +9,7 @@
 # scikit-build-core, SKBUILD set) installs the package with the shipped
 # config/ inside it (docs/python.md).
 # The areas python/ may include (the include-graph check, src/CMakeLists.txt).
-cybercue_declare_area(python aircraft config cueing fidelity host ident io pilot platform signal task washout)
+cybercue_declare_area(python aircraft config cueing fidelity host ident io mpc pilot platform signal task washout)
 
 option(CYBERCUE_BUILD_PYTHON "Build the Python module cybercue (needs pybind11)" ON)
 if(NOT CYBERCUE_BUILD_PYTHON)
@@ -69,12 +69,20 @@ set_target_properties(cybercue_cue_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(cybercue_cue_pic PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(cybercue_cue_pic PUBLIC cybercue_core_pic)
 
+# The MPC chain stage (`type: mpc`, src/mpc/), with ProxQP's headers private
+# as in the mpc area.
+add_library(cybercue_mpc_pic STATIC EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/src/mpc/mpc.cpp)
+set_target_properties(cybercue_mpc_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(cybercue_mpc_pic PRIVATE -Wall -Wextra -Wpedantic)
+target_include_directories(cybercue_mpc_pic SYSTEM PRIVATE ${CYBERCUE_PROXSUITE_INCLUDE_DIR})
+target_link_libraries(cybercue_mpc_pic PUBLIC cybercue_cue_pic cybercue_core_pic)
+
 pybind11_add_module(cybercue_python NO_EXTRAS module.cpp config_objects.cpp cue_binding.cpp)
 set_target_properties(cybercue_python PROPERTIES
   OUTPUT_NAME _cybercue
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/cybercue)
 target_compile_options(cybercue_python PRIVATE -Wall -Wextra)
-target_link_libraries(cybercue_python PRIVATE cybercue_run_setup_pic cybercue_cue_pic cybercue_ident_pic
+target_link_libraries(cybercue_python PRIVATE cybercue_mpc_pic cybercue_run_setup_pic cybercue_cue_pic cybercue_ident_pic
                       cybercue_core_pic)
 # The package's Python part beside the extension (re-copied when it changes).
 configure_file(cybercue/__init__.py ${CMAKE_BINARY_DIR}/python/cybercue/__init__.py COPYONLY)

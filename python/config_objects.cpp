@@ -7,6 +7,7 @@
 
 #include "cybercue/aircraft/aircraft_model.h"
 #include "cybercue/config/chain_file.h"
+#include "cybercue/mpc/mpc.h"
 #include "cybercue/config/pilot_file.h"
 #include "cybercue/config/platform_file.h"
 #include "cybercue/io/csv.h"
@@ -246,6 +247,14 @@ void BindWashout(py::module_& m) {
       "Accepted as washout= by simulate and replay.")
       .def(py::init(&LoadWashout), py::arg("name_or_path"))
       .def_property_readonly("file", [](const Washout& w) { return w.file; })
+      .def_property_readonly(
+          "type",
+          [](const Washout& w) -> std::string {
+            if (!w.spec.stage) return "channels";
+            return dynamic_cast<const mpc::MpcFactory*>(w.spec.stage.get()) ? "mpc" : "stage";
+          },
+          "The chain file's `type`: 'channels' (blocks per channel) or 'mpc' (the predictive planner,\n"
+          "docs/cueing-mpc.md; channels, scale and limit then unused).")
       .def_property_readonly(
           "channels",
           [](const Washout& w) {

@@ -39,6 +39,7 @@
 #include "cybercue/ident/frf.h"
 #include "cybercue/ident/identifier.h"
 #include "cybercue/ident/runs.h"
+#include "cybercue/mpc/mpc.h"
 #include "cybercue/io/csv.h"
 #include "cybercue/config/task_config.h"
 #include "cybercue/io/run_csv.h"
@@ -549,6 +550,9 @@ PYBIND11_MODULE(_cybercue, m) {
       "criterion and the pilot-model identifier (docs/python.md). Units as the CLI writes them: "
       "angles and u in degrees, positions and legs in m, t in s.";
   m.attr("__version__") = CYBERCUE_VERSION;
+  // Chain files with `type: mpc` load wherever a washout is accepted (as in
+  // the cybercue command, apps/cybercue/chain_types.cpp).
+  mpc::RegisterMpcChainType();
 #if PYBIND11_VERSION_MAJOR == 2 && PYBIND11_VERSION_MINOR < 12
   // pybind11 before 2.12 reads numpy 1's dtype layout: under numpy 2 the
   // arrays it makes get zero strides, i.e. silently wrong numbers. Refuse.
