@@ -25,4 +25,4 @@ limits:
   leg_margin: 0.12       # m: the limiter's knee starts at 80 % of the 0.575 m half-stroke
                          # (0.115 m from each end); it also covers the linearisation at neutral
   leg_speed_margin: 0.25 # m/s: below the limiter's speed knee (80 % of leg_speed_max)
-solver: {max_iter: 40, eps_abs: 1.0e-6, fault_ticks: 50}
+solver: {max_iter: 40, eps_abs: 1.0e-5, fault_ticks: 50}

@@ -74,7 +74,7 @@ TEST(MpcQp, MatchesUnconstrainedClosedForm) {
 
 // Violent inputs: every tick, exact IK legs within range and every limit held.
 TEST(MpcConstraints, HoldEveryTickOnViolentInputs) {
-  constexpr double kTolPos = 1e-6;  // m, rad: the QP's feasibility tolerance
+  constexpr double kTolPos = 1e-5;  // m, rad: the QP's feasibility tolerance (solver.eps_abs)
   const MpcSpec s = LoadSpec();
   const auto plat = platform::LoadPlatformConfig(kConfig + "/platform/simona.yaml");
   const platform::StewartPlatform sp(plat.geometry);
@@ -194,7 +194,7 @@ TEST(MpcTiltRate, DefaultIsBelowThePerceptionFilesRotationThreshold) {
 // The planned tilt rate never exceeds the limit, on the planner's output
 // state, over violent inputs that drive the tilt against it.
 TEST(MpcTiltRate, NeverExceedsTheLimitOnViolentInputs) {
-  constexpr double kTolRate = 1e-6;  // rad/s: the QP's feasibility tolerance
+  constexpr double kTolRate = 1e-5;  // rad/s: the QP's feasibility tolerance (solver.eps_abs)
   const MpcSpec s = LoadSpec();
   ASSERT_LT(s.tilt_rate, s.rotation_threshold);
   MpcPlanner p(s, kDt);

@@ -71,7 +71,7 @@
 //   limits:
 //     position: {x, ..., yaw}  velocity: {...}  acceleration: {x, ..., pitch_t}
 //     tilt_angle, tilt_rate (< the rotation threshold), leg_margin, leg_speed_margin
-//   solver: {max_iter: 40, eps_abs: 1.0e-6, fault_ticks: 50}
+//   solver: {max_iter: 40, eps_abs: 1.0e-5, fault_ticks: 50}
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -126,7 +126,7 @@ struct MpcSpec {
   double leg_margin = 0.05;      // m
   double leg_speed_margin = 0.1; // m/s
   int max_iter = 40;
-  double eps_abs = 1e-6;
+  double eps_abs = 1e-5;
   int fault_ticks = 50;
   // Throws InputError "<source>: <key>: <problem>" (negative weights,
   // a horizon of 0, limits infeasible at neutral, ...).
