@@ -47,8 +47,8 @@ constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
 struct HostOptions {
   RunInputs run;  // --config, --condition, --platform, --washout
   std::string stick;
-  double duration = -1.0;  // s; < 0: the experiment's duration
-  double rate = 0.0;       // Hz; 0: the experiment's sample rate
+  double duration = -1.0;  // s; < 0: the task file's duration
+  double rate = 0.0;       // Hz; 0: the task file's sample rate
   std::string lcm_url = kDefaultLcmUrl;
   bool dds = false;
   int dds_domain = 0;
@@ -134,11 +134,22 @@ void WriteMotionCsv(const std::string& path, const std::vector<host::MotionRow>&
   f.Commit();
 }
 
-int RunHost(const HostOptions& o) {
-  // ---- Validate everything before anything starts. ----
-  const bool live_motion = !o.motion.empty();
+// What a host run is, from the flags: checked and resolved before anything
+// is opened.
+struct HostRun {
+  bool live_motion = false;
+  ResolvedRun resolved;
+  washout::ChainSpec motion_chain;  // --motion: the live chain
+  double rate = 0.0;                // Hz
+  int64_t n = 0;                    // run ticks
+  host::HostParams hp;
+};
+
+// --motion excludes the roll task's flags and flies the task file's first
+// condition's platform; without it --stick and --condition are required.
+RunInputs CheckRunFlags(const HostOptions& o) {
   RunInputs run_in = o.run;
-  if (live_motion) {
+  if (!o.motion.empty()) {
     if (!o.stick.empty()) throw InputError("--stick: not with --motion (the live motion flies the platform)");
     if (!o.run.condition.empty())
       throw InputError("--condition: not with --motion (the live motion flies the platform)");
@@ -160,24 +171,10 @@ int RunHost(const HostOptions& o) {
   o.platform_params.Validate();
   if (any_moog && run_in.platform.empty())
     run_in.platform = config::DefaultConfigDir() + "/platform/moog-6dof2000e.yaml";
-  ResolvedRun resolved = Resolve(run_in);
-  washout::ChainSpec motion_chain;
-  if (live_motion) {
-    std::string label;
-    motion_chain = ResolveWashout(o.run.washout.empty() ? "classical" : o.run.washout, &label);
-  }
-  auto& cfg = resolved.cfg;
-  if (o.rate != 0.0) {
-    if (!(o.rate > 0.0 && o.rate <= 1000.0))
-      throw InputError("--rate " + std::to_string(o.rate) + ": must be in (0, 1000] Hz");
-    cfg.task.dt = 1.0 / o.rate;
-  }
-  const double rate = 1.0 / cfg.task.dt;
-  if (o.duration != -1.0 && !(o.duration > 0.0 && std::isfinite(o.duration)))
-    throw InputError("--duration " + std::to_string(o.duration) + ": must be > 0 s");
-  const int64_t n = o.duration > 0.0 ? std::llround(o.duration / cfg.task.dt) : cfg.task.ticks();
-  if (n < 1) throw InputError("--duration " + std::to_string(o.duration) + ": shorter than one tick");
+  return run_in;
+}
 
+host::HostParams HostParamsOf(const HostOptions& o, int64_t n) {
   host::HostParams hp;
   hp.run_ticks = n;
   hp.platform_on = !o.no_platform;
@@ -194,31 +191,62 @@ int RunHost(const HostOptions& o) {
   hp.motion.loss_s = o.motion_loss_s;
   hp.motion.wait_s = o.motion_wait_s;
   hp.Validate();
-  if (live_motion) hp.motion.Validate();
+  if (!o.motion.empty()) hp.motion.Validate();
+  return hp;
+}
 
+HostRun ResolveHostRun(const HostOptions& o) {
+  HostRun run;
+  run.live_motion = !o.motion.empty();
+  run.resolved = Resolve(CheckRunFlags(o));
+  if (run.live_motion) {
+    std::string label;
+    run.motion_chain = ResolveWashout(o.run.washout.empty() ? "classical" : o.run.washout, &label);
+  }
+  auto& cfg = run.resolved.cfg;
+  if (o.rate != 0.0) {
+    if (!(o.rate > 0.0 && o.rate <= 1000.0))
+      throw InputError("--rate " + std::to_string(o.rate) + ": must be in (0, 1000] Hz");
+    cfg.task.dt = 1.0 / o.rate;
+  }
+  run.rate = 1.0 / cfg.task.dt;
+  if (o.duration != -1.0 && !(o.duration > 0.0 && std::isfinite(o.duration)))
+    throw InputError("--duration " + std::to_string(o.duration) + ": must be > 0 s");
+  run.n = o.duration > 0.0 ? std::llround(o.duration / cfg.task.dt) : cfg.task.ticks();
+  if (run.n < 1) throw InputError("--duration " + std::to_string(o.duration) + ": shorter than one tick");
+  run.hp = HostParamsOf(o, run.n);
+  return run;
+}
+
+// The edges a run opens, declared in the order they are opened (so closed
+// in reverse).
+struct HostEdges {
+  std::unique_ptr<pilot::SimulatedPilot> sim_pilot;  // --stick pilot
+  std::unique_ptr<task::RecordedStick> file_stick;   // --stick FILE (empty otherwise)
+  std::unique_ptr<host::PlatformOutputs> outputs;
+  std::unique_ptr<transport::DdsStickReader> dds_stick;
+  std::unique_ptr<transport::LcmBus> bus;
+  std::unique_ptr<transport::LcmLogWriter> log;
+  std::unique_ptr<transport::DdsPublisher> dds;
+  std::unique_ptr<transport::MotionSource> motion_src;
+};
+
+// --stick pilot or a stick file (--stick lcm/dds: the live stick).
+void OpenStickSource(const HostOptions& o, const HostRun& run, HostEdges& e) {
   const bool live = o.stick == "lcm" || o.stick == "dds";
   const bool use_pilot = o.stick == "pilot";
-  std::unique_ptr<pilot::SimulatedPilot> sim_pilot;
   if (use_pilot) {
-    sim_pilot = o.pilot.Make(resolved);
+    e.sim_pilot = o.pilot.Make(run.resolved);
   } else if (!o.pilot.file.empty()) {
     throw InputError("--pilot: only with --stick pilot");
   }
-  task::RecordedStick file_stick(!live && !use_pilot && !live_motion ? io::LoadStickCsv(o.stick, cfg.task.dt, n)
-                                                    : std::vector<double>{});
-  for (const auto* p : {&o.csv, &o.timing_out})
-    if (!p->empty()) CheckWritable(*p);
-  // Opens every platform output (binds its port, opens its device) before
-  // any file is written.
-  std::unique_ptr<host::PlatformOutputs> outputs;
-  if (!o.platform_out.empty()) {
-    outputs = std::make_unique<host::PlatformOutputs>(o.platform_out, resolved.motion.platform, cfg.task.dt,
-                                                      o.platform_params);
-    if (hp.keep_rows) outputs->ReserveRows(static_cast<size_t>(n));
-  }
+  const double dt = run.resolved.cfg.task.dt;
+  e.file_stick = std::make_unique<task::RecordedStick>(
+      !live && !use_pilot && !run.live_motion ? io::LoadStickCsv(o.stick, dt, run.n) : std::vector<double>{});
+}
 
-  // --stick dds: rt/cybercue/stick over Fast DDS with DDS Security, never without.
-  std::unique_ptr<transport::DdsStickReader> dds_stick;
+// --stick dds: rt/cybercue/stick over Fast DDS with DDS Security, never without.
+void OpenDdsStick(const HostOptions& o, HostEdges& e) {
   if (o.stick == "dds") {
     if (o.dds_security.empty())
       throw InputError("--stick dds: needs --dds-security DIR (made by scripts/make-dds-security.sh, docs/dds-security.md)");
@@ -226,144 +254,168 @@ int RunHost(const HostOptions& o) {
     so.domain = o.dds_domain;
     so.loopback_only = o.dds_loopback;
     so.security = transport::DdsSecurity::FromDir(o.dds_security, o.dds_identity);
-    dds_stick = std::make_unique<transport::DdsStickReader>(so);
+    e.dds_stick = std::make_unique<transport::DdsStickReader>(so);
   } else if (!o.dds_security.empty() && !o.dds) {
     throw InputError("--dds-security: only with --stick dds or --dds");
   }
-  transport::LcmBus bus(o.lcm_url);
-  std::unique_ptr<transport::LcmLogWriter> log;
-  if (!o.log.empty()) log = std::make_unique<transport::LcmLogWriter>(o.log);
-  std::unique_ptr<transport::DdsPublisher> dds;
-  if (o.dds) {
-    // With --dds-security the state and setpoints go out under the host's
-    // identity too (only the host may write them: the lab's permissions).
-    transport::DdsOptions dopt{o.dds_domain, o.dds_loopback, {}, nullptr};
-    if (!o.dds_security.empty()) {
-      const auto sec = transport::DdsSecurity::FromDir(o.dds_security, o.dds_identity);
-      transport::CheckSecurityFiles(sec);
-      dopt.properties = transport::SecurityProperties(sec);
-    } else {
-      std::fprintf(stderr, "cybercue host: note: --dds without --dds-security: state and setpoints unauthenticated\n");
-    }
-    dds = std::make_unique<transport::DdsPublisher>(dopt);
+}
+
+// --dds: with --dds-security the state and setpoints go out under the
+// host's identity too (only the host may write them: the lab's permissions).
+void OpenDdsPublisher(const HostOptions& o, HostEdges& e) {
+  if (!o.dds) return;
+  transport::DdsOptions dopt{o.dds_domain, o.dds_loopback, {}, nullptr};
+  if (!o.dds_security.empty()) {
+    const auto sec = transport::DdsSecurity::FromDir(o.dds_security, o.dds_identity);
+    transport::CheckSecurityFiles(sec);
+    dopt.properties = transport::SecurityProperties(sec);
+  } else {
+    std::fprintf(stderr, "cybercue host: note: --dds without --dds-security: state and setpoints unauthenticated\n");
   }
+  e.dds = std::make_unique<transport::DdsPublisher>(dopt);
+}
+
+// --dds-wait-readers: the topics are volatile, a reader sees only what is
+// written after it matched. Waiting here (before the loop) lets a peer see
+// the whole run.
+void WaitForDdsReaders(const HostOptions& o, transport::DdsPublisher* dds) {
   if (o.dds_wait_readers < 0) throw InputError("--dds-wait-readers: must be >= 0");
   if (o.dds_wait_readers > 0 && !dds) throw InputError("--dds-wait-readers: only with --dds");
-  if (dds && o.dds_wait_readers > 0) {
-    // The topics are volatile: a reader sees only what is written after it
-    // matched. Waiting here (before the loop) lets a peer see the whole run.
-    const int64_t until = rt::MonotonicNs() + 10'000'000'000LL;
-    while ((dds->matched_state() < o.dds_wait_readers || dds->matched_setpoints() < o.dds_wait_readers) &&
-           rt::MonotonicNs() < until)
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    if (dds->matched_state() < o.dds_wait_readers || dds->matched_setpoints() < o.dds_wait_readers)
-      std::fprintf(stderr,
-                   "cybercue host: warning: --dds-wait-readers %d: after 10 s only %d state and %d "
-                   "setpoints readers matched; starting anyway\n",
-                   o.dds_wait_readers, dds->matched_state(), dds->matched_setpoints());
-    // Matching is seen from the writer's side first; give the readers a moment
-    // to match the writers too, or their first samples would be dropped.
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  if (!dds || o.dds_wait_readers == 0) return;
+  const int64_t until = rt::MonotonicNs() + 10'000'000'000LL;
+  while ((dds->matched_state() < o.dds_wait_readers || dds->matched_setpoints() < o.dds_wait_readers) &&
+         rt::MonotonicNs() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (dds->matched_state() < o.dds_wait_readers || dds->matched_setpoints() < o.dds_wait_readers)
+    std::fprintf(stderr,
+                 "cybercue host: warning: --dds-wait-readers %d: after 10 s only %d state and %d "
+                 "setpoints readers matched; starting anyway\n",
+                 o.dds_wait_readers, dds->matched_state(), dds->matched_setpoints());
+  // Matching is seen from the writer's side first; give the readers a moment
+  // to match the writers too, or their first samples would be dropped.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+}
+
+// Everything the run needs opened, in this order: the stick source, the
+// output files' check, the platform outputs (their ports and devices, before
+// any file is written), the DDS stick, LCM, the log, DDS, the wait for DDS
+// readers, and the --motion source (bound before anything moves, so the
+// flight model can start sending as soon as the host runs).
+void OpenEdges(const HostOptions& o, const HostRun& run, HostEdges& e) {
+  OpenStickSource(o, run, e);
+  for (const auto* p : {&o.csv, &o.timing_out})
+    if (!p->empty()) CheckWritable(*p);
+  if (!o.platform_out.empty()) {
+    e.outputs = std::make_unique<host::PlatformOutputs>(o.platform_out, run.resolved.motion.platform,
+                                                        run.resolved.cfg.task.dt, o.platform_params);
+    if (run.hp.keep_rows) e.outputs->ReserveRows(static_cast<size_t>(run.n));
   }
+  OpenDdsStick(o, e);
+  e.bus = std::make_unique<transport::LcmBus>(o.lcm_url);
+  if (!o.log.empty()) e.log = std::make_unique<transport::LcmLogWriter>(o.log);
+  OpenDdsPublisher(o, e);
+  WaitForDdsReaders(o, e.dds.get());
+  if (run.live_motion)
+    e.motion_src = transport::OpenMotionSource(o.motion, e.bus.get(), {o.dds_domain, o.dds_loopback});
+}
 
-  // --motion: bind (or subscribe) before anything moves, so the flight model
-  // can start sending as soon as the host runs.
-  std::unique_ptr<transport::MotionSource> motion_src;
-  if (live_motion) motion_src = transport::OpenMotionSource(o.motion, &bus, {o.dds_domain, o.dds_loopback});
-
+host::HostIo HostIoOf(const HostOptions& o, const HostRun& run, HostEdges& e) {
+  const bool live = o.stick == "lcm" || o.stick == "dds";
   host::HostIo io;
-  io.motion = motion_src.get();
-  io.motion_chain = live_motion ? &motion_chain : nullptr;
-  io.bus = &bus;
-  io.log = log.get();
-  io.dds = dds.get();
+  io.motion = e.motion_src.get();
+  io.motion_chain = run.live_motion ? &run.motion_chain : nullptr;
+  io.bus = e.bus.get();
+  io.log = e.log.get();
+  io.dds = e.dds.get();
   io.live_stick = live;
-  io.stick_input = dds_stick.get();  // null: CYBERCUE_STICK on the LCM bus
-  io.source = live || live_motion ? nullptr : use_pilot ? static_cast<task::StickSource*>(sim_pilot.get()) : &file_stick;
+  io.stick_input = e.dds_stick.get();  // null: CYBERCUE_STICK on the LCM bus
+  io.source = live || run.live_motion ? nullptr
+              : o.stick == "pilot"    ? static_cast<task::StickSource*>(e.sim_pilot.get())
+                                      : e.file_stick.get();
   io.stop = &g_signal;
-  io.platform = outputs.get();
+  io.platform = e.outputs.get();
+  return io;
+}
 
-  // ---- Signals. ----
+// SIGINT/SIGTERM park; with platform outputs SIGUSR1/SIGUSR2 are the
+// operator's RESET and DISABLE, and the outputs start (their 60 Hz stream
+// SCHED_FIFO one below the loop, beside the writer, when the loop is).
+void InstallSignals(const HostOptions& o, host::PlatformOutputs* outputs) {
   g_signal.store(0);
   struct sigaction sa {};
   sa.sa_handler = HostOnStopSignal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
-  if (outputs) {
-    g_outputs.store(outputs.get());
-    struct sigaction su {};
-    su.sa_handler = HostOnPlatformSignal;
-    sigemptyset(&su.sa_mask);
-    sigaction(SIGUSR1, &su, nullptr);
-    sigaction(SIGUSR2, &su, nullptr);
-    outputs->Start();
-    // The base's 60 Hz stream runs SCHED_FIFO one below the loop (beside the
-    // writer) when the loop does.
-    if (o.rt.fifo_priority > 1)
-      for (const auto& w : outputs->SetThreadsFifo(o.rt.fifo_priority - 1))
-        std::fprintf(stderr, "cybercue host: warning: %s\n", w.c_str());
-  }
+  if (!outputs) return;
+  g_outputs.store(outputs);
+  struct sigaction su {};
+  su.sa_handler = HostOnPlatformSignal;
+  sigemptyset(&su.sa_mask);
+  sigaction(SIGUSR1, &su, nullptr);
+  sigaction(SIGUSR2, &su, nullptr);
+  outputs->Start();
+  if (o.rt.fifo_priority > 1)
+    for (const auto& w : outputs->SetThreadsFifo(o.rt.fifo_priority - 1))
+      std::fprintf(stderr, "cybercue host: warning: %s\n", w.c_str());
+}
 
-  const host::HostResult r = host::RunHost(resolved, hp, io);
-  if (outputs) outputs->Stop();
-  dds.reset();
-  dds_stick.reset();
-  log.reset();
-  for (const auto& w : r.warnings) std::fprintf(stderr, "cybercue host: warning: %s\n", w.c_str());
-
-  if (!r.motion_error.empty()) {
-    std::fprintf(stderr, "cybercue host: %s\n", r.motion_error.c_str());
-    return 1;
-  }
-  // Every row up to the fault (or the end) is kept: a fault does not lose the
-  // record of what led to it.
+// Every row up to the fault (or the end) is kept: a fault does not lose the
+// record of what led to it. With a Moog base: base_state, base_fault and its
+// pose after the columns.
+void WriteRunFiles(const HostOptions& o, const HostRun& run, const host::HostResult& r,
+                   const host::PlatformOutputs* outputs, const std::string& extra) {
   if (!o.csv.empty()) {
-    // With a Moog base: base_state, base_fault and its pose after the columns.
     const io::ExtraColumns base = outputs ? outputs->Columns() : io::ExtraColumns{};
-    const io::ExtraColumns* extra = base.names.empty() ? nullptr : &base;
-    if (live_motion)
-      WriteMotionCsv(o.csv, r.motion_rows, motion_chain, cfg.task.dt, extra);
+    const io::ExtraColumns* cols = base.names.empty() ? nullptr : &base;
+    if (run.live_motion)
+      WriteMotionCsv(o.csv, r.motion_rows, run.motion_chain, run.resolved.cfg.task.dt, cols);
     else
-      io::WriteRunCsv(o.csv, r.rows, extra);
+      io::WriteRunCsv(o.csv, r.rows, cols);
   }
-  // With platform outputs the timing JSON ends with their state and counts.
-  const std::string extra = outputs ? r.timing_extra + ", " + outputs->JsonMember() : r.timing_extra;
   if (!o.timing_out.empty()) rt::WriteTimingJson(o.timing_out, r.timing, extra);
+}
 
-  std::fprintf(stderr, "cybercue host: %.0f Hz %s, %lld run ticks%s\n", rate,
+// The live stick's counts and latencies (docs/realtime.md), on stderr.
+void PrintStickReport(const host::HostResult& r) {
+  const auto& c = r.stick.guard;
+  std::fprintf(stderr,
+               "cybercue host: stick: received %lld, rejected non-finite %lld (seen by %lld ticks), "
+               "undecodable %lld, invalid (no device) %lld, foreign rejected %lld, stale events %lld "
+               "(%lld ticks), missed reads %lld\n",
+               static_cast<long long>(r.stick.received), static_cast<long long>(r.stick.nonfinite),
+               static_cast<long long>(c.rejected), static_cast<long long>(r.stick.undecodable),
+               static_cast<long long>(r.stick.invalid), static_cast<long long>(r.stick.foreign),
+               static_cast<long long>(c.stale_events), static_cast<long long>(c.stale_ticks),
+               static_cast<long long>(c.missed_reads));
+  const auto& a = r.arrival_to_publish;
+  const auto& wt = r.arrival_wait;
+  const auto& pr = r.arrival_processing;
+  std::fprintf(stderr,
+               "cybercue host: stick->setpoint latency us (arrival at host to publish): p50 %.1f "
+               "p99 %.1f max %.1f over %lld samples, %lld over the bound of %lld us; of which "
+               "waiting for the tick p50 %.1f p99 %.1f max %.1f, processing p50 %.1f p99 %.1f max %.1f\n",
+               a.PercentileUs(0.5), a.PercentileUs(0.99), a.max_us(), static_cast<long long>(a.count()),
+               static_cast<long long>(r.arrival_over_bound), static_cast<long long>((r.period_ns + 1'000'000) / 1000),
+               wt.PercentileUs(0.5), wt.PercentileUs(0.99), wt.max_us(), pr.PercentileUs(0.5),
+               pr.PercentileUs(0.99), pr.max_us());
+  const auto& h = r.sender_to_publish;
+  std::fprintf(stderr,
+               "cybercue host: stick->setpoint latency us (sender stamp to publish): p50 %.1f "
+               "p99 %.1f max %.1f over %lld samples\n",
+               h.PercentileUs(0.5), h.PercentileUs(0.99), h.max_us(), static_cast<long long>(h.count()));
+}
+
+// The run's report lines on stderr: rate and scheduling, timing, the live
+// stick, the motion source, the platform outputs, the writer's losses.
+void PrintReport(const HostOptions& o, const HostRun& run, const host::HostResult& r,
+                 const host::PlatformOutputs* outputs) {
+  std::fprintf(stderr, "cybercue host: %.0f Hz %s, %lld run ticks%s\n", run.rate,
                r.fifo ? "SCHED_FIFO" : "SCHED_OTHER", static_cast<long long>(r.run_ticks),
                r.interrupted && r.fault == host::FaultCode::kNone ? " (stopped by signal, parked)" : "");
   std::fprintf(stderr, "cybercue host: timing: %s\n", rt::TimingLine(r.timing).c_str());
-  if (live) {
-    const auto& c = r.stick.guard;
-    std::fprintf(stderr,
-                 "cybercue host: stick: received %lld, rejected non-finite %lld (seen by %lld ticks), "
-                 "undecodable %lld, invalid (no device) %lld, foreign rejected %lld, stale events %lld "
-                 "(%lld ticks), missed reads %lld\n",
-                 static_cast<long long>(r.stick.received), static_cast<long long>(r.stick.nonfinite),
-                 static_cast<long long>(c.rejected), static_cast<long long>(r.stick.undecodable),
-                 static_cast<long long>(r.stick.invalid), static_cast<long long>(r.stick.foreign),
-                 static_cast<long long>(c.stale_events), static_cast<long long>(c.stale_ticks),
-                 static_cast<long long>(c.missed_reads));
-    const auto& a = r.arrival_to_publish;
-    const auto& wt = r.arrival_wait;
-    const auto& pr = r.arrival_processing;
-    std::fprintf(stderr,
-                 "cybercue host: stick->setpoint latency us (arrival at host to publish): p50 %.1f "
-                 "p99 %.1f max %.1f over %lld samples, %lld over the bound of %lld us; of which "
-                 "waiting for the tick p50 %.1f p99 %.1f max %.1f, processing p50 %.1f p99 %.1f max %.1f\n",
-                 a.PercentileUs(0.5), a.PercentileUs(0.99), a.max_us(), static_cast<long long>(a.count()),
-                 static_cast<long long>(r.arrival_over_bound),
-                 static_cast<long long>((r.period_ns + 1'000'000) / 1000), wt.PercentileUs(0.5),
-                 wt.PercentileUs(0.99), wt.max_us(), pr.PercentileUs(0.5), pr.PercentileUs(0.99), pr.max_us());
-    const auto& h = r.sender_to_publish;
-    std::fprintf(stderr,
-                 "cybercue host: stick->setpoint latency us (sender stamp to publish): p50 %.1f "
-                 "p99 %.1f max %.1f over %lld samples\n",
-                 h.PercentileUs(0.5), h.PercentileUs(0.99), h.max_us(), static_cast<long long>(h.count()));
-  }
-  if (live_motion) {
+  if (o.stick == "lcm" || o.stick == "dds") PrintStickReport(r);
+  if (run.live_motion) {
     const auto& m = r.motion;
     std::fprintf(stderr,
                  "cybercue host: motion %s: packets %lld, accepted %lld, rejected: non-finite %lld, out of "
@@ -381,7 +433,10 @@ int RunHost(const HostOptions& o) {
                  "publish errors, %lld DDS write errors\n",
                  static_cast<long long>(r.dropped), static_cast<long long>(r.publish_errors),
                  static_cast<long long>(r.dds_errors));
-  std::fputs(rt::TimingJson(r.timing, extra).c_str(), stdout);
+}
+
+// 0 done, 3 a fault (its line on stderr), 128 + N stopped by signal N.
+int ExitCode(const host::HostResult& r) {
   if (r.fault != host::FaultCode::kNone) {
     std::fprintf(stderr,
                  "cybercue host: FAULT %d (%s) at host tick %lld after %lld run ticks: safe park, %s; "
@@ -396,6 +451,34 @@ int RunHost(const HostOptions& o) {
   return 0;
 }
 
+// `cybercue host`: everything validated and opened before anything starts,
+// then the library's loop, then the files and the report.
+int RunHostCommand(const HostOptions& o) {
+  const HostRun run = ResolveHostRun(o);
+  HostEdges e;
+  OpenEdges(o, run, e);
+  const host::HostIo io = HostIoOf(o, run, e);
+  InstallSignals(o, e.outputs.get());
+
+  const host::HostResult r = host::RunHost(run.resolved, run.hp, io);
+  if (e.outputs) e.outputs->Stop();
+  e.dds.reset();
+  e.dds_stick.reset();
+  e.log.reset();
+  for (const auto& w : r.warnings) std::fprintf(stderr, "cybercue host: warning: %s\n", w.c_str());
+
+  if (!r.motion_error.empty()) {
+    std::fprintf(stderr, "cybercue host: %s\n", r.motion_error.c_str());
+    return 1;
+  }
+  // With platform outputs the timing JSON ends with their state and counts.
+  const std::string extra = e.outputs ? r.timing_extra + ", " + e.outputs->JsonMember() : r.timing_extra;
+  WriteRunFiles(o, run, r, e.outputs.get(), extra);
+  PrintReport(o, run, r, e.outputs.get());
+  std::fputs(rt::TimingJson(r.timing, extra).c_str(), stdout);
+  return ExitCode(r);
+}
+
 Registrar reg{
     "host",
     "Run the tracking loop in real time: stick from LCM, a file or the pilot; state and setpoints "
@@ -403,7 +486,7 @@ Registrar reg{
     [](CLI::App& sub) -> Action {
       auto o = std::make_shared<HostOptions>();
       o->run.AddOptions(sub);
-      sub.get_option("--condition")->required(false);  // not with --motion; checked in RunHost
+      sub.get_option("--condition")->required(false);  // not with --motion; checked in CheckRunFlags
       sub.add_option("--stick", o->stick, "lcm (CYBERCUE_STICK), dds (rt/cybercue/stick, DDS Security), pilot, or a stick CSV (t,u); required unless --motion");
       sub.add_option("--motion", o->motion,
                      "Fly a live flight model instead of the roll task: fgnetfdm://ADDR:PORT (FlightGear/JSBSim), "
@@ -416,8 +499,8 @@ Registrar reg{
                      "Seconds stale after the fade before the fault motion_lost (default 2)");
       sub.add_option("--motion-wait-s", o->motion_wait_s,
                      "Seconds after the engage to wait for the first valid sample (default 60)");
-      sub.add_option("--duration", o->duration, "Seconds of tracking run (default: the experiment's)");
-      sub.add_option("--rate", o->rate, "Tick rate, Hz, up to 1000 (default: the experiment's sample_rate_hz)");
+      sub.add_option("--duration", o->duration, "Seconds of tracking run (default: the task file's)");
+      sub.add_option("--rate", o->rate, "Tick rate, Hz, up to 1000 (default: the task file's sample_rate_hz)");
       sub.add_option("--lcm-url", o->lcm_url, std::string("LCM provider URL (default ") + kDefaultLcmUrl + ")");
       sub.add_flag("--dds", o->dds, "Also publish rt/cybercue/state and rt/cybercue/setpoints over Fast DDS");
       sub.add_option("--dds-domain", o->dds_domain, "DDS domain id (default 0)");
@@ -459,7 +542,7 @@ Registrar reg{
                      "No feedback from a Moog base this long while commanding is the fault "
                      "platform_feedback_lost (default 0.5)");
       AddRtFlags(sub, o->rt);
-      return [o] { return RunHost(*o); };
+      return [o] { return RunHostCommand(*o); };
     }};
 
 }  // namespace
