@@ -16,6 +16,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include <yaml-cpp/yaml.h>
 
@@ -128,64 +129,77 @@ std::string PointsText(const cueing::Evaluation& e, bool perceived = false) {
   return s;
 }
 
-int RunTuneCommand(const TuneOptions& o) {
-  const auto spec = cueing::LoadTuneSpec(o.spec);
-  const auto records = cueing::BuildMotionSet(spec, o.jobs);
-  const auto res = cueing::RunTune(spec, records, o.jobs);
-  const auto best_chain = cueing::ApplyParameters(spec.chain, spec.parameters, res.best.x);
-  washout::Condition eq1;
-  const bool is_eq1 = cueing::AsEq1Condition(best_chain, &eq1);
+// A finished tune, as every output file reads it.
+struct TuneOutcome {
+  TuneOutcome(const cueing::TuneSpec& s, size_t n, const cueing::TuneResult& r) : spec(s), records(n), res(r) {}
+  const cueing::TuneSpec& spec;
+  size_t records = 0;  // motion records
+  const cueing::TuneResult& res;
+  bool is_eq1 = false;      // the best chain is an Eq. (1) condition:
+  washout::Condition eq1;   // this one
+  fs::path dir;             // --out
+  std::string flight_condition;          // where the plan and simulate fly it
+  std::string exp_cmd, sim_cmd, omct_cmd;  // the commands that fly it
+  bool perceived() const { return spec.objective.type == cueing::ObjectiveType::kPerceived; }
+};
 
-  // Experiment files for the behavioural check: a plan with one condition
-  // flown by the experiment config's pilot. An Eq. (1) result is that
-  // condition itself; any other chain is flown in the spec's closed-loop
-  // condition (else one-to-one) through the plan's `washouts` key.
-  const fs::path dir(o.out);
+// Task and plan files for the behavioural check: a plan with one condition
+// flown by the task file's pilot. An Eq. (1) result is that condition
+// itself; any other chain is flown in the spec's closed-loop condition
+// (else one-to-one) through the plan's `washouts` key.
+std::pair<std::string, std::string> ExperimentFiles(const TuneOutcome& t) {
+  const auto& spec = t.spec;
+  const bool is_eq1 = t.is_eq1;
+  const fs::path& dir = t.dir;
   const std::string exp_file =
       spec.closed_loop.empty() ? config::DefaultTaskFile() : spec.closed_loop.front().experiment_file;
-  const std::string flight_condition =
-      is_eq1 ? eq1.name : (spec.closed_loop.empty() ? "one-to-one" : spec.closed_loop.front().condition);
-  std::string exp_cfg_text, plan_text;
-  {
-    const auto cfg = config::LoadTaskConfig(exp_file);
-    const washout::Condition cond = is_eq1 ? eq1 : config::ResolveCondition(cfg, flight_condition);
-    YAML::Node n = YAML::LoadFile(exp_file);
-    n["platform"] = Abs(spec.platform_file);
-    n["criterion"] = Abs(cfg.criterion_file);
-    for (const auto& [k, v] : cfg.pilot_files) n["pilots"][k] = Abs(v);
-    YAML::Emitter em;
-    em << n;
-    exp_cfg_text = "# Written by cybercue tune: " + Abs(exp_file) + " with the tune's platform and absolute paths.\n" +
-                   std::string(em.c_str()) + "\n";
-    const std::string pfile = config::DefaultPilotFile(cfg, cond);
-    const auto pp = pilot::LoadPilotFile(pfile);
-    std::ostringstream pl;
-    if (is_eq1)
-      pl << "# Written by cybercue tune: the tuned washout, Eq. (1) " << cond.name << ", flown by the simulated\n";
-    else
-      pl << "# Written by cybercue tune: the tuned chain (washout.yaml) flown in condition " << cond.name
-         << " in place of\n# its Eq. (1) chain, by the simulated\n";
-    pl << "# pilot " << Abs(pfile) << " (the experiment config's pilot for a motion condition).\n"
-       << "conditions: [" << cond.name << "]\n";
-    if (!is_eq1) pl << "washouts: {" << cond.name << ": " << Abs((dir / "washout.yaml").string()) << "}\n";
-    pl << "repetitions: " << spec.check_repetitions << "\nseed: 1\nsubjects:\n  S1:\n    "
-       << cond.name << ": {K_v: " << Num(pp.K_v) << ", T_L: " << Num(pp.T_L) << ", tau_v: " << Num(pp.tau_v)
-       << ", K_m: " << Num(pp.K_m) << ", tau_m: " << Num(pp.tau_m) << ", omega_nm: " << Num(pp.omega_nm)
-       << ", zeta_nm: " << Num(pp.zeta_nm) << ", remnant: {K_n: " << Num(pp.remnant.K_n)
-       << ", T_n: " << Num(pp.remnant.T_n) << "}}\n";
-    plan_text = pl.str();
-  }
+  const auto cfg = config::LoadTaskConfig(exp_file);
+  const washout::Condition cond = is_eq1 ? t.eq1 : config::ResolveCondition(cfg, t.flight_condition);
+  YAML::Node n = YAML::LoadFile(exp_file);
+  n["platform"] = Abs(spec.platform_file);
+  n["criterion"] = Abs(cfg.criterion_file);
+  for (const auto& [k, v] : cfg.pilot_files) n["pilots"][k] = Abs(v);
+  YAML::Emitter em;
+  em << n;
+  std::string exp_cfg_text = "# Written by cybercue tune: " + Abs(exp_file) +
+                             " with the tune's platform and absolute paths.\n" + std::string(em.c_str()) + "\n";
+  const std::string pfile = config::DefaultPilotFile(cfg, cond);
+  const auto pp = pilot::LoadPilotFile(pfile);
+  std::ostringstream pl;
+  if (is_eq1)
+    pl << "# Written by cybercue tune: the tuned washout, Eq. (1) " << cond.name << ", flown by the simulated\n";
+  else
+    pl << "# Written by cybercue tune: the tuned chain (washout.yaml) flown in condition " << cond.name
+       << " in place of\n# its Eq. (1) chain, by the simulated\n";
+  pl << "# pilot " << Abs(pfile) << " (the experiment config's pilot for a motion condition).\n"
+     << "conditions: [" << cond.name << "]\n";
+  if (!is_eq1) pl << "washouts: {" << cond.name << ": " << Abs((dir / "washout.yaml").string()) << "}\n";
+  pl << "repetitions: " << spec.check_repetitions << "\nseed: 1\nsubjects:\n  S1:\n    "
+     << cond.name << ": {K_v: " << Num(pp.K_v) << ", T_L: " << Num(pp.T_L) << ", tau_v: " << Num(pp.tau_v)
+     << ", K_m: " << Num(pp.K_m) << ", tau_m: " << Num(pp.tau_m) << ", omega_nm: " << Num(pp.omega_nm)
+     << ", zeta_nm: " << Num(pp.zeta_nm) << ", remnant: {K_n: " << Num(pp.remnant.K_n)
+     << ", T_n: " << Num(pp.remnant.T_n) << "}}\n";
+  return {exp_cfg_text, pl.str()};
+}
 
+// washout.yaml: the best chain, its provenance and figures in the comment.
+std::string WashoutYaml(const TuneOutcome& t, const washout::ChainSpec& best_chain) {
+  const auto& spec = t.spec;
+  const auto& res = t.res;
   std::ostringstream comment;
   comment << "Written by cybercue tune from " << spec.file << "\n"
           << "base chain " << spec.chain_file << ", platform " << spec.platform_file << "\n"
           << "tuned: " << Params(spec, res.best) << "\n"
           << "stroke used " << F(res.best.stroke, 4) << " (limit " << F(res.stroke_limit, 3) << "), leg speed used "
-          << F(res.best.speed, 4) << " (knee " << F(res.knee, 3) << "), limiter idle on " << records.size()
-          << " records\nfidelity cost " << Num(res.best.cost) << ": " << PointsText(res.best, spec.objective.type == cueing::ObjectiveType::kPerceived);
-  const std::string washout_yaml = cueing::ChainToYaml(best_chain, comment.str());
+          << F(res.best.speed, 4) << " (knee " << F(res.knee, 3) << "), limiter idle on " << t.records
+          << " records\nfidelity cost " << Num(res.best.cost) << ": " << PointsText(res.best, t.perceived());
+  return cueing::ChainToYaml(best_chain, comment.str());
+}
 
-  // pareto.csv: every budget of the sweep.
+// pareto.csv: every budget of the sweep.
+std::string ParetoCsv(const TuneOutcome& t) {
+  const auto& spec = t.spec;
+  const auto& res = t.res;
   std::ostringstream csv;
   csv << "budget,stroke_used,speed_used,fidelity,feasible,on_front";
   for (const auto& p : spec.parameters) csv << ',' << p.path;
@@ -196,7 +210,7 @@ int RunTuneCommand(const TuneOptions& o) {
       break;
     }
   // The perceived objective adds each point's perceived error in thresholds.
-  const bool perceived_csv = spec.objective.type == cueing::ObjectiveType::kPerceived;
+  const bool perceived_csv = t.perceived();
   for (const auto& l : labels) {
     csv << ',' << l << "_gain," << l << "_phase_deg," << l << "_region";
     if (perceived_csv) csv << ',' << l << "_perceived_thresholds";
@@ -219,16 +233,13 @@ int RunTuneCommand(const TuneOptions& o) {
     }
     csv << '\n';
   }
+  return csv.str();
+}
 
-  const std::string exp_cmd = "cybercue experiment --plan " + (dir / "experiment" / "plan.yaml").string() +
-                              " --config " + (dir / "experiment" / "config.yaml").string() + " --out " +
-                              (dir / "experiment" / "out").string();
-  const std::string sim_cmd = "cybercue simulate --condition " + flight_condition + " --platform " +
-                              spec.platform_file + " --washout " + (dir / "washout.yaml").string() +
-                              " --out run.csv";
-  const std::string omct_cmd = "cybercue omct --platform " + spec.platform_file + " --washout " +
-                               (dir / "washout.yaml").string() + " --out " + (dir / "omct").string();
-
+// tune.json: the spec's names, the search's figures, start, best, sweep, front.
+std::string TuneJson(const TuneOutcome& t) {
+  const auto& spec = t.spec;
+  const auto& res = t.res;
   std::ostringstream js;
   js << "{\n  \"spec\": " << JsonString(spec.file) << ",\n  \"platform\": " << JsonString(spec.platform_file)
      << ",\n  \"chain\": " << JsonString(spec.chain_file) << ",\n  \"objective\": \""
@@ -236,11 +247,9 @@ int RunTuneCommand(const TuneOptions& o) {
          : spec.objective.type == cueing::ObjectiveType::kOmct    ? "omct"
                                                                    : "perceived")
      << "\","
-     << (spec.objective.type == cueing::ObjectiveType::kPerceived
-             ? "\n  \"perception\": " + JsonString(spec.objective.perception_file) + ","
-             : std::string())
+     << (t.perceived() ? "\n  \"perception\": " + JsonString(spec.objective.perception_file) + "," : std::string())
      << "\n  \"stroke_margin\": " << JNum(spec.stroke_margin) << ",\n  \"stroke_limit\": " << JNum(res.stroke_limit)
-     << ",\n  \"knee\": " << JNum(res.knee) << ",\n  \"records\": " << records.size()
+     << ",\n  \"knee\": " << JNum(res.knee) << ",\n  \"records\": " << t.records
      << ",\n  \"evaluations\": " << res.evaluations << ",\n  \"threads\": " << res.threads
      << ",\n  \"seconds\": " << JNum(res.seconds) << ",\n  \"parameters\": [";
   for (size_t i = 0; i < spec.parameters.size(); ++i)
@@ -249,14 +258,19 @@ int RunTuneCommand(const TuneOptions& o) {
        << ", \"log\": " << (spec.parameters[i].log ? "true" : "false") << "}";
   js << "],\n  \"criterion\": " << JsonString(spec.objective.criterion_file)
      << ",\n  \"start\": " << JsonEval(spec, res.start, true) << ",\n  \"best\": " << JsonEval(spec, res.best, true)
-     << ",\n  \"eq1_condition\": " << (is_eq1 ? JsonString(eq1.name) : "null") << ",\n  \"sweep\": [";
+     << ",\n  \"eq1_condition\": " << (t.is_eq1 ? JsonString(t.eq1.name) : "null") << ",\n  \"sweep\": [";
   for (size_t i = 0; i < res.sweep.size(); ++i) js << (i ? ",\n    " : "\n    ") << JsonEval(spec, res.sweep[i], false);
   js << "\n  ],\n  \"front\": [";
   for (size_t i = 0; i < res.front.size(); ++i) js << (i ? ", " : "") << res.front[i];
   js << "]\n}\n";
+  return js.str();
+}
 
-  // report.md: one page.
-  std::ostringstream md;
+// report.md's head: the spec, the platform, the chain, the objective, the
+// constraints and the search.
+void ReportHead(std::ostringstream& md, const TuneOutcome& t) {
+  const auto& spec = t.spec;
+  const auto& res = t.res;
   md << "# Washout tuning: " << fs::path(spec.file).filename().string() << "\n\n"
      << "- Spec: `" << spec.file << "`\n- Platform: `" << spec.platform_file << "` (legs "
      << F(spec.platform.geometry.leg_min, 3) << "-" << F(spec.platform.geometry.leg_max, 3) << " m, limiter knee "
@@ -275,6 +289,14 @@ int RunTuneCommand(const TuneOptions& o) {
      << "\n- Search: NLopt GN_DIRECT_L " << spec.search.global_evals << " + LN_COBYLA " << spec.search.local_evals
      << " evaluations per budget, " << res.sweep.size() << " budgets, " << res.evaluations << " evaluations, "
      << res.threads << " threads, " << F(res.seconds, 1) << " s\n\n";
+}
+
+// report.md: one page.
+std::string ReportMd(const TuneOutcome& t) {
+  const auto& spec = t.spec;
+  const auto& res = t.res;
+  std::ostringstream md;
+  ReportHead(md, t);
   md << "## Best parameters\n\n| parameter | min | max | start | best | note |\n|---|---|---|---|---|---|\n";
   for (size_t i = 0; i < spec.parameters.size(); ++i) {
     const auto& p = spec.parameters[i];
@@ -285,10 +307,10 @@ int RunTuneCommand(const TuneOptions& o) {
                            : x >= p.hi - tol ? "at its upper bound: a wider bound may do better" : "")
        << " |\n";
   }
-  const bool perceived = spec.objective.type == cueing::ObjectiveType::kPerceived;
+  const bool perceived = t.perceived();
   const char* points_name = perceived ? "Perceived points" : "Schroeder point";
   md << "\nFidelity cost " << F(res.best.cost, 4) << " (start " << F(res.start.cost, 4) << "). " << points_name << ": "
-     << PointsText(res.best, spec.objective.type == cueing::ObjectiveType::kPerceived) << " (start: " << PointsText(res.start, spec.objective.type == cueing::ObjectiveType::kPerceived) << ").\n\n";
+     << PointsText(res.best, perceived) << " (start: " << PointsText(res.start, perceived) << ").\n\n";
   md << "## Constraint margins per record (best washout)\n\n"
      << "| record | ticks | stroke used | stroke margin | leg speed used | limiter ticks | washout-limit ticks |\n"
      << "|---|---|---|---|---|---|---|\n";
@@ -302,48 +324,75 @@ int RunTuneCommand(const TuneOptions& o) {
   for (size_t i : res.front) {
     const auto& e = res.sweep[i];
     md << "| " << F(e.budget, 3) << " | " << F(e.stroke, 4) << " | " << F(e.cost, 4) << " | " << Params(spec, e)
-       << " | " << PointsText(e, spec.objective.type == cueing::ObjectiveType::kPerceived) << " |\n";
+       << " | " << PointsText(e, perceived) << " |\n";
   }
   int infeasible = 0;
   for (const auto& e : res.sweep) infeasible += !e.feasible;
   md << "\n" << res.front.size() << " non-dominated of " << res.sweep.size() << " budgets"
      << (infeasible ? " (" + std::to_string(infeasible) + " with no feasible point)" : std::string()) << "; "
      << "pareto.csv has every budget, figures/ the plots.\n\n## Fly it\n\n";
-  if (is_eq1)
-    md << "The tuned washout is the seed's Eq. (1) condition `" << eq1.name << "`; it can be flown at once by a "
-       << "simulated subject with\n\n    " << exp_cmd << "\n\n";
+  if (t.is_eq1)
+    md << "The tuned washout is the seed's Eq. (1) condition `" << t.eq1.name << "`; it can be flown at once by a "
+       << "simulated subject with\n\n    " << t.exp_cmd << "\n\n";
   else
-    md << "The tuned chain is not an Eq. (1) condition; the plan flies it in condition `" << flight_condition
+    md << "The tuned chain is not an Eq. (1) condition; the plan flies it in condition `" << t.flight_condition
        << "` through its `washouts` key (in place of that condition's Eq. (1) chain), so it can be flown at once "
-       << "by a simulated subject with\n\n    " << exp_cmd << "\n\nor run by run:\n\n";
-  md << "    " << sim_cmd << "\n    " << omct_cmd << "\n";
+       << "by a simulated subject with\n\n    " << t.exp_cmd << "\n\nor run by run:\n\n";
+  md << "    " << t.sim_cmd << "\n    " << t.omct_cmd << "\n";
+  return md.str();
+}
 
-  // Write.
+// scripts/plot_tune.py on the output folder (a failure is a warning: the
+// CSV, JSON and report are complete without the figures).
+void RunPlots(const TuneOptions& o) {
+  const char* py = std::getenv("CYBERCUE_PYTHON");
+  const std::string python = py && *py ? py : (fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3");
+  const std::string script = (fs::path(CYBERCUE_SOURCE_CONFIG_DIR).parent_path() / "scripts" / "plot_tune.py").string();
+  const std::string cmd = Quote(python) + " " + Quote(script) + " " + Quote(o.out);
+  std::fflush(stdout);
+  if (std::system(cmd.c_str()) != 0)
+    std::fprintf(stderr, "tune: warning: plotting failed (%s); the CSV, JSON and report are complete\n", cmd.c_str());
+}
+
+int RunTuneCommand(const TuneOptions& o) {
+  const auto spec = cueing::LoadTuneSpec(o.spec);
+  const auto records = cueing::BuildMotionSet(spec, o.jobs);
+  const auto res = cueing::RunTune(spec, records, o.jobs);
+  const auto best_chain = cueing::ApplyParameters(spec.chain, spec.parameters, res.best.x);
+  TuneOutcome t(spec, records.size(), res);
+  t.is_eq1 = cueing::AsEq1Condition(best_chain, &t.eq1);
+  const fs::path dir(o.out);
+  t.dir = dir;
+  t.flight_condition =
+      t.is_eq1 ? t.eq1.name : (spec.closed_loop.empty() ? "one-to-one" : spec.closed_loop.front().condition);
+  t.exp_cmd = "cybercue experiment --plan " + (dir / "experiment" / "plan.yaml").string() + " --config " +
+              (dir / "experiment" / "config.yaml").string() + " --out " + (dir / "experiment" / "out").string();
+  t.sim_cmd = "cybercue simulate --condition " + t.flight_condition + " --platform " + spec.platform_file +
+              " --washout " + (dir / "washout.yaml").string() + " --out run.csv";
+  t.omct_cmd = "cybercue omct --platform " + spec.platform_file + " --washout " + (dir / "washout.yaml").string() +
+               " --out " + (dir / "omct").string();
+
+  // Everything is computed before anything is written.
+  const auto [exp_cfg_text, plan_text] = ExperimentFiles(t);
+  const std::string washout_yaml = WashoutYaml(t, best_chain);
+  const std::string csv = ParetoCsv(t), js = TuneJson(t), md = ReportMd(t);
+
   fs::create_directories(dir / "figures");
   io::WriteTextFile((dir / "washout.yaml").string(), washout_yaml);
-  io::WriteTextFile((dir / "pareto.csv").string(), csv.str());
-  io::WriteTextFile((dir / "tune.json").string(), js.str());
-  io::WriteTextFile((dir / "report.md").string(), md.str());
+  io::WriteTextFile((dir / "pareto.csv").string(), csv);
+  io::WriteTextFile((dir / "tune.json").string(), js);
+  io::WriteTextFile((dir / "report.md").string(), md);
   fs::create_directories(dir / "experiment");
   io::WriteTextFile((dir / "experiment" / "config.yaml").string(), exp_cfg_text);
   io::WriteTextFile((dir / "experiment" / "plan.yaml").string(), plan_text);
   std::printf("tune: %zu records, %lld evaluations on %d threads in %.1f s\n", records.size(),
               static_cast<long long>(res.evaluations), res.threads, res.seconds);
   std::printf("tune: best %s: fidelity cost %.4f, stroke used %.4f (limit %.3f), %s\n", Params(spec, res.best).c_str(),
-              res.best.cost, res.best.stroke, res.stroke_limit, PointsText(res.best, spec.objective.type == cueing::ObjectiveType::kPerceived).c_str());
+              res.best.cost, res.best.stroke, res.stroke_limit, PointsText(res.best, t.perceived()).c_str());
   std::printf("tune: Pareto front %zu points; wrote %s/{washout.yaml,pareto.csv,tune.json,report.md}\n",
               res.front.size(), o.out.c_str());
-  std::printf("tune: fly it: %s\n", exp_cmd.c_str());
-  if (!o.no_plots) {
-    const char* py = std::getenv("CYBERCUE_PYTHON");
-    const std::string python = py && *py ? py : (fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3");
-    const std::string script =
-        (fs::path(CYBERCUE_SOURCE_CONFIG_DIR).parent_path() / "scripts" / "plot_tune.py").string();
-    const std::string cmd = Quote(python) + " " + Quote(script) + " " + Quote(o.out);
-    std::fflush(stdout);
-    if (std::system(cmd.c_str()) != 0)
-      std::fprintf(stderr, "tune: warning: plotting failed (%s); the CSV, JSON and report are complete\n", cmd.c_str());
-  }
+  std::printf("tune: fly it: %s\n", t.exp_cmd.c_str());
+  if (!o.no_plots) RunPlots(o);
   return 0;
 }
 
