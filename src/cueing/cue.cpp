@@ -290,13 +290,15 @@ CueTable CueTableOf(const std::vector<double>& t, const std::array<std::vector<d
   return tab;
 }
 
-CueResult Cue(const MotionSeries& mo, const washout::ChainSpec& chain_in, const platform::PlatformConfig& platform_in,
-              const CueOptions& o) {
-  // ---- checks: everything before any work --------------------------------
+namespace {
+
+// The motion's checks, everything before any work: column lengths (phi,
+// theta, psi together), at least 3 samples, finite values, t increasing and
+// uniform within 1 % of its mean step. Returns that step, s.
+double CheckMotion(const MotionSeries& mo, bool att) {
   const size_t n = mo.t.size();
   const Vec* cols[] = {&mo.fx, &mo.fy, &mo.fz, &mo.p, &mo.q, &mo.r};
   const char* names[] = {"fx", "fy", "fz", "p", "q", "r", "phi", "theta", "psi"};
-  const bool att = !mo.phi.empty() || !mo.theta.empty() || !mo.psi.empty();
   for (int c = 0; c < 6; ++c)
     if (cols[c]->size() != n)
       throw InputError(mo.source + ": column '" + names[c] + "' has " + std::to_string(cols[c]->size()) +
@@ -328,7 +330,15 @@ CueResult Cue(const MotionSeries& mo, const washout::ChainSpec& chain_in, const 
       throw InputError(Where(mo, k) + "t is not uniform (t = " + Fmt("%.9g", mo.t[k]) + " s, the uniform grid of dt = " +
                        Fmt("%.9g", dt_in) + " s has " + Fmt("%.9g", grid) + " s here)");
   }
-  SpecificForce sf = o.specific_force;
+  return dt_in;
+}
+
+// The specific-force convention: the option's or the file's (they must
+// agree when both are given; one of them must be). An incremental fz whose
+// first second averages near +-1 g is refused: it includes gravity.
+SpecificForce ResolveSpecificForce(const MotionSeries& mo, SpecificForce sf) {
+  const size_t n = mo.t.size();
+  const double t0 = mo.t[0];
   if (sf != SpecificForce::kUndeclared && mo.declared != SpecificForce::kUndeclared && sf != mo.declared)
     throw InputError(mo.source + ":" + std::to_string(mo.declared_line) + ": the file declares specific_force: " +
                      SpecificForceName(mo.declared) + ", the option says " + SpecificForceName(sf));
@@ -345,73 +355,118 @@ CueResult Cue(const MotionSeries& mo, const washout::ChainSpec& chain_in, const 
       throw InputError(mo.source + ": fz looks like it includes gravity (mean " + Fmt("%.2f", mean) +
                        " m/s^2 over the first 1 s): pass --specific-force total");
   }
-  const double file_rate = 1.0 / dt_in;
-  double rate = o.rate_hz;
-  if (!(std::isfinite(rate) && rate >= 0.0)) throw InputError("--rate: must be a finite rate > 0 (Hz)");
-  const bool resample = rate > 0.0 && std::abs(rate - file_rate) > 1e-9 * file_rate;
-  if (rate == 0.0 || !resample) rate = file_rate;
-  const double dt = resample ? 1.0 / rate : dt_in;
-  const double span = mo.t[n - 1] - t0;
-  const size_t m = resample ? static_cast<size_t>(std::floor(span / dt + 1e-9)) + 1 : n;
-  if (m < 3) throw InputError(mo.source + ": fewer than 3 ticks at " + Fmt("%.9g", rate) + " Hz");
-  const PerceptionModel perc = o.perception ? *o.perception : LoadPerceptionFile(DefaultPerceptionFile());
+  return sf;
+}
 
-  // ---- inputs at the chain's rate ----------------------------------------
-  const washout::Hold hold = o.hold;
+// The chain's time grid: the file's own (rate 0 or equal), or rate_hz
+// (resampled over the file's span).
+struct CueGrid {
+  double file_rate = 0.0, rate = 0.0;  // Hz
+  double dt_in = 0.0, dt = 0.0;        // s, the file's and the chain's step
+  size_t m = 0;                        // ticks at the chain's rate
+  bool resample = false;
+};
+
+CueGrid GridOf(const MotionSeries& mo, double dt_in, double rate_hz) {
+  const size_t n = mo.t.size();
+  CueGrid g;
+  g.dt_in = dt_in;
+  g.file_rate = 1.0 / dt_in;
+  double rate = rate_hz;
+  if (!(std::isfinite(rate) && rate >= 0.0)) throw InputError("--rate: must be a finite rate > 0 (Hz)");
+  g.resample = rate > 0.0 && std::abs(rate - g.file_rate) > 1e-9 * g.file_rate;
+  if (rate == 0.0 || !g.resample) rate = g.file_rate;
+  g.rate = rate;
+  g.dt = g.resample ? 1.0 / rate : dt_in;
+  const double span = mo.t[n - 1] - mo.t[0];
+  g.m = g.resample ? static_cast<size_t>(std::floor(span / g.dt + 1e-9)) + 1 : n;
+  if (g.m < 3) throw InputError(mo.source + ": fewer than 3 ticks at " + Fmt("%.9g", rate) + " Hz");
+  return g;
+}
+
+// The chain's inputs on its grid: the motion as used (the file's convention),
+// fz minus level 1 g, the attitude (the file's, or integrated from the
+// rates) and the angular accelerations (rad/s^2, differences).
+struct CueInputs {
+  Vec t;
+  std::array<Vec, 6> u;
+  double g_off = 0.0;  // m/s^2 added to fz: total -> minus level 1 g
+  Vec fz_inc, phi, th, psi, pd, qd, rd;
+};
+
+CueInputs InputsOf(const MotionSeries& mo, const CueGrid& g, SpecificForce sf, washout::Hold hold, bool att) {
+  const bool resample = g.resample;
+  const size_t m = g.m;
+  const double dt = g.dt, dt_in = g.dt_in, t0 = mo.t[0];
+  const Vec* cols[] = {&mo.fx, &mo.fy, &mo.fz, &mo.p, &mo.q, &mo.r};
   auto at_rate = [&](const Vec& x) { return resample ? Resample(x, dt_in, dt, m, hold) : x; };
-  Vec t(m);
+  CueInputs in;
+  Vec& t = in.t;
+  t.resize(m);
   if (resample)
     for (size_t k = 0; k < m; ++k) t[k] = t0 + static_cast<double>(k) * dt;
   else
     t = mo.t;
-  std::array<Vec, 6> u;  // as used, the file's convention
+  std::array<Vec, 6>& u = in.u;  // as used, the file's convention
   for (int c = 0; c < 6; ++c) u[static_cast<size_t>(c)] = at_rate(*cols[c]);
-  const double g_off = sf == SpecificForce::kTotal ? kGravity : 0.0;  // total -> minus level 1 g
-  Vec fz_inc(m);
-  for (size_t k = 0; k < m; ++k) fz_inc[k] = u[2][k] + g_off;
-  Vec phi(m, 0.0), th(m, 0.0), psi(m, 0.0);
+  in.g_off = sf == SpecificForce::kTotal ? kGravity : 0.0;  // total -> minus level 1 g
+  in.fz_inc.resize(m);
+  for (size_t k = 0; k < m; ++k) in.fz_inc[k] = u[2][k] + in.g_off;
+  in.phi.assign(m, 0.0);
+  in.th.assign(m, 0.0);
+  in.psi.assign(m, 0.0);
   const Vec &p = u[3], &q = u[4], &r = u[5];
   if (att) {
-    phi = at_rate(mo.phi);
-    th = at_rate(mo.theta);
-    psi = resample ? at_rate(Unwrap(mo.psi)) : mo.psi;
+    in.phi = at_rate(mo.phi);
+    in.th = at_rate(mo.theta);
+    in.psi = resample ? at_rate(Unwrap(mo.psi)) : mo.psi;
   } else {
     auto e = IntegrateEulerAngles(p, q, r, dt);  // rates only: attitude from the Euler kinematics
-    phi = std::move(e.phi);
-    th = std::move(e.theta);
-    psi = std::move(e.psi);
+    in.phi = std::move(e.phi);
+    in.th = std::move(e.theta);
+    in.psi = std::move(e.psi);
   }
-  const Vec pd = Diff(p, dt), qd = Diff(q, dt), rd = Diff(r, dt);
+  in.pd = Diff(p, dt);
+  in.qd = Diff(q, dt);
+  in.rd = Diff(r, dt);
+  return in;
+}
 
-  // ---- the chain ----------------------------------------------------------
-  washout::ChainSpec chain = chain_in;
-  chain.hold = hold;
-  platform::PlatformConfig pcfg = platform_in;
-  pcfg.motion_model.enabled = o.actuator;
-  platform::MotionSystem ms(chain, pcfg, dt);
-  ms.Reset();
+// The chain stepped over the inputs: per tick the setpoint pose, the pose
+// the cue is computed from (the actuator model's with `actuator`), the legs
+// and the limiter flag; the counts, the stroke used and the peak leg speeds
+// into res.
+struct ChainRun {
+  std::vector<washout::Pose> poses, cue_poses;
+  std::array<Vec, 6> legs;
+  Vec limited;
+};
+
+ChainRun StepChain(platform::MotionSystem& ms, const CueInputs& in, double dt, bool actuator, CueResult& res) {
+  const size_t m = in.t.size();
   const auto& sp = ms.platform();
   const auto& geo = sp.geometry();
   const platform::Legs l0 = sp.neutral_legs();
-
-  CueResult res;
-  res.ticks = static_cast<int64_t>(m);
-  std::vector<washout::Pose> poses(m), cue_poses(m);
-  std::array<Vec, 6> legs;
-  for (auto& v : legs) v.resize(m);
-  Vec limited(m);
+  const auto& u = in.u;
+  const Vec &p = u[3], &q = u[4], &r = u[5];
+  ChainRun run;
+  run.poses.resize(m);
+  run.cue_poses.resize(m);
+  for (auto& v : run.legs) v.resize(m);
+  run.limited.resize(m);
+  auto& legs = run.legs;
   for (size_t k = 0; k < m; ++k) {
     washout::AircraftMotion a;
     a.fx = u[0][k];
     a.fy = u[1][k];
-    a.fz = fz_inc[k];
+    a.fz = in.fz_inc[k];
     a.p = p[k], a.q = q[k], a.r = r[k];
-    a.p_dot = pd[k], a.q_dot = qd[k], a.r_dot = rd[k];
-    a.phi = phi[k], a.theta = th[k], a.psi = psi[k];
+    a.p_dot = in.pd[k], a.q_dot = in.qd[k], a.r_dot = in.rd[k];
+    a.phi = in.phi[k], a.theta = in.th[k], a.psi = in.psi[k];
     const auto& out = ms.Step(a);
-    poses[k] = out.pose;
-    cue_poses[k] = o.actuator ? out.model_pose : out.pose;
-    limited[k] = out.limited ? 1.0 : 0.0;
+    run.poses[k] = out.pose;
+    run.cue_poses[k] = actuator ? out.model_pose : out.pose;
+    run.limited[k] = out.limited ? 1.0 : 0.0;
     if (out.limited) ++res.limited_ticks;
     if (ms.washout_nonlinear_active()) ++res.washout_limited_ticks;
     if (out.model_fault) ++res.fk_faults;
@@ -424,9 +479,13 @@ CueResult Cue(const MotionSeries& mo, const washout::ChainSpec& chain_in, const 
       if (k > 0) res.peak_leg_speed[ui] = std::max(res.peak_leg_speed[ui], std::abs(l - legs[ui][k - 1]) / dt);
     }
   }
-  CueSides sides;
-  res.table = CueTableOf(t, u, g_off, poses, cue_poses, legs, limited, chain.aircraft_point, chain.cabin_point, dt,
-                         perc, hold, &sides);
+  return run;
+}
+
+// Per axis: aircraft against simulator, raw and perceived (RMS difference,
+// correlation), and the fraction of ticks whose perceived difference exceeds
+// the axis's threshold.
+void CompareAxes(const CueSides& sides, const PerceptionModel& perc, size_t m, CueResult& res) {
   const auto& ac = sides.aircraft;
   const auto& sm = sides.simulator;
   const auto& ac_p = sides.aircraft_perceived;
@@ -440,6 +499,40 @@ CueResult Cue(const MotionSeries& mo, const washout::ChainSpec& chain_in, const 
     for (size_t k = 0; k < m; ++k) above += std::abs(sm_p[i][k] - ac_p[i][k]) > a.threshold;
     a.perceived_above_threshold = static_cast<double>(above) / static_cast<double>(m);
   }
+}
+
+}  // namespace
+
+CueResult Cue(const MotionSeries& mo, const washout::ChainSpec& chain_in, const platform::PlatformConfig& platform_in,
+              const CueOptions& o) {
+  // ---- checks: everything before any work --------------------------------
+  const bool att = !mo.phi.empty() || !mo.theta.empty() || !mo.psi.empty();
+  const double dt_in = CheckMotion(mo, att);
+  const SpecificForce sf = ResolveSpecificForce(mo, o.specific_force);
+  const CueGrid g = GridOf(mo, dt_in, o.rate_hz);
+  const size_t m = g.m;
+  const double dt = g.dt;
+  const PerceptionModel perc = o.perception ? *o.perception : LoadPerceptionFile(DefaultPerceptionFile());
+
+  // ---- inputs at the chain's rate, through the chain ---------------------
+  const washout::Hold hold = o.hold;
+  const CueInputs in = InputsOf(mo, g, sf, hold, att);
+  washout::ChainSpec chain = chain_in;
+  chain.hold = hold;
+  platform::PlatformConfig pcfg = platform_in;
+  pcfg.motion_model.enabled = o.actuator;
+  platform::MotionSystem ms(chain, pcfg, dt);
+  ms.Reset();
+  const auto& geo = ms.platform().geometry();
+  const platform::Legs l0 = ms.platform().neutral_legs();
+
+  CueResult res;
+  res.ticks = static_cast<int64_t>(m);
+  const ChainRun run = StepChain(ms, in, dt, o.actuator, res);
+  CueSides sides;
+  res.table = CueTableOf(in.t, in.u, in.g_off, run.poses, run.cue_poses, run.legs, run.limited, chain.aircraft_point,
+                         chain.cabin_point, dt, perc, hold, &sides);
+  CompareAxes(sides, perc, m, res);
 
   res.motion_source = mo.source;
   res.washout_label = o.washout_label.empty() ? chain_in.source : o.washout_label;
@@ -448,8 +541,8 @@ CueResult Cue(const MotionSeries& mo, const washout::ChainSpec& chain_in, const 
   res.perception_name = perc.name;
   res.specific_force = sf;
   res.hold = hold;
-  res.file_rate_hz = file_rate;
-  res.rate_hz = rate;
+  res.file_rate_hz = g.file_rate;
+  res.rate_hz = g.rate;
   res.dt = dt;
   res.actuator = o.actuator;
   res.actuator_model = pcfg.motion_model;
