@@ -456,6 +456,92 @@ void WriteModelParams(std::ostringstream& os, const std::vector<UnitSummary>& un
   }
 }
 
+// ## Quality: the flag rule, then the flagged units and why.
+void QualitySection(std::ostringstream& os, const ExperimentOptions& options, const ExperimentResult& r, int flagged) {
+  os << "## Quality\n\nA unit is flagged when its fit has a parameter at a bound or within one first step of "
+        "one, a standard error that is not finite, a total VAF below "
+     << Fmt(options.identify.min_vaf, "%g")
+     << " %, or when its session recorded a problem (training ended without reaching the asymptote, a "
+        "synthetic stick), or when it failed.\n\n";
+  if (flagged == 0) {
+    os << "No unit is flagged.\n\n";
+  } else {
+    os << "| subject | condition | flags |\n|---|---|---|\n";
+    for (const auto& u : r.units) {
+      if (!u.flagged()) continue;
+      std::string why;
+      for (const auto& f : u.flags) why += (why.empty() ? "" : "; ") + DescribeFlag(f, options.identify.min_vaf);
+      if (!u.error.empty()) why += ": " + u.error;
+      os << "| " << u.subject << " | " << u.condition << " | " << why << " |\n";
+    }
+    os << "\n";
+  }
+}
+
+// ## Pairwise comparisons: one column per pair of the plan's conditions,
+// the Bonferroni-corrected p of each parameter.
+void PairwiseTable(std::ostringstream& os, const Plan& plan, const std::vector<ParameterStats>& stats,
+                   const ExperimentOptions& options) {
+  os << "\n## Pairwise comparisons (paired t-tests, Bonferroni-corrected p), "
+     << (options.exclude_flagged ? "units not flagged" : "all units") << "\n\n| parameter |";
+  // Columns: the pairs of the plan's conditions.
+  std::vector<std::pair<std::string, std::string>> pairs;
+  for (size_t i = 0; i < plan.conditions.size(); ++i)
+    for (size_t j = i + 1; j < plan.conditions.size(); ++j)
+      pairs.push_back({plan.conditions[i].name, plan.conditions[j].name});
+  for (const auto& p : pairs) os << " " << p.first << " vs " << p.second << " |";
+  os << "\n|---|";
+  for (size_t i = 0; i < pairs.size(); ++i) os << "---|";
+  os << "\n";
+  for (const auto& ps : stats) {
+    os << "| " << ps.name << " |";
+    for (const auto& p : pairs) {
+      const ParameterStats::Pair* hit = nullptr;
+      for (const auto& q : ps.pairwise)
+        if (q.a == p.first && q.b == p.second) hit = &q;
+      if (!hit) os << " – |";
+      else os << " " << FmtP(hit->p_bonferroni) << (hit->p_bonferroni < 0.05 ? " *" : "") << " |";
+    }
+    os << "\n";
+  }
+  os << "\n\\* p < 0.05 after Bonferroni correction.\n\n";
+}
+
+// The figures: Fig. 6 and Fig. 7 first, then the others in their order.
+void FigureLinks(std::ostringstream& os, const std::vector<std::string>& figures) {
+  const std::vector<std::string> fig_order = {"fig6_schroeder.png", "fig7_parameters.png"};
+  auto has_fig = [&](const std::string& f) {
+    for (const auto& x : figures)
+      if (x == "figures/" + f) return true;
+    return false;
+  };
+  for (const auto& f : fig_order)
+    if (has_fig(f)) os << "![" << f << "](figures/" << f << ")\n\n";
+  for (const auto& f : figures) {
+    bool main_fig = false;
+    for (const auto& g : fig_order) main_fig |= (f == "figures/" + g);
+    if (!main_fig) os << "![" << f << "](" << f << ")\n\n";
+  }
+}
+
+// ## Estimates per subject: every unit's summary columns and flags.
+void EstimatesTable(std::ostringstream& os, const ExperimentResult& r, const std::string& window) {
+  os << "## Estimates per subject\n\n| subject | condition |";
+  for (const char* c : kSummaryColumns) os << " " << c << " |";
+  os << " flags |\n|---|---|";
+  for (size_t i = 0; i < kSummaryColumns.size(); ++i) os << "---|";
+  os << "---|\n";
+  for (const auto& u : r.units) {
+    os << "| " << u.subject << " | " << u.condition << (u.flagged() ? " †" : "") << " |";
+    for (size_t i = 0; i < u.values.size(); ++i)
+      os << " " << Fmt(u.values[i], kUnits.at(kSummaryColumns[i]) == "%" ? "%.1f" : "%.3f") << " |";
+    os << " " << JoinFlags(u.flags) << " |\n";
+  }
+  os << "\n† flagged (Quality, above). rms_e, rms_u: RMS over " << window
+     << " of each run, in degrees, averaged over the repetitions. Files: summary.csv, stats.json, "
+        "units/<subject>/<condition>/ (runs, average.csv, ident.json, frf.csv, model_bode.csv, unit.json).\n";
+}
+
 }  // namespace
 
 void WriteReport(const std::string& path, const ExperimentOptions& options, const ExperimentResult& r,
@@ -503,33 +589,9 @@ void WriteReport(const std::string& path, const ExperimentOptions& options, cons
     os << "> **" << r.failed << " unit(s) failed** (no estimates; their error below). The other units' results "
           "are complete.\n\n";
 
-  const std::vector<std::string> fig_order = {"fig6_schroeder.png", "fig7_parameters.png"};
-  auto has_fig = [&](const std::string& f) {
-    for (const auto& x : figures)
-      if (x == "figures/" + f) return true;
-    return false;
-  };
   if (!r.figures_note.empty()) os << "> Figures: " << r.figures_note << "\n\n";
 
-  // Quality.
-  os << "## Quality\n\nA unit is flagged when its fit has a parameter at a bound or within one first step of "
-        "one, a standard error that is not finite, a total VAF below "
-     << Fmt(options.identify.min_vaf, "%g")
-     << " %, or when its session recorded a problem (training ended without reaching the asymptote, a "
-        "synthetic stick), or when it failed.\n\n";
-  if (flagged == 0) {
-    os << "No unit is flagged.\n\n";
-  } else {
-    os << "| subject | condition | flags |\n|---|---|---|\n";
-    for (const auto& u : r.units) {
-      if (!u.flagged()) continue;
-      std::string why;
-      for (const auto& f : u.flags) why += (why.empty() ? "" : "; ") + DescribeFlag(f, options.identify.min_vaf);
-      if (!u.error.empty()) why += ": " + u.error;
-      os << "| " << u.subject << " | " << u.condition << " | " << why << " |\n";
-    }
-    os << "\n";
-  }
+  QualitySection(os, options, r, flagged);
 
   // Means tables.
   os << "## Parameters per condition: mean [95% CI], "
@@ -540,52 +602,10 @@ void WriteReport(const std::string& path, const ExperimentOptions& options, cons
     MeansTable(os, plan, other);
   }
 
-  os << "\n## Pairwise comparisons (paired t-tests, Bonferroni-corrected p), "
-     << (options.exclude_flagged ? "units not flagged" : "all units") << "\n\n| parameter |";
-  // Columns: the pairs of the plan's conditions.
-  std::vector<std::pair<std::string, std::string>> pairs;
-  for (size_t i = 0; i < plan.conditions.size(); ++i)
-    for (size_t j = i + 1; j < plan.conditions.size(); ++j)
-      pairs.push_back({plan.conditions[i].name, plan.conditions[j].name});
-  for (const auto& p : pairs) os << " " << p.first << " vs " << p.second << " |";
-  os << "\n|---|";
-  for (size_t i = 0; i < pairs.size(); ++i) os << "---|";
-  os << "\n";
-  for (const auto& ps : stats) {
-    os << "| " << ps.name << " |";
-    for (const auto& p : pairs) {
-      const ParameterStats::Pair* hit = nullptr;
-      for (const auto& q : ps.pairwise)
-        if (q.a == p.first && q.b == p.second) hit = &q;
-      if (!hit) os << " – |";
-      else os << " " << FmtP(hit->p_bonferroni) << (hit->p_bonferroni < 0.05 ? " *" : "") << " |";
-    }
-    os << "\n";
-  }
-  os << "\n\\* p < 0.05 after Bonferroni correction.\n\n";
+  PairwiseTable(os, plan, stats, options);
+  FigureLinks(os, figures);
 
-  for (const auto& f : fig_order)
-    if (has_fig(f)) os << "![" << f << "](figures/" << f << ")\n\n";
-  for (const auto& f : figures) {
-    bool main_fig = false;
-    for (const auto& g : fig_order) main_fig |= (f == "figures/" + g);
-    if (!main_fig) os << "![" << f << "](" << f << ")\n\n";
-  }
-
-  os << "## Estimates per subject\n\n| subject | condition |";
-  for (const char* c : kSummaryColumns) os << " " << c << " |";
-  os << " flags |\n|---|---|";
-  for (size_t i = 0; i < kSummaryColumns.size(); ++i) os << "---|";
-  os << "---|\n";
-  for (const auto& u : r.units) {
-    os << "| " << u.subject << " | " << u.condition << (u.flagged() ? " †" : "") << " |";
-    for (size_t i = 0; i < u.values.size(); ++i)
-      os << " " << Fmt(u.values[i], kUnits.at(kSummaryColumns[i]) == "%" ? "%.1f" : "%.3f") << " |";
-    os << " " << JoinFlags(u.flags) << " |\n";
-  }
-  os << "\n† flagged (Quality, above). rms_e, rms_u: RMS over " << window
-     << " of each run, in degrees, averaged over the repetitions. Files: summary.csv, stats.json, "
-        "units/<subject>/<condition>/ (runs, average.csv, ident.json, frf.csv, model_bode.csv, unit.json).\n";
+  EstimatesTable(os, r, window);
   WriteModelParams(os, r.units);
   io::WriteTextFile(path, os.str());
 }
