@@ -123,21 +123,134 @@ int RunCalibration(const CockpitOptions& o) {
 #endif
 }
 
-int RunCockpit(const CockpitOptions& o) {
-  if (o.calibrate) return RunCalibration(o);
+// The flags that need no file or device, checked before anything starts.
+void CheckCockpitFlags(const CockpitOptions& o) {
   if (!o.out.empty()) throw InputError("--out: only with --calibrate");
-  // ---- Validate everything before anything starts or is written. ----
   if (o.duration != -1.0 && !(o.duration > 0.0 && std::isfinite(o.duration)))
     throw InputError("--duration " + std::to_string(o.duration) + ": must be > 0 s");
   if (o.frames != -1 && o.frames < 1) throw InputError("--frames " + std::to_string(o.frames) + ": must be >= 1");
   if (o.no_stick && !o.stick_profile.empty()) throw InputError("--stick-profile: not with --no-stick");
+}
+
+display::WindowOptions WindowOptionsOf(const CockpitOptions& o) {
+  display::WindowOptions wo;
+  wo.fullscreen = o.fullscreen;
+  wo.display = o.display;
+  wo.width = o.width;
+  wo.height = o.height;
+  wo.software = o.software;
+  return wo;
+}
+
 #ifdef CYBERCUE_COCKPIT_STICK
+// The stick to fly (unless --no-stick): its profile is needed.
+stick::StickProfile LoadCockpitProfile(const CockpitOptions& o) {
   stick::StickProfile profile;
   if (!o.no_stick) {
     if (o.stick_profile.empty())
       throw InputError("--stick-profile: needed to fly (make one with --calibrate --out stick.yaml), or --no-stick for the display alone");
     profile = stick::LoadStickProfile(o.stick_profile);
   }
+  return profile;
+}
+
+// The stick (unless --no-stick): its own thread, publishing each sample on
+// CYBERCUE_STICK (or, with --dds, rt/cybercue/stick) from the reader's
+// callback, and who publishes it (device, GUID, profile hash) on
+// CYBERCUE_STICK_INFO, for the session's manifest. Members are declared in
+// the order they start (so stop in reverse).
+struct CockpitStick {
+  std::atomic<int64_t> publish_errors{0};
+  std::unique_ptr<stick::StickReader> reader;
+  std::unique_ptr<transport::DdsStickWriter> dds;
+  std::unique_ptr<stick::StickInfoBeacon> info;
+  // The status line's refresh (before_frame).
+  int64_t next_status = 0;
+  int32_t was_state = -1;
+};
+
+void StartStick(const CockpitOptions& o, const stick::StickProfile& profile, transport::LcmBus& bus,
+                CockpitStick& s) {
+  // --dds: the stick goes out on rt/cybercue/stick over Fast DDS with DDS
+  // Security under the cockpit's identity (docs/dds-security.md), not on LCM.
+  if (o.dds) {
+    if (o.no_stick) throw InputError("--dds: publishes the stick; not with --no-stick");
+    if (o.dds_security.empty())
+      throw InputError("--dds: needs --dds-security DIR (made by scripts/make-dds-security.sh, docs/dds-security.md)");
+    transport::DdsStickOptions so;
+    so.domain = o.dds_domain;
+    so.loopback_only = o.dds_loopback;
+    so.security = transport::DdsSecurity::FromDir(o.dds_security, o.dds_identity);
+    s.dds = std::make_unique<transport::DdsStickWriter>(so);
+  } else if (!o.dds_security.empty()) {
+    throw InputError("--dds-security: only with --dds");
+  }
+  if (!o.no_stick) {
+    s.reader = std::make_unique<stick::StickReader>(profile, [&s, &bus](const transport::StickMsg& m) {
+      const bool ok = s.dds ? s.dds->Publish(m) : bus.Publish(m) == 0;
+      if (!ok) s.publish_errors.fetch_add(1, std::memory_order_relaxed);
+    });
+    for (const auto& w : s.reader->Start()) Say("warning: %s", w.c_str());  // InputError: no such joystick
+    Say("%s", s.reader->status().Text().c_str());
+  }
+  if (s.reader)
+    s.info = std::make_unique<stick::StickInfoBeacon>(
+        [&s, hash = stick::ProfileHash(profile.file)] { return stick::CockpitStickInfo(*s.reader, hash); },
+        [&bus](const transport::StickInfoMsg& m) { bus.Publish(m); });
+}
+
+// The stick's status line (its strings sit behind the reader's mutex):
+// refreshed ten times a second, outside the timed draw.
+void StickStatusHook(CockpitStick& s, display::CockpitLoopHooks& hooks) {
+  s.next_status = rt::MonotonicNs();
+  s.was_state = -1;
+  if (s.reader) hooks.before_frame = [&s](display::DisplayModel& m, int64_t now) {
+    if (now < s.next_status) return;
+    s.next_status += 100'000'000;
+    const auto st = s.reader->status();
+    display::SetText(m.stick_text, st.Text().c_str());
+    m.stick_warning = st.state != stick::StickState::kConnected;
+    if (static_cast<int32_t>(st.state) != s.was_state) {
+      s.was_state = static_cast<int32_t>(st.state);
+      Say("%s", st.Text().c_str());
+    }
+  };
+}
+
+// Stops the reader; its timing JSON member and its part of the timing line.
+void StopStick(CockpitStick& s, std::string& member, std::string& line) {
+  if (!s.reader) return;
+  s.reader->Stop();
+  const auto st = s.reader->status();
+  const auto& h = s.reader->event_to_publish();
+  member = s.reader->TimingJsonMember();
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "; stick event->publish us p50 %.1f p99 %.1f max %.1f over %lld events; %lld messages (%lld "
+                "invalid), %lld unplugs, %lld LCM errors",
+                h.PercentileUs(0.5), h.PercentileUs(0.99), h.max_us(), static_cast<long long>(h.count()),
+                static_cast<long long>(st.published), static_cast<long long>(st.invalid_published),
+                static_cast<long long>(st.unplugs), static_cast<long long>(s.publish_errors.load()));
+  line = buf;
+}
+#endif
+
+// --screenshot: the last frame again (same model, so the same pixels), read
+// back before it is presented.
+void SaveScreenshot(display::Window& win, const display::CockpitLoopStats& stats, const std::string& path) {
+  int w = 0, h = 0;
+  win.OutputSize(w, h);
+  display::DrawFrame(win.renderer(), stats.model, w, h);
+  display::SaveRendererBmp(win.renderer(), w, h, path);
+  SDL_RenderPresent(win.renderer());
+}
+
+int RunCockpit(const CockpitOptions& o) {
+  if (o.calibrate) return RunCalibration(o);
+  // ---- Validate everything before anything starts or is written. ----
+  CheckCockpitFlags(o);
+#ifdef CYBERCUE_COCKPIT_STICK
+  const stick::StickProfile profile = LoadCockpitProfile(o);
 #else
   if (!o.no_stick)
     throw InputError("stick: this cybercue was built without the stick library (src/stick); use --no-stick for the display alone");
@@ -147,48 +260,10 @@ int RunCockpit(const CockpitOptions& o) {
 
   transport::LcmBus bus(o.lcm_url);
   SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");  // ours below: SIGINT/SIGTERM end the loop
-  display::WindowOptions wo;
-  wo.fullscreen = o.fullscreen;
-  wo.display = o.display;
-  wo.width = o.width;
-  wo.height = o.height;
-  wo.software = o.software;
-  display::Window win(wo);  // InputError when the display cannot be opened
-
-  // ---- The stick (unless --no-stick): its own thread, publishing each
-  //      sample on CYBERCUE_STICK from the reader's callback. ----
+  display::Window win(WindowOptionsOf(o));  // InputError when the display cannot be opened
 #ifdef CYBERCUE_COCKPIT_STICK
-  std::atomic<int64_t> stick_publish_errors{0};
-  std::unique_ptr<stick::StickReader> reader;
-  // --dds: the stick goes out on rt/cybercue/stick over Fast DDS with DDS
-  // Security under the cockpit's identity (docs/dds-security.md), not on LCM.
-  std::unique_ptr<transport::DdsStickWriter> dds_stick;
-  if (o.dds) {
-    if (o.no_stick) throw InputError("--dds: publishes the stick; not with --no-stick");
-    if (o.dds_security.empty())
-      throw InputError("--dds: needs --dds-security DIR (made by scripts/make-dds-security.sh, docs/dds-security.md)");
-    transport::DdsStickOptions so;
-    so.domain = o.dds_domain;
-    so.loopback_only = o.dds_loopback;
-    so.security = transport::DdsSecurity::FromDir(o.dds_security, o.dds_identity);
-    dds_stick = std::make_unique<transport::DdsStickWriter>(so);
-  } else if (!o.dds_security.empty()) {
-    throw InputError("--dds-security: only with --dds");
-  }
-  if (!o.no_stick) {
-    reader = std::make_unique<stick::StickReader>(profile, [&](const transport::StickMsg& m) {
-      const bool ok = dds_stick ? dds_stick->Publish(m) : bus.Publish(m) == 0;
-      if (!ok) stick_publish_errors.fetch_add(1, std::memory_order_relaxed);
-    });
-    for (const auto& w : reader->Start()) Say("warning: %s", w.c_str());  // InputError: no such joystick
-    Say("%s", reader->status().Text().c_str());
-  }
-  // Who publishes the stick (device, GUID, profile hash) on CYBERCUE_STICK_INFO, for the session's manifest.
-  std::unique_ptr<stick::StickInfoBeacon> stick_info;
-  if (reader)
-    stick_info = std::make_unique<stick::StickInfoBeacon>(
-        [&, hash = stick::ProfileHash(profile.file)] { return stick::CockpitStickInfo(*reader, hash); },
-        [&](const transport::StickInfoMsg& m) { bus.Publish(m); });
+  CockpitStick stick_out;
+  StartStick(o, profile, bus, stick_out);
 #endif
 
   // ---- Receiver: LCM -> CockpitLink, newest values only. ----
@@ -219,21 +294,7 @@ int RunCockpit(const CockpitOptions& o) {
     display::SetText(m.stick_text, "display only (--no-stick)");
   };
 #ifdef CYBERCUE_COCKPIT_STICK
-  // The stick's status line (its strings sit behind the reader's mutex):
-  // refreshed ten times a second, outside the timed draw.
-  int64_t next_stick_status = rt::MonotonicNs();
-  int32_t was_stick_state = -1;
-  if (reader) hooks.before_frame = [&](display::DisplayModel& m, int64_t now) {
-    if (now < next_stick_status) return;
-    next_stick_status += 100'000'000;
-    const auto st = reader->status();
-    display::SetText(m.stick_text, st.Text().c_str());
-    m.stick_warning = st.state != stick::StickState::kConnected;
-    if (static_cast<int32_t>(st.state) != was_stick_state) {
-      was_stick_state = static_cast<int32_t>(st.state);
-      Say("%s", st.Text().c_str());
-    }
-  };
+  StickStatusHook(stick_out, hooks);
 #endif
   display::CockpitLoopOptions lo;
   lo.duration_s = o.duration;
@@ -243,34 +304,12 @@ int RunCockpit(const CockpitOptions& o) {
   // ---- Shutdown. ----
   std::string stick_member, stick_line;
 #ifdef CYBERCUE_COCKPIT_STICK
-  if (reader) {
-    reader->Stop();
-    const auto st = reader->status();
-    const auto& h = reader->event_to_publish();
-    stick_member = reader->TimingJsonMember();
-    char buf[512];
-    std::snprintf(buf, sizeof buf,
-                  "; stick event->publish us p50 %.1f p99 %.1f max %.1f over %lld events; %lld messages (%lld "
-                  "invalid), %lld unplugs, %lld LCM errors",
-                  h.PercentileUs(0.5), h.PercentileUs(0.99), h.max_us(), static_cast<long long>(h.count()),
-                  static_cast<long long>(st.published),
-                  static_cast<long long>(st.invalid_published), static_cast<long long>(st.unplugs),
-                  static_cast<long long>(stick_publish_errors.load()));
-    stick_line = buf;
-  }
+  StopStick(stick_out, stick_member, stick_line);
 #endif
   rx_stop.store(true);
   rx.join();
   const display::LinkSnapshot last = link.Read(rt::MonotonicNs());
-  if (!o.screenshot.empty()) {
-    // The last frame again (same model, so the same pixels), read back before
-    // it is presented.
-    int w = 0, h = 0;
-    win.OutputSize(w, h);
-    display::DrawFrame(win.renderer(), stats.model, w, h);
-    display::SaveRendererBmp(win.renderer(), w, h, o.screenshot);
-    SDL_RenderPresent(win.renderer());
-  }
+  if (!o.screenshot.empty()) SaveScreenshot(win, stats, o.screenshot);
 
   Say("%s", display::CockpitTimingLine(stats, last, stick_line).c_str());
   if (!o.timing_out.empty()) io::WriteTextFile(o.timing_out, display::CockpitTimingJson(stats, win, last, stick_member));
