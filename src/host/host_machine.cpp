@@ -27,6 +27,7 @@ const double kNeutral[6] = {0, 0, -kGravity, 0, 0, 0};  // level flight, total c
 
 int64_t Ns(double s) { return std::llround(s * 1e9); }
 
+// Every value of a run row is finite. Runs in the tick: no allocation.
 bool Finite(const task::RunRow& r) noexcept {
   if (!(std::isfinite(r.ft) && std::isfinite(r.fd) && std::isfinite(r.phi) && std::isfinite(r.e) &&
         std::isfinite(r.phi_w) && std::isfinite(r.u) && std::isfinite(r.p) && std::isfinite(r.p_dot)))
@@ -92,6 +93,7 @@ HostMachine::HostMachine(const MachineParts& m)
 // Engage from the settled position. The run itself starts with task.Reset()
 // (neutral, washout at rest), exactly as replay and simulate start, so the
 // run's rows equal theirs to the last bit.
+// Before the loop.
 void HostMachine::Configure() noexcept {
   if (platform_on_) {
     motion_.Reset(platform::Phase::kParked);
@@ -103,6 +105,7 @@ void HostMachine::Configure() noexcept {
   OnEngage();
 }
 
+// Before the loop.
 void HostMachine::OnEngage() noexcept {
   if (platform_on_) {
     motion_.Engage();
@@ -112,6 +115,7 @@ void HostMachine::OnEngage() noexcept {
   }
 }
 
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::OnActivate() noexcept {
   state_ = HostState::kRunning;
   task_.Reset();  // noexcept, no allocation: back to rest at tick 0
@@ -120,11 +124,13 @@ void HostMachine::OnActivate() noexcept {
 // The normal park (end of run, signal, abort), from the last published
 // setpoint: the task has already computed the next one, which was never
 // published, and a ramp from there could step twice the leg speed.
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::OnPark() noexcept {
   state_ = HostState::kParking;
   if (platform_on_) ParkFromLast();
 }
 
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::OnStop(int stop) noexcept {
   interrupted_ = true;
   stop_value_ = stop;
@@ -133,6 +139,7 @@ void HostMachine::OnStop(int stop) noexcept {
 
 // The first fault is latched and reported; the safe park starts from the
 // last good setpoint.
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::OnFault(FaultCode f, int64_t tick) noexcept {
   if (fault_ == FaultCode::kNone) {
     fault_ = f;
@@ -155,12 +162,14 @@ void HostMachine::OnFault(FaultCode f, int64_t tick) noexcept {
   }
 }
 
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::OnRampFailed(int64_t tick) noexcept {
   row_ok_ = false;
   state_ = HostState::kFaulted;  // the safe path itself failed: hold and latch
   OnFault(FaultCode::kParkRamp, tick);
 }
 
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::OnSettled() noexcept {
   state_ = state_ == HostState::kFault ? HostState::kFaulted : HostState::kParked;
 }
@@ -168,6 +177,7 @@ void HostMachine::OnSettled() noexcept {
 // ---- Setpoint helpers. ----
 
 // Copies a ramp's setpoint into the record.
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::TakeMotion(const platform::MotionOutput& out) noexcept {
   for (int i = 0; i < 6; ++i) {
     rec_.row.pose[i] = out.pose[i];
@@ -177,6 +187,7 @@ void HostMachine::TakeMotion(const platform::MotionOutput& out) noexcept {
 }
 
 // Holds the last good setpoint in the record.
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::HoldLast() noexcept {
   for (int i = 0; i < 6; ++i) {
     rec_.row.pose[i] = last_pose_[i];
@@ -184,6 +195,7 @@ void HostMachine::HoldLast() noexcept {
   }
 }
 
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::KeepAsLast(const task::RunRow& row) noexcept {
   for (int i = 0; i < 6; ++i) {
     last_pose_[i] = row.pose[i];
@@ -192,11 +204,13 @@ void HostMachine::KeepAsLast(const task::RunRow& row) noexcept {
   have_last_ = true;
 }
 
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::ParkFromLast() noexcept {
   if (!have_last_ || !motion_.ParkFrom(last_pose_)) OnFault(FaultCode::kParkRamp, -1);
 }
 
 // Injected motion faults on a ramp tick.
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::RampFaults(int64_t tick) noexcept {
   if (!io_.inject) return;
   InjectedFaults f;
@@ -211,6 +225,7 @@ void HostMachine::RampFaults(int64_t tick) noexcept {
 // in range while the pose is meaningless, and no park ramp could start from
 // it. And legs = IK(pose), the limiter's guarantee, so the safe park starts
 // where the legs are.
+// Runs in the tick: no allocation, no locks, no blocking.
 bool HostMachine::SetpointOk(const task::RunRow& r) const noexcept {
   platform::Pose q;
   for (int i = 0; i < 6; ++i) {
@@ -231,6 +246,7 @@ bool HostMachine::SetpointOk(const task::RunRow& r) const noexcept {
 // motion: a good row becomes the last good setpoint; a non-finite row, a
 // setpoint that fails its check, a limiter gate hold and a kinematics
 // failure each fault with their own code. Returns whether the row is good.
+// Runs in the tick: no allocation, no locks, no blocking.
 bool HostMachine::CheckRow(const task::RunRow& row, const InjectedFaults& injected, int64_t tick) noexcept {
   const bool finite = Finite(row);
   const bool ok = finite && (!platform_on_ || SetpointOk(row));
@@ -251,6 +267,8 @@ bool HostMachine::CheckRow(const task::RunRow& row, const InjectedFaults& inject
 
 // ---- The tick. ----
 
+// Runs in the tick: no allocation, no locks, no blocking (the fast clock's
+// full-queue wait excepted, EndTick).
 bool HostMachine::Tick(const rt::TickInfo& ti) noexcept {
   base_ready_ = !io_.platform || io_.platform->ready();
   base_done_ = !io_.platform || io_.platform->done(ti.wake_ns);
@@ -270,6 +288,7 @@ bool HostMachine::Tick(const rt::TickInfo& ti) noexcept {
 }
 
 // A fresh record, then the faults of the loop itself, in any moving state.
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::BeginTick(const rt::TickInfo& ti) noexcept {
   rec_ = TickRecord{};
   rec_.seq = ti.k;
@@ -285,6 +304,7 @@ void HostMachine::BeginTick(const rt::TickInfo& ti) noexcept {
   run_tick_ = false;
 }
 
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::LoopFaults(const rt::TickInfo& ti) noexcept {
   consecutive_overruns_ = ti.prev_overrun ? consecutive_overruns_ + 1 : 0;
   if (consecutive_overruns_ >= p_.overrun_fault_count) OnFault(FaultCode::kOverruns, ti.k);
@@ -296,6 +316,7 @@ void HostMachine::LoopFaults(const rt::TickInfo& ti) noexcept {
 
 // The stick receiver's rejections: a foreign stream (status bit; the fault
 // second_stick once it persists) and a FLAG_INVALID stick (status bit).
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::StickLockStatus(const rt::TickInfo& ti) noexcept {
   const int64_t foreign = lock_.foreign.load(std::memory_order_relaxed);
   if (foreign != seen_foreign_) {
@@ -313,6 +334,7 @@ void HostMachine::StickLockStatus(const rt::TickInfo& ti) noexcept {
 
 // engaging: the engage ramp, then neutral held until every base reports
 // ENGAGED.
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::TickEngaging(const rt::TickInfo& ti) noexcept {
   const bool ramp = motion_.phase() == platform::Phase::kEngaging;
   if (ramp) {
@@ -330,6 +352,7 @@ void HostMachine::TickEngaging(const rt::TickInfo& ti) noexcept {
 
 // running, the roll task: stick -> task row -> checks; the row is published
 // (state and setpoints) only when it passed them.
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::TickRunningTask(const rt::TickInfo& ti) noexcept {
   const double u = stick_.Next(task_.observation());
   rec_.row = task_.Row(u);
@@ -363,6 +386,7 @@ void HostMachine::TickRunningTask(const rt::TickInfo& ti) noexcept {
 
 // The live stick's guard this tick: stale/rejected bits, the fresh sample's
 // stamps for the latency report, and the fault stick_lost.
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::LiveStickStatus(const rt::TickInfo& ti) noexcept {
   const auto& g = live_stick_.guard();
   if (g.stale()) {
@@ -383,6 +407,7 @@ void HostMachine::LiveStickStatus(const rt::TickInfo& ti) noexcept {
 
 // running, live motion: the latest sample (faded while stale) enters the
 // one-tick pipeline; the run starts at the first valid sample.
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::TickRunningMotion(const rt::TickInfo& ti) noexcept {
   status_ |= st::kRunning;
   ReadLiveMotion(ti);
@@ -412,6 +437,7 @@ void HostMachine::TickRunningMotion(const rt::TickInfo& ti) noexcept {
 }
 
 // The receiver's newest valid sample and its rejections.
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::ReadLiveMotion(const rt::TickInfo& ti) noexcept {
   rt::MotionSlotSample got;
   if (motion_rx_->slot().Read(got) && got.count != m_.seen_count) {
@@ -430,6 +456,7 @@ void HostMachine::ReadLiveMotion(const rt::TickInfo& ti) noexcept {
 // Waiting for the first valid sample: the neutral setpoint is held, nothing
 // is logged as run; only packets of an unknown version park (bad input), no
 // sample within the wait is motion_lost.
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::WaitForMotion(const rt::TickInfo& ti) noexcept {
   status_ |= st::kMotionStale;
   if (motion_rx_->bad_version() != 0) {
@@ -442,6 +469,7 @@ void HostMachine::WaitForMotion(const rt::TickInfo& ti) noexcept {
 
 // This tick's input u: the latest sample, faded toward neutral while the
 // stream is stale and back when it returns. Returns whether it is stale.
+// Runs in the tick: no allocation, no locks, no blocking.
 bool HostMachine::MotionInput(const rt::TickInfo& ti, double u[6]) noexcept {
   const bool stale = ti.wake_ns - m_.fresh_ns > m_stale_ns_;
   if (stale) {
@@ -460,6 +488,7 @@ bool HostMachine::MotionInput(const rt::TickInfo& ti, double u[6]) noexcept {
 
 // Row i = inputs - 1 of a --motion run: input cur, its neighbours prev and
 // u, through the chain; checked as a task row is.
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::StepMotionRow(const rt::TickInfo& ti, const double u[6]) noexcept {
   const int64_t i = m_.inputs - 1;
   const bool last_row = run_k_ + 1 >= p_.run_ticks;
@@ -482,6 +511,7 @@ void HostMachine::StepMotionRow(const rt::TickInfo& ti, const double u[6]) noexc
 // 1 g, the rates, their central difference (one-sided at the first and the
 // last row, s^-2), and the attitude from the Euler kinematics (trapezoid
 // with a predictor, from 0).
+// Runs in the tick: no allocation, no locks, no blocking.
 washout::AircraftMotion HostMachine::ChainInput(const double u[6], int64_t i, bool last_row) noexcept {
   const double dt = dt_;
   washout::AircraftMotion a;
@@ -508,6 +538,7 @@ washout::AircraftMotion HostMachine::ChainInput(const double u[6], int64_t i, bo
 
 // A good --motion run row: its motion and the simulator pilot's cue into the
 // record (the log), the row into the result (reserved: never grows).
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::RecordMotionRow(bool last_row) noexcept {
   rec_.has_motion = true;
   rec_.motion_k = run_k_;
@@ -541,6 +572,7 @@ void HostMachine::RecordMotionRow(bool last_row) noexcept {
 
 // parking and fault: the park ramp (a failing ramp latches), then settled
 // held until every base is parked; then parked or faulted, the last tick.
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::TickParking(const rt::TickInfo& ti) noexcept {
   const bool fault = state_ == HostState::kFault;
   if (platform_on_ && motion_.phase() == platform::Phase::kParking) {
@@ -563,6 +595,8 @@ void HostMachine::TickParking(const rt::TickInfo& ti) noexcept {
 
 // Every state: the fault bits, the final check of a ramp setpoint, the
 // platform outputs, and the hand-off to the writer.
+// Runs in the tick: no allocation, no locks, no blocking (the fast clock's
+// full-queue wait excepted, EndTick).
 bool HostMachine::EndTick(const rt::TickInfo& ti) noexcept {
   if (state_ == HostState::kFault) status_ |= st::kFault;
   if (state_ == HostState::kFaulted) {
@@ -594,6 +628,7 @@ bool HostMachine::EndTick(const rt::TickInfo& ti) noexcept {
 // A ramp tick's setpoint (engage, park, held) passes the final check or is
 // not published: a failing one during engage or park is a safe park from the
 // last good one.
+// Runs in the tick: no allocation, no locks, no blocking.
 void HostMachine::CheckRampSetpoint(const rt::TickInfo& ti) noexcept {
   if (row_ok_ && SetpointOk(rec_.row)) {
     KeepAsLast(rec_.row);
