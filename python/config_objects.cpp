@@ -10,6 +10,7 @@
 #include "cybercue/config/pilot_file.h"
 #include "cybercue/config/platform_file.h"
 #include "cybercue/io/csv.h"
+#include "cybercue/io/number.h"
 
 namespace cybercue::python {
 namespace {
@@ -130,12 +131,6 @@ py::dict BlockDict(const washout::BlockSpec& b) {
     case T::kMagnitudeLimit: d["limit"] = b.limit; break;
   }
   return d;
-}
-
-std::string Fmt(double v) {
-  char buf[64];
-  const int n = io::FormatDouble(buf, sizeof buf, v);
-  return std::string(buf, static_cast<size_t>(n > 0 ? n : 0));
 }
 
 namespace {
@@ -324,9 +319,9 @@ void BindPilot(py::module_& m) {
              return d;
            }, "The pilot YAML's keys as a dict (a pilot= argument that flies the same pilot).")
       .def("__repr__", [](const Pilot& p) {
-             return "cybercue.Pilot(K_v=" + Fmt(p.p.K_v) + ", T_L=" + Fmt(p.p.T_L) + ", tau_v=" + Fmt(p.p.tau_v) +
-                    ", K_m=" + Fmt(p.p.K_m) + ", tau_m=" + Fmt(p.p.tau_m) + ", omega_nm=" + Fmt(p.p.omega_nm) +
-                    ", zeta_nm=" + Fmt(p.p.zeta_nm) + ", K_n=" + Fmt(p.p.remnant.K_n) + ", T_n=" + Fmt(p.p.remnant.T_n) + ")";
+             return "cybercue.Pilot(K_v=" + io::FormatNumber(p.p.K_v) + ", T_L=" + io::FormatNumber(p.p.T_L) + ", tau_v=" + io::FormatNumber(p.p.tau_v) +
+                    ", K_m=" + io::FormatNumber(p.p.K_m) + ", tau_m=" + io::FormatNumber(p.p.tau_m) + ", omega_nm=" + io::FormatNumber(p.p.omega_nm) +
+                    ", zeta_nm=" + io::FormatNumber(p.p.zeta_nm) + ", K_n=" + io::FormatNumber(p.p.remnant.K_n) + ", T_n=" + io::FormatNumber(p.p.remnant.T_n) + ")";
            });
 
 }

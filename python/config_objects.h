@@ -73,8 +73,6 @@ py::array_t<double> Joints(const std::array<Eigen::Vector3d, 6>& j);
 py::dict MultisineDict(const signal::Multisine& s);
 py::dict ConditionDict(const washout::Condition& c);
 py::dict BlockDict(const washout::BlockSpec& b);
-// A number as the CLI writes it (io::FormatDouble).
-std::string Fmt(double v);
 
 // omega (rad/s, any shape) -> complex128 of f(omega), same shape.
 template <typename F>

@@ -41,6 +41,7 @@
 #include "cybercue/ident/runs.h"
 #include "cybercue/io/csv.h"
 #include "cybercue/config/task_config.h"
+#include "cybercue/io/number.h"
 #include "cybercue/io/run_csv.h"
 #include "cybercue/platform/platform_config.h"
 #include "cybercue/io/yaml_reader.h"
@@ -266,8 +267,8 @@ py::array Fk(const py::object& lengths, const py::object& platform) {
       const double l = v[r * 6 + i];
       if (!(l >= g.leg_min && l <= g.leg_max))
         throw InputError("lengths: " + (in.single ? std::string() : "row " + std::to_string(r) + ": ") +
-                         "l" + std::to_string(i + 1) + " = " + Fmt(l) + " m is outside leg_length [" +
-                         Fmt(g.leg_min) + ", " + Fmt(g.leg_max) + "] m of " + file);
+                         "l" + std::to_string(i + 1) + " = " + io::FormatNumber(l) + " m is outside leg_length [" +
+                         io::FormatNumber(g.leg_min) + ", " + io::FormatNumber(g.leg_max) + "] m of " + file);
     }
   Array out({in.n, py::ssize_t{6}});
   double* q = out.mutable_data();
@@ -293,7 +294,7 @@ py::array Fk(const py::object& lengths, const py::object& platform) {
     throw InputError((in.single ? std::string() : "lengths: row " + std::to_string(failed_row) + ": ") +
                      "forward kinematics from neutral failed: " +
                      std::string(platform::FkStatusName(failed.status)) + " (residual " +
-                     Fmt(failed.residual) + " m after " + std::to_string(failed.iterations) +
+                     io::FormatNumber(failed.residual) + " m after " + std::to_string(failed.iterations) +
                      " iterations); these lengths have no nearby pose");
   return Shaped(out, in.single);
 }

@@ -16,6 +16,7 @@
 #include "cybercue/config/platform_file.h"
 #include "cybercue/error.h"
 #include "cybercue/io/csv.h"
+#include "cybercue/io/number.h"
 #include "cybercue/platform/platform_config.h"
 #include "cybercue/platform/stewart.h"
 #include "cybercue/units.h"
@@ -44,12 +45,6 @@ std::vector<double> ParseList(const std::string& text, const char* option, size_
   return v;
 }
 
-std::string Fmt(double v) {
-  char buf[64];
-  const int n = io::FormatDouble(buf, sizeof buf, v);
-  return std::string(buf, static_cast<size_t>(n > 0 ? n : 0));
-}
-
 platform::Pose PoseFromEdge(const double* v) {
   platform::Pose q;
   q << v[0], v[1], v[2], v[3] * kDegToRad, v[4] * kDegToRad, v[5] * kDegToRad;
@@ -61,7 +56,7 @@ void WarnIfOutOfRange(const platform::StewartPlatform& sp, const platform::Legs&
   for (int i = 0; i < 6; ++i)
     if (!(l[i] >= g.leg_min && l[i] <= g.leg_max))
       std::fprintf(stderr, "cybercue: warning: %sl%d = %s m is outside leg_length [%s, %s] m\n",
-                   where.c_str(), i + 1, Fmt(l[i]).c_str(), Fmt(g.leg_min).c_str(), Fmt(g.leg_max).c_str());
+                   where.c_str(), i + 1, io::FormatNumber(l[i]).c_str(), io::FormatNumber(g.leg_min).c_str(), io::FormatNumber(g.leg_max).c_str());
 }
 
 struct IkOptions {
@@ -77,7 +72,7 @@ int RunIk(const IkOptions& o) {
     const auto l = sp.InverseKinematics(PoseFromEdge(v.data()));
     WarnIfOutOfRange(sp, l, "");
     std::printf("l1,l2,l3,l4,l5,l6\n");
-    for (int i = 0; i < 6; ++i) std::printf("%s%s", Fmt(l[i]).c_str(), i < 5 ? "," : "\n");
+    for (int i = 0; i < 6; ++i) std::printf("%s%s", io::FormatNumber(l[i]).c_str(), i < 5 ? "," : "\n");
     return 0;
   }
   if (o.out.empty()) throw InputError("--poses needs --out FILE");
@@ -93,7 +88,7 @@ int RunIk(const IkOptions& o) {
     for (int c = 0; c < 6; ++c) v[c] = (*cols[static_cast<size_t>(c)])[r];
     const auto l = sp.InverseKinematics(PoseFromEdge(v));
     if (!sp.InRange(l)) ++outside;
-    for (int i = 0; i < 6; ++i) std::fprintf(f.get(), "%s%s", Fmt(l[i]).c_str(), i < 5 ? "," : "\n");
+    for (int i = 0; i < 6; ++i) std::fprintf(f.get(), "%s%s", io::FormatNumber(l[i]).c_str(), i < 5 ? "," : "\n");
   }
   f.Commit();
   if (outside)
@@ -115,16 +110,16 @@ int RunFk(const FkOptions& o) {
   const auto& g = cfg.geometry;
   for (int i = 0; i < 6; ++i)
     if (!(l[i] >= g.leg_min && l[i] <= g.leg_max))
-      throw InputError("--lengths: l" + std::to_string(i + 1) + " = " + Fmt(l[i]) +
-                       " m is outside leg_length [" + Fmt(g.leg_min) + ", " + Fmt(g.leg_max) + "] m of " + file);
+      throw InputError("--lengths: l" + std::to_string(i + 1) + " = " + io::FormatNumber(l[i]) +
+                       " m is outside leg_length [" + io::FormatNumber(g.leg_min) + ", " + io::FormatNumber(g.leg_max) + "] m of " + file);
   const auto r = sp.ForwardKinematics(l, platform::Pose::Zero());
   if (!r.ok())
     throw InputError("forward kinematics from neutral failed: " + std::string(platform::FkStatusName(r.status)) +
-                     " (residual " + Fmt(r.residual) + " m after " + std::to_string(r.iterations) +
+                     " (residual " + io::FormatNumber(r.residual) + " m after " + std::to_string(r.iterations) +
                      " iterations); these lengths have no nearby pose");
-  std::printf("x,y,z,roll,pitch,yaw\n%s,%s,%s,%s,%s,%s\n", Fmt(r.pose[0]).c_str(), Fmt(r.pose[1]).c_str(),
-              Fmt(r.pose[2]).c_str(), Fmt(r.pose[3] / kDegToRad).c_str(), Fmt(r.pose[4] / kDegToRad).c_str(),
-              Fmt(r.pose[5] / kDegToRad).c_str());
+  std::printf("x,y,z,roll,pitch,yaw\n%s,%s,%s,%s,%s,%s\n", io::FormatNumber(r.pose[0]).c_str(), io::FormatNumber(r.pose[1]).c_str(),
+              io::FormatNumber(r.pose[2]).c_str(), io::FormatNumber(r.pose[3] / kDegToRad).c_str(), io::FormatNumber(r.pose[4] / kDegToRad).c_str(),
+              io::FormatNumber(r.pose[5] / kDegToRad).c_str());
   return 0;
 }
 

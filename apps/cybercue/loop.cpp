@@ -10,6 +10,7 @@
 #include "cybercue/config/pilot_file.h"
 #include "cybercue/config/task_config.h"
 #include "cybercue/ident/result_io.h"
+#include "cybercue/io/number.h"
 #include "cybercue/io/yaml_reader.h"
 #include "cybercue/pilot/loop_analysis.h"
 #include "cybercue/pilot/simulated_pilot.h"
@@ -25,13 +26,6 @@ struct LoopCmdOptions {
   bool hold = false;
 };
 
-std::string Num(double v, const char* fmt = "%.6g") {
-  if (!std::isfinite(v)) return "null";
-  char b[64];
-  std::snprintf(b, sizeof b, fmt, v);
-  return b;
-}
-
 std::string Txt(double v, const char* fmt) {
   if (std::isnan(v)) return "none";
   if (std::isinf(v)) return "inf";
@@ -42,13 +36,16 @@ std::string Txt(double v, const char* fmt) {
 
 using io::JsonString;
 
+// Margins in JSON: 6 significant digits, null where a margin does not exist.
+constexpr io::NumberFormat kMarginJson = io::General(6, "null");
+
 std::string JsonMargins(const pilot::LoopMargins& m) {
   std::string crossings = "[";
-  for (size_t i = 0; i < m.crossings.size(); ++i) crossings += (i ? ", " : "") + Num(m.crossings[i]);
+  for (size_t i = 0; i < m.crossings.size(); ++i) crossings += (i ? ", " : "") + io::FormatNumber(m.crossings[i], kMarginJson);
   crossings += "]";
-  return "{\"crossover_rad_s\": " + Num(m.crossover) + ", \"phase_margin_deg\": " +
-         Num(m.phase_margin_deg) + ", \"phase_crossover_rad_s\": " + Num(m.phase_crossover) +
-         ", \"gain_margin_db\": " + Num(m.gain_margin_db) + ", \"crossings_rad_s\": " + crossings +
+  return "{\"crossover_rad_s\": " + io::FormatNumber(m.crossover, kMarginJson) + ", \"phase_margin_deg\": " +
+         io::FormatNumber(m.phase_margin_deg, kMarginJson) + ", \"phase_crossover_rad_s\": " + io::FormatNumber(m.phase_crossover, kMarginJson) +
+         ", \"gain_margin_db\": " + io::FormatNumber(m.gain_margin_db, kMarginJson) + ", \"crossings_rad_s\": " + crossings +
          "}";
 }
 
@@ -74,7 +71,7 @@ int RunLoop(const LoopCmdOptions& o) {
         "{\"condition\": %s, \"K\": %s, \"omega\": %s, \"pilot\": %s, \"stick_hold\": %s,\n"
         " \"disturbance\": %s,\n \"target\": %s,\n"
         " \"stable\": %s, \"rhp_closed_loop_poles\": %d, \"stability_method\": \"%s\"}\n",
-        JsonString(cond.name).c_str(), Num(cond.K).c_str(), Num(cond.omega).c_str(),
+        JsonString(cond.name).c_str(), io::FormatNumber(cond.K, kMarginJson).c_str(), io::FormatNumber(cond.omega, kMarginJson).c_str(),
         JsonString(pilot_file).c_str(), o.hold ? "true" : "false",
         JsonMargins(f.disturbance).c_str(), JsonMargins(f.target).c_str(),
         f.stable ? "true" : "false", f.rhp_closed_loop_poles, method);

@@ -26,6 +26,7 @@
 #include "cybercue/cueing/perception.h"
 #include "cybercue/error.h"
 #include "cybercue/config/task_config.h"
+#include "cybercue/io/number.h"
 #include "cybercue/platform/platform_config.h"
 #include "cybercue/washout/chain.h"
 
@@ -38,12 +39,6 @@ struct OmctOptions {
   std::string platform, washout, tests, out, perception;
   bool no_actuator = false, no_plots = false;
 };
-
-std::string Num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
 
 std::string Quote(const std::string& s) {
   std::string q = "'";
@@ -112,8 +107,8 @@ int RunOmctCommand(const OmctOptions& o) {
     for (size_t i = 0; i < points.size(); ++i) {
       const auto& p = points[i];
       csv << p.test << ',' << cueing::ChannelName(p.input) << ',' << cueing::SimOutputName(p.output) << ','
-          << Num(p.omega) << ',' << Num(p.gain) << ',' << Num(p.phase_deg) << ',' << (p.limited ? 1 : 0);
-      if (perc) csv << ',' << Num(perr[i]) << ',' << (noticed[i] ? 1 : 0);
+          << io::FormatNumber(p.omega, io::General(10)) << ',' << io::FormatNumber(p.gain, io::General(10)) << ',' << io::FormatNumber(p.phase_deg, io::General(10)) << ',' << (p.limited ? 1 : 0);
+      if (perc) csv << ',' << io::FormatNumber(perr[i], io::General(10)) << ',' << (noticed[i] ? 1 : 0);
       csv << '\n';
     }
     if (!csv) throw InputError((dir / "omct.csv").string() + ": cannot write");
@@ -123,21 +118,21 @@ int RunOmctCommand(const OmctOptions& o) {
     js << "{\n  \"platform\": " << JsonString(pfile) << ",\n  \"washout\": " << JsonString(wlabel)
        << ",\n  \"tests_file\": " << JsonString(tfile) << ",\n  \"actuator\": " << (actuator ? "true" : "false");
     if (actuator)
-      js << ",\n  \"actuator_model\": {\"bandwidth_hz\": " << Num(pcfg.motion_model.bandwidth_hz)
-         << ", \"damping\": " << Num(pcfg.motion_model.damping) << ", \"delay_s\": " << Num(pcfg.motion_model.delay_s)
+      js << ",\n  \"actuator_model\": {\"bandwidth_hz\": " << io::FormatNumber(pcfg.motion_model.bandwidth_hz, io::General(10))
+         << ", \"damping\": " << io::FormatNumber(pcfg.motion_model.damping, io::General(10)) << ", \"delay_s\": " << io::FormatNumber(pcfg.motion_model.delay_s, io::General(10))
          << "}";
-    js << ",\n  \"cabin_point_m\": [" << Num(chain.cabin_point[0]) << ", " << Num(chain.cabin_point[1]) << ", "
-       << Num(chain.cabin_point[2]) << "],\n  \"seconds\": " << Num(secs) << ",\n  \"points\": [";
+    js << ",\n  \"cabin_point_m\": [" << io::FormatNumber(chain.cabin_point[0], io::General(10)) << ", " << io::FormatNumber(chain.cabin_point[1], io::General(10)) << ", "
+       << io::FormatNumber(chain.cabin_point[2], io::General(10)) << "],\n  \"seconds\": " << io::FormatNumber(secs, io::General(10)) << ",\n  \"points\": [";
     for (size_t i = 0; i < points.size(); ++i) {
       const auto& p = points[i];
       js << (i ? ",\n" : "\n") << "    {\"test\": " << JsonString(p.test) << ", \"input\": \""
          << cueing::ChannelName(p.input) << "\", \"output\": \"" << cueing::SimOutputName(p.output)
-         << "\", \"main\": " << (p.main ? "true" : "false") << ", \"omega\": " << Num(p.omega)
-         << ", \"gain\": " << Num(p.gain) << ", \"phase_deg\": " << Num(p.phase_deg)
+         << "\", \"main\": " << (p.main ? "true" : "false") << ", \"omega\": " << io::FormatNumber(p.omega, io::General(10))
+         << ", \"gain\": " << io::FormatNumber(p.gain, io::General(10)) << ", \"phase_deg\": " << io::FormatNumber(p.phase_deg, io::General(10))
          << ", \"limited\": " << (p.limited ? "true" : "false")
-         << ", \"analytic_gain\": " << Num(std::abs(p.analytic))
-         << ", \"analytic_phase_deg\": " << Num(std::arg(p.analytic) * 180.0 / M_PI);
-      if (perc) js << ", \"perceived_error\": " << Num(perr[i]) << ", \"noticeable\": " << (noticed[i] ? "true" : "false");
+         << ", \"analytic_gain\": " << io::FormatNumber(std::abs(p.analytic), io::General(10))
+         << ", \"analytic_phase_deg\": " << io::FormatNumber(std::arg(p.analytic) * 180.0 / M_PI, io::General(10));
+      if (perc) js << ", \"perceived_error\": " << io::FormatNumber(perr[i], io::General(10)) << ", \"noticeable\": " << (noticed[i] ? "true" : "false");
       js << "}";
     }
     js << "\n  ]";

@@ -26,6 +26,7 @@
 #include "cybercue/io/csv.h"
 #include "cybercue/config/task_config.h"
 #include "cybercue/io/json.h"
+#include "cybercue/io/number.h"
 #include "cybercue/pilot/simulated_pilot.h"
 
 namespace cybercue::app {
@@ -39,13 +40,7 @@ struct TuneOptions {
   bool no_plots = false;
 };
 
-std::string Num(double v) {
-  if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
-  char buf[64];
-  const int n = io::FormatDouble(buf, sizeof buf, v);
-  return std::string(buf, static_cast<size_t>(n));
-}
-std::string JNum(double v) { return std::isfinite(v) ? Num(v) : "null"; }
+std::string JNum(double v) { return std::isfinite(v) ? io::FormatNumber(v) : "null"; }
 std::string F(double v, int prec = 4) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", prec, v);
@@ -111,7 +106,7 @@ std::string Params(const cueing::TuneSpec& spec, const cueing::Evaluation& e) {
 
 std::string PerceivedFrequencies(const cueing::TuneSpec& spec) {
   std::string s;
-  for (size_t i = 0; i < spec.objective.frequencies.size(); ++i) s += (i ? ", " : "") + Num(spec.objective.frequencies[i]);
+  for (size_t i = 0; i < spec.objective.frequencies.size(); ++i) s += (i ? ", " : "") + io::FormatNumber(spec.objective.frequencies[i]);
   return s;
 }
 
@@ -169,10 +164,10 @@ int RunTuneCommand(const TuneOptions& o) {
        << "conditions: [" << cond.name << "]\n";
     if (!is_eq1) pl << "washouts: {" << cond.name << ": " << Abs((dir / "washout.yaml").string()) << "}\n";
     pl << "repetitions: " << spec.check_repetitions << "\nseed: 1\nsubjects:\n  S1:\n    "
-       << cond.name << ": {K_v: " << Num(pp.K_v) << ", T_L: " << Num(pp.T_L) << ", tau_v: " << Num(pp.tau_v)
-       << ", K_m: " << Num(pp.K_m) << ", tau_m: " << Num(pp.tau_m) << ", omega_nm: " << Num(pp.omega_nm)
-       << ", zeta_nm: " << Num(pp.zeta_nm) << ", remnant: {K_n: " << Num(pp.remnant.K_n)
-       << ", T_n: " << Num(pp.remnant.T_n) << "}}\n";
+       << cond.name << ": {K_v: " << io::FormatNumber(pp.K_v) << ", T_L: " << io::FormatNumber(pp.T_L) << ", tau_v: " << io::FormatNumber(pp.tau_v)
+       << ", K_m: " << io::FormatNumber(pp.K_m) << ", tau_m: " << io::FormatNumber(pp.tau_m) << ", omega_nm: " << io::FormatNumber(pp.omega_nm)
+       << ", zeta_nm: " << io::FormatNumber(pp.zeta_nm) << ", remnant: {K_n: " << io::FormatNumber(pp.remnant.K_n)
+       << ", T_n: " << io::FormatNumber(pp.remnant.T_n) << "}}\n";
     plan_text = pl.str();
   }
 
@@ -182,7 +177,7 @@ int RunTuneCommand(const TuneOptions& o) {
           << "tuned: " << Params(spec, res.best) << "\n"
           << "stroke used " << F(res.best.stroke, 4) << " (limit " << F(res.stroke_limit, 3) << "), leg speed used "
           << F(res.best.speed, 4) << " (knee " << F(res.knee, 3) << "), limiter idle on " << records.size()
-          << " records\nfidelity cost " << Num(res.best.cost) << ": " << PointsText(res.best, spec.objective.type == cueing::ObjectiveType::kPerceived);
+          << " records\nfidelity cost " << io::FormatNumber(res.best.cost) << ": " << PointsText(res.best, spec.objective.type == cueing::ObjectiveType::kPerceived);
   const std::string washout_yaml = cueing::ChainToYaml(best_chain, comment.str());
 
   // pareto.csv: every budget of the sweep.
@@ -205,13 +200,13 @@ int RunTuneCommand(const TuneOptions& o) {
   for (size_t i = 0; i < res.sweep.size(); ++i) {
     const auto& e = res.sweep[i];
     const bool front = std::find(res.front.begin(), res.front.end(), i) != res.front.end();
-    csv << Num(e.budget) << ',' << Num(e.stroke) << ',' << Num(e.speed) << ',' << Num(e.cost) << ','
+    csv << io::FormatNumber(e.budget) << ',' << io::FormatNumber(e.stroke) << ',' << io::FormatNumber(e.speed) << ',' << io::FormatNumber(e.cost) << ','
         << (e.feasible ? 1 : 0) << ',' << (front ? 1 : 0);
-    for (size_t k = 0; k < spec.parameters.size(); ++k) csv << ',' << (k < e.x.size() ? Num(e.x[k]) : "nan");
+    for (size_t k = 0; k < spec.parameters.size(); ++k) csv << ',' << (k < e.x.size() ? io::FormatNumber(e.x[k]) : "nan");
     for (size_t k = 0; k < labels.size(); ++k) {
       if (k < e.points.size()) {
-        csv << ',' << Num(e.points[k].gain) << ',' << Num(e.points[k].phase_deg) << ',' << e.points[k].region;
-        if (perceived_csv) csv << ',' << Num(e.points[k].distance);
+        csv << ',' << io::FormatNumber(e.points[k].gain) << ',' << io::FormatNumber(e.points[k].phase_deg) << ',' << e.points[k].region;
+        if (perceived_csv) csv << ',' << io::FormatNumber(e.points[k].distance);
       } else {
         csv << ",nan,nan,";
         if (perceived_csv) csv << ",nan";
@@ -262,8 +257,8 @@ int RunTuneCommand(const TuneOptions& o) {
      << F(spec.platform.geometry.leg_min, 3) << "-" << F(spec.platform.geometry.leg_max, 3) << " m, limiter knee "
      << F(res.knee, 2) << ")\n- Chain: `" << spec.chain_file << "`\n- Objective: "
      << (spec.objective.type == cueing::ObjectiveType::kSchroeder
-             ? "Schroeder, sum over channels of ((1 - gain)/" + Num(spec.objective.gain_scale) + ")^2 + (phase/" +
-                   Num(spec.objective.phase_scale_deg) + " deg)^2 at " + Num(spec.objective.frequency) + " rad/s"
+             ? "Schroeder, sum over channels of ((1 - gain)/" + io::FormatNumber(spec.objective.gain_scale) + ")^2 + (phase/" +
+                   io::FormatNumber(spec.objective.phase_scale_deg) + " deg)^2 at " + io::FormatNumber(spec.objective.frequency) + " rad/s"
          : spec.objective.type == cueing::ObjectiveType::kOmct
              ? "OMCT target `" + spec.objective.target_file + "`"
              : "perceived error, mean over channels and frequencies (" + PerceivedFrequencies(spec) +
@@ -279,8 +274,8 @@ int RunTuneCommand(const TuneOptions& o) {
   for (size_t i = 0; i < spec.parameters.size(); ++i) {
     const auto& p = spec.parameters[i];
     const double x = res.best.x[i], tol = 1e-6 * (p.hi - p.lo);
-    md << "| " << p.path << " | " << Num(p.lo) << " | " << Num(p.hi) << " | " << Num(res.start.x[i]) << " | **"
-       << Num(x) << "** | "
+    md << "| " << p.path << " | " << io::FormatNumber(p.lo) << " | " << io::FormatNumber(p.hi) << " | " << io::FormatNumber(res.start.x[i]) << " | **"
+       << io::FormatNumber(x) << "** | "
        << (x <= p.lo + tol ? "at its lower bound: a wider bound may do better"
                            : x >= p.hi - tol ? "at its upper bound: a wider bound may do better" : "")
        << " |\n";

@@ -14,6 +14,7 @@
 #include "cybercue/error.h"
 #include "cybercue/io/csv.h"
 #include "cybercue/io/json.h"
+#include "cybercue/io/number.h"
 #include "cybercue/platform/motion_system.h"
 #include "cybercue/platform/stewart.h"
 #include "cybercue/units.h"
@@ -29,12 +30,6 @@ std::string Trim(const std::string& s) {
   if (b == std::string::npos) return {};
   const auto e = s.find_last_not_of(" \t\r");
   return s.substr(b, e - b + 1);
-}
-
-std::string Fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
 }
 
 // "<source>:<line>: " or "<source>: ".
@@ -318,15 +313,15 @@ CueResult Cue(const MotionSeries& mo, const washout::ChainSpec& chain_in, const 
   }
   for (size_t k = 1; k < n; ++k)
     if (!(mo.t[k] > mo.t[k - 1]))
-      throw InputError(Where(mo, k) + "t is not increasing (t = " + Fmt("%.9g", mo.t[k]) + " s after " +
-                       Fmt("%.9g", mo.t[k - 1]) + " s)");
+      throw InputError(Where(mo, k) + "t is not increasing (t = " + io::FormatNumber(mo.t[k], io::General(9)) + " s after " +
+                       io::FormatNumber(mo.t[k - 1], io::General(9)) + " s)");
   const double t0 = mo.t[0];
   const double dt_in = (mo.t[n - 1] - t0) / static_cast<double>(n - 1);
   for (size_t k = 1; k < n; ++k) {
     const double grid = t0 + static_cast<double>(k) * dt_in;
     if (std::abs(mo.t[k] - grid) > 0.01 * dt_in)
-      throw InputError(Where(mo, k) + "t is not uniform (t = " + Fmt("%.9g", mo.t[k]) + " s, the uniform grid of dt = " +
-                       Fmt("%.9g", dt_in) + " s has " + Fmt("%.9g", grid) + " s here)");
+      throw InputError(Where(mo, k) + "t is not uniform (t = " + io::FormatNumber(mo.t[k], io::General(9)) + " s, the uniform grid of dt = " +
+                       io::FormatNumber(dt_in, io::General(9)) + " s has " + io::FormatNumber(grid, io::General(9)) + " s here)");
   }
   SpecificForce sf = o.specific_force;
   if (sf != SpecificForce::kUndeclared && mo.declared != SpecificForce::kUndeclared && sf != mo.declared)
@@ -342,7 +337,7 @@ CueResult Cue(const MotionSeries& mo, const washout::ChainSpec& chain_in, const 
     for (size_t k = 0; k < n && (cnt == 0 || mo.t[k] - t0 < 1.0); ++k, ++cnt) s += mo.fz[k];
     const double mean = s / static_cast<double>(cnt);
     if (std::abs(std::abs(mean) - kGravity) < 0.3 * kGravity)
-      throw InputError(mo.source + ": fz looks like it includes gravity (mean " + Fmt("%.2f", mean) +
+      throw InputError(mo.source + ": fz looks like it includes gravity (mean " + io::FormatNumber(mean, io::Fixed(2)) +
                        " m/s^2 over the first 1 s): pass --specific-force total");
   }
   const double file_rate = 1.0 / dt_in;
@@ -353,7 +348,7 @@ CueResult Cue(const MotionSeries& mo, const washout::ChainSpec& chain_in, const 
   const double dt = resample ? 1.0 / rate : dt_in;
   const double span = mo.t[n - 1] - t0;
   const size_t m = resample ? static_cast<size_t>(std::floor(span / dt + 1e-9)) + 1 : n;
-  if (m < 3) throw InputError(mo.source + ": fewer than 3 ticks at " + Fmt("%.9g", rate) + " Hz");
+  if (m < 3) throw InputError(mo.source + ": fewer than 3 ticks at " + io::FormatNumber(rate, io::General(9)) + " Hz");
   const PerceptionModel perc = o.perception ? *o.perception : LoadPerceptionFile(DefaultPerceptionFile());
 
   // ---- inputs at the chain's rate ----------------------------------------

@@ -25,6 +25,7 @@
 #include "cybercue/error.h"
 #include "cybercue/fidelity/schroeder.h"
 #include "cybercue/io/csv.h"
+#include "cybercue/io/number.h"
 #include "cybercue/io/run_csv.h"
 #include "cybercue/io/schema.h"
 #include "cybercue/io/yaml_reader.h"
@@ -38,12 +39,6 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
-
-std::string Fmt(double v) {
-  char buf[64];
-  const int n = io::FormatDouble(buf, sizeof buf, v);
-  return std::string(buf, static_cast<size_t>(n));
-}
 
 int Threads(int threads) {
   if (threads > 0) return threads;
@@ -178,8 +173,8 @@ void CheckTime(const std::vector<double>& t, double dt, const std::string& file)
   if (t.size() < 3) throw InputError(file + ": fewer than 3 rows");
   for (size_t k = 0; k < t.size(); ++k)
     if (std::abs(t[k] - static_cast<double>(k) * dt) > 1e-6 + 1e-9 * std::abs(t[k]))
-      throw InputError(file + ": column 't' must start at 0 with step " + Fmt(dt) + " s (row " + std::to_string(k + 1) +
-                       " has t = " + Fmt(t[k]) + ")");
+      throw InputError(file + ": column 't' must start at 0 with step " + io::FormatNumber(dt) + " s (row " + std::to_string(k + 1) +
+                       " has t = " + io::FormatNumber(t[k]) + ")");
 }
 
 std::vector<double> Diff(const std::vector<double>& x, double dt) {
@@ -265,8 +260,8 @@ void LoadParameters(io::YamlMap& root, TuneSpec& s) {
     t.lo = p.Number("min");
     t.hi = p.Number("max");
     t.log = p.Bool("log", false);
-    if (!(t.lo < t.hi)) p.Fail("min", "min " + Fmt(t.lo) + " must be below max " + Fmt(t.hi));
-    if (r.positive && t.lo <= 0) p.Fail("min", "'" + t.path + "' must stay > 0 (min " + Fmt(t.lo) + ")");
+    if (!(t.lo < t.hi)) p.Fail("min", "min " + io::FormatNumber(t.lo) + " must be below max " + io::FormatNumber(t.hi));
+    if (r.positive && t.lo <= 0) p.Fail("min", "'" + t.path + "' must stay > 0 (min " + io::FormatNumber(t.lo) + ")");
     if (t.log && t.lo <= 0) p.Fail("log", "a log-scaled parameter needs min > 0");
     p.Finish();
     s.parameters.push_back(t);
@@ -294,7 +289,7 @@ void LoadMotionSet(io::YamlMap& root, const std::string& file, TuneSpec& s) {
         c.Fail("condition", e.what());
       }
       if (std::abs(cfg.task.dt - s.dt) > 1e-12)
-        c.Fail("experiment", "the task's sample period " + Fmt(cfg.task.dt) + " s is not the tune's " + Fmt(s.dt) + " s");
+        c.Fail("experiment", "the task's sample period " + io::FormatNumber(cfg.task.dt) + " s is not the tune's " + io::FormatNumber(s.dt) + " s");
       src.pilot_file = c.Has("pilot") ? io::ResolveRelative(c.String("pilot"), file) : config::DefaultPilotFile(cfg, cond);
       if (!c.Has("pilot")) c.Raw("pilot");
       pilot::LoadPilotFile(src.pilot_file);  // errors now, not after the search
@@ -477,8 +472,8 @@ TuneSpec LoadTuneSpec(const std::string& file) {
   root.Finish();
   const double smax = std::min(1.0 - s.stroke_margin, s.platform.limiter.knee);
   if (s.search.pareto_points > 1 && !(s.search.pareto_min_stroke < smax))
-    throw InputError(file + ": key 'search.pareto_min_stroke': " + Fmt(s.search.pareto_min_stroke) +
-                     " must be below the stroke limit " + Fmt(smax) + " (min(1 - stroke_margin, limiter knee))");
+    throw InputError(file + ": key 'search.pareto_min_stroke': " + io::FormatNumber(s.search.pareto_min_stroke) +
+                     " must be below the stroke limit " + io::FormatNumber(smax) + " (min(1 - stroke_margin, limiter knee))");
   return s;
 }
 
@@ -682,7 +677,7 @@ double FidelityCost(const TuneObjective& o, const washout::ChainSpec& chain, con
         f += d2;
         if (points) {
           ChannelPoint p;
-          p.label = std::string(ChannelName(c)) + "@" + Fmt(w);
+          p.label = std::string(ChannelName(c)) + "@" + io::FormatNumber(w);
           p.gain = std::abs(h[static_cast<size_t>(i)]);
           p.phase_deg = std::arg(h[static_cast<size_t>(i)]) * kRadToDeg;
           p.distance = std::sqrt(d2);
@@ -700,7 +695,7 @@ double FidelityCost(const TuneObjective& o, const washout::ChainSpec& chain, con
     f += dg * dg + dp * dp;
     if (points) {
       ChannelPoint p;
-      p.label = std::string(ChannelName(t.input)) + "->" + SimOutputName(t.output) + "@" + Fmt(t.omega);
+      p.label = std::string(ChannelName(t.input)) + "->" + SimOutputName(t.output) + "@" + io::FormatNumber(t.omega);
       p.gain = g;
       p.phase_deg = ph;
       p.distance = std::sqrt(dg * dg + dp * dp);
@@ -896,8 +891,8 @@ TuneResult RunTune(const TuneSpec& spec, const std::vector<MotionRecord>& record
   if (res.start.feasible && (!best || Better(res.start, *best))) best = &res.start;
   if (!best)
     throw InputError(spec.file + ": no parameter set within the bounds keeps the limiter idle and the stroke within " +
-                     Fmt(res.stroke_limit) + " on every record (smallest found: the chain as given uses " +
-                     Fmt(res.start.stroke) + ")");
+                     io::FormatNumber(res.stroke_limit) + " on every record (smallest found: the chain as given uses " +
+                     io::FormatNumber(res.start.stroke) + ")");
   res.best = *best;
   for (int digits : {4, 6}) {
     auto e = EvaluateCandidate(spec, records, RoundParameters(spec.parameters, best->x, digits), res.stroke_limit,
@@ -933,11 +928,11 @@ std::string ChainToYaml(const washout::ChainSpec& c, const std::string& comment)
   std::ostringstream y;
   std::istringstream in(comment);
   for (std::string line; std::getline(in, line);) y << "# " << line << "\n";
-  y << "pilot_reference_point:\n  aircraft: [" << Fmt(c.aircraft_point[0]) << ", " << Fmt(c.aircraft_point[1]) << ", "
-    << Fmt(c.aircraft_point[2]) << "]   # m\n  cabin: [" << Fmt(c.cabin_point[0]) << ", " << Fmt(c.cabin_point[1])
-    << ", " << Fmt(c.cabin_point[2]) << "]      # m\n";
+  y << "pilot_reference_point:\n  aircraft: [" << io::FormatNumber(c.aircraft_point[0]) << ", " << io::FormatNumber(c.aircraft_point[1]) << ", "
+    << io::FormatNumber(c.aircraft_point[2]) << "]   # m\n  cabin: [" << io::FormatNumber(c.cabin_point[0]) << ", " << io::FormatNumber(c.cabin_point[1])
+    << ", " << io::FormatNumber(c.cabin_point[2]) << "]      # m\n";
   y << "scale: {";
-  for (int i = 0; i < 6; ++i) y << (i ? ", " : "") << kShapingNames[i] << ": " << Fmt(c.shaping.scale[static_cast<size_t>(i)]);
+  for (int i = 0; i < 6; ++i) y << (i ? ", " : "") << kShapingNames[i] << ": " << io::FormatNumber(c.shaping.scale[static_cast<size_t>(i)]);
   y << "}\n";
   bool any = false;
   for (int i = 0; i < 6; ++i) any |= std::isfinite(c.shaping.limit[static_cast<size_t>(i)]);
@@ -947,7 +942,7 @@ std::string ChainToYaml(const washout::ChainSpec& c, const std::string& comment)
     for (int i = 0; i < 6; ++i) {
       const double l = c.shaping.limit[static_cast<size_t>(i)];
       if (!std::isfinite(l)) continue;
-      y << (first ? "" : ", ") << kShapingNames[i] << ": " << Fmt(l);
+      y << (first ? "" : ", ") << kShapingNames[i] << ": " << io::FormatNumber(l);
       first = false;
     }
     y << "}   # m/s^2, rad/s\n";
@@ -960,21 +955,21 @@ std::string ChainToYaml(const washout::ChainSpec& c, const std::string& comment)
     for (const auto& b : ch.blocks) {
       y << "      - {type: ";
       switch (b.type) {
-        case T::kGain: y << "gain, k: " << Fmt(b.k); break;
+        case T::kGain: y << "gain, k: " << io::FormatNumber(b.k); break;
         case T::kHighPass:
-          y << "high_pass, order: " << b.order << ", omega: " << Fmt(b.omega);
-          if (b.order >= 2) y << ", zeta: " << Fmt(b.zeta);
-          if (b.order == 3) y << ", omega_b: " << Fmt(b.omega_b);
-          y << ", k: " << Fmt(b.k);
+          y << "high_pass, order: " << b.order << ", omega: " << io::FormatNumber(b.omega);
+          if (b.order >= 2) y << ", zeta: " << io::FormatNumber(b.zeta);
+          if (b.order == 3) y << ", omega_b: " << io::FormatNumber(b.omega_b);
+          y << ", k: " << io::FormatNumber(b.k);
           break;
         case T::kLowPass:
-          y << "low_pass, order: " << b.order << ", omega: " << Fmt(b.omega);
-          if (b.order == 2) y << ", zeta: " << Fmt(b.zeta);
-          y << ", k: " << Fmt(b.k);
+          y << "low_pass, order: " << b.order << ", omega: " << io::FormatNumber(b.omega);
+          if (b.order == 2) y << ", zeta: " << io::FormatNumber(b.zeta);
+          y << ", k: " << io::FormatNumber(b.k);
           break;
         case T::kIntegrator: y << "integrator"; break;
-        case T::kRateLimit: y << "rate_limit, rate: " << Fmt(b.rate); break;
-        case T::kMagnitudeLimit: y << "magnitude_limit, limit: " << Fmt(b.limit); break;
+        case T::kRateLimit: y << "rate_limit, rate: " << io::FormatNumber(b.rate); break;
+        case T::kMagnitudeLimit: y << "magnitude_limit, limit: " << io::FormatNumber(b.limit); break;
       }
       y << "}\n";
     }
@@ -1002,7 +997,7 @@ bool AsEq1Condition(const washout::ChainSpec& c, washout::Condition* out) {
     return false;
   }
   if (cond.K < 0) return false;
-  cond.name = "k" + Fmt(cond.K) + "-w" + Fmt(cond.omega);
+  cond.name = "k" + io::FormatNumber(cond.K) + "-w" + io::FormatNumber(cond.omega);
   *out = cond;
   return true;
 }

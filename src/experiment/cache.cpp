@@ -10,6 +10,7 @@
 #include "cybercue/error.h"
 #include "cybercue/experiment/report.h"
 #include "cybercue/io/csv.h"
+#include "cybercue/io/number.h"
 #include "cybercue/io/yaml_reader.h"
 
 namespace cybercue::experiment {
@@ -18,12 +19,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string Num(double v) {
-  char buf[40];
-  const int n = io::FormatDouble(buf, sizeof buf, v);
-  return std::string(buf, static_cast<size_t>(n));
-}
 
 std::string Hex(uint64_t h) {
   char buf[20];
@@ -57,23 +52,23 @@ std::string DescribeIdentifyOptions(const ident::Options& o) {
   static_assert(sizeof(ident::Options) == 320 + sizeof(std::optional<pilot::ModelStructure>) + 8,
                 "ident::Options changed: hash the new field here");
   std::ostringstream os;
-  os << "model:" << ident::ToString(o.model) << ",window_start:" << Num(o.window_start) << ",seed:" << o.seed
+  os << "model:" << ident::ToString(o.model) << ",window_start:" << io::FormatNumber(o.window_start) << ",seed:" << o.seed
      << ",bounds:";
-  for (int i = 0; i < ident::kNumParams; ++i) os << Num(o.bounds.lo[i]) << "," << Num(o.bounds.hi[i]) << ",";
+  for (int i = 0; i < ident::kNumParams; ++i) os << io::FormatNumber(o.bounds.lo[i]) << "," << io::FormatNumber(o.bounds.hi[i]) << ",";
   os << "initial_state:" << static_cast<int>(o.initial_state) << ",global_search:" << o.global_search
      << ",initial:";
   if (o.initial) {
-    for (double v : ident::ToArray(*o.initial)) os << Num(v) << ",";
+    for (double v : ident::ToArray(*o.initial)) os << io::FormatNumber(v) << ",";
   } else {
     os << "none,";
   }
   os << "global_method:" << static_cast<int>(o.global_method) << ",max_global_evaluations:" << o.max_global_evaluations
      << ",min_window_samples:" << o.min_window_samples << ",noise_ar_order:" << o.noise_ar_order
      << ",run_ticks:" << o.run_ticks << ",window_start_explicit:" << o.window_start_explicit
-     << ",min_window_seconds:" << Num(o.min_window_seconds) << ",min_vaf:" << Num(o.min_vaf) << ",target_omega:";
-  for (double w : o.target_omega) os << Num(w) << ",";
+     << ",min_window_seconds:" << io::FormatNumber(o.min_window_seconds) << ",min_vaf:" << io::FormatNumber(o.min_vaf) << ",target_omega:";
+  for (double w : o.target_omega) os << io::FormatNumber(w) << ",";
   os << "disturbance_omega:";
-  for (double w : o.disturbance_omega) os << Num(w) << ",";
+  for (double w : o.disturbance_omega) os << io::FormatNumber(w) << ",";
   // A pilot-model structure only when given (the default's text unchanged).
   if (o.structure) os << "structure:" << pilot::Describe(*o.structure) << ",";
   if (o.general_evaluator) os << "general_evaluator:1,";
@@ -83,7 +78,7 @@ std::string DescribeIdentifyOptions(const ident::Options& o) {
 uint64_t UnitInputHash(const UnitSetup& setup, const Unit& u) {
   std::ostringstream os;
   os << kUnitFormat << "\nconfig:" << setup.config_bytes << "\ncondition:" << u.condition.name << ","
-     << Num(u.condition.K) << "," << Num(u.condition.omega) << "\n";
+     << io::FormatNumber(u.condition.K) << "," << io::FormatNumber(u.condition.omega) << "\n";
   os << "identify:" << DescribeIdentifyOptions(UnitIdentifyOptions(setup, u)) << "\n";
   if (!u.washout_file.empty()) os << "washout:" << ReadFileBytes(u.washout_file) << "\n";
   // (Only a condition given as a map has settings: the hash of every other stays as it was.)
@@ -92,9 +87,9 @@ uint64_t UnitInputHash(const UnitSetup& setup, const Unit& u) {
   if (u.pilot) {
     const auto& p = *u.pilot;
     std::ostringstream ps;
-    ps << "pilot:" << Num(p.K_v) << "," << Num(p.T_L) << "," << Num(p.tau_v) << "," << Num(p.K_m) << ","
-       << Num(p.tau_m) << "," << Num(p.omega_nm) << "," << Num(p.zeta_nm) << "," << Num(p.remnant.K_n) << ","
-       << Num(p.remnant.T_n) << "\nreps:" << setup.repetitions;
+    ps << "pilot:" << io::FormatNumber(p.K_v) << "," << io::FormatNumber(p.T_L) << "," << io::FormatNumber(p.tau_v) << "," << io::FormatNumber(p.K_m) << ","
+       << io::FormatNumber(p.tau_m) << "," << io::FormatNumber(p.omega_nm) << "," << io::FormatNumber(p.zeta_nm) << "," << io::FormatNumber(p.remnant.K_n) << ","
+       << io::FormatNumber(p.remnant.T_n) << "\nreps:" << setup.repetitions;
     for (int r = 1; r <= setup.repetitions; ++r) ps << "," << RunSeed(setup.seed, u.subject, u.condition.name, r);
     h = Fnv1a(ps.str(), h);
   } else {

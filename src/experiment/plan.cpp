@@ -9,6 +9,7 @@
 #include "cybercue/config/task_config.h"
 #include "cybercue/error.h"
 #include "cybercue/io/csv.h"
+#include "cybercue/io/number.h"
 #include "cybercue/io/yaml_reader.h"
 #include "cybercue/pilot/simulated_pilot.h"
 
@@ -73,19 +74,13 @@ std::vector<std::string> RunFilesIn(const fs::path& dir, const std::string& wher
   return csv;
 }
 
-std::string Num(double v) {
-  char buf[40];
-  const int n = io::FormatDouble(buf, sizeof buf, v);
-  return std::string(buf, static_cast<size_t>(n));
-}
-
 std::string Poly(const std::vector<double>& c) {
   std::string s;
   for (size_t i = 0; i < c.size(); ++i) {
     const size_t power = c.size() - 1 - i;
     if (c[i] == 0.0 && c.size() > 1) continue;
     if (!s.empty()) s += " + ";
-    if (power == 0 || c[i] != 1.0) s += Num(c[i]) + (power >= 1 ? " " : "");
+    if (power == 0 || c[i] != 1.0) s += io::FormatNumber(c[i]) + (power >= 1 ? " " : "");
     if (power >= 1) s += "s";
     if (power >= 2) s += "^" + std::to_string(power);
   }
@@ -94,7 +89,7 @@ std::string Poly(const std::vector<double>& c) {
 
 std::string Numbers(const std::vector<double>& v) {
   std::string s;
-  for (double x : v) s += (s.empty() ? "" : ",") + Num(x);
+  for (double x : v) s += (s.empty() ? "" : ",") + io::FormatNumber(x);
   return s;
 }
 
@@ -175,12 +170,12 @@ std::string ConditionSettings::Describe() const {
   std::string s;
   if (controlled_element)
     s += "controlled_element:" + Numbers(task.aircraft_tf.num) + "/" + Numbers(task.aircraft_tf.den) + "/" +
-         aircraft::ToString(task.integrator.kind) + "," + Num(task.integrator.rtol) + "," +
-         Num(task.integrator.atol) + "," + std::to_string(task.integrator.order) + ";";
+         aircraft::ToString(task.integrator.kind) + "," + io::FormatNumber(task.integrator.rtol) + "," +
+         io::FormatNumber(task.integrator.atol) + "," + std::to_string(task.integrator.order) + ";";
   if (forcing)
     for (const auto* f : {&task.target, &task.disturbance})
       s += "forcing:" + Numbers(f->omega) + "/" + Numbers(f->amplitude) + "/" + Numbers(f->phase) + ";";
-  if (display) s += "display:" + Num(display_gain) + ";";
+  if (display) s += "display:" + io::FormatNumber(display_gain) + ";";
   return s;
 }
 

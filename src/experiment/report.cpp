@@ -11,6 +11,7 @@
 #include "cybercue/error.h"
 #include "cybercue/fidelity/schroeder.h"
 #include "cybercue/io/csv.h"
+#include "cybercue/io/number.h"
 
 namespace cybercue::experiment {
 namespace {
@@ -18,24 +19,13 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 
-std::string Num(double v) {
-  if (std::isnan(v)) return "nan";
-  char buf[40];
-  const int n = io::FormatDouble(buf, sizeof buf, v);
-  return std::string(buf, static_cast<size_t>(n));
-}
-
-std::string Fmt(double v, const char* f = "%.3f") {
-  if (!std::isfinite(v)) return "–";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
+// The report's tables and text write a missing or non-finite number as a dash.
+constexpr const char* kDash = "–";
 
 std::string FmtP(double p) {
   if (!std::isfinite(p)) return "–";
   if (p < 0.001) return "< 0.001";
-  return Fmt(p, "%.3f");
+  return io::FormatNumber(p, io::Fixed(3, kDash));
 }
 
 // "p = 0.123" or "p < 0.001".
@@ -180,9 +170,9 @@ void WriteSummaryCsv(const std::string& path, const std::vector<UnitSummary>& un
   os << "\n";
   for (const auto& u : units) {
     os << u.subject << "," << u.condition;
-    for (double v : u.values) os << "," << Num(v);
+    for (double v : u.values) os << "," << io::FormatNumber(v);
     os << "," << JoinFlags(u.flags) << "," << CsvCell(u.error) << "," << (u.flagged() ? 1 : 0);
-    for (const auto& c : extra) os << "," << Num(ModelParam(u, c));
+    for (const auto& c : extra) os << "," << io::FormatNumber(ModelParam(u, c));
     os << "\n";
   }
   io::WriteTextFile(path, os.str());
@@ -351,7 +341,7 @@ std::string DescribeFlag(const std::string& f, double min_vaf) {
   if (kind == "at_bound") return what + " at a bound";
   if (kind == "near_bound") return what + " within one first polish step of a bound";
   if (kind == "nonfinite_se") return what + ": standard error not finite";
-  if (kind == "low_vaf") return "total VAF below " + Fmt(min_vaf, "%g") + " %";
+  if (kind == "low_vaf") return "total VAF below " + io::FormatNumber(min_vaf, io::General(6, kDash)) + " %";
   if (kind == "failed") return "failed";
   if (f == kFlagSyntheticStick) return "a measurement run's stick was not a cockpit's device (synthetic stick)";
   if (f == kFlagTrainingWithoutAsymptote) return "training ended at max_runs without reaching the asymptote";
@@ -366,15 +356,15 @@ void MeansTable(std::ostringstream& os, const Plan& plan, const std::vector<Para
   os << "---|\n";
   for (const auto& ps : stats) {
     const bool pct = kUnits.at(ps.name) == "%";
-    const char* f = pct ? "%.1f" : "%.3f";
+    const io::NumberFormat f = io::Fixed(pct ? 1 : 3, kDash);
     os << "| " << ps.name << " (" << kUnits.at(ps.name) << ") |";
     for (const auto& m : ps.by_condition) {
       if (m.n == 0) os << " – |";
-      else os << " " << Fmt(m.mean, f) << " [" << Fmt(m.lo, f) << ", " << Fmt(m.hi, f) << "] |";
+      else os << " " << io::FormatNumber(m.mean, f) << " [" << io::FormatNumber(m.lo, f) << ", " << io::FormatNumber(m.hi, f) << "] |";
     }
     if (ps.anova_valid)
-      os << " F(" << Fmt(ps.anova.df1, "%.0f") << "," << Fmt(ps.anova.df2, "%.0f") << ") = "
-         << Fmt(ps.anova.F, "%.2f") << ", " << PEq(ps.anova.p) << " |\n";
+      os << " F(" << io::FormatNumber(ps.anova.df1, io::Fixed(0, kDash)) << "," << io::FormatNumber(ps.anova.df2, io::Fixed(0, kDash)) << ") = "
+         << io::FormatNumber(ps.anova.F, io::Fixed(2, kDash)) << ", " << PEq(ps.anova.p) << " |\n";
     else
       os << " – (" << ps.anova_note << ") |\n";
   }
@@ -382,12 +372,12 @@ void MeansTable(std::ostringstream& os, const Plan& plan, const std::vector<Para
 
 // Where rms_e and the identification's window are: "the measurement window (t = ...)".
 std::string WindowText(const ExperimentResult& r) {
-  std::string window = "the measurement window (t = " + Fmt(r.window_start, "%.2f") + " s to the run's end" +
-                       (std::isfinite(r.window_seconds) ? ", " + Fmt(r.window_seconds, "%.2f") + " s" : "");
+  std::string window = "the measurement window (t = " + io::FormatNumber(r.window_start, io::Fixed(2, kDash)) + " s to the run's end" +
+                       (std::isfinite(r.window_seconds) ? ", " + io::FormatNumber(r.window_seconds, io::Fixed(2, kDash)) + " s" : "");
   // Recorded runs shorter than the config's run (the window alone, or cut
   // mid-flight) are identified over their last measurement_window_s.
   if (r.plan.recorded && std::isfinite(r.window_seconds))
-    window += "; in a run shorter than the config's, its last " + Fmt(r.window_seconds, "%.2f") + " s";
+    window += "; in a run shorter than the config's, its last " + io::FormatNumber(r.window_seconds, io::Fixed(2, kDash)) + " s";
   window += ")";
   return window;
 }
@@ -405,12 +395,12 @@ void ConditionsTable(std::ostringstream& os, const Plan& plan, const std::string
     for (const auto& c : plan.conditions) {
       const auto it = plan.settings.find(c.name);
       const ConditionSettings* st = it == plan.settings.end() ? nullptr : it->second.get();
-      os << "| " << c.name << " | " << Fmt(c.K, "%g") << " | " << (std::isinf(c.omega) ? "inf" : Fmt(c.omega, "%g"))
+      os << "| " << c.name << " | " << io::FormatNumber(c.K, io::General(6, kDash)) << " | " << (std::isinf(c.omega) ? "inf" : io::FormatNumber(c.omega, io::General(6, kDash)))
          << " | " << (st && st->controlled_element ? st->ElementText() : "the config's") << " | "
          << (st && st->forcing ? "the plan's (" + std::to_string(st->task.target.omega.size()) + " + " +
                                      std::to_string(st->task.disturbance.omega.size()) + " sines)"
                                : "the config's")
-         << " | " << Fmt(st ? st->display_gain : 1.0, "%g") << " |\n";
+         << " | " << io::FormatNumber(st ? st->display_gain : 1.0, io::General(6, kDash)) << " |\n";
     }
     os << "\n";
   }
@@ -437,7 +427,7 @@ void WriteModelParams(std::ostringstream& os, const std::vector<UnitSummary>& un
     if (std::find(conditions.begin(), conditions.end(), u.condition) == conditions.end())
       conditions.push_back(u.condition);
     os << "| " << u.subject << " | " << u.condition << (u.flagged() ? " †" : "") << " |";
-    for (const auto& c : cols) os << " " << Fmt(ModelParam(u, c), "%.3f") << " |";
+    for (const auto& c : cols) os << " " << io::FormatNumber(ModelParam(u, c), io::Fixed(3, kDash)) << " |";
     os << "\n";
   }
   for (const auto& cond : conditions) {
@@ -450,7 +440,7 @@ void WriteModelParams(std::ostringstream& os, const std::vector<UnitSummary>& un
           sum += ModelParam(u, c);
           ++n;
         }
-      os << " " << Fmt(n ? sum / n : kNaN, "%.3f") << " |";
+      os << " " << io::FormatNumber(n ? sum / n : kNaN, io::Fixed(3, kDash)) << " |";
     }
     os << "\n";
   }
@@ -473,7 +463,7 @@ void WriteReport(const std::string& path, const ExperimentOptions& options, cons
   if (plan.repetitions > 0) os << " x " << plan.repetitions << " repetitions";
   os << (plan.recorded ? " (runs from `" + plan.data_dir + "`)" : "") << ", seed " << plan.seed << ". "
      << r.units.size() << " identifications (" << r.reused << " reused from an earlier run), "
-     << "batch " << Fmt(r.seconds, "%.1f") << " s wall time with " << (options.jobs > 0 ? std::to_string(options.jobs) : "all")
+     << "batch " << io::FormatNumber(r.seconds, io::Fixed(1, kDash)) << " s wall time with " << (options.jobs > 0 ? std::to_string(options.jobs) : "all")
      << " jobs.\n\n"
      << "Per subject and condition the repetitions were averaged sample by sample and the pilot "
         "model of the seed's Fig. 4 identified from the average (visual model for no motion, "
@@ -514,7 +504,7 @@ void WriteReport(const std::string& path, const ExperimentOptions& options, cons
   // Quality.
   os << "## Quality\n\nA unit is flagged when its fit has a parameter at a bound or within one first step of "
         "one, a standard error that is not finite, a total VAF below "
-     << Fmt(options.identify.min_vaf, "%g")
+     << io::FormatNumber(options.identify.min_vaf, io::General(6, kDash))
      << " %, or when its session recorded a problem (training ended without reaching the asymptote, a "
         "synthetic stick), or when it failed.\n\n";
   if (flagged == 0) {
@@ -580,7 +570,7 @@ void WriteReport(const std::string& path, const ExperimentOptions& options, cons
   for (const auto& u : r.units) {
     os << "| " << u.subject << " | " << u.condition << (u.flagged() ? " †" : "") << " |";
     for (size_t i = 0; i < u.values.size(); ++i)
-      os << " " << Fmt(u.values[i], kUnits.at(kSummaryColumns[i]) == "%" ? "%.1f" : "%.3f") << " |";
+      os << " " << io::FormatNumber(u.values[i], io::Fixed(kUnits.at(kSummaryColumns[i]) == "%" ? 1 : 3, kDash)) << " |";
     os << " " << JoinFlags(u.flags) << " |\n";
   }
   os << "\n† flagged (Quality, above). rms_e, rms_u: RMS over " << window

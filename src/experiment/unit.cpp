@@ -11,6 +11,7 @@
 #include "cybercue/ident/runs.h"
 #include "cybercue/ident/washout_fit.h"
 #include "cybercue/io/csv.h"
+#include "cybercue/io/number.h"
 #include "cybercue/pilot/pilot_model.h"
 #include "cybercue/pilot/simulated_pilot.h"
 #include "cybercue/units.h"
@@ -24,22 +25,16 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 using Clock = std::chrono::steady_clock;
 
-std::string Num(double v) {
-  char buf[40];
-  const int n = io::FormatDouble(buf, sizeof buf, v);
-  return std::string(buf, static_cast<size_t>(n));
-}
-
 bool HasMotion(const washout::Condition& c) { return !washout::IsNoMotion(c); }
 
 // The pilot in pilot-file form (usable with cybercue simulate --pilot).
 std::string PilotYaml(const pilot::PilotParams& p) {
   std::ostringstream os;
   os << "# True parameters of this simulated subject and condition (from the plan).\n"
-     << "K_v: " << Num(p.K_v) << "\nT_L: " << Num(p.T_L) << "\ntau_v: " << Num(p.tau_v)
-     << "\nK_m: " << Num(p.K_m) << "\ntau_m: " << Num(p.tau_m) << "\nomega_nm: " << Num(p.omega_nm)
-     << "\nzeta_nm: " << Num(p.zeta_nm) << "\nremnant:\n  K_n: " << Num(p.remnant.K_n)
-     << "\n  T_n: " << Num(p.remnant.T_n) << "\n";
+     << "K_v: " << io::FormatNumber(p.K_v) << "\nT_L: " << io::FormatNumber(p.T_L) << "\ntau_v: " << io::FormatNumber(p.tau_v)
+     << "\nK_m: " << io::FormatNumber(p.K_m) << "\ntau_m: " << io::FormatNumber(p.tau_m) << "\nomega_nm: " << io::FormatNumber(p.omega_nm)
+     << "\nzeta_nm: " << io::FormatNumber(p.zeta_nm) << "\nremnant:\n  K_n: " << io::FormatNumber(p.remnant.K_n)
+     << "\n  T_n: " << io::FormatNumber(p.remnant.T_n) << "\n";
   return os.str();
 }
 
@@ -51,10 +46,10 @@ std::string ModelBodeCsv(const pilot::PilotParams& p, bool motion) {
   for (int i = 0; i < kPoints; ++i) {
     const double w = 0.1 * std::pow(300.0, static_cast<double>(i) / (kPoints - 1));
     const auto v = pilot::Hpv(p, w);
-    os << Num(w) << "," << Num(v.real()) << "," << Num(v.imag()) << ",";
+    os << io::FormatNumber(w) << "," << io::FormatNumber(v.real()) << "," << io::FormatNumber(v.imag()) << ",";
     if (motion) {
       const auto m = pilot::Hpm(p, w);
-      os << Num(m.real()) << "," << Num(m.imag()) << "\n";
+      os << io::FormatNumber(m.real()) << "," << io::FormatNumber(m.imag()) << "\n";
     } else {
       os << "nan,nan\n";
     }
@@ -72,10 +67,10 @@ std::string ModelBodeCsv(const pilot::ModelStructure& m, const std::vector<doubl
   for (int i = 0; i < kPoints; ++i) {
     const double w = 0.1 * std::pow(300.0, static_cast<double>(i) / (kPoints - 1));
     const auto h = pilot::ChannelResponse(m, vc, v, w);
-    os << Num(w) << "," << Num(h.real()) << "," << Num(h.imag()) << ",";
+    os << io::FormatNumber(w) << "," << io::FormatNumber(h.real()) << "," << io::FormatNumber(h.imag()) << ",";
     if (mc >= 0) {
       const auto g = pilot::ChannelResponse(m, mc, v, w);
-      os << Num(g.real()) << "," << Num(g.imag()) << "\n";
+      os << io::FormatNumber(g.real()) << "," << io::FormatNumber(g.imag()) << "\n";
     } else {
       os << "nan,nan\n";
     }

@@ -10,25 +10,13 @@
 #include <sstream>
 
 #include "cybercue/error.h"
+#include "cybercue/io/number.h"
 
 namespace cybercue::ident {
 namespace {
 
 using C = std::complex<double>;
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string Num(double v) {
-  char buf[64];
-  auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
-// 4 significant digits, for numbers a message only illustrates.
-std::string Short(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
 
 C Fourier(const std::vector<double>& x, size_t begin, double dt, double omega) {
   C acc = 0.0;
@@ -109,7 +97,7 @@ std::vector<double> DetectForcingFrequencies(const Data& d, const std::vector<do
   return out;
 }
 
-std::string WindowStartFlag(double window_start) { return "--window-start " + Num(window_start); }
+std::string WindowStartFlag(double window_start) { return "--window-start " + io::FormatNumber(window_start); }
 
 std::vector<FrfPoint> EstimateFrf(const Data& d, const std::vector<double>& target_omega,
                                   const std::vector<double>& disturbance_omega, const std::string& window_key) {
@@ -131,23 +119,23 @@ std::vector<FrfPoint> EstimateFrf(const Data& d, const std::vector<double>& targ
   all.insert(all.end(), wd.begin(), wd.end());
   const double period = ForcingCommonPeriod(all);
   const std::string need = period > 0.0 ? "whole periods of the forcing, a multiple of its common period " +
-                                               Num(period) + " s"
+                                               io::FormatNumber(period) + " s"
                                          : "whole periods of every forcing sine";
-  const std::string window = "the window from t = " + Num(t_begin) + " s (" + std::to_string(n) + " samples, " +
-                             Num(T) + " s)";
+  const std::string window = "the window from t = " + io::FormatNumber(t_begin) + " s (" + std::to_string(n) + " samples, " +
+                             io::FormatNumber(T) + " s)";
   if (n < kFrfMinSamples)
     throw InputError(label + ": " + window_key + ": " + window + " is too short for describing functions: need " +
                      std::to_string(kFrfMinSamples) + " samples or more, spanning " + need);
   for (double w : all) {
     const double periods = w * T / (2.0 * std::numbers::pi);
     if (std::abs(periods - std::round(periods)) > kFrfPeriodTol)
-      throw InputError(label + ": " + window_key + ": " + window + " holds " + Short(periods) +
-                       " periods of the forcing frequency " + Short(w) + " rad/s; the window must span " + need);
+      throw InputError(label + ": " + window_key + ": " + window + " holds " + io::FormatNumber(periods, io::General(4)) +
+                       " periods of the forcing frequency " + io::FormatNumber(w, io::General(4)) + " rad/s; the window must span " + need);
   }
   for (double a : wt)
     for (double b : wd)
       if (std::abs(a - b) < 1e-9)
-        throw InputError(label + ": target and disturbance share the frequency " + Num(a) +
+        throw InputError(label + ": target and disturbance share the frequency " + io::FormatNumber(a) +
                          " rad/s; the two inputs cannot be separated");
   // Runs flown with another forcing table would still give rows at this
   // table's frequencies, silently wrong: over whole periods, the share of a
@@ -166,7 +154,7 @@ std::vector<FrfPoint> EstimateFrf(const Data& d, const std::vector<double>& targ
     for (double w : table) lines += std::norm(Fourier(x, d.window_begin, d.dt, w));
     const double share = 2.0 * lines / static_cast<double>(n) / var;
     if (share < kFrfForcingShare)
-      throw InputError(label + ": " + Num(std::round(share * 1000.0) / 10.0) + " % of column " + col +
+      throw InputError(label + ": " + io::FormatNumber(std::round(share * 1000.0) / 10.0) + " % of column " + col +
                        "'s variance is at the task's " + key +
                        " frequencies: the runs were flown with another forcing; give the experiment "
                        "config they were flown with (--config)");
@@ -212,11 +200,11 @@ Options FrfOptions(const std::vector<RunSignals>& runs, const task::TaskParams& 
   const long long nw = dt > 0.0 ? std::llround(task.window / dt) : 0;
   if (nw < 1 || static_cast<long long>(r.t.size()) < nw)
     throw InputError(r.name + ": " + std::to_string(r.t.size()) + " samples, fewer than the " +
-                     std::to_string(nw) + " of the measurement window (measurement_window_s: " + Num(task.window) +
+                     std::to_string(nw) + " of the measurement window (measurement_window_s: " + io::FormatNumber(task.window) +
                      "); give --window-start");
   o.window_start = r.t[r.t.size() - static_cast<size_t>(nw)];
-  *window_key = "measurement_window_s " + Num(task.window) + " (the run's last " + Num(task.window) +
-                " s, from t = " + Num(o.window_start) + " s)";
+  *window_key = "measurement_window_s " + io::FormatNumber(task.window) + " (the run's last " + io::FormatNumber(task.window) +
+                " s, from t = " + io::FormatNumber(o.window_start) + " s)";
   return o;
 }
 

@@ -18,6 +18,7 @@
 #include "cybercue/ident/param_layout.h"
 #include "cybercue/ident/stages.h"
 #include "cybercue/ident/structure.h"
+#include "cybercue/io/number.h"
 #include "identifier_internal.h"
 
 namespace cybercue::ident {
@@ -29,12 +30,6 @@ constexpr double kCanalTimeConstant = 5.9;  // s, slow pole of Hsc (seed Fig. 4)
 // after the noise model is estimated (later refits use 0.001).
 constexpr double kNonlinearPolishStep = 0.02;
 constexpr double kNoisePolishFirstStep = 0.01;
-
-std::string Num(double v) {
-  char buf[64];
-  auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 // ---------------------------------------------------------------------------
 // Regressors of the model for theta = (tau_v, tau_m, omega_nm, zeta_nm):
@@ -513,7 +508,7 @@ RecordStart CheckRecordStart(const Data& d) {
   RecordStart st;
   if (std::abs(d.t0) >= 0.5 * d.dt) {
     st.at_rest = false;
-    st.reason = "the record starts at t = " + Num(d.t0) + " s, not at 0";
+    st.reason = "the record starts at t = " + io::FormatNumber(d.t0) + " s, not at 0";
     return st;
   }
   // |x[0]| / rms(x) and |x[1] - x[0]| / rms(x[k+1] - x[k]) over the whole
@@ -606,14 +601,14 @@ void CheckRunsMatch(const std::vector<RunSignals>& runs) {
     for (size_t k = 0; k < n; ++k)
       if (std::abs(r.t[k] - r0.t[k]) > kSampleTimeTolRel * std::max(1.0, std::abs(r0.t[k])))
         throw InputError("runs " + r0.name + " and " + r.name + " have different sample times (row " +
-                         std::to_string(k + 1) + ": t = " + Num(r0.t[k]) + " vs " + Num(r.t[k]) + ")");
+                         std::to_string(k + 1) + ": t = " + io::FormatNumber(r0.t[k]) + " vs " + io::FormatNumber(r.t[k]) + ")");
     auto same = [&](const std::vector<double>& a, const std::vector<double>& b, const char* col) {
       if (a.empty() || b.empty()) return;
       for (size_t k = 0; k < n; ++k)
         if (std::abs(a[k] - b[k]) > kForcingTol)
           throw InputError("runs " + r0.name + " and " + r.name +
                            " have different forcing functions (" + col + " differs at t = " +
-                           Num(r0.t[k]) + " s); average runs of one condition only");
+                           io::FormatNumber(r0.t[k]) + " s); average runs of one condition only");
     };
     same(r0.ft, r.ft, "ft");
     same(r0.fd, r.fd, "fd");
@@ -680,8 +675,8 @@ Data PrepareData(const std::vector<RunSignals>& runs, const Options& o) {
       for (size_t k = 0; k < v.size(); ++k)
         if (!std::isfinite(v[k]))
           throw InputError(r.name + ": row " + std::to_string(k + 1) + " (t = " +
-                           (std::isfinite(r.t[k]) ? Num(r.t[k]) : std::string("?")) +
-                           " s): " + col + " is not finite (" + Num(v[k]) + ")");
+                           (std::isfinite(r.t[k]) ? io::FormatNumber(r.t[k]) : std::string("?")) +
+                           " s): " + col + " is not finite (" + io::FormatNumber(v[k]) + ")");
     };
     check_finite(r.t, "t");
     check_finite(r.e, "e");
@@ -696,7 +691,7 @@ Data PrepareData(const std::vector<RunSignals>& runs, const Options& o) {
       const double expect = r.t[0] + static_cast<double>(k) * dt;
       if (std::abs(r.t[k] - expect) > 1e-6 + 1e-3 * dt)
         throw InputError(r.name + ": non-uniform sampling at row " + std::to_string(k + 1) +
-                         ": t = " + Num(r.t[k]) + " s, expected " + Num(expect) + " s");
+                         ": t = " + io::FormatNumber(r.t[k]) + " s, expected " + io::FormatNumber(expect) + " s");
     }
   }
   CheckRunsMatch(runs);
@@ -721,10 +716,10 @@ Data PrepareData(const std::vector<RunSignals>& runs, const Options& o) {
     d.phi = std::move(avg.phi);
   }
   if (!std::isfinite(o.window_start))
-    throw InputError("--window-start: must be a finite time in s, got " + Num(o.window_start));
+    throw InputError("--window-start: must be a finite time in s, got " + io::FormatNumber(o.window_start));
   if (!(o.window_start >= d.t0 - 1e-9))
-    throw InputError(r0.name + ": window start " + Num(o.window_start) +
-                     " s is before the first sample (t = " + Num(d.t0) + " s)");
+    throw InputError(r0.name + ": window start " + io::FormatNumber(o.window_start) +
+                     " s is before the first sample (t = " + io::FormatNumber(d.t0) + " s)");
   const double idx = std::ceil((o.window_start - d.t0) / d.dt - 1e-6);
   d.window_begin = static_cast<size_t>(std::max(0.0, idx));
   const size_t nw = d.window_begin < n ? n - d.window_begin : 0;
@@ -739,19 +734,19 @@ Data PrepareData(const std::vector<RunSignals>& runs, const Options& o) {
       if (o.window_start_explicit)
         throw InputError(r0.name + ": " + std::to_string(n) + " samples, fewer than the " +
                          std::to_string(o.run_ticks) + " of the experiment config's run, and the window from t = " +
-                         Num(o.window_start) + " s is " + Num(wlen) + " s, shorter than the forcing's period of " +
-                         Num(o.min_window_seconds) + " s");
+                         io::FormatNumber(o.window_start) + " s is " + io::FormatNumber(wlen) + " s, shorter than the forcing's period of " +
+                         io::FormatNumber(o.min_window_seconds) + " s");
       throw InputError(r0.name + ": " + std::to_string(n) + " samples, fewer than the " +
                        std::to_string(o.run_ticks) +
                        " of the experiment config's run (a truncated run?); give --window-start explicitly "
                        "to accept a shorter run whose window spans at least " +
-                       Num(o.min_window_seconds) + " s");
+                       io::FormatNumber(o.min_window_seconds) + " s");
     }
   }
   if (nw < static_cast<size_t>(o.min_window_samples))
     throw InputError(r0.name + ": too few samples: " + std::to_string(n) + " rows (t = " +
-                     Num(d.t0) + " .. " + Num(r0.t.back()) + " s) leave " + std::to_string(nw) +
-                     " in the window from t = " + Num(o.window_start) + " s; need at least " +
+                     io::FormatNumber(d.t0) + " .. " + io::FormatNumber(r0.t.back()) + " s) leave " + std::to_string(nw) +
+                     " in the window from t = " + io::FormatNumber(o.window_start) + " s; need at least " +
                      std::to_string(o.min_window_samples));
   return d;
 }
@@ -932,13 +927,13 @@ ModelChoice ChooseModel(const Data& data, const Options& o) {
     if (data.window_begin >= settle) {
       st.handling = "settled_before_window";
       st.reason = found + "; " + canal + "the fast modes settle in the " +
-                  Num(static_cast<double>(data.window_begin) * data.dt) + " s before the window" + asked;
+                  io::FormatNumber(static_cast<double>(data.window_begin) * data.dt) + " s before the window" + asked;
     } else {
       c.cost_begin = settle;
       st.handling = "transient_discarded";
       st.discarded_seconds = static_cast<double>(settle - data.window_begin) * data.dt;
-      st.reason = found + "; " + canal + "the first " + Num(st.discarded_seconds) +
-                  " s of the window are discarded so that the fast modes settle (" + Num(kSettlingSeconds) +
+      st.reason = found + "; " + canal + "the first " + io::FormatNumber(st.discarded_seconds) +
+                  " s of the window are discarded so that the fast modes settle (" + io::FormatNumber(kSettlingSeconds) +
                   " s from the first sample)" + asked;
     }
   }
@@ -946,7 +941,7 @@ ModelChoice ChooseModel(const Data& data, const Options& o) {
   const size_t nw = c.cost_begin < n ? n - c.cost_begin : 0;
   if (c.cost_begin > data.window_begin && nw < static_cast<size_t>(o.min_window_samples))
     throw InputError(label + ": the record does not start at rest and discarding the first " +
-                     Num(kSettlingSeconds) + " s leaves " + std::to_string(nw) +
+                     io::FormatNumber(kSettlingSeconds) + " s leaves " + std::to_string(nw) +
                      " samples in the window; need at least " + std::to_string(o.min_window_samples));
   return c;
 }

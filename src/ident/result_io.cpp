@@ -12,6 +12,7 @@
 #include "cybercue/error.h"
 #include "cybercue/io/csv.h"
 #include "cybercue/io/json.h"
+#include "cybercue/io/number.h"
 #include "cybercue/io/yaml_reader.h"
 #include "cybercue/ident/structure.h"
 #include "cybercue/pilot/simulated_pilot.h"
@@ -19,20 +20,9 @@
 namespace cybercue::ident {
 namespace {
 
-std::string Num(double v) {
-  char buf[64];
-  auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 }  // namespace
 
 namespace {
-
-std::string JsonNum(double v) {
-  if (!std::isfinite(v)) return "null";
-  return Num(v);
-}
 
 using io::JsonString;
 
@@ -41,9 +31,9 @@ using io::JsonString;
 std::string WashoutJson(const std::vector<WashoutEstimate>& w) {
   if (w.empty()) return "null";
   std::ostringstream os;
-  os << "{\"K\": " << JsonNum(w[0].K) << ", \"omega\": " << JsonNum(w[0].omega) << ", \"per_run\": [";
+  os << "{\"K\": " << io::JsonNumber(w[0].K) << ", \"omega\": " << io::JsonNumber(w[0].omega) << ", \"per_run\": [";
   for (size_t i = 0; i < w.size(); ++i)
-    os << (i ? ", " : "") << "{\"K\": " << JsonNum(w[i].K) << ", \"omega\": " << JsonNum(w[i].omega) << "}";
+    os << (i ? ", " : "") << "{\"K\": " << io::JsonNumber(w[i].K) << ", \"omega\": " << io::JsonNumber(w[i].omega) << "}";
   os << "]}";
   return os.str();
 }
@@ -51,10 +41,10 @@ std::string WashoutJson(const std::vector<WashoutEstimate>& w) {
 std::string RemnantJson(const RemnantEstimate& e) {
   if (!e.valid) return "null";
   std::ostringstream os;
-  os << "{\"K_n\": " << JsonNum(e.K_n) << ", \"T_n\": " << JsonNum(e.T_n) << ", \"std_errors\": {\"K_n\": "
-     << JsonNum(e.se_K_n) << ", \"T_n\": " << JsonNum(e.se_T_n) << "}, \"K_n_single_run\": "
-     << JsonNum(e.K_n_single_run) << ", \"variance\": " << JsonNum(e.variance)
-     << ", \"share_of_var_u\": " << JsonNum(e.share_of_var_u) << "}";
+  os << "{\"K_n\": " << io::JsonNumber(e.K_n) << ", \"T_n\": " << io::JsonNumber(e.T_n) << ", \"std_errors\": {\"K_n\": "
+     << io::JsonNumber(e.se_K_n) << ", \"T_n\": " << io::JsonNumber(e.se_T_n) << "}, \"K_n_single_run\": "
+     << io::JsonNumber(e.K_n_single_run) << ", \"variance\": " << io::JsonNumber(e.variance)
+     << ", \"share_of_var_u\": " << io::JsonNumber(e.share_of_var_u) << "}";
   return os.str();
 }
 
@@ -69,7 +59,7 @@ std::string QualityJson(const Quality& q) {
   std::ostringstream os;
   os << "{\"flagged\": " << (q.flagged() ? "true" : "false") << ", \"at_bound\": " << NameList(q.at_bound)
      << ", \"near_bound\": " << NameList(q.near_bound) << ", \"nonfinite_se\": " << NameList(q.nonfinite_se)
-     << ", \"low_vaf\": " << (q.low_vaf ? "true" : "false") << ", \"min_vaf\": " << JsonNum(q.min_vaf) << "}";
+     << ", \"low_vaf\": " << (q.low_vaf ? "true" : "false") << ", \"min_vaf\": " << io::JsonNumber(q.min_vaf) << "}";
   return os.str();
 }
 
@@ -77,23 +67,23 @@ std::string QualityJson(const Quality& q) {
 std::string RecordStartJson(const RecordStart& st) {
   std::ostringstream os;
   os << "{\"at_rest\": " << (st.at_rest ? "true" : "false") << ", \"test\": " << JsonString(st.signal)
-     << ", \"ratio\": " << JsonNum(st.ratio) << ", \"threshold\": " << JsonNum(kRestRatio)
-     << ", \"slope_ratio\": " << JsonNum(st.slope_ratio) << ", \"slope_threshold\": " << JsonNum(kRestSlopeRatio)
+     << ", \"ratio\": " << io::JsonNumber(st.ratio) << ", \"threshold\": " << io::JsonNumber(kRestRatio)
+     << ", \"slope_ratio\": " << io::JsonNumber(st.slope_ratio) << ", \"slope_threshold\": " << io::JsonNumber(kRestSlopeRatio)
      << ", \"initial_state\": " << JsonString(ToString(st.initial_state))
-     << ", \"handling\": " << JsonString(st.handling) << ", \"discarded_seconds\": " << JsonNum(st.discarded_seconds)
+     << ", \"handling\": " << JsonString(st.handling) << ", \"discarded_seconds\": " << io::JsonNumber(st.discarded_seconds)
      << ", \"reason\": " << JsonString(st.reason) << "}";
   return os.str();
 }
 
 std::string Numbers(const std::vector<double>& v) {
   std::string s = "[";
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + JsonNum(v[i]);
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + io::JsonNumber(v[i]);
   return s + "]";
 }
 
 std::string ParamObject(const std::array<double, kNumParams>& v) {
   std::string s = "{";
-  for (int i = 0; i < kNumParams; ++i) s += (i ? ", " : "") + JsonString(kParamNames[i]) + ": " + JsonNum(v[i]);
+  for (int i = 0; i < kNumParams; ++i) s += (i ? ", " : "") + JsonString(kParamNames[i]) + ": " + io::JsonNumber(v[i]);
   return s + "}";
 }
 
@@ -101,11 +91,11 @@ std::string ParamObject(const std::array<double, kNumParams>& v) {
 std::string NoiseModelJson(const NoiseModelChoice& n) {
   std::ostringstream os;
   os << "{\"chosen\": " << JsonString(n.chosen) << ", \"order\": " << n.order << ", \"ar\": " << Numbers(n.ar)
-     << ", \"largest_root\": " << JsonNum(n.largest_root)
-     << ", \"unit_root_threshold\": " << JsonNum(n.unit_root_threshold)
+     << ", \"largest_root\": " << io::JsonNumber(n.largest_root)
+     << ", \"unit_root_threshold\": " << io::JsonNumber(n.unit_root_threshold)
      << ", \"unit_root\": " << (n.unit_root ? "true" : "false")
-     << ", \"describing_function_error\": {\"ar\": " << JsonNum(n.df_error_ar)
-     << ", \"output_error\": " << JsonNum(n.df_error_output_error) << "}"
+     << ", \"describing_function_error\": {\"ar\": " << io::JsonNumber(n.df_error_ar)
+     << ", \"output_error\": " << io::JsonNumber(n.df_error_output_error) << "}"
      << ", \"reason\": " << JsonString(n.reason)
      << ", \"alternative\": ";
   if (!n.alternative) {
@@ -120,15 +110,15 @@ std::string NoiseModelJson(const NoiseModelChoice& n) {
   } else {
     auto named = [&](const std::vector<double>& v) {
       std::string o = "{";
-      for (size_t i = 0; i < a.names.size(); ++i) o += (i ? ", " : "") + JsonString(a.names[i]) + ": " + JsonNum(v[i]);
+      for (size_t i = 0; i < a.names.size(); ++i) o += (i ? ", " : "") + JsonString(a.names[i]) + ": " + io::JsonNumber(v[i]);
       return o + "}";
     };
     os << ", \"parameters\": " << named(a.values) << ", \"std_errors\": " << named(a.value_std_errors);
   }
-  os << ", \"vaf_total\": " << JsonNum(a.vaf_unclipped.total)
-     << ", \"residual_variance\": " << JsonNum(a.residual_variance)
-     << ", \"log_likelihood\": " << JsonNum(a.log_likelihood) << ", \"aic\": " << JsonNum(a.aic)
-     << ", \"bic\": " << JsonNum(a.bic) << "}}";
+  os << ", \"vaf_total\": " << io::JsonNumber(a.vaf_unclipped.total)
+     << ", \"residual_variance\": " << io::JsonNumber(a.residual_variance)
+     << ", \"log_likelihood\": " << io::JsonNumber(a.log_likelihood) << ", \"aic\": " << io::JsonNumber(a.aic)
+     << ", \"bic\": " << io::JsonNumber(a.bic) << "}}";
   return os.str();
 }
 
@@ -136,7 +126,7 @@ std::string NoiseModelJson(const NoiseModelChoice& n) {
 std::string StructureParams(const Result::StructureEstimate& s, const std::vector<double>& v) {
   std::string o = "{";
   for (size_t i = 0; i < s.model.params.size(); ++i)
-    o += (i ? ", " : "") + JsonString(s.model.params[i].name) + ": " + JsonNum(v[i]);
+    o += (i ? ", " : "") + JsonString(s.model.params[i].name) + ": " + io::JsonNumber(v[i]);
   return o + "}";
 }
 
@@ -157,8 +147,8 @@ std::string StructureJson(const pilot::ModelStructure& m) {
   os << "], \"neuromuscular\": {\"omega\": " << pname(m.omega_nm) << ", \"zeta\": " << pname(m.zeta_nm)
      << "}, \"bounds\": {";
   for (size_t i = 0; i < m.params.size(); ++i)
-    os << (i ? ", " : "") << JsonString(m.params[i].name) << ": [" << JsonNum(m.params[i].lo) << ", "
-       << JsonNum(m.params[i].hi) << "]";
+    os << (i ? ", " : "") << JsonString(m.params[i].name) << ": [" << io::JsonNumber(m.params[i].lo) << ", "
+       << io::JsonNumber(m.params[i].hi) << "]";
   os << "}}";
   return os.str();
 }
@@ -171,7 +161,7 @@ std::string ToJson(const Result& r) {
   auto obj = [&](const std::array<double, kNumParams>& v) {
     os << "{";
     for (int i = 0; i < kNumParams; ++i)
-      os << (i ? ", " : "") << JsonString(kParamNames[i]) << ": " << JsonNum(v[i]);
+      os << (i ? ", " : "") << JsonString(kParamNames[i]) << ": " << io::JsonNumber(v[i]);
     os << "}";
   };
   if (r.structure) {
@@ -189,17 +179,17 @@ std::string ToJson(const Result& r) {
     obj(r.std_errors);
   }
   if (!r.notes.empty()) os << ",\n \"notes\": " << NameList(r.notes);
-  os << ",\n \"vaf\": {\"total\": " << JsonNum(r.vaf.total) << ", \"visual\": " << JsonNum(r.vaf.visual)
-     << ", \"motion\": " << JsonNum(r.vaf.motion) << ", \"visual_partial\": " << JsonNum(r.vaf.visual_partial)
-     << ", \"motion_partial\": " << JsonNum(r.vaf.motion_partial) << "},\n";
-  os << " \"residual_variance\": " << JsonNum(r.residual_variance)
-     << ", \"log_likelihood\": " << JsonNum(r.log_likelihood) << ", \"aic\": " << JsonNum(r.aic)
-     << ", \"bic\": " << JsonNum(r.bic) << ",\n";
+  os << ",\n \"vaf\": {\"total\": " << io::JsonNumber(r.vaf.total) << ", \"visual\": " << io::JsonNumber(r.vaf.visual)
+     << ", \"motion\": " << io::JsonNumber(r.vaf.motion) << ", \"visual_partial\": " << io::JsonNumber(r.vaf.visual_partial)
+     << ", \"motion_partial\": " << io::JsonNumber(r.vaf.motion_partial) << "},\n";
+  os << " \"residual_variance\": " << io::JsonNumber(r.residual_variance)
+     << ", \"log_likelihood\": " << io::JsonNumber(r.log_likelihood) << ", \"aic\": " << io::JsonNumber(r.aic)
+     << ", \"bic\": " << io::JsonNumber(r.bic) << ",\n";
   os << " \"at_bound\": [";
   for (size_t i = 0; i < r.at_bound.size(); ++i) os << (i ? ", " : "") << JsonString(r.at_bound[i]);
-  os << "], \"evaluations\": " << r.evaluations << ", \"seconds\": " << JsonNum(r.seconds)
+  os << "], \"evaluations\": " << r.evaluations << ", \"seconds\": " << io::JsonNumber(r.seconds)
      << ", \"runs\": " << r.runs << ", \"samples\": " << r.samples
-     << ",\n \"window\": {\"start\": " << JsonNum(r.window_start) << ", \"seconds\": " << JsonNum(r.window_seconds)
+     << ",\n \"window\": {\"start\": " << io::JsonNumber(r.window_start) << ", \"seconds\": " << io::JsonNumber(r.window_seconds)
      << ", \"samples\": " << r.samples << "}"
      << ",\n \"washout\": " << WashoutJson(r.washouts)
      << ",\n \"remnant\": " << RemnantJson(r.remnant)

@@ -6,15 +6,10 @@
 #include <limits>
 
 #include "cybercue/error.h"
+#include "cybercue/io/number.h"
 
 namespace cybercue::ident {
 namespace {
-
-std::string Short(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
 
 }  // namespace
 
@@ -72,7 +67,7 @@ bool SameWashout(const WashoutEstimate& a, const WashoutEstimate& b) {
 
 std::string DescribeWashout(const WashoutEstimate& w) {
   if (w.no_motion()) return "no motion";
-  return "K " + Short(w.K) + ", omega " + Short(w.omega) + " rad/s";
+  return "K " + io::FormatNumber(w.K, io::General(3)) + ", omega " + io::FormatNumber(w.omega, io::General(3)) + " rad/s";
 }
 
 void CheckSameWashout(const std::vector<std::string>& names,

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "cybercue/io/csv.h"
+#include "cybercue/io/number.h"
 
 namespace cybercue::io {
 
@@ -35,11 +35,6 @@ std::string JsonString(std::string_view s) {
   return out;
 }
 
-std::string JsonNumber(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  const int n = FormatDouble(buf, sizeof buf, v);
-  return std::string(buf, static_cast<size_t>(n));
-}
+std::string JsonNumber(double v) { return FormatNumber(v, kShortestOrNull); }
 
 }  // namespace cybercue::io

@@ -1,3 +1,4 @@
+#include "cybercue/io/number.h"
 #include "cybercue/session/manifest.h"
 
 #include <chrono>
@@ -24,13 +25,6 @@ namespace {
 
 // JSON strings through the one writer (io/json.h).
 std::string Quote(const std::string& s) { return io::JsonString(s); }
-
-std::string Number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char b[40];
-  const int n = io::FormatDouble(b, sizeof b, v);
-  return std::string(b, static_cast<size_t>(n));
-}
 
 // int64 ids as 16 hex digits: JSON readers (python, JavaScript) lose a
 // 64-bit integer's low bits in a double.
@@ -59,7 +53,7 @@ std::string RunJson(const RunRecord& r, const std::string& ind, bool with_score)
     << ", \"index\": " << r.index;
   // "score" is kept for readers of the first manifests; "score_rms_e_run"
   // says what it is: RMS e over the whole run, not over the window.
-  if (with_score) o << ", \"score\": " << Number(r.score) << ", \"score_rms_e_run\": " << Number(r.score);
+  if (with_score) o << ", \"score\": " << io::JsonNumber(r.score) << ", \"score_rms_e_run\": " << io::JsonNumber(r.score);
   o << ",\n" << ind << " \"start_utc\": " << Quote(r.start_utc)
     << ", \"end_utc\": " << (r.end_utc.empty() ? "null" : Quote(r.end_utc))
     << ", \"seed\": " << (r.seed ? std::to_string(*r.seed) : "null")
@@ -175,7 +169,7 @@ std::string ManifestJson(const Manifest& m) {
     const auto& t = m.training[i];
     o << (i ? ",\n" : "\n") << "    {\"condition\": " << Quote(t.condition) << ", \"runs\": " << t.runs
       << ", \"asymptote_reached\": " << (t.asymptote_reached ? "true" : "false")
-      << ", \"spread_pct\": " << Number(t.spread_pct)
+      << ", \"spread_pct\": " << io::JsonNumber(t.spread_pct)
       << ", \"max_runs_without_asymptote\": " << (t.max_runs_without_asymptote ? "true" : "false") << "}";
   }
   o << (m.training.empty() ? "],\n" : "\n  ],\n");

@@ -1,3 +1,4 @@
+#include "cybercue/io/number.h"
 #include "cybercue/session/protocol.h"
 
 #include <cmath>
@@ -23,18 +24,12 @@ std::string Join(const std::vector<std::string>& v) {
   return s;
 }
 
-std::string Num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
-}
-
 }  // namespace
 
 std::string WhyNotAnalysable(const AnalysisWindow& w) {
   const std::string cfg = w.config_file;
   if (w.run_length_s + 1e-9 < w.duration_s)
-    return Num(w.run_length_s) + " s is shorter than the experiment config's run (duration_s " + Num(w.duration_s) +
+    return io::FormatNumber(w.run_length_s, io::General(6)) + " s is shorter than the experiment config's run (duration_s " + io::FormatNumber(w.duration_s, io::General(6)) +
            " s in " + cfg + "); the identifier refuses a run shorter than its config's";
   // The window `experiment` takes: from t = duration_s - measurement_window_s
   // (rounded up to a tick, as ident::PrepareData does) to the run's end.
@@ -43,19 +38,19 @@ std::string WhyNotAnalysable(const AnalysisWindow& w) {
   const long begin = std::max(0L, static_cast<long>(std::ceil(start / w.dt - 1e-6)));
   const long nw = n - begin;
   if (nw < w.min_window_samples)
-    return Num(w.run_length_s) + " s runs leave " + std::to_string(nw) + " samples in the measurement window (t = " +
-           Num(start) + " .. " + Num(w.run_length_s) + " s: measurement_window_s " + Num(w.window_s) + " of " + cfg +
+    return io::FormatNumber(w.run_length_s, io::General(6)) + " s runs leave " + std::to_string(nw) + " samples in the measurement window (t = " +
+           io::FormatNumber(start, io::General(6)) + " .. " + io::FormatNumber(w.run_length_s, io::General(6)) + " s: measurement_window_s " + io::FormatNumber(w.window_s, io::General(6)) + " of " + cfg +
            "); the identifier needs at least " + std::to_string(w.min_window_samples) + " (" +
-           Num(w.min_window_samples * w.dt) + " s at this rate)";
+           io::FormatNumber(w.min_window_samples * w.dt, io::General(6)) + " s at this rate)";
   const double T = static_cast<double>(nw) * w.dt;
   for (double om : w.omega) {
     const double periods = om * T / (2.0 * std::numbers::pi);
     if (std::fabs(periods - std::round(periods)) > 1e-3) {
       const double common = ident::ForcingCommonPeriod(w.omega);
-      return Num(w.run_length_s) + " s runs give a measurement window of " + Num(T) + " s (t = " + Num(start) +
-             " .. " + Num(w.run_length_s) + " s), which holds " + Num(periods) + " periods of the forcing sine at " +
-             Num(om) + " rad/s, not a whole number; the window must be a multiple of the forcing's common period " +
-             Num(common) + " s (forcing.base_period_s and measurement_window_s in " + cfg +
+      return io::FormatNumber(w.run_length_s, io::General(6)) + " s runs give a measurement window of " + io::FormatNumber(T, io::General(6)) + " s (t = " + io::FormatNumber(start, io::General(6)) +
+             " .. " + io::FormatNumber(w.run_length_s, io::General(6)) + " s), which holds " + io::FormatNumber(periods, io::General(6)) + " periods of the forcing sine at " +
+             io::FormatNumber(om, io::General(6)) + " rad/s, not a whole number; the window must be a multiple of the forcing's common period " +
+             io::FormatNumber(common, io::General(6)) + " s (forcing.base_period_s and measurement_window_s in " + cfg +
              "), and run_length_s equal to its duration_s";
     }
   }
@@ -191,11 +186,11 @@ Protocol LoadProtocol(const std::string& file, const ProtocolOptions& o) {
   const double dt = cfg.task.dt;
   const double ticks = p.run_length_s / dt;
   if (std::fabs(ticks - std::round(ticks)) > 1e-6)
-    root.Fail("run_length_s", Num(p.run_length_s) + " s is not a whole number of ticks of " + Num(dt) +
+    root.Fail("run_length_s", io::FormatNumber(p.run_length_s, io::General(6)) + " s is not a whole number of ticks of " + io::FormatNumber(dt, io::General(6)) +
                                   " s (" + cfg.file + ")");
   if (p.run_length_s + 1e-9 < cfg.task.window)
-    root.Fail("run_length_s", Num(p.run_length_s) + " s is shorter than the measurement window (" +
-                                  Num(cfg.task.window) + " s, measurement_window_s in " + cfg.file +
+    root.Fail("run_length_s", io::FormatNumber(p.run_length_s, io::General(6)) + " s is shorter than the measurement window (" +
+                                  io::FormatNumber(cfg.task.window, io::General(6)) + " s, measurement_window_s in " + cfg.file +
                                   "), which the identification needs");
   {
     AnalysisWindow w;

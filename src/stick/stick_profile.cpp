@@ -1,3 +1,4 @@
+#include "cybercue/io/number.h"
 #include "cybercue/stick/stick_profile.h"
 
 #include <cmath>
@@ -12,12 +13,6 @@
 namespace cybercue::stick {
 namespace {
 
-std::string Num(double v) {
-  char buf[64];
-  const int n = io::FormatDouble(buf, sizeof buf, v);
-  return std::string(buf, static_cast<size_t>(n));
-}
-
 // The cross-field and range checks shared by the loader (which has a YamlMap
 // and so file:line) and ValidateStickProfile (a profile built in code).
 template <typename FailFn>
@@ -25,9 +20,9 @@ void CheckValues(const StickProfile& p, FailFn fail) {
   if (p.axis < 0 || p.axis > kMaxAxis)
     fail("axis", "value " + std::to_string(p.axis) + " is outside [0, " + std::to_string(kMaxAxis) + "]");
   if (!(std::isfinite(p.gain_deg) && p.gain_deg > 0.0))
-    fail("gain", "value " + Num(p.gain_deg) + " must be finite and > 0 (degrees of u per full deflection)");
+    fail("gain", "value " + io::FormatNumber(p.gain_deg) + " must be finite and > 0 (degrees of u per full deflection)");
   if (!(p.deadband >= 0.0 && p.deadband < 1.0))
-    fail("deadband", "value " + Num(p.deadband) + " is outside [0, 1) (a fraction of the half-range)");
+    fail("deadband", "value " + io::FormatNumber(p.deadband) + " is outside [0, 1) (a fraction of the half-range)");
   if (p.min < kRawMin || p.min > kRawMax)
     fail("min", "value " + std::to_string(p.min) + " is outside SDL's raw range [-32768, 32767]");
   if (p.max < kRawMin || p.max > kRawMax)
@@ -75,8 +70,8 @@ std::string StickProfileYaml(const StickProfile& p) {
   os << "device: " << dev.c_str() << "\n";
   os << "axis: " << p.axis << "\n";
   os << "invert: " << (p.invert ? "true" : "false") << "\n";
-  os << "gain: " << Num(p.gain_deg) << "\n";
-  os << "deadband: " << Num(p.deadband) << "\n";
+  os << "gain: " << io::FormatNumber(p.gain_deg) << "\n";
+  os << "deadband: " << io::FormatNumber(p.deadband) << "\n";
   os << "centre: " << p.centre << "\n";
   os << "min: " << p.min << "\n";
   os << "max: " << p.max << "\n";
