@@ -73,8 +73,8 @@ void BM_CueInProcess(benchmark::State& state) {
   const std::string dir = CYBERCUE_CONFIG_DIR;
   const std::string out = "/tmp/cybercue_cue_bench_api_" + std::to_string(::getpid());
   for (auto _ : state) {
-    const auto chain = washout::LoadChainSpec(dir + "/washout/classical.yaml");
-    const auto platform = platform::LoadPlatformConfig(dir + "/platform/simona.yaml");
+    const auto chain = config::LoadChainSpec(dir + "/washout/classical.yaml");
+    const auto platform = config::LoadPlatformConfig(dir + "/platform/simona.yaml");
     const auto res = cueing::Cue(cueing::ReadMotionCsv(motion), chain, platform);
     cueing::WriteCueFiles(res, out);
     benchmark::DoNotOptimize(res.ticks);
@@ -87,8 +87,8 @@ BENCHMARK(BM_CueInProcess)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime
 void BM_CueChainOnly(benchmark::State& state) {
   const std::string dir = CYBERCUE_CONFIG_DIR;
   const auto motion = cueing::ReadMotionCsv(MotionFile());
-  const auto chain = washout::LoadChainSpec(dir + "/washout/classical.yaml");
-  const auto platform = platform::LoadPlatformConfig(dir + "/platform/simona.yaml");
+  const auto chain = config::LoadChainSpec(dir + "/washout/classical.yaml");
+  const auto platform = config::LoadPlatformConfig(dir + "/platform/simona.yaml");
   cueing::CueOptions opt;
   opt.perception = cueing::LoadPerceptionFile(cueing::DefaultPerceptionFile());
   opt.actuator = state.range(0) != 0;

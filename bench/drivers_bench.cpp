@@ -24,7 +24,7 @@ namespace {
 using namespace cybercue;
 
 platform::PlatformConfig Moog() {
-  return platform::LoadPlatformConfig(std::string(CYBERCUE_CONFIG_DIR) + "/platform/moog-6dof2000e.yaml");
+  return config::LoadPlatformConfig(std::string(CYBERCUE_CONFIG_DIR) + "/platform/moog-6dof2000e.yaml");
 }
 
 // MoogDriver::Step in engaged (the run's per-tick cost).

@@ -49,8 +49,8 @@ void BM_MpcTick(benchmark::State& state) {
   const bool violent = state.range(0) != 0;
   const std::string cfg = CYBERCUE_CONFIG_DIR;
   mpc::RegisterMpcChainType();
-  washout::WashoutChain chain(washout::LoadChainSpec(cfg + "/washout/mpc.yaml"), 0.01);
-  const auto pc = platform::LoadPlatformConfig(cfg + "/platform/simona.yaml");
+  washout::WashoutChain chain(config::LoadChainSpec(cfg + "/washout/mpc.yaml"), 0.01);
+  const auto pc = config::LoadPlatformConfig(cfg + "/platform/simona.yaml");
   const platform::StewartPlatform sp(pc.geometry);
   platform::SetpointLimiter lim(sp, pc.limiter, 0.01);
   lim.Reset(washout::Pose::Zero());

@@ -20,8 +20,8 @@ using namespace cybercue;
 void BM_OmctFull(benchmark::State& state) {
   const std::string dir = CYBERCUE_CONFIG_DIR;
   const auto def = cueing::LoadOmctDefinition(dir + "/omct/icao-9625.yaml");
-  const auto chain = washout::LoadChainSpec(dir + "/washout/classical.yaml");
-  const auto platform = platform::LoadPlatformConfig(dir + "/platform/simona.yaml");
+  const auto chain = config::LoadChainSpec(dir + "/washout/classical.yaml");
+  const auto platform = config::LoadPlatformConfig(dir + "/platform/simona.yaml");
   const bool actuator = state.range(0) != 0;
   size_t points = 0;
   for (auto _ : state) {

@@ -21,7 +21,7 @@ config::TaskConfig Config() {
 void BM_PilotNext(benchmark::State& state) {
   const auto cfg = Config();
   const auto cond = config::ResolveCondition(cfg, "one-to-one");
-  const auto p = pilot::LoadPilotFile(config::DefaultPilotFile(cfg, cond));
+  const auto p = config::LoadPilotFile(config::DefaultPilotFile(cfg, cond));
   pilot::SimulatedPilot pilot(p, cfg.task.dt, 1, /*remnant_on=*/true);
   task::Observation obs;
   int64_t k = 0;
@@ -41,7 +41,7 @@ void BM_Simulate90s(benchmark::State& state) {
                       aircraft::IntegratorKind::kCvode};
   cfg.task.integrator.kind = *(kinds.begin() + state.range(0));
   const auto cond = config::ResolveCondition(cfg, "one-to-one");
-  const auto p = pilot::LoadPilotFile(config::DefaultPilotFile(cfg, cond));
+  const auto p = config::LoadPilotFile(config::DefaultPilotFile(cfg, cond));
   task::RollTrackingTask task(cfg.task, cond, config::DefaultMotionSetup());
   pilot::SimulatedPilot pilot(p, cfg.task.dt, 1, true);
   for (auto _ : state) {
@@ -55,7 +55,7 @@ BENCHMARK(BM_Simulate90s)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)
 void BM_AnalyzeLoop(benchmark::State& state) {
   const auto cfg = Config();
   const auto cond = config::ResolveCondition(cfg, "k1-w0.5");
-  const auto p = pilot::LoadPilotFile(config::DefaultPilotFile(cfg, cond));
+  const auto p = config::LoadPilotFile(config::DefaultPilotFile(cfg, cond));
   const auto hc = signal::Scale(cfg.task.aircraft_tf, cfg.task.stick_gain);
   for (auto _ : state) benchmark::DoNotOptimize(pilot::AnalyzeLoop(p, hc, cond));
 }

@@ -19,7 +19,7 @@ namespace {
 using namespace cybercue;
 
 const platform::PlatformConfig& Simona() {
-  static const auto cfg = platform::LoadPlatformConfig(std::string(CYBERCUE_CONFIG_DIR) + "/platform/simona.yaml");
+  static const auto cfg = config::LoadPlatformConfig(std::string(CYBERCUE_CONFIG_DIR) + "/platform/simona.yaml");
   return cfg;
 }
 
@@ -69,7 +69,7 @@ BENCHMARK(BM_ForwardKinematicsNearby);
 // (limiter idle); arg 1: violent motion (limiter active on most ticks).
 void BM_MotionSystemStep(benchmark::State& state) {
   platform::MotionSystem ms(
-      washout::LoadChainSpec(std::string(CYBERCUE_CONFIG_DIR) + "/washout/classical.yaml"), Simona(), 0.01);
+      config::LoadChainSpec(std::string(CYBERCUE_CONFIG_DIR) + "/washout/classical.yaml"), Simona(), 0.01);
   const double a = state.range(0) ? 30.0 : 0.5;
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> u(-1, 1);

@@ -1,9 +1,9 @@
-// libFuzzer target: an identifier result JSON, the strict parser that --pilot uses (pilot::LoadPilotFile) (fuzz/fuzz_common.h states the contract).
+// libFuzzer target: an identifier result JSON, the strict parser that --pilot uses (config::LoadPilotFile) (fuzz/fuzz_common.h states the contract).
 #include "cybercue/config/pilot_file.h"
 #include "cybercue/pilot/simulated_pilot.h"
 #include "fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   return cybercue::fuzz::Run("pilots", ".json", data, size,
-                             [](const std::string& path) { cybercue::pilot::LoadPilotFile(path); });
+                             [](const std::string& path) { cybercue::config::LoadPilotFile(path); });
 }

@@ -1,9 +1,9 @@
-// libFuzzer target: a platform file (platform::LoadPlatformConfig) (fuzz/fuzz_common.h states the contract).
+// libFuzzer target: a platform file (config::LoadPlatformConfig) (fuzz/fuzz_common.h states the contract).
 #include "cybercue/config/platform_file.h"
 #include "cybercue/platform/platform_config.h"
 #include "fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   return cybercue::fuzz::Run("platform", ".yaml", data, size,
-                             [](const std::string& path) { cybercue::platform::LoadPlatformConfig(path); });
+                             [](const std::string& path) { cybercue::config::LoadPlatformConfig(path); });
 }

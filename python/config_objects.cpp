@@ -49,7 +49,7 @@ std::shared_ptr<Config> LoadConfig(const py::object& path) {
 std::shared_ptr<Platform> LoadPlatform(const py::object& path) {
   std::string f = PathArg(path);
   if (f.empty()) f = DefaultPlatformFile();
-  return std::make_shared<Platform>(Platform{platform::LoadPlatformConfig(f), f});
+  return std::make_shared<Platform>(Platform{config::LoadPlatformConfig(f), f});
 }
 std::string WashoutFile(const std::string& s) {
   const bool path = s.find('/') != std::string::npos || s.ends_with(".yaml") || s.ends_with(".yml");
@@ -58,19 +58,19 @@ std::string WashoutFile(const std::string& s) {
 std::shared_ptr<Washout> LoadWashout(const py::object& name_or_path) {
   if (name_or_path.is_none()) throw InputError("washout: expected a chain name of config/washout/ or a file");
   const std::string f = WashoutFile(PathArg(name_or_path));
-  return std::make_shared<Washout>(Washout{washout::LoadChainSpec(f), f});
+  return std::make_shared<Washout>(Washout{config::LoadChainSpec(f), f});
 }
 // A dict is read as its JSON text (JSON is YAML; json.dumps writes shortest
 // round-trip floats, so the values are exact), in either form.
 std::shared_ptr<Pilot> LoadPilot(const py::object& o) {
   if (py::isinstance<py::dict>(o)) {
     const std::string text = py::str(py::module_::import("json").attr("dumps")(o));
-    return std::make_shared<Pilot>(Pilot{pilot::ParsePilotText(text, "pilot"), {}});
+    return std::make_shared<Pilot>(Pilot{config::ParsePilotText(text, "pilot"), {}});
   }
   if (!IsPathLike(o))
     throw InputError("pilot: expected a pilot YAML or identify result file, or a dict of either form");
   const std::string f = PathArg(o);
-  return std::make_shared<Pilot>(Pilot{pilot::LoadPilotFile(f), f});
+  return std::make_shared<Pilot>(Pilot{config::LoadPilotFile(f), f});
 }
 
 py::array_t<double> Vec(const std::vector<double>& v) {

@@ -42,18 +42,18 @@ std::string DefaultPlatformFile();
 struct Config {
   config::TaskConfig cfg;
 };
-// The platform file (platform::LoadPlatformConfig).
+// The platform file (config::LoadPlatformConfig).
 struct Platform {
   platform::PlatformConfig cfg;
   std::string file;
 };
-// A washout chain file (washout::LoadChainSpec).
+// A washout chain file (config::LoadChainSpec).
 struct Washout {
   washout::ChainSpec spec;
   std::string file;
 };
 // A pilot: a pilot YAML, an identify result (file or dict) or a dict of a
-// pilot's keys (pilot::LoadPilotFile / ParsePilotText).
+// pilot's keys (config::LoadPilotFile / ParsePilotText).
 struct Pilot {
   pilot::PilotParams p;
   std::string file;  // "" when not from a file

@@ -73,7 +73,7 @@ config::TaskConfig ConfigArg(const py::object& o) {
 // None: the config's `platform` if given one, else the shipped platform.
 platform::PlatformConfig PlatformArg(const py::object& o, const config::TaskConfig* cfg = nullptr) {
   if (py::isinstance<Platform>(o)) return o.cast<const Platform&>().cfg;
-  if (o.is_none() && cfg && !cfg->platform_file.empty()) return platform::LoadPlatformConfig(cfg->platform_file);
+  if (o.is_none() && cfg && !cfg->platform_file.empty()) return config::LoadPlatformConfig(cfg->platform_file);
   return LoadPlatform(o)->cfg;
 }
 std::string PlatformFileArg(const py::object& o) {
@@ -92,7 +92,7 @@ Pilot PilotArg(const py::object& o, const config::TaskConfig& cfg, const washout
   if (py::isinstance<Pilot>(o)) return o.cast<const Pilot&>();
   if (o.is_none()) {
     const std::string f = config::DefaultPilotFile(cfg, c);
-    return Pilot{pilot::LoadPilotFile(f), f};
+    return Pilot{config::LoadPilotFile(f), f};
   }
   return *LoadPilot(o);
 }
@@ -304,7 +304,7 @@ py::array Fk(const py::object& lengths, const py::object& platform) {
 // "inf" for an infinite omega where Python gets float('inf')).
 py::dict Criterion(const py::object& config) {
   const auto cfg = ConfigArg(config);
-  const auto crit = fidelity::LoadSchroederCriterion(cfg.criterion_file);
+  const auto crit = config::LoadSchroederCriterion(cfg.criterion_file);
   py::list conds;
   for (const auto& c : cfg.conditions) {
     const auto p = fidelity::Evaluate(crit, c);

@@ -25,7 +25,7 @@ std::string JsonNumber(double v) {
 
 int RunCriterion(const CriterionOptions& o) {
   const auto cfg = config::LoadTaskConfig(o.config.empty() ? config::DefaultTaskFile() : o.config);
-  const auto crit = fidelity::LoadSchroederCriterion(cfg.criterion_file);
+  const auto crit = config::LoadSchroederCriterion(cfg.criterion_file);
   if (o.json) {
     std::printf("{\"conditions\": [");
     for (size_t i = 0; i < cfg.conditions.size(); ++i) {

@@ -53,8 +53,8 @@ int RunCue(const CueCliOptions& o) {
     throw InputError("--rate: must be a finite rate > 0 (Hz)");
   opt.rate_hz = o.rate;
   opt.actuator = !o.no_actuator;
-  const std::string pfile = o.platform.empty() ? platform::DefaultPlatformFile() : o.platform;
-  const auto pcfg = platform::LoadPlatformConfig(pfile);
+  const std::string pfile = o.platform.empty() ? config::DefaultPlatformFile() : o.platform;
+  const auto pcfg = config::LoadPlatformConfig(pfile);
   std::string wlabel;
   const auto chain = ResolveWashout(o.washout, &wlabel);
   opt.perception = cueing::LoadPerceptionFile(o.perception.empty() ? cueing::DefaultPerceptionFile() : o.perception);

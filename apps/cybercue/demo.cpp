@@ -34,7 +34,7 @@ double WindowRmsDeg(const std::vector<task::RunRow>& rows, size_t first, double 
 
 int RunDemo(const DemoOptions& o) {
   const auto cfg = config::LoadTaskConfig(o.config.empty() ? config::DefaultTaskFile() : o.config);
-  const auto crit = fidelity::LoadSchroederCriterion(cfg.criterion_file);
+  const auto crit = config::LoadSchroederCriterion(cfg.criterion_file);
   std::filesystem::create_directories(o.out_dir);
   const auto motion = config::LoadMotionSetup(cfg, o.platform, "");
   const long long n = cfg.task.ticks();
@@ -48,7 +48,7 @@ int RunDemo(const DemoOptions& o) {
               "wc_d_rad_s", "wc_t_rad_s", "gain_1", "phase_1", "region", "pilot");
   for (const auto& c : cfg.conditions) {
     const std::string pilot_file = config::DefaultPilotFile(cfg, c);
-    const auto params = pilot::LoadPilotFile(pilot_file);
+    const auto params = config::LoadPilotFile(pilot_file);
     pilot::SimulatedPilot pilot(params, cfg.task.dt, o.seed, true);
     task::RollTrackingTask task(cfg.task, c, motion);
     const auto rows = task::RunOffline(task, pilot, n);

@@ -64,7 +64,7 @@ struct IkOptions {
 };
 
 int RunIk(const IkOptions& o) {
-  const auto cfg = platform::LoadPlatformConfig(o.platform.empty() ? platform::DefaultPlatformFile() : o.platform);
+  const auto cfg = config::LoadPlatformConfig(o.platform.empty() ? config::DefaultPlatformFile() : o.platform);
   const platform::StewartPlatform sp(cfg.geometry);
   if (!o.pose.empty()) {
     if (!o.out.empty()) throw InputError("--out goes with --poses, not --pose");
@@ -101,8 +101,8 @@ struct FkOptions {
 };
 
 int RunFk(const FkOptions& o) {
-  const std::string file = o.platform.empty() ? platform::DefaultPlatformFile() : o.platform;
-  const auto cfg = platform::LoadPlatformConfig(file);
+  const std::string file = o.platform.empty() ? config::DefaultPlatformFile() : o.platform;
+  const auto cfg = config::LoadPlatformConfig(file);
   const platform::StewartPlatform sp(cfg.geometry);
   const auto v = ParseList(o.lengths, "--lengths", 6);
   platform::Legs l;

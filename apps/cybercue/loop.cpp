@@ -63,7 +63,7 @@ int RunLoop(const LoopCmdOptions& o) {
     const ident::ResultFile rf = ident::LoadResultFile(pilot_file);
     f = pilot::AnalyzeLoop(*rf.structure, rf.values, hc, cond, opt);
   } else {
-    f = pilot::AnalyzeLoop(pilot::LoadPilotFile(pilot_file), hc, cond, opt);
+    f = pilot::AnalyzeLoop(config::LoadPilotFile(pilot_file), hc, cond, opt);
   }
   const char* method = "nyquist-disturbance-loop-exact-delays";
   if (o.json) {

@@ -51,7 +51,7 @@ using io::JsonString;
 washout::ChainSpec ResolveWashout(const std::string& w, std::string* label) {
   if (fs::exists(w)) {
     *label = w;
-    return washout::LoadChainSpec(w);
+    return config::LoadChainSpec(w);
   }
   for (const auto& c : washout::SeedConditions())
     if (c.name == w) {
@@ -68,8 +68,8 @@ washout::ChainSpec ResolveWashout(const std::string& w, std::string* label) {
 
 int RunOmctCommand(const OmctOptions& o) {
   // Everything is loaded and checked before anything is written.
-  const std::string pfile = o.platform.empty() ? platform::DefaultPlatformFile() : o.platform;
-  const auto pcfg = platform::LoadPlatformConfig(pfile);
+  const std::string pfile = o.platform.empty() ? config::DefaultPlatformFile() : o.platform;
+  const auto pcfg = config::LoadPlatformConfig(pfile);
   std::string wlabel;
   const auto chain = ResolveWashout(o.washout, &wlabel);
   const std::string tfile = o.tests.empty() ? cueing::DefaultOmctFile() : o.tests;

@@ -36,7 +36,7 @@ int RunEmulatorCommand(const EmulatorOpts& o) {
   else if (o.heave != "e16") throw InputError("--heave '" + o.heave + "': must be e11 or e16");
   const std::string file =
       o.platform.empty() ? config::DefaultConfigDir() + "/platform/moog-6dof2000e.yaml" : o.platform;
-  const auto cfg = platform::LoadPlatformConfig(file);
+  const auto cfg = config::LoadPlatformConfig(file);
   platform::RequireDriverLimits(cfg, "platform-emulator");
   p.limits = cfg.limits;
   p.engage_time_s = o.engage_time;

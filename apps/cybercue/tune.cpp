@@ -153,7 +153,7 @@ int RunTuneCommand(const TuneOptions& o) {
     exp_cfg_text = "# Written by cybercue tune: " + Abs(exp_file) + " with the tune's platform and absolute paths.\n" +
                    std::string(em.c_str()) + "\n";
     const std::string pfile = config::DefaultPilotFile(cfg, cond);
-    const auto pp = pilot::LoadPilotFile(pfile);
+    const auto pp = config::LoadPilotFile(pfile);
     std::ostringstream pl;
     if (is_eq1)
       pl << "# Written by cybercue tune: the tuned washout, Eq. (1) " << cond.name << ", flown by the simulated\n";

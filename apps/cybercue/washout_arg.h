@@ -15,12 +15,12 @@ namespace cybercue::app {
 inline washout::ChainSpec ResolveWashout(const std::string& w, std::string* label) {
   if (std::filesystem::exists(w)) {
     *label = w;
-    return washout::LoadChainSpec(w);
+    return config::LoadChainSpec(w);
   }
   const std::string shipped = config::DefaultConfigDir() + "/washout/" + w + ".yaml";
   if (w.find('/') == std::string::npos && std::filesystem::exists(shipped)) {
     *label = shipped;
-    return washout::LoadChainSpec(shipped);
+    return config::LoadChainSpec(shipped);
   }
   washout::Condition c;
   for (const auto& s : washout::SeedConditions())

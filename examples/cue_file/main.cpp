@@ -17,8 +17,8 @@ int main(int argc, char** argv) {
   const auto motion = cueing::ReadMotionCsv(argv[2]);
   cueing::CueOptions opt;
   opt.specific_force = cueing::SpecificForce::kTotal;
-  const auto platform = platform::LoadPlatformConfig(std::string(argv[1]) + "/platform/simona.yaml");
-  const auto result = cueing::Cue(motion, washout::LoadChainSpec(argv[3]), platform, opt);
+  const auto platform = config::LoadPlatformConfig(std::string(argv[1]) + "/platform/simona.yaml");
+  const auto result = cueing::Cue(motion, config::LoadChainSpec(argv[3]), platform, opt);
   cueing::WriteCueFiles(result, argv[4]);
   double peak = 0;
   for (double v : result.table.Column("pitch")) peak = std::max(peak, std::abs(v));

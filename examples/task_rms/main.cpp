@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   for (const auto& c : cfg.conditions) {
     if (c.name != argv[2]) continue;
     task::RollTrackingTask task(cfg.task, c, config::LoadMotionSetup(cfg, "", ""));
-    pilot::SimulatedPilot pilot(pilot::LoadPilotFile(config::DefaultPilotFile(cfg, c)), cfg.task.dt, 1, true);
+    pilot::SimulatedPilot pilot(config::LoadPilotFile(config::DefaultPilotFile(cfg, c)), cfg.task.dt, 1, true);
     const long long n = cfg.task.ticks(), first = n - cfg.task.window_ticks();
     double sum = 0;
     for (long long k = 0; k < n; ++k) {

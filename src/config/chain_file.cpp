@@ -6,7 +6,9 @@
 #include <utility>
 #include <vector>
 
-namespace cybercue::washout {
+namespace cybercue::config {
+
+using namespace washout;  // the washout types this loader fills
 namespace {
 
 constexpr const char* kShaped[] = {"fx", "fy", "fz", "p", "q", "r"};
@@ -157,4 +159,4 @@ ChainSpec LoadChainSpec(const std::string& file) {
   return ChainSpecFromYaml(map);
 }
 
-}  // namespace cybercue::washout
+}  // namespace cybercue::config

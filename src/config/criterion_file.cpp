@@ -6,7 +6,9 @@
 
 #include "cybercue/io/yaml_reader.h"
 
-namespace cybercue::fidelity {
+namespace cybercue::config {
+
+using namespace fidelity;  // the fidelity types this loader fills
 
 SchroederCriterion LoadSchroederCriterion(const std::string& file) {
   io::YamlMap root = io::YamlMap::LoadFile(file);
@@ -39,4 +41,4 @@ SchroederCriterion LoadSchroederCriterion(const std::string& file) {
   return c;
 }
 
-}  // namespace cybercue::fidelity
+}  // namespace cybercue::config

@@ -3,7 +3,9 @@
 #include <string>
 #include <vector>
 
-namespace cybercue::pilot {
+namespace cybercue::config {
+
+using namespace pilot;  // the pilot types this loader fills
 namespace {
 
 using io::Range;
@@ -64,4 +66,4 @@ PilotParams ParsePilotMap(const io::YamlMap& map) { return Parse(map); }
 
 PilotParams LoadPilotFile(const std::string& path) { return Parse(io::YamlMap::LoadFile(path)); }
 
-}  // namespace cybercue::pilot
+}  // namespace cybercue::config

@@ -6,7 +6,9 @@
 #include "cybercue/error.h"
 #include "cybercue/units.h"
 
-namespace cybercue::platform {
+namespace cybercue::config {
+
+using namespace platform;  // the platform types this loader fills
 
 PlatformConfig PlatformConfigFromYaml(io::YamlMap& m) {
   PlatformConfig c;
@@ -93,4 +95,4 @@ PlatformConfig LoadPlatformConfig(const std::string& file) {
 
 std::string DefaultPlatformFile() { return config::DefaultConfigDir() + "/platform/simona.yaml"; }
 
-}  // namespace cybercue::platform
+}  // namespace cybercue::config

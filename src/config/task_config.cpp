@@ -92,7 +92,7 @@ std::string DefaultConfigDir() {
 std::string DefaultTaskFile() { return DefaultConfigDir() + "/roll-tracking.yaml"; }
 
 task::MotionSetup DefaultMotionSetup() {
-  return {platform::LoadPlatformConfig(platform::DefaultPlatformFile()), std::nullopt};
+  return {config::LoadPlatformConfig(config::DefaultPlatformFile()), std::nullopt};
 }
 
 TaskConfig LoadTaskConfig(const std::string& file) {
@@ -159,9 +159,9 @@ task::MotionSetup LoadMotionSetup(const TaskConfig& cfg, const std::string& plat
   task::MotionSetup m;
   const std::string pf = !platform_file.empty()       ? platform_file
                          : !cfg.platform_file.empty() ? cfg.platform_file
-                                                      : platform::DefaultPlatformFile();
-  m.platform = platform::LoadPlatformConfig(pf);
-  if (!washout_file.empty()) m.chain = washout::LoadChainSpec(washout_file);
+                                                      : config::DefaultPlatformFile();
+  m.platform = config::LoadPlatformConfig(pf);
+  if (!washout_file.empty()) m.chain = config::LoadChainSpec(washout_file);
   return m;
 }
 

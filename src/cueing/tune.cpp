@@ -209,7 +209,7 @@ std::string RegionOf(const std::string& file, double freq, double gain, double p
   auto& cache = Cache();
   std::lock_guard<std::mutex> lock(cache.m);
   if (cache.file != file) {
-    cache.c = fidelity::LoadSchroederCriterion(file);
+    cache.c = config::LoadSchroederCriterion(file);
     cache.file = file;
   }
   if (std::abs(cache.c.frequency - freq) > 1e-12) return "";
@@ -292,7 +292,7 @@ void LoadMotionSet(io::YamlMap& root, const std::string& file, TuneSpec& s) {
         c.Fail("experiment", "the task's sample period " + io::FormatNumber(cfg.task.dt) + " s is not the tune's " + io::FormatNumber(s.dt) + " s");
       src.pilot_file = c.Has("pilot") ? io::ResolveRelative(c.String("pilot"), file) : config::DefaultPilotFile(cfg, cond);
       if (!c.Has("pilot")) c.Raw("pilot");
-      pilot::LoadPilotFile(src.pilot_file);  // errors now, not after the search
+      config::LoadPilotFile(src.pilot_file);  // errors now, not after the search
       c.Finish();
       s.closed_loop.push_back(src);
     }
@@ -345,7 +345,7 @@ void LoadObjective(io::YamlMap& root, const std::string& file, TuneSpec& s) {
         o.Has("criterion") ? io::ResolveRelative(o.String("criterion"), file)
                            : config::DefaultConfigDir() + "/criteria/schroeder-roll.yaml";
     if (!o.Has("criterion")) o.Raw("criterion");
-    fidelity::LoadSchroederCriterion(s.objective.criterion_file);
+    config::LoadSchroederCriterion(s.objective.criterion_file);
     o.Raw("target");
     if (o.Has("target")) o.Fail("target", "only for type omct");
     for (const char* k : {"frequencies_rad_s", "perception"}) {
@@ -451,11 +451,11 @@ TuneSpec LoadTuneSpec(const std::string& file) {
   s.file = file;
   auto root = io::YamlMap::LoadFile(file);
   s.platform_file = root.Has("platform") ? io::ResolveRelative(root.String("platform"), file)
-                                         : platform::DefaultPlatformFile();
+                                         : config::DefaultPlatformFile();
   if (!root.Has("platform")) root.Raw("platform");
-  s.platform = platform::LoadPlatformConfig(s.platform_file);
+  s.platform = config::LoadPlatformConfig(s.platform_file);
   s.chain_file = io::ResolveRelative(root.String("chain"), file);
-  s.chain = washout::LoadChainSpec(s.chain_file);
+  s.chain = config::LoadChainSpec(s.chain_file);
 
   LoadParameters(root, s);
   LoadMotionSet(root, file, s);
@@ -547,7 +547,7 @@ std::vector<MotionRecord> BuildMotionSet(const TuneSpec& spec, int threads) {
     const auto cond = config::ResolveCondition(cfg, src.condition);
     const auto motion = config::LoadMotionSetup(cfg, spec.platform_file, "");
     const uint64_t seed = src.seed + static_cast<uint64_t>(jobs[j].run);
-    pilot::SimulatedPilot pilot(pilot::LoadPilotFile(src.pilot_file), cfg.task.dt, seed, true);
+    pilot::SimulatedPilot pilot(config::LoadPilotFile(src.pilot_file), cfg.task.dt, seed, true);
     task::RollTrackingTask t(cfg.task, cond, motion);
     const auto rows = task::RunOffline(t, pilot, cfg.task.ticks());
     MotionRecord rec;

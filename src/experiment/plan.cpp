@@ -212,7 +212,7 @@ Plan LoadPlan(const std::string& file, const config::TaskConfig& cfg) {
       if (!seen.count(k)) w.Fail(k, "condition '" + k + "' is not in conditions [" + Join(names) + "]");
       const std::string f = io::ResolveRelative(w.String(k), file);
       if (!fs::is_regular_file(f)) w.Fail(k, "no such washout file " + f);
-      (void)washout::LoadChainSpec(f);  // a bad chain fails here, naming its own file and key
+      (void)config::LoadChainSpec(f);  // a bad chain fails here, naming its own file and key
       plan.washouts[k] = f;
     }
     w.Finish();
@@ -242,7 +242,7 @@ Plan LoadPlan(const std::string& file, const config::TaskConfig& cfg) {
         Unit u;
         u.subject = s;
         u.condition = c;
-        u.pilot = pilot::ParsePilotMap(sm.Map(c.name));
+        u.pilot = config::ParsePilotMap(sm.Map(c.name));
         plan.units.push_back(std::move(u));
       }
       sm.Finish();

@@ -296,7 +296,7 @@ void WriteStatsJson(const std::string& path, const Plan& plan, const std::vector
 }
 
 void WriteCriterionJson(const std::string& path, const config::TaskConfig& cfg, const Plan& plan) {
-  const auto crit = fidelity::LoadSchroederCriterion(cfg.criterion_file);
+  const auto crit = config::LoadSchroederCriterion(cfg.criterion_file);
   std::ostringstream os;
   os << "{\n  \"file\": " << JsonString(cfg.criterion_file) << ",\n";
   // The task's axis, for the figures' labels (absent: roll, the seed's).

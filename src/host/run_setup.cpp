@@ -17,7 +17,7 @@ RunSetup ResolveRun(const std::string& config, const std::string& condition,
 std::unique_ptr<pilot::SimulatedPilot> MakePilot(const RunSetup& s, const std::string& file,
                                                  uint64_t seed, bool remnant_on) {
   const std::string f = file.empty() ? config::DefaultPilotFile(s.cfg, s.condition) : file;
-  return std::make_unique<pilot::SimulatedPilot>(pilot::LoadPilotFile(f), s.cfg.task.dt, seed,
+  return std::make_unique<pilot::SimulatedPilot>(config::LoadPilotFile(f), s.cfg.task.dt, seed,
                                                  remnant_on);
 }
 

@@ -410,7 +410,7 @@ ResultFile ParseResult(io::YamlMap root) {
   if (model == "multimodal") r.model = ModelKind::kMultimodal;
   else if (model == "visual") r.model = ModelKind::kVisual;
   else root.Fail("model", "expected multimodal or visual, got '" + model + "'");
-  r.params = pilot::ParsePilotMap(root);
+  r.params = config::ParsePilotMap(root);
   if (root.Has("quality")) r.quality = ParseQuality(root.Map("quality"));
   return r;
 }

@@ -581,7 +581,7 @@ MpcSpec MpcSpecFromYaml(io::YamlMap& map) {
   s.source = map.file();
   (void)map.String("type");
   const std::string plat_file = io::ResolveRelative(map.String("platform"), map.file());
-  const auto plat = platform::LoadPlatformConfig(plat_file);
+  const auto plat = config::LoadPlatformConfig(plat_file);
   const platform::StewartPlatform sp(plat.geometry);
   s.leg_min = plat.geometry.leg_min;
   s.leg_max = plat.geometry.leg_max;
@@ -656,7 +656,7 @@ washout::ChainSpec MpcChainFromYaml(io::YamlMap& map) {
   return c;
 }
 
-void RegisterMpcChainType() { washout::RegisterChainType("mpc", &MpcChainFromYaml); }
+void RegisterMpcChainType() { config::RegisterChainType("mpc", &MpcChainFromYaml); }
 
 const MpcPlanner* PlannerOf(const washout::WashoutChain& chain) {
   return dynamic_cast<const MpcPlanner*>(chain.stage());

@@ -478,7 +478,7 @@ void Session::Prepare() {
   po.config = o_.config;
   po.platform = o_.platform;
   p_ = LoadProtocol(o_.protocol, po);
-  if (pilot_) (void)pilot::LoadPilotFile(o_.pilot);  // fails now, naming the file, not at run 1
+  if (pilot_) (void)config::LoadPilotFile(o_.pilot);  // fails now, naming the file, not at run 1
 
   for (const auto& c : p_.conditions) {
     host::RunSetup s = host::ResolveRun(p_.config, c, p_.platform);
@@ -505,7 +505,7 @@ void Session::Prepare() {
   add("config", cfg.file);
   add("platform", !p_.platform.empty()        ? p_.platform
                   : !cfg.platform_file.empty() ? cfg.platform_file
-                                               : platform::DefaultPlatformFile());
+                                               : config::DefaultPlatformFile());
   if (pilot_) add("pilot", o_.pilot);
   if (!p_.stick_profile.empty()) add("stick_profile", p_.stick_profile);
 

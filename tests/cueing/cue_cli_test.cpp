@@ -60,9 +60,9 @@ TEST(CueCliTest, WritesTheApiResultInTheDocumentedColumnOrder) {
   // The same numbers as the C++ API, byte for byte.
   cueing::CueOptions opt;
   opt.washout_label = Config("washout/classical.yaml");
-  opt.platform_label = platform::DefaultPlatformFile();
-  const auto res = cueing::Cue(cueing::ReadMotionCsv(d / "m.csv"), washout::LoadChainSpec(Config("washout/classical.yaml")),
-                               platform::LoadPlatformConfig(platform::DefaultPlatformFile()), opt);
+  opt.platform_label = config::DefaultPlatformFile();
+  const auto res = cueing::Cue(cueing::ReadMotionCsv(d / "m.csv"), config::LoadChainSpec(Config("washout/classical.yaml")),
+                               config::LoadPlatformConfig(config::DefaultPlatformFile()), opt);
   EXPECT_TRUE(csv == cueing::CueCsvText(res));
   const std::string js = ReadFile(d / "out/cue.json");
   for (const char* key : {"\"rms_difference\"", "\"correlation\"", "\"perceived_rms_difference\"",

@@ -39,13 +39,13 @@ constexpr double kZohTrueTol = 2e-2;
 
 std::string Config(const std::string& rel) { return std::string(CYBERCUE_CONFIG_DIR) + "/" + rel; }
 
-platform::PlatformConfig Platform() { return platform::LoadPlatformConfig(Config("platform/simona.yaml")); }
+platform::PlatformConfig Platform() { return config::LoadPlatformConfig(Config("platform/simona.yaml")); }
 
 // classical.yaml without its tilt channels and input limits: every channel is
 // then exactly linear for one input at a time (the Euler-rate transform is
 // the identity while only one rotation moves; a = f_s without rotation).
 washout::ChainSpec LinearClassical() {
-  auto spec = washout::LoadChainSpec(Config("washout/classical.yaml"));
+  auto spec = config::LoadChainSpec(Config("washout/classical.yaml"));
   std::vector<washout::ChannelSpec> keep;
   for (const auto& c : spec.channels)
     if (c.name.find("tilt") == std::string::npos) keep.push_back(c);
@@ -231,7 +231,7 @@ TEST(TiltTest, SustainedSurgeFeelsGSinTheta) {
   for (bool actuator : {false, true}) {
     CueOptions opt;
     opt.actuator = actuator;
-    const auto res = Cue(m, washout::LoadChainSpec(Config("washout/classical.yaml")), Platform(), opt);
+    const auto res = Cue(m, config::LoadChainSpec(Config("washout/classical.yaml")), Platform(), opt);
     const double theta = res.table.Column("pitch")[n - 1] * kDegToRad;
     EXPECT_NEAR(theta, 0.6 * fx * 0.10197162, 1e-7);  // the file's 1/g
     EXPECT_NEAR(res.table.Column("x")[n - 1], 0.0, 1e-5);
@@ -291,7 +291,7 @@ constexpr double kRateCue = 1e-3;       // m/s^2 and deg/s, the simulator side f
 TEST(RateTest, OneTwentyHertzAndItsHundredHertzResamplingAgree) {
   const auto a = Smooth(120.0, 60.0);
   const auto b = ResampleLinear(a, 100.0);
-  const auto chain = washout::LoadChainSpec(Config("washout/classical.yaml"));
+  const auto chain = config::LoadChainSpec(Config("washout/classical.yaml"));
   CueOptions opt;
   const auto ra = Cue(a, chain, Platform(), opt);
   const auto rb = Cue(b, chain, Platform(), opt);
@@ -344,7 +344,7 @@ TEST(ConventionTest, TotalAndIncrementalGiveTheSameCue) {
   MotionSeries b = a;
   b.declared = SpecificForce::kIncremental;
   for (auto& v : b.fz) v += kGravity;
-  const auto chain = washout::LoadChainSpec(Config("washout/classical.yaml"));
+  const auto chain = config::LoadChainSpec(Config("washout/classical.yaml"));
   const auto ra = Cue(a, chain, Platform()), rb = Cue(b, chain, Platform());
   for (const char* c : {"x", "y", "z", "roll", "pitch", "yaw", "l1", "f_z_sim", "fz_perc", "f_z_sim_perc"})
     for (size_t k = 0; k < ra.table.rows(); ++k)
@@ -359,7 +359,7 @@ TEST(ConventionTest, IncrementalWithGravityIsRefused) {
   a.declared = SpecificForce::kIncremental;
   a.source = "flight.csv";
   try {
-    Cue(a, washout::LoadChainSpec(Config("washout/classical.yaml")), Platform());
+    Cue(a, config::LoadChainSpec(Config("washout/classical.yaml")), Platform());
     FAIL() << "accepted";
   } catch (const InputError& e) {
     char want[160];
@@ -376,7 +376,7 @@ TEST(ConventionTest, IncrementalWithGravityIsRefused) {
 // Metrics against their definitions on the table's own columns.
 TEST(MetricsTest, RmsAndCorrelationFromTheColumns) {
   const auto a = Smooth(100.0, 30.0);
-  const auto res = Cue(a, washout::LoadChainSpec(Config("washout/classical.yaml")), Platform());
+  const auto res = Cue(a, config::LoadChainSpec(Config("washout/classical.yaml")), Platform());
   const auto& ac = res.table.Column("q");
   const auto& sm = res.table.Column("q_sim");
   double sd = 0, ma = 0, ms = 0;
@@ -408,7 +408,7 @@ TEST(MetricsTest, RmsAndCorrelationFromTheColumns) {
 // (-2 r^2, 0, 0); its perceived value settles at the otolith's DC gain k
 // times that (Telban & Cardullo: k = 0.4), and the chain cues it.
 TEST(MetricsTest, AircraftSideAtThePilotReferencePoint) {
-  auto chain = washout::LoadChainSpec(Config("washout/classical.yaml"));
+  auto chain = config::LoadChainSpec(Config("washout/classical.yaml"));
   chain.aircraft_point = Eigen::Vector3d(2.0, 0.0, 0.0);
   const double r = 0.1;
   MotionSeries m;
@@ -454,7 +454,7 @@ TEST(MetricsTest, ViolentMotionIsLimitedAndCounted) {
     m.q.push_back(0.0);
     m.r.push_back(0.0);
   }
-  const auto res = Cue(m, washout::LoadChainSpec(Config("washout/classical.yaml")), Platform());
+  const auto res = Cue(m, config::LoadChainSpec(Config("washout/classical.yaml")), Platform());
   EXPECT_GT(res.limited_ticks, 0);
   EXPECT_GT(res.washout_limited_ticks, 0);
   const auto& lim = res.table.Column("limited");

@@ -37,7 +37,7 @@ constexpr double kPhaseTol = 0.5;   // deg, the required bound
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
 std::string Cfg(const std::string& rel) { return std::string(CYBERCUE_CONFIG_DIR) + "/" + rel; }
-platform::PlatformConfig Simona() { return platform::LoadPlatformConfig(Cfg("platform/simona.yaml")); }
+platform::PlatformConfig Simona() { return config::LoadPlatformConfig(Cfg("platform/simona.yaml")); }
 
 double Db(Complex got, Complex want) { return 20 * std::log10(std::abs(got) / std::abs(want)); }
 double PhaseDiffDeg(Complex got, Complex want) { return std::arg(got / want) * kDeg; }
@@ -52,7 +52,7 @@ void PrintTo(const ChainCase& c, std::ostream* os) { *os << c.name; }
 
 washout::ChainSpec ChainOf(const ChainCase& c) {
   const std::string w = c.washout;
-  if (w.find(".yaml") != std::string::npos) return washout::LoadChainSpec(Cfg(w));
+  if (w.find(".yaml") != std::string::npos) return config::LoadChainSpec(Cfg(w));
   washout::Condition cond;
   EXPECT_TRUE(washout::ParseConditionName(w, &cond));
   return washout::Eq1ChainSpec(cond);
@@ -101,7 +101,7 @@ TEST(OmctAnalyticTest, YawByHand) {
   // Independent of linear_response.cpp: r_sim / r = 0.6 s/(s + 0.5) A(s) for
   // the classical yaw channel, A(s) = wn^2 e^{-s tau}/(s^2 + 2 zeta wn s + wn^2).
   const auto cfg = Simona();
-  const auto chain = washout::LoadChainSpec(Cfg("washout/classical.yaml"));
+  const auto chain = config::LoadChainSpec(Cfg("washout/classical.yaml"));
   const double wn = 2 * std::numbers::pi * cfg.motion_model.bandwidth_hz;
   for (double w : {0.3, 3.0}) {
     const auto run = RunSine(chain, cfg, true, Channel::kR, 0.0872665, w, 30.0, 5.0);
@@ -124,7 +124,7 @@ constexpr double kSchroederPhaseDeg = 1e-3;
 
 TEST_P(SchroederPointTest, RollAtOneRadPerSecondIsTheSchroederPoint) {
   const auto cond = GetParam();
-  const auto crit = fidelity::LoadSchroederCriterion(Cfg("criteria/schroeder-roll.yaml"));
+  const auto crit = config::LoadSchroederCriterion(Cfg("criteria/schroeder-roll.yaml"));
   const auto pt = fidelity::Evaluate(crit, cond);
   const auto cfg = Simona();
   const auto chain = washout::Eq1ChainSpec(cond);
@@ -167,7 +167,7 @@ TEST(OmctLimitTest, ALargeInputIsMarkedLimited) {
   const auto lin = LinearCueResponse(washout::Eq1ChainSpec(c), &simona.motion_model, Channel::kP, 0.1);
   EXPECT_GT(std::abs(Db(run.response[3], lin[3])), 1.0);
   // The classical chain's tilt rate limit (3 deg/s) on a large surge input.
-  const auto chain = washout::LoadChainSpec(Cfg("washout/classical.yaml"));
+  const auto chain = config::LoadChainSpec(Cfg("washout/classical.yaml"));
   const auto r2 = RunSine(chain, Simona(), false, Channel::kFx, 3.0, 1.0, 30.0, 5.0);
   EXPECT_TRUE(r2.limited);
   EXPECT_GT(r2.washout_limited_ticks, 0);

@@ -119,7 +119,7 @@ TEST_F(TuneCli, WritesEveryOutput) {
 // Schroeder point.
 TEST_F(TuneCli, WashoutIsAcceptedBySimulateAndOmct) {
   ASSERT_EQ(result_->exit_code, 0) << result_->out;
-  const auto chain = washout::LoadChainSpec(Out("washout.yaml"));
+  const auto chain = config::LoadChainSpec(Out("washout.yaml"));
   washout::Condition c;
   ASSERT_TRUE(AsEq1Condition(chain, &c));
   EXPECT_NE(testing::ReadFile(Out("experiment/plan.yaml")).find("conditions: [" + c.name + "]"), std::string::npos);
@@ -160,7 +160,7 @@ TEST_F(TuneCli, TunedWashoutFliesInCybercueExperiment) {
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto sum = ReadTextCsv(Out("experiment/out/summary.csv"));
   ASSERT_EQ(sum.size(), 2u);
-  const auto truth = pilot::LoadPilotFile(Cfg("pilots/motion.yaml"));
+  const auto truth = config::LoadPilotFile(Cfg("pilots/motion.yaml"));
   EXPECT_NEAR(Cell(sum, 1, "K_v") / truth.K_v, 1.0, kGainRelTol);
   EXPECT_NEAR(Cell(sum, 1, "K_m") / truth.K_m, 1.0, kMotionGainRelTol);
   EXPECT_NEAR(Cell(sum, 1, "tau_v"), truth.tau_v, kDelayTol);

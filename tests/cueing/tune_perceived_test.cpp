@@ -79,8 +79,8 @@ double CostHere(const TuneObjective& o, const washout::ChainSpec& chain, bool ra
 }
 
 TEST(TunePerceivedCost, EqualsTheTransferFunctionsWrittenOut) {
-  const auto chain = washout::LoadChainSpec(Cfg("washout/classical.yaml"));
-  const auto platform = platform::LoadPlatformConfig(Cfg("platform/simona.yaml"));
+  const auto chain = config::LoadChainSpec(Cfg("washout/classical.yaml"));
+  const auto platform = config::LoadPlatformConfig(Cfg("platform/simona.yaml"));
   const auto o = Perceived(Cfg("perception/telban-cardullo-2005.yaml"),
                            {Channel::kFx, Channel::kFy, Channel::kFz, Channel::kP, Channel::kQ, Channel::kR});
   std::vector<ChannelPoint> pts;
@@ -97,8 +97,8 @@ TEST(TunePerceivedCost, EqualsTheTransferFunctionsWrittenOut) {
 TEST(TunePerceivedCost, IdentityModelGivesTheRawError) {
   testing::TempDir t;
   testing::WriteFile(t / "near-identity.yaml", kNearIdentity);
-  const auto chain = washout::LoadChainSpec(Cfg("washout/classical.yaml"));
-  const auto platform = platform::LoadPlatformConfig(Cfg("platform/simona.yaml"));
+  const auto chain = config::LoadChainSpec(Cfg("washout/classical.yaml"));
+  const auto platform = config::LoadPlatformConfig(Cfg("platform/simona.yaml"));
   const auto o = Perceived(t / "near-identity.yaml",
                            {Channel::kFx, Channel::kFy, Channel::kFz, Channel::kP, Channel::kQ, Channel::kR});
   const double f = FidelityCost(o, chain, platform);

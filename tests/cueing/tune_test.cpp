@@ -75,14 +75,14 @@ class ChainRoundTrip : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ChainRoundTrip, LoadChainSpecReadsBackTheSameChain) {
   testing::TempDir t;
-  auto chain = washout::LoadChainSpec(Cfg(GetParam()));
+  auto chain = config::LoadChainSpec(Cfg(GetParam()));
   // Values that need all 17 digits, and a limit on one input only.
   if (chain.channels[0].blocks[0].type == washout::BlockSpec::Type::kHighPass) chain.channels[0].blocks[0].omega = 0.1 + 0.2;
   chain.shaping.scale[3] = 1.0 / 3.0;
   chain.shaping.limit[1] = 2.0 / 7.0;
   const std::string file = t / "w.yaml";
   testing::WriteFile(file, ChainToYaml(chain, "a comment\nover two lines"));
-  ExpectSameChain(washout::LoadChainSpec(file), chain);
+  ExpectSameChain(config::LoadChainSpec(file), chain);
 }
 
 INSTANTIATE_TEST_SUITE_P(ShippedChains, ChainRoundTrip,
@@ -90,7 +90,7 @@ INSTANTIATE_TEST_SUITE_P(ShippedChains, ChainRoundTrip,
                                            "washout/eq1-one-to-one.yaml", "washout/eq1-no-motion.yaml"));
 
 TEST(TuneParameters, PathsReachTheirFields) {
-  const auto c = washout::LoadChainSpec(Cfg("washout/classical.yaml"));
+  const auto c = config::LoadChainSpec(Cfg("washout/classical.yaml"));
   const std::vector<TuneParameter> p = {{"roll.blocks[0].omega", 0.1, 3},
                                         {"scale.p", 0.1, 1},
                                         {"limit.fx", 1, 20},
@@ -111,14 +111,14 @@ TEST(TuneParameters, PathsReachTheirFields) {
 
 TEST(TuneEq1, RecognisesEq1ChainsAndNamesTheirCondition) {
   washout::Condition c;
-  ASSERT_TRUE(AsEq1Condition(washout::LoadChainSpec(Cfg("washout/eq1-k1-w0.5.yaml")), &c));
+  ASSERT_TRUE(AsEq1Condition(config::LoadChainSpec(Cfg("washout/eq1-k1-w0.5.yaml")), &c));
   EXPECT_EQ(c.K, 1.0);
   EXPECT_EQ(c.omega, 0.5);
   washout::Condition parsed;
   ASSERT_TRUE(washout::ParseConditionName(c.name, &parsed));
   EXPECT_EQ(parsed.K, c.K);
   EXPECT_EQ(parsed.omega, c.omega);
-  EXPECT_FALSE(AsEq1Condition(washout::LoadChainSpec(Cfg("washout/classical.yaml")), &c));
+  EXPECT_FALSE(AsEq1Condition(config::LoadChainSpec(Cfg("washout/classical.yaml")), &c));
 }
 
 // --- the objective --------------------------------------------------------------
@@ -135,7 +135,7 @@ class SchroederCost : public ::testing::TestWithParam<Eq1Case> {};
 TEST_P(SchroederCost, EqualsTheClosedFormOfEq1) {
   const auto [K, w] = GetParam();
   const auto chain = washout::Eq1ChainSpec({"c", K, w});
-  const auto plat = platform::LoadPlatformConfig(Cfg("platform/simona.yaml"));
+  const auto plat = config::LoadPlatformConfig(Cfg("platform/simona.yaml"));
   TuneObjective o;
   o.criterion_file = Cfg("criteria/schroeder-roll.yaml");
   std::vector<ChannelPoint> pts;
@@ -143,7 +143,7 @@ TEST_P(SchroederCost, EqualsTheClosedFormOfEq1) {
   const double g = K / std::sqrt(1 + w * w), ph = std::atan(w) * kDeg;
   EXPECT_NEAR(f, std::pow((1 - g) / 0.4, 2) + std::pow(ph / 30.0, 2), kCostTol);
   ASSERT_EQ(pts.size(), 1u);
-  const auto crit = fidelity::LoadSchroederCriterion(o.criterion_file);
+  const auto crit = config::LoadSchroederCriterion(o.criterion_file);
   const auto cp = fidelity::Evaluate(crit, {"c", K, w});
   EXPECT_NEAR(pts[0].gain, cp.gain, 1e-12);
   EXPECT_NEAR(pts[0].phase_deg, cp.phase_deg, 1e-9);
@@ -155,8 +155,8 @@ INSTANTIATE_TEST_SUITE_P(SeedAndOthers, SchroederCost,
                                            Eq1Case{0.8, 2.0}, Eq1Case{1.0, 1e-6}));
 
 TEST(OmctCost, ZeroOnTheChainsOwnResponseAndGrowsAway) {
-  const auto plat = platform::LoadPlatformConfig(Cfg("platform/simona.yaml"));
-  const auto chain = washout::LoadChainSpec(Cfg("washout/classical.yaml"));
+  const auto plat = config::LoadPlatformConfig(Cfg("platform/simona.yaml"));
+  const auto chain = config::LoadChainSpec(Cfg("washout/classical.yaml"));
   TuneObjective o;
   o.type = ObjectiveType::kOmct;
   for (double w : {0.3, 1.0, 3.0}) {
@@ -176,7 +176,7 @@ TEST(OmctCost, ZeroOnTheChainsOwnResponseAndGrowsAway) {
 TEST(TuneOmctObjective, RecoversTheParametersOfItsTarget) {
   constexpr double kRecoverTol = 2e-3;  // relative, search tolerance
   testing::TempDir t;
-  auto truth = washout::LoadChainSpec(Cfg("washout/classical.yaml"));
+  auto truth = config::LoadChainSpec(Cfg("washout/classical.yaml"));
   truth.shaping.scale[3] = 0.5;
   truth.channels[3].blocks[0].omega = 0.7;
   std::string target = "gain_scale_db: 3\nphase_scale_deg: 30\npoints:\n";
@@ -350,7 +350,7 @@ TEST(TuneShipped, ClosedLoopWithTunedWashoutKeepsLimiterIdle) {
     const auto cfg = config::LoadTaskConfig(src.experiment_file);
     auto motion = config::LoadMotionSetup(cfg, s.spec.platform_file, "");
     motion.chain = chain;
-    pilot::SimulatedPilot pilot(pilot::LoadPilotFile(src.pilot_file), cfg.task.dt, src.seed, true);
+    pilot::SimulatedPilot pilot(config::LoadPilotFile(src.pilot_file), cfg.task.dt, src.seed, true);
     task::RollTrackingTask task(cfg.task, config::ResolveCondition(cfg, src.condition), motion);
     const auto rows = task::RunOffline(task, pilot, cfg.task.ticks());
     int limited = 0;

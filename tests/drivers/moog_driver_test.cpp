@@ -23,7 +23,7 @@ constexpr int64_t kTickNs = 10'000'000;
 constexpr double kTolStep = 1e-12;  // driver output: exact clamp arithmetic
 
 platform::PoseLimits MoogLimits() {
-  return platform::LoadPlatformConfig(std::string(CYBERCUE_CONFIG_DIR) + "/platform/moog-6dof2000e.yaml").limits;
+  return config::LoadPlatformConfig(std::string(CYBERCUE_CONFIG_DIR) + "/platform/moog-6dof2000e.yaml").limits;
 }
 
 std::string Slurp(const std::string& p) {
@@ -267,7 +267,7 @@ TEST(MoogDriver, ResetRestartsFromIdle) {
 
 TEST(MoogDriver, APlatformFileWithoutLimitsIsAOneLineError) {
   DriverParams dp;
-  dp.limits = platform::LoadPlatformConfig(std::string(CYBERCUE_CONFIG_DIR) + "/platform/simona.yaml").limits;
+  dp.limits = config::LoadPlatformConfig(std::string(CYBERCUE_CONFIG_DIR) + "/platform/simona.yaml").limits;
   try {
     MoogDriver d(dp);
     FAIL() << "accepted a platform without envelope";
@@ -330,7 +330,7 @@ TEST(PlatformLimits, BadEnvelopeOrVelocityIsAOneLineErrorNamingTheKey) {
     const std::string f = ::testing::TempDir() + "/moog-bad.yaml";
     { std::ofstream(f) << text; }
     try {
-      platform::LoadPlatformConfig(f);
+      config::LoadPlatformConfig(f);
       ADD_FAILURE() << "accepted: " << edit.second;
     } catch (const InputError& e) {
       const std::string m = e.what();

@@ -37,7 +37,7 @@ constexpr double kTolStep = 1e-6;    // f32 rounding of two consecutive values
 constexpr uint16_t kPort = 10991;
 
 platform::PoseLimits MoogLimits() {
-  return platform::LoadPlatformConfig(std::string(CYBERCUE_CONFIG_DIR) + "/platform/moog-6dof2000e.yaml").limits;
+  return config::LoadPlatformConfig(std::string(CYBERCUE_CONFIG_DIR) + "/platform/moog-6dof2000e.yaml").limits;
 }
 
 pid_t Spawn(const std::vector<std::string>& args) {
@@ -267,7 +267,7 @@ TEST_F(MoogLinkTest, UdpRigOutputSendsOneTemplateFramePerDatagram) {
   a.sin_port = htons(10993);
   a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   ASSERT_EQ(::bind(rx, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-  const auto plat = platform::LoadPlatformConfig(std::string(CYBERCUE_CONFIG_DIR) + "/platform/moog-6dof2000e.yaml");
+  const auto plat = config::LoadPlatformConfig(std::string(CYBERCUE_CONFIG_DIR) + "/platform/moog-6dof2000e.yaml");
   RigOutput out(ParsePlatformUrl("udp://127.0.0.1:10993?format=rigs/esp32-rotary-stewart.yaml"), plat, 0.01);
   RigSample s;
   s.pose[0] = 0.05;  // x at the top of its range: FF FF; the rest at mid: 00 80

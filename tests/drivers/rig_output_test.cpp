@@ -27,7 +27,7 @@ namespace {
 
 const std::string kConfig = CYBERCUE_CONFIG_DIR;
 
-platform::PlatformConfig Moog() { return platform::LoadPlatformConfig(kConfig + "/platform/moog-6dof2000e.yaml"); }
+platform::PlatformConfig Moog() { return config::LoadPlatformConfig(kConfig + "/platform/moog-6dof2000e.yaml"); }
 
 std::vector<uint8_t> Frame(const std::string& tmpl, const double* legs, const double* pose) {
   const auto t = LoadRigTemplate(kConfig + "/rigs/" + tmpl, Moog());

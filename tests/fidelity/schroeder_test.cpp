@@ -16,7 +16,7 @@ namespace {
 constexpr double kPublishedTol = 5e-4;  // the specification quotes 0.894 and 26.57 deg
 
 SchroederCriterion Shipped() {
-  return LoadSchroederCriterion(std::string(CYBERCUE_CONFIG_DIR) + "/criteria/schroeder-roll.yaml");
+  return config::LoadSchroederCriterion(std::string(CYBERCUE_CONFIG_DIR) + "/criteria/schroeder-roll.yaml");
 }
 
 TEST(Schroeder, PublishedPointForK1W05) {
@@ -37,7 +37,7 @@ TEST(Schroeder, MatchesFrequencyResponseOfWashout) {
 
 TEST(Schroeder, SeedConditionsFallInFig6Regions) {
   const auto cfg = config::LoadTaskConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
-  const auto crit = LoadSchroederCriterion(cfg.criterion_file);
+  const auto crit = config::LoadSchroederCriterion(cfg.criterion_file);
   std::map<std::string, std::string> expect{{"one-to-one", "high"}, {"k1-w0.5", "high"},
                                             {"k0.5-w0.5", "medium"}, {"no-motion", "low"}};
   ASSERT_EQ(cfg.conditions.size(), 4u);

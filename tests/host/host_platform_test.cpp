@@ -51,7 +51,7 @@ constexpr int kFaultExit = 3;
 const char* const kRunCsvHeader = "t,ft,fd,phi,e,phi_w,u,x,y,z,roll,pitch,yaw,l1,l2,l3,l4,l5,l6,limited";
 
 platform::PoseLimits MoogLimits() {
-  return platform::LoadPlatformConfig(std::string(CYBERCUE_CONFIG_DIR) + "/platform/moog-6dof2000e.yaml").limits;
+  return config::LoadPlatformConfig(std::string(CYBERCUE_CONFIG_DIR) + "/platform/moog-6dof2000e.yaml").limits;
 }
 
 pid_t Spawn(const std::vector<std::string>& args) {

@@ -141,7 +141,7 @@ class FakeMotion final : public transport::MotionSource {
 
 TEST(TickAlloc, LiveMotionAllocatesNothing) {
   RunSetup s = ResolveRun("", "one-to-one");
-  const washout::ChainSpec chain = washout::LoadChainSpec(config::DefaultConfigDir() + "/washout/classical.yaml");
+  const washout::ChainSpec chain = config::LoadChainSpec(config::DefaultConfigDir() + "/washout/classical.yaml");
   FakeMotion src;
   HostParams p;
   p.run_ticks = 400;

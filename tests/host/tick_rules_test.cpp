@@ -85,9 +85,9 @@ TEST(TickRules, TaskWithSimulatedPilot) {
 }
 
 TEST(TickRules, MotionSystemClassicalChainWithActuatorModel) {
-  auto platform = platform::LoadPlatformConfig(platform::DefaultPlatformFile());
+  auto platform = config::LoadPlatformConfig(config::DefaultPlatformFile());
   platform.motion_model.enabled = true;
-  const auto chain = washout::LoadChainSpec(config::DefaultConfigDir() + "/washout/classical.yaml");
+  const auto chain = config::LoadChainSpec(config::DefaultConfigDir() + "/washout/classical.yaml");
   platform::MotionSystem ms(chain, platform, 0.01);
   ms.Reset(platform::Phase::kRunning);
   long long allocs = 0, locks = 0;

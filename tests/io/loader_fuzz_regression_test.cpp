@@ -54,12 +54,12 @@ struct Loader {
 const std::map<std::string, Loader>& Loaders() {
   static const std::map<std::string, Loader> m = {
       {"experiment_config", {"", ".yaml", [](auto& f, auto&) { config::LoadTaskConfig(f); }}},
-      {"pilot", {"pilots", ".yaml", [](auto& f, auto&) { pilot::LoadPilotFile(f); }}},
-      {"identifier_json", {"pilots", ".json", [](auto& f, auto&) { pilot::LoadPilotFile(f); }}},
-      {"platform", {"platform", ".yaml", [](auto& f, auto&) { platform::LoadPlatformConfig(f); }}},
-      {"washout_chain", {"washout", ".yaml", [](auto& f, auto&) { washout::LoadChainSpec(f); }}},
+      {"pilot", {"pilots", ".yaml", [](auto& f, auto&) { config::LoadPilotFile(f); }}},
+      {"identifier_json", {"pilots", ".json", [](auto& f, auto&) { config::LoadPilotFile(f); }}},
+      {"platform", {"platform", ".yaml", [](auto& f, auto&) { config::LoadPlatformConfig(f); }}},
+      {"washout_chain", {"washout", ".yaml", [](auto& f, auto&) { config::LoadChainSpec(f); }}},
       {"criterion",
-       {"criteria", ".yaml", [](auto& f, auto&) { fidelity::LoadSchroederCriterion(f); }}},
+       {"criteria", ".yaml", [](auto& f, auto&) { config::LoadSchroederCriterion(f); }}},
       {"plan",
        {"experiments", ".yaml",
         [](auto& f, auto& c) {

@@ -74,7 +74,7 @@ TEST(MpcQp, MatchesUnconstrainedClosedForm) {
 TEST(MpcConstraints, HoldEveryTickOnViolentInputs) {
   constexpr double kTolPos = 1e-6;  // m, rad: the QP's feasibility tolerance
   const MpcSpec s = LoadSpec();
-  const auto plat = platform::LoadPlatformConfig(kConfig + "/platform/simona.yaml");
+  const auto plat = config::LoadPlatformConfig(kConfig + "/platform/simona.yaml");
   const platform::StewartPlatform sp(plat.geometry);
   MpcPlanner p(s, kDt);
   washout::AircraftMotion m;
@@ -118,7 +118,7 @@ TEST(MpcConstraints, HoldEveryTickOnViolentInputs) {
 TEST(MpcAlloc, StepAllocatesNothing) {
   if (!rt_counters::kCountsMallocAndLocks) GTEST_SKIP() << "sanitizer build";
   RegisterMpcChainType();
-  washout::WashoutChain chain(washout::LoadChainSpec(kConfig + "/washout/mpc.yaml"), kDt);
+  washout::WashoutChain chain(config::LoadChainSpec(kConfig + "/washout/mpc.yaml"), kDt);
   ASSERT_NE(PlannerOf(chain), nullptr);
   washout::AircraftMotion m;
   for (int k = 0; k < 5; ++k) chain.Step(m);  // warm
@@ -176,7 +176,7 @@ TEST_P(MpcBadInput, OneLineNamingFileAndKey) {
   const std::string f = WriteChain(c.name, text);
   RegisterMpcChainType();
   try {
-    (void)washout::LoadChainSpec(f);
+    (void)config::LoadChainSpec(f);
     FAIL() << "accepted";
   } catch (const InputError& e) {
     const std::string msg = e.what();

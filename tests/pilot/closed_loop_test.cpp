@@ -94,7 +94,7 @@ class PilotClosedLoop : public ::testing::TestWithParam<const char*> {};
 TEST_P(PilotClosedLoop, LinesMatchLoopAnalysis) {
   const auto cfg = Config();
   const auto cond = config::ResolveCondition(cfg, GetParam());
-  const PilotParams p = LoadPilotFile(config::DefaultPilotFile(cfg, cond));
+  const PilotParams p = config::LoadPilotFile(config::DefaultPilotFile(cfg, cond));
   const Signals s = Fly(cfg, cond, p, /*remnant=*/false);
   const double dt = cfg.task.dt;
   const size_t n = static_cast<size_t>(cfg.task.window_ticks());
@@ -121,7 +121,7 @@ TEST_P(PilotClosedLoop, LinesMatchLoopAnalysis) {
 TEST_P(PilotClosedLoop, TracksStablyWithPlausibleRemnant) {
   const auto cfg = Config();
   const auto cond = config::ResolveCondition(cfg, GetParam());
-  const PilotParams p = LoadPilotFile(config::DefaultPilotFile(cfg, cond));
+  const PilotParams p = config::LoadPilotFile(config::DefaultPilotFile(cfg, cond));
   const Signals s = Fly(cfg, cond, p, /*remnant=*/true, 2024);
   const size_t N = s.e.size(), n = static_cast<size_t>(cfg.task.window_ticks()), start = N - n;
   std::vector<double> f(N);
@@ -156,7 +156,7 @@ INSTANTIATE_TEST_SUITE_P(AllConditions, PilotClosedLoop,
 TEST(PilotClosedLoopUnstable, NyquistUnstablePilotDiverges) {
   const auto cfg = Config();
   const auto cond = config::ResolveCondition(cfg, "no-motion");
-  PilotParams p = LoadPilotFile(config::DefaultPilotFile(cfg, cond));
+  PilotParams p = config::LoadPilotFile(config::DefaultPilotFile(cfg, cond));
   p.K_v = 4.0;  // well past the 4.6 dB gain margin
   const auto hc = signal::Scale(cfg.task.aircraft_tf, cfg.task.stick_gain);
   ASSERT_FALSE(AnalyzeLoop(p, hc, cond).stable);

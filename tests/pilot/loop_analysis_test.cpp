@@ -121,7 +121,7 @@ class PilotShippedLoop : public ::testing::TestWithParam<ShippedCase> {};
 TEST_P(PilotShippedLoop, CrossoverInRangeAndStable) {
   const auto cfg = config::LoadTaskConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
   const auto cond = config::ResolveCondition(cfg, GetParam().condition);
-  const PilotParams p = LoadPilotFile(config::DefaultPilotFile(cfg, cond));
+  const PilotParams p = config::LoadPilotFile(config::DefaultPilotFile(cfg, cond));
   LoopOptions o;
   if (GetParam().hold) o.hold_dt = cfg.task.dt;
   const LoopFigures f =

@@ -34,7 +34,7 @@ std::string Replace(std::string s, const std::string& from, const std::string& t
 // Expects an InputError whose single-line message contains every fragment.
 void ExpectError(const std::string& text, std::initializer_list<std::string> fragments) {
   try {
-    ParsePilotText(text, "pilot.yaml");
+    config::ParsePilotText(text, "pilot.yaml");
     FAIL() << "no error for:\n" << text;
   } catch (const InputError& e) {
     const std::string msg = e.what();
@@ -45,7 +45,7 @@ void ExpectError(const std::string& text, std::initializer_list<std::string> fra
 }
 
 TEST(PilotFile, ParsesEveryField) {
-  const PilotParams p = ParsePilotText(kGood, "pilot.yaml");
+  const PilotParams p = config::ParsePilotText(kGood, "pilot.yaml");
   EXPECT_NEAR(p.K_v, 1.8, kTol);
   EXPECT_NEAR(p.T_L, 0.2, kTol);
   EXPECT_NEAR(p.tau_v, 0.28, kTol);
@@ -91,7 +91,7 @@ TEST(PilotFile, OutOfRange) {
 
 TEST(PilotFile, MissingFileNamesIt) {
   try {
-    LoadPilotFile("/nonexistent/pilot.yaml");
+    config::LoadPilotFile("/nonexistent/pilot.yaml");
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/pilot.yaml"), std::string::npos);
@@ -104,7 +104,7 @@ const std::string kResult = R"({"model": "fig4", "vaf": 0.81,
  "std": {"K_v": 0.1}})";
 
 TEST(PilotFile, IdentifierResultJson) {
-  const PilotParams p = ParsePilotText(kResult, "result.json");
+  const PilotParams p = config::ParsePilotText(kResult, "result.json");
   EXPECT_NEAR(p.K_v, 1.7, kTol);
   EXPECT_NEAR(p.T_L, 0.25, kTol);
   EXPECT_NEAR(p.tau_v, 0.3, kTol);
@@ -124,7 +124,7 @@ TEST(PilotFile, IdentifierResultJsonErrors) {
 
 TEST(PilotFile, ShippedPilotsLoad) {
   for (const char* f : {"/pilots/no-motion.yaml", "/pilots/motion.yaml"}) {
-    const PilotParams p = LoadPilotFile(std::string(CYBERCUE_CONFIG_DIR) + f);
+    const PilotParams p = config::LoadPilotFile(std::string(CYBERCUE_CONFIG_DIR) + f);
     EXPECT_GT(p.K_v, 0.0) << f;
     EXPECT_GT(p.remnant.K_n, 0.0) << f;
   }

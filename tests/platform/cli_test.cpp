@@ -61,7 +61,7 @@ TEST(CliTest, IkPrintsLibraryLegs) {
   EXPECT_EQ(r.out.substr(0, r.out.find('\n')), "l1,l2,l3,l4,l5,l6");
   const auto v = ValuesLine(r.out);
   ASSERT_EQ(v.size(), 6u);
-  StewartPlatform sp(LoadPlatformConfig(DefaultPlatformFile()).geometry);
+  StewartPlatform sp(config::LoadPlatformConfig(config::DefaultPlatformFile()).geometry);
   Pose q;
   q << -0.1, 0.05, 0.1, 5 * kDeg, -3 * kDeg, 2 * kDeg;
   const Legs l = sp.InverseKinematics(q);
@@ -89,7 +89,7 @@ TEST(CliTest, BatchIkWritesAllRows) {
   const auto t = io::ReadCsv(out);
   EXPECT_EQ(t.header, (std::vector<std::string>{"l1", "l2", "l3", "l4", "l5", "l6"}));
   ASSERT_EQ(t.rows(), 3u);
-  StewartPlatform sp(LoadPlatformConfig(DefaultPlatformFile()).geometry);
+  StewartPlatform sp(config::LoadPlatformConfig(config::DefaultPlatformFile()).geometry);
   Pose q;
   q << 0, 0.05, -0.1, 3 * kDeg, 2 * kDeg, 1 * kDeg;
   const Legs l = sp.InverseKinematics(q);

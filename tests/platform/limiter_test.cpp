@@ -20,7 +20,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kDt = 0.01;
 constexpr int kTicks = 100000;
 
-PlatformConfig Simona() { return LoadPlatformConfig(DefaultPlatformFile()); }
+PlatformConfig Simona() { return config::LoadPlatformConfig(config::DefaultPlatformFile()); }
 
 struct Violations {
   int length = 0, speed = 0, rigid = 0;
@@ -72,7 +72,7 @@ TEST(LimiterPropertyTest, RandomPosesNeverLeaveTheEnvelope) {
 
 TEST(LimiterPropertyTest, ViolentAircraftThroughClassicalWashout) {
   const auto cfg = Simona();
-  MotionSystem ms(washout::LoadChainSpec(std::string(CYBERCUE_CONFIG_DIR) + "/washout/classical.yaml"),
+  MotionSystem ms(config::LoadChainSpec(std::string(CYBERCUE_CONFIG_DIR) + "/washout/classical.yaml"),
                   cfg, kDt);
   std::mt19937 rng(777);
   std::uniform_real_distribution<double> u(-1.0, 1.0);

@@ -32,7 +32,7 @@ TEST_P(MotionSystemEq1Test, PhiWEqualsSpineAndLegsFollowIk) {
   const auto c = GetParam();
   const auto cfg = config::LoadTaskConfig(config::DefaultTaskFile());
   task::RollTrackingTask task(cfg.task, c, config::DefaultMotionSetup());
-  MotionSystem ms = MotionSystem::ForCondition(c, LoadPlatformConfig(DefaultPlatformFile()), cfg.task.dt);
+  MotionSystem ms = MotionSystem::ForCondition(c, config::LoadPlatformConfig(config::DefaultPlatformFile()), cfg.task.dt);
   int mismatches = 0, limited = 0;
   for (int k = 0; k < 3000; ++k) {
     const auto& obs = task.observation();
@@ -61,7 +61,7 @@ INSTANTIATE_TEST_SUITE_P(SeedConditions, MotionSystemEq1Test,
                          });
 
 TEST(MotionSystemTest, EngageAndParkAreSlowSmoothRamps) {
-  const auto cfg = LoadPlatformConfig(DefaultPlatformFile());
+  const auto cfg = config::LoadPlatformConfig(config::DefaultPlatformFile());
   MotionSystem ms = MotionSystem::ForCondition({"k1-w0.5", 1.0, 0.5}, cfg, kDt);
   ms.Reset(Phase::kParked);
   EXPECT_FALSE(ms.Park());
@@ -151,7 +151,7 @@ TEST_P(ActuatorModelTest, MatchesIndependentRk4OfTheOde) {
 INSTANTIATE_TEST_SUITE_P(Delays, ActuatorModelTest, ::testing::Values(0.0, 0.03, 0.035, 0.0025));
 
 TEST(MotionSystemTest, ModelOnReportsModelledPlatformRoll) {
-  auto cfg = LoadPlatformConfig(DefaultPlatformFile());
+  auto cfg = config::LoadPlatformConfig(config::DefaultPlatformFile());
   cfg.motion_model.enabled = true;
   MotionSystem ms = MotionSystem::ForCondition({"one-to-one", 1.0, 0.0}, cfg, kDt);
   washout::AircraftMotion m;
@@ -174,8 +174,8 @@ TEST(MotionSystemTest, ModelOnReportsModelledPlatformRoll) {
 // the same spec fed the same motion says; a surge that grows past the tilt
 // rate limit makes it true, a small one leaves it false.
 TEST(MotionSystemTest, WashoutLimitActivityMatchesAStandaloneChain) {
-  const auto chain = washout::LoadChainSpec(config::DefaultConfigDir() + "/washout/classical.yaml");
-  MotionSystem ms(chain, LoadPlatformConfig(DefaultPlatformFile()), kDt);
+  const auto chain = config::LoadChainSpec(config::DefaultConfigDir() + "/washout/classical.yaml");
+  MotionSystem ms(chain, config::LoadPlatformConfig(config::DefaultPlatformFile()), kDt);
   washout::WashoutChain ref(chain, kDt);
   int active = 0, quiet_active = 0;
   for (int k = 0; k < 2000; ++k) {
@@ -192,7 +192,7 @@ TEST(MotionSystemTest, WashoutLimitActivityMatchesAStandaloneChain) {
 }
 
 TEST(MotionSystemTest, BadConfigThrowsNamingKey) {
-  auto cfg = LoadPlatformConfig(DefaultPlatformFile());
+  auto cfg = config::LoadPlatformConfig(config::DefaultPlatformFile());
   cfg.ramp.leg_speed = 5.0;
   try {
     MotionSystem ms = MotionSystem::ForCondition({"k1-w0.5", 1.0, 0.5}, cfg, kDt);

@@ -29,7 +29,7 @@ std::string Simona() { return std::string(CYBERCUE_CONFIG_DIR) + "/platform/simo
 
 class StewartTest : public ::testing::Test {
  protected:
-  StewartTest() : cfg_(LoadPlatformConfig(Simona())), sp_(cfg_.geometry) {}
+  StewartTest() : cfg_(config::LoadPlatformConfig(Simona())), sp_(cfg_.geometry) {}
   Pose RandomPose(std::mt19937& rng, double scale = 1.0) {
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     Pose q;
@@ -156,7 +156,7 @@ std::string ErrorFor(const std::string& text) {
   const std::string path = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "-bad-platform.yaml";
   std::ofstream(path) << text;
   try {
-    LoadPlatformConfig(path);
+    config::LoadPlatformConfig(path);
   } catch (const InputError& e) {
     return e.what();
   }

@@ -29,7 +29,7 @@ TEST_P(MotionInTask, SetpointsAreIkOfPoseWithinLimitsAndPhiWIsEq1) {
   const auto cond = config::ResolveCondition(cfg, GetParam());
   const auto setup = config::LoadMotionSetup(cfg, "", "");
   RollTrackingTask task(cfg.task, cond, setup);
-  pilot::SimulatedPilot pilot(pilot::LoadPilotFile(config::DefaultPilotFile(cfg, cond)), cfg.task.dt, 7, true);
+  pilot::SimulatedPilot pilot(config::LoadPilotFile(config::DefaultPilotFile(cfg, cond)), cfg.task.dt, 7, true);
   const auto rows = RunOffline(task, pilot, cfg.task.ticks());
 
   const auto& g = setup.platform.geometry;

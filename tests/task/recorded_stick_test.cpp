@@ -44,7 +44,7 @@ TEST(RecordedStick, ReplayOfAPilotsRunIsBitIdentical) {
   const auto cfg = config::LoadTaskConfig(config::DefaultTaskFile());
   const auto cond = config::ResolveCondition(cfg, cfg.conditions.back().name);
   RollTrackingTask task(cfg.task, cond, config::DefaultMotionSetup());
-  pilot::SimulatedPilot pilot(pilot::LoadPilotFile(config::DefaultPilotFile(cfg, cond)), cfg.task.dt,
+  pilot::SimulatedPilot pilot(config::LoadPilotFile(config::DefaultPilotFile(cfg, cond)), cfg.task.dt,
                               7, /*remnant_on=*/true);
   const auto a = RunOffline(task, pilot, 2000);
   std::vector<double> logged;

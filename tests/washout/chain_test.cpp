@@ -77,7 +77,7 @@ TEST(Eq1ChainTest, MatchesExactlyIntegratedReferenceRun) {
 }
 
 TEST(ChainYamlTest, ShippedEq1FileEqualsFactory) {
-  const auto spec = LoadChainSpec(std::string(CYBERCUE_CONFIG_DIR) + "/washout/eq1-k1-w0.5.yaml");
+  const auto spec = config::LoadChainSpec(std::string(CYBERCUE_CONFIG_DIR) + "/washout/eq1-k1-w0.5.yaml");
   WashoutChain a(spec, kDt), b(Eq1ChainSpec({"k1-w0.5", 1.0, 0.5}), kDt);
   for (int k = 0; k < 500; ++k) {
     AircraftMotion m;
@@ -95,7 +95,7 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
 std::string LoadError(const std::string& text) {
   const std::string path = WriteTemp("chain.yaml", text);
   try {
-    LoadChainSpec(path);
+    config::LoadChainSpec(path);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -130,7 +130,7 @@ TEST(ChainYamlTest, ErrorsNameFileLineAndKey) {
 class ClassicalTest : public ::testing::Test {
  protected:
   ClassicalTest()
-      : chain_(LoadChainSpec(std::string(CYBERCUE_CONFIG_DIR) + "/washout/classical.yaml"), kDt) {}
+      : chain_(config::LoadChainSpec(std::string(CYBERCUE_CONFIG_DIR) + "/washout/classical.yaml"), kDt) {}
   WashoutChain chain_;
 };
 

@@ -26,7 +26,7 @@ constexpr double kExact = 1e-12;  // closed-form stages: rounding only
 
 ChainSpec FromYaml(const std::string& text) {
   auto m = io::YamlMap::FromString(text, "test.yaml");
-  return ChainSpecFromYaml(m);
+  return config::ChainSpecFromYaml(m);
 }
 
 TEST(FrameStageTest, GravityTermOfATiltedCabin) {
@@ -229,7 +229,7 @@ class ClassicalLinearTest : public ::testing::TestWithParam<double> {};
 
 TEST_P(ClassicalLinearTest, SurgeAndRollMatchTheLinearisedChain) {
   const double omega = GetParam();
-  const auto spec = LoadChainSpec(std::string(CYBERCUE_CONFIG_DIR) + "/washout/classical.yaml");
+  const auto spec = config::LoadChainSpec(std::string(CYBERCUE_CONFIG_DIR) + "/washout/classical.yaml");
   {
     WashoutChain chain(spec, kDt);
     constexpr double kA = 0.05;  // m/s^2: the tilt stays below its 3 deg/s
@@ -278,7 +278,7 @@ INSTANTIATE_TEST_SUITE_P(Frequencies, ClassicalLinearTest, ::testing::Values(0.2
 TEST(ClassicalChainTest, SustainedSurgeIsCuedByTiltAndRateLimited) {
   // A large sustained fx: the tilt rate limit acts (and is reported), the
   // tilt settles at 0.6 fx / g and the surge position returns to neutral.
-  WashoutChain chain(LoadChainSpec(std::string(CYBERCUE_CONFIG_DIR) + "/washout/classical.yaml"), kDt);
+  WashoutChain chain(config::LoadChainSpec(std::string(CYBERCUE_CONFIG_DIR) + "/washout/classical.yaml"), kDt);
   bool limited = false;
   Pose p;
   for (int k = 0; k < 12000; ++k) {

@@ -7,18 +7,18 @@
 #include "cybercue/io/yaml_reader.h"
 #include "cybercue/washout/chain.h"
 
-namespace cybercue::washout {
+namespace cybercue::config {
 
 // A chain file with a top-level `type: <name>` other than `channels` (the
 // default) is loaded by the loader registered for that name, which receives
 // the whole map (and must Finish() it). The MPC area registers `mpc`
 // (cybercue/mpc/mpc.h, RegisterMpcChainType); the cybercue command does that
 // at start. Registration is not thread-safe: do it before loading.
-using ChainTypeLoader = ChainSpec (*)(io::YamlMap& map);
+using ChainTypeLoader = washout::ChainSpec (*)(io::YamlMap& map);
 void RegisterChainType(const std::string& type, ChainTypeLoader loader);
 
 // Errors: InputError "<file>:<line>: key '<path>': <problem>".
-ChainSpec LoadChainSpec(const std::string& file);
-ChainSpec ChainSpecFromYaml(io::YamlMap& map);
+washout::ChainSpec LoadChainSpec(const std::string& file);
+washout::ChainSpec ChainSpecFromYaml(io::YamlMap& map);
 
-}  // namespace cybercue::washout
+}  // namespace cybercue::config

@@ -8,9 +8,9 @@
 
 #include "cybercue/fidelity/schroeder.h"
 
-namespace cybercue::fidelity {
+namespace cybercue::config {
 
 // Errors: InputError "<file>:<line>: key '<key>': <problem>".
-SchroederCriterion LoadSchroederCriterion(const std::string& file);
+fidelity::SchroederCriterion LoadSchroederCriterion(const std::string& file);
 
-}  // namespace cybercue::fidelity
+}  // namespace cybercue::config

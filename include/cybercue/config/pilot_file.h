@@ -5,7 +5,7 @@
 #include "cybercue/io/yaml_reader.h"
 #include "cybercue/pilot/pilot_model.h"
 
-namespace cybercue::pilot {
+namespace cybercue::config {
 
 // Loads a pilot. Two forms:
 //  * YAML with exactly the top-level keys
@@ -16,11 +16,11 @@ namespace cybercue::pilot {
 //    top-level keys are ignored and the remnant is off (K_n = 0).
 // Every value must be finite and in its range (listed next to each field in
 // the .cpp). Throws InputError "<file>:<line>: key '<key>': <problem>".
-PilotParams LoadPilotFile(const std::string& path);
+pilot::PilotParams LoadPilotFile(const std::string& path);
 // The same from text (tests); `label` names the source in errors.
-PilotParams ParsePilotText(const std::string& text, const std::string& label);
+pilot::PilotParams ParsePilotText(const std::string& text, const std::string& label);
 // The same from a map inside another file (e.g. an experiment plan's
 // subjects.<S>.<condition>); errors name that file, line and key path.
-PilotParams ParsePilotMap(const io::YamlMap& map);
+pilot::PilotParams ParsePilotMap(const io::YamlMap& map);
 
-}  // namespace cybercue::pilot
+}  // namespace cybercue::config

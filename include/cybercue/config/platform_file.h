@@ -9,14 +9,14 @@
 #include "cybercue/io/yaml_reader.h"
 #include "cybercue/platform/platform_config.h"
 
-namespace cybercue::platform {
+namespace cybercue::config {
 
 // Errors: InputError "<file>:<line>: key '<key>': <problem>", including every
 // geometry problem of GeometryProblem().
-PlatformConfig LoadPlatformConfig(const std::string& file);
-PlatformConfig PlatformConfigFromYaml(io::YamlMap& map);
+platform::PlatformConfig LoadPlatformConfig(const std::string& file);
+platform::PlatformConfig PlatformConfigFromYaml(io::YamlMap& map);
 
 // The shipped SIMONA-class geometry, config/platform/simona.yaml.
 std::string DefaultPlatformFile();
 
-}  // namespace cybercue::platform
+}  // namespace cybercue::config

@@ -15,8 +15,8 @@
 //   const auto motion = cueing::ReadMotionCsv("flight.csv");
 //   cueing::CueOptions opt;
 //   opt.specific_force = cueing::SpecificForce::kTotal;   // fz ~ -9.81 in level flight
-//   const auto result = cueing::Cue(motion, washout::LoadChainSpec("config/washout/classical.yaml"),
-//                                   platform::LoadPlatformConfig(platform::DefaultPlatformFile()), opt);
+//   const auto result = cueing::Cue(motion, config::LoadChainSpec("config/washout/classical.yaml"),
+//                                   config::LoadPlatformConfig(config::DefaultPlatformFile()), opt);
 //   cueing::WriteCueFiles(result, "out");        // out/cue.csv, out/cue.json
 //   const auto& pitch = result.table.Column("pitch");   // deg, one value per tick
 //

@@ -21,8 +21,8 @@ void WriteResultJson(const std::string& path, const Result& r);
 
 // A result file read back: the top-level `model` ("multimodal" | "visual")
 // and `parameters` (exactly K_v, T_L, tau_v, K_m, tau_m, omega_nm, zeta_nm,
-// each finite and in the pilot file's range: parsed by pilot::ParsePilotMap,
-// the same code as pilot::LoadPilotFile's result form, so the two cannot
+// each finite and in the pilot file's range: parsed by config::ParsePilotMap,
+// the same code as config::LoadPilotFile's result form, so the two cannot
 // disagree). The remnant is off (K_n = 0). `quality`, when present, is read
 // strictly: exactly flagged, at_bound, near_bound, nonfinite_se, low_vaf,
 // min_vaf (lists of parameter names, min_vaf in [0, 100] %), `flagged`
