@@ -138,7 +138,7 @@ namespace {
 void BindConfig(py::module_& m) {
   py::class_<Config, std::shared_ptr<Config>>(
       m, "Config",
-      "An experiment file (config/roll-tracking.yaml form), read-only, SI units. Config(path=None)\n"
+      "A task file (config/roll-tracking.yaml form), read-only, SI units. Config(path=None)\n"
       "or load_config(path=None); None: the shipped file. Accepted as config= wherever a file is.")
       .def(py::init(&LoadConfig), py::arg("path") = py::none())
       .def_property_readonly("file", [](const Config& c) { return c.cfg.file; }, "The file it was read from.")
@@ -334,7 +334,7 @@ void BindConfigObjects(py::module_& m) {
   BindWashout(m);
   BindPilot(m);
   m.def("load_config", &LoadConfig, py::arg("path") = py::none(),
-        "Config(path): the experiment file (None: the shipped config/roll-tracking.yaml).");
+        "Config(path): the task file (None: the shipped config/roll-tracking.yaml).");
   m.def("load_platform", &LoadPlatform, py::arg("path") = py::none(),
         "Platform(path): the platform file (None: the shipped config/platform/simona.yaml).");
   m.def("load_washout", &LoadWashout, py::arg("name_or_path"),

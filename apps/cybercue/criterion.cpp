@@ -53,7 +53,7 @@ int RunCriterion(const CriterionOptions& o) {
 Registrar reg{"criterion", "Print Schroeder's rotational fidelity figures (gain, phase at 1 rad/s, region) per condition",
               [](CLI::App& sub) -> Action {
                 auto o = std::make_shared<CriterionOptions>();
-                sub.add_option("--config", o->config, "Experiment file (default: shipped config/roll-tracking.yaml)");
+                sub.add_option("--config", o->config, "Task file (default: shipped config/roll-tracking.yaml)");
                 sub.add_flag("--json", o->json, "Print JSON: {\"conditions\": [{name, K, omega, gain, phase_deg, region}]}");
                 return [o] { return RunCriterion(*o); };
               }};

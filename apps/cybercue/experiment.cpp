@@ -240,7 +240,7 @@ Registrar reg{"experiment",
                     ->check(CLI::Range(1, 1024));
                 sub.add_flag("--force", o->run.force, "Redo every subject/condition, even if finished and up to date");
                 sub.add_option("--config", o->run.config_file,
-                               "Experiment file (default: the one session data was flown with, from its "
+                               "Task file (default: the one session data was flown with, from its "
                                "session.json; else the shipped config/roll-tracking.yaml). With session "
                                "data, a file whose bytes differ from the session's is refused");
                 sub.add_flag("--allow-incomplete", o->run.allow_incomplete,

@@ -64,7 +64,7 @@ Registrar reg{"frf",
                                               "measurement_window_s, 8.08 s in a 90 s run); the window must "
                                               "span whole forcing periods (81.92 s)");
                 sub.add_option("--config", o->config,
-                               "Experiment file giving the forcing frequencies and the window (default: "
+                               "Task file giving the forcing frequencies and the window (default: "
                                "shipped config/roll-tracking.yaml)");
                 sub.add_option("--mapping", o->mapping,
                                "Read the runs from .mat/HDF5 files by this mapping file (docs/data-exchange.md)");

@@ -69,7 +69,7 @@ Registrar reg{"identify",
                 auto o = std::make_shared<IdentifyOptions>();
                 o->ident.AddOptions(sub, false);
                 sub.add_option("--config", o->config,
-                               "Experiment file giving the run length, window and forcing (default: "
+                               "Task file giving the run length, window and forcing (default: "
                                "shipped config/roll-tracking.yaml)");
                 sub.add_option("--out", o->out, "Result JSON");
                 sub.add_option("--seed", o->seed, "Seed of the global search (default 1)");

@@ -94,7 +94,7 @@ int RunLoop(const LoopCmdOptions& o) {
 Registrar reg{"loop", "Crossover frequencies, margins and stability of the pilot-aircraft loops",
               [](CLI::App& sub) -> Action {
                 auto o = std::make_shared<LoopCmdOptions>();
-                sub.add_option("--config", o->config, "Experiment file (default: shipped config/roll-tracking.yaml)");
+                sub.add_option("--config", o->config, "Task file (default: shipped config/roll-tracking.yaml)");
                 sub.add_option("--condition", o->condition, "Motion condition name, or k<K>-w<omega>")->required();
                 sub.add_option("--pilot", o->pilot, "Pilot file, or an identify result JSON (of the seed's model or of a pilot-model file: its channels) "
                                "(default: the config's pilots entry for the condition)");

@@ -23,7 +23,7 @@ struct RunInputs {
   std::string washout;    // --washout, default: the condition's Eq. (1) chain
 
   void AddOptions(CLI::App& sub) {
-    sub.add_option("--config", config, "Experiment file (default: shipped config/roll-tracking.yaml)");
+    sub.add_option("--config", config, "Task file (default: shipped config/roll-tracking.yaml)");
     sub.add_option("--condition", condition, "Motion condition name, or k<K>-w<omega>")->required();
     sub.add_option("--platform", platform,
                    "Platform file (default: the config's `platform`, config/platform/simona.yaml)");

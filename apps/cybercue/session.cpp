@@ -33,7 +33,7 @@ Registrar reg{
                      "headless dry run; each run starts by itself");
       sub.add_option("--lcm-url", s.lcm_url,
                      std::string("LCM provider URL (default ") + session::kDefaultLcmUrl + ")");
-      sub.add_option("--config", s.config, "Experiment file (overrides the protocol's `config`)");
+      sub.add_option("--config", s.config, "Task file (overrides the protocol's `config`)");
       sub.add_option("--platform", s.platform, "Platform file (overrides the protocol's `platform`)");
       sub.add_flag("--no-platform", s.no_platform,
                    "No platform attached: no engage/park ramps, setpoints published as zero");

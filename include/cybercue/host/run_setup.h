@@ -1,6 +1,6 @@
 #pragma once
 // What one run flies, loaded and validated before the first tick: the
-// experiment config, the motion condition, the platform and washout. Shared by
+// task file, the motion condition, the platform and washout. Shared by
 // simulate, replay, host and session, so they resolve names and files the same
 // way and fly the same pilot bit for bit.
 #include <cstdint>
@@ -20,7 +20,7 @@ struct RunSetup {
   task::MotionSetup motion;
 };
 
-// config: the experiment file ("" = the shipped config/roll-tracking.yaml);
+// config: the task file ("" = the shipped config/roll-tracking.yaml);
 // condition: a name of the config or k<K>-w<omega>; platform, washout: files
 // ("" = the config's platform and the condition's Eq. (1) chain). Throws
 // InputError naming the file and key.
