@@ -20,7 +20,7 @@ struct ReplayOptions {
 };
 
 int RunReplay(const ReplayOptions& o) {
-  const ResolvedRun r = Resolve(o.run);
+  const host::RunSetup r = host::ResolveRun(o.run.config, o.run.condition, o.run.platform, o.run.washout);
   const long long n = r.cfg.task.ticks();
   const auto u = io::LoadStickCsv(o.stick, r.cfg.task.dt, n);
   task::RollTrackingTask task(r.cfg.task, r.condition, r.motion);

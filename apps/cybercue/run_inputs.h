@@ -32,11 +32,14 @@ struct RunInputs {
   }
 };
 
-// Everything a run needs, loaded and validated before the first tick
+// What a run flies is host::RunSetup, resolved from these options by
+// host::ResolveRun(in.config, in.condition, in.platform, in.washout)
 // (host/run_setup.h: the library's one resolver, shared with `session`).
-using ResolvedRun = host::RunSetup;
 
-inline ResolvedRun Resolve(const RunInputs& in) {
+// Deprecated: the former app-side names of host::RunSetup and host::ResolveRun,
+// kept only for apps/cybercue/host.cpp until its rewrite; use those.
+using ResolvedRun [[deprecated("use host::RunSetup")]] = host::RunSetup;
+[[deprecated("use host::ResolveRun")]] inline host::RunSetup Resolve(const RunInputs& in) {
   return host::ResolveRun(in.config, in.condition, in.platform, in.washout);
 }
 
@@ -59,7 +62,7 @@ struct PilotInputs {
         ->capture_default_str();
   }
 
-  std::unique_ptr<pilot::SimulatedPilot> Make(const ResolvedRun& r) const {
+  std::unique_ptr<pilot::SimulatedPilot> Make(const host::RunSetup& r) const {
     return host::MakePilot(r, file, seed, remnant == "on");
   }
 };
@@ -74,7 +77,7 @@ inline void AddSimCueFlag(CLI::App& sub, bool* on) {
                "rates the simulator pilot felt at the chain's cabin reference point");
 }
 
-inline void WriteRun(const std::string& out, const std::vector<task::RunRow>& rows, const ResolvedRun& r,
+inline void WriteRun(const std::string& out, const std::vector<task::RunRow>& rows, const host::RunSetup& r,
                      bool sim_cue) {
   if (!sim_cue) return io::WriteRunCsv(out, rows);
   const Eigen::Vector3d cabin = r.motion.chain ? r.motion.chain->cabin_point : Eigen::Vector3d::Zero();

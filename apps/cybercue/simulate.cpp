@@ -25,7 +25,7 @@ struct SimulateOptions {
 };
 
 int RunSimulate(const SimulateOptions& o) {
-  const ResolvedRun r = Resolve(o.run);
+  const host::RunSetup r = host::ResolveRun(o.run.config, o.run.condition, o.run.platform, o.run.washout);
   task::RollTrackingTask task(r.cfg.task, r.condition, r.motion);
   // An identify result of a pilot-model file (its JSON has `structure`) is
   // flown by pilot::StructuredPilot with that structure (remnant off, as for
