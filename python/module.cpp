@@ -42,6 +42,7 @@
 #include "cybercue/mpc/mpc.h"
 #include "cybercue/io/csv.h"
 #include "cybercue/config/task_config.h"
+#include "cybercue/io/number.h"
 #include "cybercue/io/run_csv.h"
 #include "cybercue/platform/platform_config.h"
 #include "cybercue/io/yaml_reader.h"
@@ -73,7 +74,7 @@ config::TaskConfig ConfigArg(const py::object& o) {
 // None: the config's `platform` if given one, else the shipped platform.
 platform::PlatformConfig PlatformArg(const py::object& o, const config::TaskConfig* cfg = nullptr) {
   if (py::isinstance<Platform>(o)) return o.cast<const Platform&>().cfg;
-  if (o.is_none() && cfg && !cfg->platform_file.empty()) return platform::LoadPlatformConfig(cfg->platform_file);
+  if (o.is_none() && cfg && !cfg->platform_file.empty()) return config::LoadPlatformConfig(cfg->platform_file);
   return LoadPlatform(o)->cfg;
 }
 std::string PlatformFileArg(const py::object& o) {
@@ -92,7 +93,7 @@ Pilot PilotArg(const py::object& o, const config::TaskConfig& cfg, const washout
   if (py::isinstance<Pilot>(o)) return o.cast<const Pilot&>();
   if (o.is_none()) {
     const std::string f = config::DefaultPilotFile(cfg, c);
-    return Pilot{pilot::LoadPilotFile(f), f};
+    return Pilot{config::LoadPilotFile(f), f};
   }
   return *LoadPilot(o);
 }
@@ -267,8 +268,8 @@ py::array Fk(const py::object& lengths, const py::object& platform) {
       const double l = v[r * 6 + i];
       if (!(l >= g.leg_min && l <= g.leg_max))
         throw InputError("lengths: " + (in.single ? std::string() : "row " + std::to_string(r) + ": ") +
-                         "l" + std::to_string(i + 1) + " = " + Fmt(l) + " m is outside leg_length [" +
-                         Fmt(g.leg_min) + ", " + Fmt(g.leg_max) + "] m of " + file);
+                         "l" + std::to_string(i + 1) + " = " + io::FormatNumber(l) + " m is outside leg_length [" +
+                         io::FormatNumber(g.leg_min) + ", " + io::FormatNumber(g.leg_max) + "] m of " + file);
     }
   Array out({in.n, py::ssize_t{6}});
   double* q = out.mutable_data();
@@ -294,7 +295,7 @@ py::array Fk(const py::object& lengths, const py::object& platform) {
     throw InputError((in.single ? std::string() : "lengths: row " + std::to_string(failed_row) + ": ") +
                      "forward kinematics from neutral failed: " +
                      std::string(platform::FkStatusName(failed.status)) + " (residual " +
-                     Fmt(failed.residual) + " m after " + std::to_string(failed.iterations) +
+                     io::FormatNumber(failed.residual) + " m after " + std::to_string(failed.iterations) +
                      " iterations); these lengths have no nearby pose");
   return Shaped(out, in.single);
 }
@@ -304,7 +305,7 @@ py::array Fk(const py::object& lengths, const py::object& platform) {
 // "inf" for an infinite omega where Python gets float('inf')).
 py::dict Criterion(const py::object& config) {
   const auto cfg = ConfigArg(config);
-  const auto crit = fidelity::LoadSchroederCriterion(cfg.criterion_file);
+  const auto crit = config::LoadSchroederCriterion(cfg.criterion_file);
   py::list conds;
   for (const auto& c : cfg.conditions) {
     const auto p = fidelity::Evaluate(crit, c);

@@ -76,7 +76,7 @@ TEST(MpcQp, MatchesUnconstrainedClosedForm) {
 TEST(MpcConstraints, HoldEveryTickOnViolentInputs) {
   constexpr double kTolPos = 1e-5;  // m, rad: the QP's feasibility tolerance (solver.eps_abs)
   const MpcSpec s = LoadSpec();
-  const auto plat = platform::LoadPlatformConfig(kConfig + "/platform/simona.yaml");
+  const auto plat = config::LoadPlatformConfig(kConfig + "/platform/simona.yaml");
   const platform::StewartPlatform sp(plat.geometry);
   MpcPlanner p(s, kDt);
   washout::AircraftMotion m;
@@ -120,7 +120,7 @@ TEST(MpcConstraints, HoldEveryTickOnViolentInputs) {
 TEST(MpcAlloc, StepAllocatesNothing) {
   if (!rt_counters::kCountsMallocAndLocks) GTEST_SKIP() << "sanitizer build";
   RegisterMpcChainType();
-  washout::WashoutChain chain(washout::LoadChainSpec(kConfig + "/washout/mpc.yaml"), kDt);
+  washout::WashoutChain chain(config::LoadChainSpec(kConfig + "/washout/mpc.yaml"), kDt);
   ASSERT_NE(PlannerOf(chain), nullptr);
   washout::AircraftMotion m;
   for (int k = 0; k < 5; ++k) chain.Step(m);  // warm
@@ -224,7 +224,7 @@ TEST(MpcTiltRate, NeverExceedsTheLimitOnViolentInputs) {
 // the chain-level FallbackFault() says the same and allocates nothing.
 TEST(MpcFallback, FaultLatchesAtExactlyFaultTicksConsecutive) {
   RegisterMpcChainType();
-  washout::ChainSpec c = washout::LoadChainSpec(kConfig + "/washout/mpc.yaml");
+  washout::ChainSpec c = config::LoadChainSpec(kConfig + "/washout/mpc.yaml");
   MpcSpec s = static_cast<const MpcFactory&>(*c.stage).spec();
   EXPECT_EQ(s.fault_ticks, 50);  // the shipped file's solver.fault_ticks
   s.max_iter = 1;      // a nonzero input cannot converge in one iteration
@@ -258,7 +258,7 @@ TEST(MpcFallback, FaultLatchesAtExactlyFaultTicksConsecutive) {
   EXPECT_EQ(p->consecutive_fallbacks(), 6u);
   EXPECT_FALSE(FallbackFault(chain));
   // A classical chain never reports the MPC fault.
-  washout::WashoutChain classical(washout::LoadChainSpec(kConfig + "/washout/classical.yaml"), kDt);
+  washout::WashoutChain classical(config::LoadChainSpec(kConfig + "/washout/classical.yaml"), kDt);
   classical.Step(push);
   EXPECT_FALSE(FallbackFault(classical));
 }
@@ -353,7 +353,7 @@ TEST_P(MpcBadInput, OneLineNamingFileAndKey) {
   const std::string f = WriteChain(c.name, text);
   RegisterMpcChainType();
   try {
-    (void)washout::LoadChainSpec(f);
+    (void)config::LoadChainSpec(f);
     FAIL() << "accepted";
   } catch (const InputError& e) {
     const std::string msg = e.what();

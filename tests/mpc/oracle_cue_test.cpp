@@ -59,12 +59,12 @@ TEST(MpcOracleCue, PerceivedErrorLowerThanHeldOnARecording) {
   RegisterMpcChainType();
   const std::string rec = WriteRecording();
   const auto motion = cueing::ReadMotionCsv(rec);
-  const auto plat = platform::LoadPlatformConfig(kConfig + "/platform/simona.yaml");
+  const auto plat = config::LoadPlatformConfig(kConfig + "/platform/simona.yaml");
   cueing::CueOptions opt;
   opt.actuator = false;
-  const auto held = cueing::Cue(motion, washout::LoadChainSpec(WriteChain("held", "{mode: held}")), plat, opt);
+  const auto held = cueing::Cue(motion, config::LoadChainSpec(WriteChain("held", "{mode: held}")), plat, opt);
   const std::string oracle_file = WriteChain("oracle", "{mode: oracle, file: " + rec + "}");
-  const auto oracle = cueing::Cue(motion, washout::LoadChainSpec(oracle_file), plat, opt);
+  const auto oracle = cueing::Cue(motion, config::LoadChainSpec(oracle_file), plat, opt);
   const double eh = held.axes[0].perceived_rms_difference, eo = oracle.axes[0].perceived_rms_difference;
   std::printf("fx perceived RMS error: held %.4f, oracle %.4f m/s^2 (%.1f %% lower); q held %.4f, oracle %.4f rad/s;"
               " limited %lld / %lld\n",
