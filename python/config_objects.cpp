@@ -7,9 +7,11 @@
 
 #include "cybercue/aircraft/aircraft_model.h"
 #include "cybercue/config/chain_file.h"
+#include "cybercue/mpc/mpc.h"
 #include "cybercue/config/pilot_file.h"
 #include "cybercue/config/platform_file.h"
 #include "cybercue/io/csv.h"
+#include "cybercue/io/number.h"
 
 namespace cybercue::python {
 namespace {
@@ -48,7 +50,7 @@ std::shared_ptr<Config> LoadConfig(const py::object& path) {
 std::shared_ptr<Platform> LoadPlatform(const py::object& path) {
   std::string f = PathArg(path);
   if (f.empty()) f = DefaultPlatformFile();
-  return std::make_shared<Platform>(Platform{platform::LoadPlatformConfig(f), f});
+  return std::make_shared<Platform>(Platform{config::LoadPlatformConfig(f), f});
 }
 std::string WashoutFile(const std::string& s) {
   const bool path = s.find('/') != std::string::npos || s.ends_with(".yaml") || s.ends_with(".yml");
@@ -57,19 +59,19 @@ std::string WashoutFile(const std::string& s) {
 std::shared_ptr<Washout> LoadWashout(const py::object& name_or_path) {
   if (name_or_path.is_none()) throw InputError("washout: expected a chain name of config/washout/ or a file");
   const std::string f = WashoutFile(PathArg(name_or_path));
-  return std::make_shared<Washout>(Washout{washout::LoadChainSpec(f), f});
+  return std::make_shared<Washout>(Washout{config::LoadChainSpec(f), f});
 }
 // A dict is read as its JSON text (JSON is YAML; json.dumps writes shortest
 // round-trip floats, so the values are exact), in either form.
 std::shared_ptr<Pilot> LoadPilot(const py::object& o) {
   if (py::isinstance<py::dict>(o)) {
     const std::string text = py::str(py::module_::import("json").attr("dumps")(o));
-    return std::make_shared<Pilot>(Pilot{pilot::ParsePilotText(text, "pilot"), {}});
+    return std::make_shared<Pilot>(Pilot{config::ParsePilotText(text, "pilot"), {}});
   }
   if (!IsPathLike(o))
     throw InputError("pilot: expected a pilot YAML or identify result file, or a dict of either form");
   const std::string f = PathArg(o);
-  return std::make_shared<Pilot>(Pilot{pilot::LoadPilotFile(f), f});
+  return std::make_shared<Pilot>(Pilot{config::LoadPilotFile(f), f});
 }
 
 py::array_t<double> Vec(const std::vector<double>& v) {
@@ -132,18 +134,12 @@ py::dict BlockDict(const washout::BlockSpec& b) {
   return d;
 }
 
-std::string Fmt(double v) {
-  char buf[64];
-  const int n = io::FormatDouble(buf, sizeof buf, v);
-  return std::string(buf, static_cast<size_t>(n > 0 ? n : 0));
-}
-
 namespace {
 
 void BindConfig(py::module_& m) {
   py::class_<Config, std::shared_ptr<Config>>(
       m, "Config",
-      "An experiment file (config/roll-tracking.yaml form), read-only, SI units. Config(path=None)\n"
+      "A task file (config/roll-tracking.yaml form), read-only, SI units. Config(path=None)\n"
       "or load_config(path=None); None: the shipped file. Accepted as config= wherever a file is.")
       .def(py::init(&LoadConfig), py::arg("path") = py::none())
       .def_property_readonly("file", [](const Config& c) { return c.cfg.file; }, "The file it was read from.")
@@ -247,6 +243,14 @@ void BindWashout(py::module_& m) {
       .def(py::init(&LoadWashout), py::arg("name_or_path"))
       .def_property_readonly("file", [](const Washout& w) { return w.file; })
       .def_property_readonly(
+          "type",
+          [](const Washout& w) -> std::string {
+            if (!w.spec.stage) return "channels";
+            return dynamic_cast<const mpc::MpcFactory*>(w.spec.stage.get()) ? "mpc" : "stage";
+          },
+          "The chain file's `type`: 'channels' (blocks per channel) or 'mpc' (the predictive planner,\n"
+          "docs/cueing-mpc.md; channels, scale and limit then unused).")
+      .def_property_readonly(
           "channels",
           [](const Washout& w) {
             py::list l;
@@ -324,9 +328,9 @@ void BindPilot(py::module_& m) {
              return d;
            }, "The pilot YAML's keys as a dict (a pilot= argument that flies the same pilot).")
       .def("__repr__", [](const Pilot& p) {
-             return "cybercue.Pilot(K_v=" + Fmt(p.p.K_v) + ", T_L=" + Fmt(p.p.T_L) + ", tau_v=" + Fmt(p.p.tau_v) +
-                    ", K_m=" + Fmt(p.p.K_m) + ", tau_m=" + Fmt(p.p.tau_m) + ", omega_nm=" + Fmt(p.p.omega_nm) +
-                    ", zeta_nm=" + Fmt(p.p.zeta_nm) + ", K_n=" + Fmt(p.p.remnant.K_n) + ", T_n=" + Fmt(p.p.remnant.T_n) + ")";
+             return "cybercue.Pilot(K_v=" + io::FormatNumber(p.p.K_v) + ", T_L=" + io::FormatNumber(p.p.T_L) + ", tau_v=" + io::FormatNumber(p.p.tau_v) +
+                    ", K_m=" + io::FormatNumber(p.p.K_m) + ", tau_m=" + io::FormatNumber(p.p.tau_m) + ", omega_nm=" + io::FormatNumber(p.p.omega_nm) +
+                    ", zeta_nm=" + io::FormatNumber(p.p.zeta_nm) + ", K_n=" + io::FormatNumber(p.p.remnant.K_n) + ", T_n=" + io::FormatNumber(p.p.remnant.T_n) + ")";
            });
 
 }
@@ -339,7 +343,7 @@ void BindConfigObjects(py::module_& m) {
   BindWashout(m);
   BindPilot(m);
   m.def("load_config", &LoadConfig, py::arg("path") = py::none(),
-        "Config(path): the experiment file (None: the shipped config/roll-tracking.yaml).");
+        "Config(path): the task file (None: the shipped config/roll-tracking.yaml).");
   m.def("load_platform", &LoadPlatform, py::arg("path") = py::none(),
         "Platform(path): the platform file (None: the shipped config/platform/simona.yaml).");
   m.def("load_washout", &LoadWashout, py::arg("name_or_path"),

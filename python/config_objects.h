@@ -42,18 +42,18 @@ std::string DefaultPlatformFile();
 struct Config {
   config::TaskConfig cfg;
 };
-// The platform file (platform::LoadPlatformConfig).
+// The platform file (config::LoadPlatformConfig).
 struct Platform {
   platform::PlatformConfig cfg;
   std::string file;
 };
-// A washout chain file (washout::LoadChainSpec).
+// A washout chain file (config::LoadChainSpec).
 struct Washout {
   washout::ChainSpec spec;
   std::string file;
 };
 // A pilot: a pilot YAML, an identify result (file or dict) or a dict of a
-// pilot's keys (pilot::LoadPilotFile / ParsePilotText).
+// pilot's keys (config::LoadPilotFile / ParsePilotText).
 struct Pilot {
   pilot::PilotParams p;
   std::string file;  // "" when not from a file
@@ -73,8 +73,6 @@ py::array_t<double> Joints(const std::array<Eigen::Vector3d, 6>& j);
 py::dict MultisineDict(const signal::Multisine& s);
 py::dict ConditionDict(const washout::Condition& c);
 py::dict BlockDict(const washout::BlockSpec& b);
-// A number as the CLI writes it (io::FormatDouble).
-std::string Fmt(double v);
 
 // omega (rad/s, any shape) -> complex128 of f(omega), same shape.
 template <typename F>

@@ -11,6 +11,7 @@
 #include "cybercue/error.h"
 #include "cybercue/ident/structure.h"
 #include "cybercue/io/csv.h"
+#include "cybercue/io/number.h"
 #include "cybercue/io/yaml_reader.h"
 #include "cybercue/pilot/simulated_pilot.h"
 
@@ -75,19 +76,13 @@ std::vector<std::string> RunFilesIn(const fs::path& dir, const std::string& wher
   return csv;
 }
 
-std::string Num(double v) {
-  char buf[40];
-  const int n = io::FormatDouble(buf, sizeof buf, v);
-  return std::string(buf, static_cast<size_t>(n));
-}
-
 std::string Poly(const std::vector<double>& c) {
   std::string s;
   for (size_t i = 0; i < c.size(); ++i) {
     const size_t power = c.size() - 1 - i;
     if (c[i] == 0.0 && c.size() > 1) continue;
     if (!s.empty()) s += " + ";
-    if (power == 0 || c[i] != 1.0) s += Num(c[i]) + (power >= 1 ? " " : "");
+    if (power == 0 || c[i] != 1.0) s += io::FormatNumber(c[i]) + (power >= 1 ? " " : "");
     if (power >= 1) s += "s";
     if (power >= 2) s += "^" + std::to_string(power);
   }
@@ -96,7 +91,7 @@ std::string Poly(const std::vector<double>& c) {
 
 std::string Numbers(const std::vector<double>& v) {
   std::string s;
-  for (double x : v) s += (s.empty() ? "" : ",") + Num(x);
+  for (double x : v) s += (s.empty() ? "" : ",") + io::FormatNumber(x);
   return s;
 }
 
@@ -170,7 +165,7 @@ std::vector<std::string> LoadConditions(io::YamlMap& root, const std::string& fi
 // Fig. 4 pilot), or a pilot-model file and its parameters by the file's names.
 void ReadSubjectPilot(io::YamlMap m, const std::string& plan_file, Unit* u) {
   if (!m.Has("model")) {
-    u->pilot = pilot::ParsePilotMap(m);
+    u->pilot = config::ParsePilotMap(m);
     return;
   }
   const std::string f = io::ResolveRelative(m.String("model"), plan_file);
@@ -184,7 +179,7 @@ void ReadSubjectPilot(io::YamlMap m, const std::string& plan_file, Unit* u) {
   // Within the file's bounds: a truth the identifier's box excludes could
   // never be recovered, and a lag or delay below zero is no pilot.
   for (const auto& p : model->params) v.push_back(m.Number(p.name, std::nullopt, io::Range::Closed(p.lo, p.hi)));
-  const pilot::RemnantParams remnant = pilot::ReadRemnant(m.Map("remnant"));
+  const pilot::RemnantParams remnant = config::ReadRemnant(m.Map("remnant"));
   try {  // the structure's own checks of the values (finite, proper)
     pilot::StructuredPilot check(*model, v, remnant, 0.01, 1, false);
   } catch (const std::invalid_argument& e) {
@@ -207,12 +202,12 @@ std::string ConditionSettings::Describe() const {
   std::string s;
   if (controlled_element)
     s += "controlled_element:" + Numbers(task.aircraft_tf.num) + "/" + Numbers(task.aircraft_tf.den) + "/" +
-         aircraft::ToString(task.integrator.kind) + "," + Num(task.integrator.rtol) + "," +
-         Num(task.integrator.atol) + "," + std::to_string(task.integrator.order) + ";";
+         aircraft::ToString(task.integrator.kind) + "," + io::FormatNumber(task.integrator.rtol) + "," +
+         io::FormatNumber(task.integrator.atol) + "," + std::to_string(task.integrator.order) + ";";
   if (forcing)
     for (const auto* f : {&task.target, &task.disturbance})
       s += "forcing:" + Numbers(f->omega) + "/" + Numbers(f->amplitude) + "/" + Numbers(f->phase) + ";";
-  if (display) s += "display:" + Num(display_gain) + ";";
+  if (display) s += "display:" + io::FormatNumber(display_gain) + ";";
   return s;
 }
 
@@ -249,7 +244,7 @@ Plan LoadPlan(const std::string& file, const config::TaskConfig& cfg) {
       if (!seen.count(k)) w.Fail(k, "condition '" + k + "' is not in conditions [" + Join(names) + "]");
       const std::string f = io::ResolveRelative(w.String(k), file);
       if (!fs::is_regular_file(f)) w.Fail(k, "no such washout file " + f);
-      (void)washout::LoadChainSpec(f);  // a bad chain fails here, naming its own file and key
+      (void)config::LoadChainSpec(f);  // a bad chain fails here, naming its own file and key
       plan.washouts[k] = f;
     }
     w.Finish();
