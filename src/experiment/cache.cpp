@@ -94,7 +94,7 @@ uint64_t UnitInputHash(const UnitSetup& setup, const Unit& u) {
     // (Only a pilot-model subject has these: every other hash stays as it was.)
     if (u.pilot_model) {
       ps << "\npilot_model:" << ReadFileBytes(u.pilot_model->source) << "\nvalues:";
-      for (double x : u.pilot_values) ps << Num(x) << ",";
+      for (double x : u.pilot_values) ps << io::FormatNumber(x) << ",";
     }
     h = Fnv1a(ps.str(), h);
   } else {

@@ -46,8 +46,8 @@ std::string StructuredPilotYaml(const pilot::ModelStructure& m, const std::vecto
   std::ostringstream os;
   os << "# True parameters of this simulated subject and condition (from the plan).\n"
      << "model: " << m.source << "\n";
-  for (size_t i = 0; i < m.params.size(); ++i) os << m.params[i].name << ": " << Num(v[i]) << "\n";
-  os << "remnant:\n  K_n: " << Num(remnant.K_n) << "\n  T_n: " << Num(remnant.T_n) << "\n";
+  for (size_t i = 0; i < m.params.size(); ++i) os << m.params[i].name << ": " << io::FormatNumber(v[i]) << "\n";
+  os << "remnant:\n  K_n: " << io::FormatNumber(remnant.K_n) << "\n  T_n: " << io::FormatNumber(remnant.T_n) << "\n";
   return os.str();
 }
 

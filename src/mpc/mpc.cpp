@@ -47,6 +47,7 @@ inline void noalias_mul_add_impl<MpcMapMut, MpcMap, MpcMap, double>(MpcMapMut ds
 #include "cybercue/cueing/cue.h"
 #include "cybercue/cueing/perception.h"
 #include "cybercue/error.h"
+#include "cybercue/io/number.h"
 #include "cybercue/platform/stewart.h"
 
 namespace cybercue::mpc {
@@ -97,12 +98,6 @@ DiscreteSs Discretise(const signal::TransferFunction& tf, double dt) {
   return {E.topLeftCorner(n, n), E.topRightCorner(n, 1), C, D};
 }
 
-std::string Num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
-
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 // Output rows of the model, per tick.
@@ -146,9 +141,9 @@ void MpcSpec::Validate() const {
   if (!(tilt_angle > 0.0)) fail("limits.tilt_angle", "must be > 0");
   if (!(tilt_rate > 0.0)) fail("limits.tilt_rate", "must be > 0");
   if (rotation_threshold > 0.0 && !(tilt_rate < rotation_threshold))
-    fail("limits.tilt_rate", Num(tilt_rate) + " rad/s (" + Num(tilt_rate * kRadToDeg) +
+    fail("limits.tilt_rate", io::FormatNumber(tilt_rate, io::General(4)) + " rad/s (" + io::FormatNumber(tilt_rate * kRadToDeg, io::General(4)) +
                                  " deg/s) is not below the perception file's rotation threshold " +
-                                 Num(rotation_threshold) + " rad/s (" + Num(rotation_threshold * kRadToDeg) +
+                                 io::FormatNumber(rotation_threshold, io::General(4)) + " rad/s (" + io::FormatNumber(rotation_threshold * kRadToDeg, io::General(4)) +
                                  " deg/s, the lower of roll and pitch): the tilt would be felt as rotation");
   if (reference == Reference::kOracle) {
     if (!oracle || oracle->cols() < 1) fail("reference.file", "the oracle has no recorded motion");
@@ -204,8 +199,8 @@ MpcPlanner::MpcPlanner(const MpcSpec& spec, double dt) : impl_(std::make_unique<
   if (spec_.reference == Reference::kOracle) {
     // The oracle indexes the recording by tick: it must be at the chain's rate.
     if (std::abs(spec_.oracle_dt - dt) > 1e-6 * dt)
-      throw InputError(spec.source + ": reference.file: the recording's period " + Num(spec_.oracle_dt) +
-                       " s is not the chain's " + Num(dt) + " s (the oracle reads row k at tick k)");
+      throw InputError(spec.source + ": reference.file: the recording's period " + io::FormatNumber(spec_.oracle_dt, io::General(4)) +
+                       " s is not the chain's " + io::FormatNumber(dt, io::General(4)) + " s (the oracle reads row k at tick k)");
     impl_->oracle = spec_.oracle.get();
   }
   const int np = BuildModel();
