@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <ostream>
 #include <random>
 #include <string>
 
@@ -101,6 +102,8 @@ struct PrintfCase {
   const char* printf_format;
   NumberFormat format;
 };
+
+void PrintTo(const PrintfCase& c, std::ostream* os) { *os << c.printf_format; }
 
 class PrintfFormats : public ::testing::TestWithParam<PrintfCase> {};
 
