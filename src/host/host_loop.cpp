@@ -116,6 +116,7 @@ const char* FaultName(FaultCode f) {
     case FaultCode::kPlatformFault: return "platform_fault";
     case FaultCode::kPlatformFeedbackLost: return "platform_feedback_lost";
     case FaultCode::kPlatformEngageTimeout: return "platform_engage_timeout";
+    case FaultCode::kWashoutPlanner: return "washout_planner";
   }
   return "?";
 }

@@ -244,12 +244,16 @@ bool HostMachine::SetpointOk(const task::RunRow& r) const noexcept {
 
 // The checks of a run tick's row, the same for the roll task and live
 // motion: a good row becomes the last good setpoint; a non-finite row, a
-// setpoint that fails its check, a limiter gate hold and a kinematics
-// failure each fault with their own code. Returns whether the row is good.
+// setpoint that fails its check, a limiter gate hold, a kinematics failure
+// and a faulted washout planner (an MPC chain's persistent fallback) each
+// fault with their own code. Returns whether the row is good.
 // Runs in the tick: no allocation, no locks, no blocking.
 bool HostMachine::CheckRow(const task::RunRow& row, const InjectedFaults& injected, int64_t tick) noexcept {
   const bool finite = Finite(row);
   const bool ok = finite && (!platform_on_ || SetpointOk(row));
+  if (row.limited) ++limited_ticks_;
+  // Read on every run tick: a park resets the chain and its counters.
+  washout_fallbacks_ = static_cast<int64_t>(motion_.washout_fallbacks());
   if (ok && platform_on_) KeepAsLast(row);
   const int64_t holds = motion_.gate_holds();
   if (!finite) {
@@ -261,6 +265,10 @@ bool HostMachine::CheckRow(const task::RunRow& row, const InjectedFaults& inject
     OnFault(FaultCode::kLimiterGate, tick);
   } else if (motion_.output().model_fault || injected.kinematics) {
     OnFault(FaultCode::kKinematics, tick);
+  } else if (motion_.washout_fault()) {
+    // The row is still good (the planner's shifted plan, limited): it is kept
+    // and the safe park starts from it.
+    OnFault(FaultCode::kWashoutPlanner, tick);
   }
   return ok;
 }
@@ -652,6 +660,8 @@ void HostMachine::Result(HostResult& res) const {
   res.rms_e = run_k_ > 0 ? std::sqrt(sum_e2_ / static_cast<double>(run_k_)) : 0.0;
   res.dropped = dropped_;
   res.writer_waits = writer_waits_;
+  res.limited_ticks = limited_ticks_;
+  res.washout_fallbacks = washout_fallbacks_;
 }
 
 }  // namespace cybercue::host::detail

@@ -126,6 +126,8 @@ class HostMachine {
   int stop_value_ = 0;
   // The loop's own fault counters.
   int64_t dropped_ = 0;
+  int64_t limited_ticks_ = 0;  // run ticks whose setpoint the limiter changed
+  int64_t washout_fallbacks_ = 0;  // the planner stage's fallbacks over the run
   int64_t writer_waits_ = 0;  // fast clock: ticks that waited for room in the writer's queue
   int consecutive_overruns_ = 0;
   int ramp_stall_ = 0;

@@ -29,7 +29,9 @@ void TimingReport(const Writer& writer, bool live_stick, double rate_hz, HostRes
            "\", \"fault_tick\": " + std::to_string(res.fault_tick) + ", \"run_ticks\": " +
            std::to_string(res.run_ticks) + ", \"dropped\": " + std::to_string(res.dropped) +
            ", \"writer_waits\": " + std::to_string(res.writer_waits) + ", \"publish_errors\": " +
-           std::to_string(res.publish_errors) + ", \"dds_errors\": " + std::to_string(res.dds_errors);
+           std::to_string(res.publish_errors) + ", \"dds_errors\": " + std::to_string(res.dds_errors) +
+           ", \"limited_ticks\": " + std::to_string(res.limited_ticks) +
+           ", \"washout_fallbacks\": " + std::to_string(res.washout_fallbacks);
   res.timing_extra = extra;
   // The latency histograms, for the app's report lines.
   res.arrival_to_publish = writer.arrival_to_publish();

@@ -21,9 +21,11 @@
 #include <thread>
 #include <vector>
 
+#include "cybercue/config/chain_file.h"
 #include "cybercue/error.h"
 #include "cybercue/host/host_loop.h"
 #include "cybercue/host/run_setup.h"
+#include "cybercue/mpc/mpc.h"
 #include "cybercue/platform/stewart.h"
 #include "cybercue/rt/rt_loop.h"
 #include "cybercue/task/run_loop.h"
@@ -261,6 +263,67 @@ INSTANTIATE_TEST_SUITE_P(
                       FaultCase{"gate", Inject::kGate, FaultCode::kLimiterGate, true},
                       FaultCase{"kinematics", Inject::kKinematics, FaultCode::kKinematics, true}),
     [](const auto& info) { return std::string(info.param.name); });
+
+// An MPC chain whose solver cannot converge (one iteration, a tolerance no
+// iteration meets) falls back to its shifted plan on every tick with input;
+// after solver.fault_ticks of them in a row the host faults with the
+// planner's own code and parks safely from the last good setpoint. The same
+// run with the shipped solver settings completes without a fault.
+TEST(HostLoop, PersistentMpcFallbackIsTheWashoutPlannerFault) {
+  constexpr int kFaultTicks = 25;
+  mpc::RegisterMpcChainType();
+  const washout::ChainSpec shipped = config::LoadChainSpec(std::string(CYBERCUE_CONFIG_DIR) + "/washout/mpc.yaml");
+  mpc::MpcSpec spec = static_cast<const mpc::MpcFactory&>(*shipped.stage).spec();
+  spec.max_iter = 1;
+  spec.eps_abs = 1e-14;
+  spec.fault_ticks = kFaultTicks;
+  washout::ChainSpec capped = shipped;
+  capped.stage = std::make_shared<mpc::MpcFactory>(spec);
+
+  LoopRun f(1500, "one-to-one", 3);
+  f.s.motion.chain = capped;
+  const HostResult r = f.Run();
+  EXPECT_EQ(r.fault, FaultCode::kWashoutPlanner) << FaultName(r.fault);
+  EXPECT_STREQ(FaultName(FaultCode::kWashoutPlanner), "washout_planner");
+  EXPECT_EQ(r.final_state, HostState::kFaulted);
+  EXPECT_FALSE(r.completed);
+  // Not before fault_ticks run ticks (each fallback is one tick).
+  EXPECT_GE(r.rows.size(), static_cast<size_t>(kFaultTicks));
+  EXPECT_LT(r.rows.size(), 1500u);
+  const auto& cap = f.cap;
+  EXPECT_EQ(Violations(f.s, cap.sp), 0);
+  size_t first = cap.sp.size();
+  for (size_t i = 0; i < cap.sp.size(); ++i)
+    if (cap.sp[i].fault != 0) {
+      first = i;
+      break;
+    }
+  ASSERT_LT(first, cap.sp.size());
+  for (size_t i = first; i < cap.sp.size(); ++i)
+    EXPECT_EQ(cap.sp[i].fault, static_cast<int32_t>(FaultCode::kWashoutPlanner)) << i;
+  EXPECT_TRUE(cap.sp.back().status & st::kParked);
+  EXPECT_TRUE(Settled(f.s, cap.sp.back()));
+  EXPECT_LE(static_cast<int64_t>(cap.sp.size() - first), ParkTicksBound(f.s));
+  // Reported in the timing JSON: every run tick up to the fault fell back.
+  EXPECT_GE(r.washout_fallbacks, kFaultTicks);
+  EXPECT_LE(r.washout_fallbacks, static_cast<int64_t>(r.rows.size()));
+  EXPECT_NE(r.timing_extra.find("\"washout_fallbacks\": " + std::to_string(r.washout_fallbacks)), std::string::npos);
+
+  LoopRun ok(1500, "one-to-one", 3);
+  ok.s.motion.chain = shipped;
+  const HostResult good = ok.Run();
+  EXPECT_EQ(good.fault, FaultCode::kNone) << FaultName(good.fault);
+  EXPECT_TRUE(good.completed);
+  EXPECT_EQ(Violations(ok.s, ok.cap.sp), 0);
+  // limited_ticks counts the run rows the limiter changed.
+  int64_t limited = 0;
+  for (const auto& row : good.rows) limited += row.limited ? 1 : 0;
+  EXPECT_EQ(good.limited_ticks, limited);
+  // The shipped MPC plans inside the platform's limits on the seed's task:
+  // the limiter stays idle and every solve converges.
+  EXPECT_EQ(good.limited_ticks, 0);
+  EXPECT_EQ(good.washout_fallbacks, 0);
+}
 
 // An unstable aircraft is legal; a run that diverges is a fault.
 TEST(HostLoop, DivergingAircraftFaults) {

@@ -19,6 +19,7 @@
 
 #include "cybercue/host/host_loop.h"
 #include "cybercue/host/run_setup.h"
+#include "cybercue/mpc/mpc.h"
 #include "cybercue/transport/lcm_bus.h"
 
 using rt_counters::t_allocs;
@@ -157,6 +158,80 @@ TEST(TickAlloc, LiveMotionAllocatesNothing) {
   EXPECT_EQ(c.states_seen[static_cast<int>(HostState::kRunning)], 400);
   EXPECT_GT(c.states_seen[static_cast<int>(HostState::kParking)], 10);
   EXPECT_EQ(r.motion_rows.size(), 400u);
+  EXPECT_EQ(c.allocating_ticks, 0) << "of " << c.ticks << " ticks";
+  EXPECT_EQ(c.locking_ticks, 0) << "of " << c.ticks << " ticks";
+}
+
+// The MPC chain (config/washout/mpc.yaml) in the host loop: the roll task,
+// live motion, and the planner's persistent-fallback fault with its safe
+// park (one solver iteration: every tick with input falls back).
+washout::ChainSpec MpcChain(bool capped) {
+  mpc::RegisterMpcChainType();
+  washout::ChainSpec c = config::LoadChainSpec(config::DefaultConfigDir() + "/washout/mpc.yaml");
+  if (capped) {
+    mpc::MpcSpec spec = static_cast<const mpc::MpcFactory&>(*c.stage).spec();
+    spec.max_iter = 1;
+    spec.eps_abs = 1e-14;
+    spec.fault_ticks = 30;
+    c.stage = std::make_shared<mpc::MpcFactory>(spec);
+  }
+  return c;
+}
+
+TEST(TickAlloc, MpcChainRunAllocatesNothing) {
+  RunSetup s = ResolveRun("", "one-to-one");
+  s.motion.chain = MpcChain(false);
+  auto pilot = MakePilot(s, "", 5, true);
+  HostParams p;
+  p.run_ticks = 500;
+  p.fast_clock = true;
+  HostIo io;
+  io.source = pilot.get();
+  Counter c;
+  io.inject = Count;
+  io.inject_ctx = &c;
+  const HostResult r = RunHost(s, p, io);
+  ASSERT_TRUE(r.completed) << FaultName(r.fault);
+  EXPECT_EQ(c.states_seen[static_cast<int>(HostState::kRunning)], 500);
+  EXPECT_EQ(c.allocating_ticks, 0) << "of " << c.ticks << " ticks";
+  EXPECT_EQ(c.locking_ticks, 0) << "of " << c.ticks << " ticks";
+}
+
+TEST(TickAlloc, MpcLiveMotionAllocatesNothing) {
+  RunSetup s = ResolveRun("", "one-to-one");
+  const washout::ChainSpec chain = MpcChain(false);
+  FakeMotion src;
+  HostParams p;
+  p.run_ticks = 400;
+  p.fast_clock = true;
+  HostIo io;
+  io.motion = &src;
+  io.motion_chain = &chain;
+  Counter c;
+  io.inject = Count;
+  io.inject_ctx = &c;
+  const HostResult r = RunHost(s, p, io);
+  ASSERT_TRUE(r.completed) << FaultName(r.fault);
+  EXPECT_EQ(r.motion_rows.size(), 400u);
+  EXPECT_EQ(c.allocating_ticks, 0) << "of " << c.ticks << " ticks";
+  EXPECT_EQ(c.locking_ticks, 0) << "of " << c.ticks << " ticks";
+}
+
+TEST(TickAlloc, MpcFallbackFaultAndSafeParkAllocateNothing) {
+  RunSetup s = ResolveRun("", "one-to-one");
+  s.motion.chain = MpcChain(true);
+  auto pilot = MakePilot(s, "", 5, true);
+  HostParams p;
+  p.run_ticks = 500;
+  p.fast_clock = true;
+  HostIo io;
+  io.source = pilot.get();
+  Counter c;
+  io.inject = Count;
+  io.inject_ctx = &c;
+  const HostResult r = RunHost(s, p, io);
+  ASSERT_EQ(r.fault, FaultCode::kWashoutPlanner) << FaultName(r.fault);
+  EXPECT_GT(c.states_seen[static_cast<int>(HostState::kFault)], 10);
   EXPECT_EQ(c.allocating_ticks, 0) << "of " << c.ticks << " ticks";
   EXPECT_EQ(c.locking_ticks, 0) << "of " << c.ticks << " ticks";
 }

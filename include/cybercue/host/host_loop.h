@@ -103,6 +103,7 @@ enum class FaultCode : int32_t {
   kPlatformFault = 13,          // the base reports FAULT_1/2/3 or a latched fault word (or an operator DISABLE)
   kPlatformFeedbackLost = 14,   // no feedback from the base for the configured time while commanding
   kPlatformEngageTimeout = 15,  // the base did not report ENGAGED within the engage timeout
+  kWashoutPlanner = 16,  // the washout's planner stage faulted: an MPC chain's fallback persisted
 };
 const char* FaultName(FaultCode f);
 
@@ -224,6 +225,8 @@ struct HostResult {
   StickCounts stick;
   int64_t dropped = 0, publish_errors = 0, dds_errors = 0;
   int64_t writer_waits = 0;     // fast clock: ticks that waited for room in the writer's queue
+  int64_t limited_ticks = 0;    // run ticks whose setpoint the limiter changed (timing JSON limited_ticks)
+  int64_t washout_fallbacks = 0;  // run ticks an MPC chain fell back to its shifted plan (washout_fallbacks)
   bool fifo = false;
   std::vector<std::string> warnings;  // scheduling settings refused (one line each)
   // Live stick latencies (see docs/realtime.md): arrival at the host ->

@@ -161,6 +161,9 @@ class MpcPlanner final : public washout::PoseStage {
   // allocation, no locks.
   washout::Pose Step(const washout::AircraftMotion& in) noexcept override;
   bool Active() const noexcept override { return active_; }
+  // The persistent-fallback fault, fault(): the host's washout_planner fault.
+  bool Fault() const noexcept override { return counters_.fault; }
+  std::uint64_t Fallbacks() const noexcept override { return counters_.fallbacks; }
 
   // Safe to read every tick (no allocation, no lock).
   const MpcCounters& counters() const noexcept { return counters_; }

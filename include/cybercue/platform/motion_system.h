@@ -106,6 +106,13 @@ class MotionSystem {
   // (washout::WashoutChain::nonlinear_active): the chain's response was then
   // not its linear one. Runs in the tick: no allocation, no locks.
   bool washout_nonlinear_active() const noexcept { return chain_.nonlinear_active(); }
+  // Whether the washout's planner stage has faulted (washout::PoseStage::
+  // Fault(): an MPC chain's persistent fallback). Runs in the tick: no
+  // allocation, no locks.
+  bool washout_fault() const noexcept { return chain_.stage_fault(); }
+  // The planner stage's fallback ticks since the last Reset() (0 for a
+  // chain of channels).
+  std::uint64_t washout_fallbacks() const noexcept { return chain_.stage_fallbacks(); }
   // Ticks where the limiter's final gate held the setpoint (expected 0).
   int64_t gate_holds() const { return limiter_.gate_holds(); }
 

@@ -60,6 +60,7 @@
 // Linearised about level, a = f_s + (-g theta_S, g phi_S, 0): the tilt's
 // gravity component is removed from the translational channel.
 #include <array>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <string>
@@ -118,6 +119,14 @@ class PoseStage {
   // True when the last Step() was not the stage's unconstrained linear
   // response (a constraint bound or a fallback), as nonlinear_active().
   virtual bool Active() const noexcept = 0;
+  // True when the stage can no longer plan and whoever moves a platform must
+  // take its safe path: a planner whose fallback has persisted (latched until
+  // Reset()). A stage that cannot fail keeps the default.
+  // Runs in the tick: no allocation, no locks.
+  virtual bool Fault() const noexcept { return false; }
+  // Ticks since Reset() on which the stage used a fallback in place of its
+  // plan (an MPC solve that did not converge). Runs in the tick.
+  virtual std::uint64_t Fallbacks() const noexcept { return 0; }
 };
 // Builds a stage for a sample period and input hold (at chain construction,
 // off the tick; may allocate and throw InputError).
@@ -185,6 +194,11 @@ class WashoutChain {
   std::vector<size_t> StagesPerChannel() const;
   // The planner stage of a `type:` chain, else null.
   PoseStage* stage() const { return stage_.get(); }
+  // The planner stage's Fault() (false for a chain of channels).
+  // Runs in the tick: no allocation, no locks.
+  bool stage_fault() const noexcept { return stage_ && stage_->Fault(); }
+  // The planner stage's Fallbacks() (0 for a chain of channels).
+  std::uint64_t stage_fallbacks() const noexcept { return stage_ ? stage_->Fallbacks() : 0; }
 
  private:
   struct Channel {
