@@ -138,7 +138,7 @@ void WriteMotionCsv(const std::string& path, const std::vector<host::MotionRow>&
 // is opened.
 struct HostRun {
   bool live_motion = false;
-  ResolvedRun resolved;
+  host::RunSetup resolved;
   washout::ChainSpec motion_chain;  // --motion: the live chain
   double rate = 0.0;                // Hz
   int64_t n = 0;                    // run ticks
@@ -198,7 +198,8 @@ host::HostParams HostParamsOf(const HostOptions& o, int64_t n) {
 HostRun ResolveHostRun(const HostOptions& o) {
   HostRun run;
   run.live_motion = !o.motion.empty();
-  run.resolved = Resolve(CheckRunFlags(o));
+  const RunInputs in = CheckRunFlags(o);
+  run.resolved = host::ResolveRun(in.config, in.condition, in.platform, in.washout);
   if (run.live_motion) {
     std::string label;
     run.motion_chain = ResolveWashout(o.run.washout.empty() ? "classical" : o.run.washout, &label);

@@ -36,13 +36,6 @@ struct RunInputs {
 // host::ResolveRun(in.config, in.condition, in.platform, in.washout)
 // (host/run_setup.h: the library's one resolver, shared with `session`).
 
-// Deprecated: the former app-side names of host::RunSetup and host::ResolveRun,
-// kept only for apps/cybercue/host.cpp until its rewrite; use those.
-using ResolvedRun [[deprecated("use host::RunSetup")]] = host::RunSetup;
-[[deprecated("use host::ResolveRun")]] inline host::RunSetup Resolve(const RunInputs& in) {
-  return host::ResolveRun(in.config, in.condition, in.platform, in.washout);
-}
-
 // The simulated pilot's options (simulate, host --stick pilot), and the one
 // place that builds the pilot from them, so host and simulate fly the same
 // pilot bit for bit.
