@@ -91,7 +91,12 @@ void BM_SoftwareWindow(benchmark::State& s) {
 }
 void BM_AcceleratedWindow(benchmark::State& s) { WindowBench(s, SDL_RENDERER_ACCELERATED); }
 BENCHMARK(BM_SoftwareWindow)->ArgName("stale")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_AcceleratedWindow)->ArgName("stale")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->MeasureProcessCPUTime();
+BENCHMARK(BM_AcceleratedWindow)
+    ->ArgName("stale")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMicrosecond)
+    ->MeasureProcessCPUTime();
 
 }  // namespace
 

@@ -63,7 +63,11 @@ void BM_IdentifyWhiteOe(benchmark::State& state) {
     benchmark::DoNotOptimize(r.params.K_v);
   }
 }
-BENCHMARK(BM_IdentifyWhiteOe)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(20)->ReportAggregatesOnly(true);
+BENCHMARK(BM_IdentifyWhiteOe)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(20)
+    ->ReportAggregatesOnly(true);
 
 // The shipped lag-lead structure (config/models/lead-lag.yaml: one more
 // nonlinear parameter, a third-order visual filter) on the same data (a lead
@@ -82,7 +86,11 @@ void BM_IdentifyLeadLag(benchmark::State& state) {
   }
   state.counters["evaluations"] = static_cast<double>(evals);
 }
-BENCHMARK(BM_IdentifyLeadLag)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(20)->ReportAggregatesOnly(true);
+BENCHMARK(BM_IdentifyLeadLag)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(20)
+    ->ReportAggregatesOnly(true);
 
 // The lag-lead fit where a lag is what the pilot does: a lag-lead pilot
 // (K_v 4, T_L 0.3 s, T_I 2.5 s, tau_v 0.25 s) on a gain element, 90 s from
@@ -111,7 +119,11 @@ void BM_IdentifyLeadLagOnGain(benchmark::State& state) {
   }
   state.counters["evaluations"] = static_cast<double>(evals);
 }
-BENCHMARK(BM_IdentifyLeadLagOnGain)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(20)->ReportAggregatesOnly(true);
+BENCHMARK(BM_IdentifyLeadLagOnGain)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(20)
+    ->ReportAggregatesOnly(true);
 
 // The seed's structure by the general evaluator (fig4.yaml, general_evaluator):
 // the general evaluator's own overhead.
@@ -127,7 +139,11 @@ void BM_IdentifyGeneralFig4(benchmark::State& state) {
     benchmark::DoNotOptimize(r.params.K_v);
   }
 }
-BENCHMARK(BM_IdentifyGeneralFig4)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(20)->ReportAggregatesOnly(true);
+BENCHMARK(BM_IdentifyGeneralFig4)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(20)
+    ->ReportAggregatesOnly(true);
 
 void BM_ModelSimulation(benchmark::State& state) {
   const Data& d = BenchData(false);

@@ -59,8 +59,14 @@ void BM_Integrator(benchmark::State& state) {
 constexpr int kArk = static_cast<int>(IntegratorKind::kArkode);
 constexpr int kCv = static_cast<int>(IntegratorKind::kCvode);
 BENCHMARK(BM_Integrator)
-    ->Args({kArk, 0, 8})->Args({kArk, 0, 10})->Args({kArk, 5, 8})->Args({kArk, 5, 10})
-    ->Args({kArk, 8, 8})->Args({kCv, 0, 8})->Args({kCv, 0, 10})->Args({kCv, 0, 11})
+    ->Args({kArk, 0, 8})
+    ->Args({kArk, 0, 10})
+    ->Args({kArk, 5, 8})
+    ->Args({kArk, 5, 10})
+    ->Args({kArk, 8, 8})
+    ->Args({kCv, 0, 8})
+    ->Args({kCv, 0, 10})
+    ->Args({kCv, 0, 11})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

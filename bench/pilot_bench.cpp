@@ -14,9 +14,7 @@ namespace {
 
 using namespace cybercue;
 
-config::TaskConfig Config() {
-  return config::LoadTaskConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
-}
+config::TaskConfig Config() { return config::LoadTaskConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml"); }
 
 void BM_PilotNext(benchmark::State& state) {
   const auto cfg = Config();

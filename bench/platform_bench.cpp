@@ -61,15 +61,16 @@ void BM_ForwardKinematicsNearby(benchmark::State& state) {
     benchmark::DoNotOptimize(r);
   }
   state.counters["failures"] = static_cast<double>(failures);
-  state.counters["newton_iters"] = benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
+  state.counters["newton_iters"] =
+      benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_ForwardKinematicsNearby);
 
 // One MotionSystem tick with the classical 6-DOF chain. arg 0: gentle motion
 // (limiter idle); arg 1: violent motion (limiter active on most ticks).
 void BM_MotionSystemStep(benchmark::State& state) {
-  platform::MotionSystem ms(
-      config::LoadChainSpec(std::string(CYBERCUE_CONFIG_DIR) + "/washout/classical.yaml"), Simona(), 0.01);
+  platform::MotionSystem ms(config::LoadChainSpec(std::string(CYBERCUE_CONFIG_DIR) + "/washout/classical.yaml"),
+                            Simona(), 0.01);
   const double a = state.range(0) ? 30.0 : 0.5;
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> u(-1, 1);

@@ -136,10 +136,11 @@ int MeasureLatency(const Args& a) {
               a.lcm_url.c_str(), a.fifo > 0 ? ", SCHED_FIFO" : "");
   PrintHist("reader (poll saw it -> callback returned):", reader.event_to_publish());
   PrintHist("end-to-end (axis set -> published):", e2e);
-  std::printf("  polls %lld, skipped deadlines %lld, messages %lld, publish errors %lld, events never seen %d,"
-              " not timed (injector preempted) %d\n",
-              static_cast<long long>(st.polls), static_cast<long long>(st.skipped_deadlines),
-              static_cast<long long>(st.published), static_cast<long long>(publish_errors.load()), lost, untimed);
+  std::printf(
+      "  polls %lld, skipped deadlines %lld, messages %lld, publish errors %lld, events never seen %d,"
+      " not timed (injector preempted) %d\n",
+      static_cast<long long>(st.polls), static_cast<long long>(st.skipped_deadlines),
+      static_cast<long long>(st.published), static_cast<long long>(publish_errors.load()), lost, untimed);
   std::printf("  timing JSON member: %s\n\n", reader.TimingJsonMember().c_str());
   SDL_JoystickClose(j);
   SDL_JoystickDetachVirtual(index);
@@ -185,11 +186,16 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     const bool has_value = i + 1 < argc;
-    if (k == "--events" && has_value) a.events = std::atoi(argv[++i]);
-    else if (k == "--poll-us" && has_value) a.poll_us = std::atoi(argv[++i]);
-    else if (k == "--lcm-url" && has_value) a.lcm_url = argv[++i];
-    else if (k == "--fifo" && has_value) a.fifo = std::atoi(argv[++i]);
-    else rest.push_back(argv[i]);
+    if (k == "--events" && has_value)
+      a.events = std::atoi(argv[++i]);
+    else if (k == "--poll-us" && has_value)
+      a.poll_us = std::atoi(argv[++i]);
+    else if (k == "--lcm-url" && has_value)
+      a.lcm_url = argv[++i];
+    else if (k == "--fifo" && has_value)
+      a.fifo = std::atoi(argv[++i]);
+    else
+      rest.push_back(argv[i]);
   }
   setenv("SDL_VIDEODRIVER", "dummy", 0);
   if (SDL_Init(SDL_INIT_JOYSTICK) != 0) {

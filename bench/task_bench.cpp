@@ -20,7 +20,8 @@ cybercue::task::TaskParams Params(IntegratorKind kind) {
 
 std::vector<double> Stick(long long n) {
   std::vector<double> u(static_cast<size_t>(n));
-  for (long long k = 0; k < n; ++k) u[static_cast<size_t>(k)] = 0.01 * std::sin(0.013 * k) + 0.003 * std::sin(0.071 * k);
+  for (long long k = 0; k < n; ++k)
+    u[static_cast<size_t>(k)] = 0.01 * std::sin(0.013 * k) + 0.003 * std::sin(0.071 * k);
   return u;
 }
 
@@ -54,7 +55,10 @@ void BM_Replay90s(benchmark::State& state) {
   state.SetLabel(cybercue::aircraft::ToString(kind));
 }
 
-#define PATHS ->Arg(static_cast<int>(IntegratorKind::kExact))->Arg(static_cast<int>(IntegratorKind::kArkode))->Arg(static_cast<int>(IntegratorKind::kCvode))
+#define PATHS                                          \
+  ->Arg(static_cast<int>(IntegratorKind::kExact))      \
+      ->Arg(static_cast<int>(IntegratorKind::kArkode)) \
+      ->Arg(static_cast<int>(IntegratorKind::kCvode))
 BENCHMARK(BM_Tick) PATHS;
 BENCHMARK(BM_Replay90s) PATHS->Unit(benchmark::kMillisecond);
 

@@ -16,8 +16,8 @@ using namespace cybercue;
 
 void BM_Tune(benchmark::State& state) {
   const std::string dir = CYBERCUE_CONFIG_DIR;
-  const auto spec = cueing::LoadTuneSpec(dir + (state.range(0) == 0 ? "/tune/seed-roll-half-stroke.yaml"
-                                                                      : "/tune/classical-roll-half-stroke.yaml"));
+  const auto spec = cueing::LoadTuneSpec(
+      dir + (state.range(0) == 0 ? "/tune/seed-roll-half-stroke.yaml" : "/tune/classical-roll-half-stroke.yaml"));
   int64_t evals = 0;
   for (auto _ : state) {
     const auto records = cueing::BuildMotionSet(spec, 2);

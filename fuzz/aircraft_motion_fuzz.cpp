@@ -5,7 +5,6 @@
 #include "fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  return cybercue::fuzz::Run("tune", ".csv", data, size, [](const std::string& path) {
-    cybercue::cueing::ReadAircraftMotionCsv(path, 0.01);
-  });
+  return cybercue::fuzz::Run("tune", ".csv", data, size,
+                             [](const std::string& path) { cybercue::cueing::ReadAircraftMotionCsv(path, 0.01); });
 }

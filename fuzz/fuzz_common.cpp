@@ -42,8 +42,7 @@ const std::string& ConfigCopy() {
   return c;
 }
 
-std::string WriteInput(const std::string& subdir, const std::string& ext, const uint8_t* data,
-                       size_t size) {
+std::string WriteInput(const std::string& subdir, const std::string& ext, const uint8_t* data, size_t size) {
   const fs::path dir = subdir.empty() ? fs::path(ConfigCopy()) : fs::path(ConfigCopy()) / subdir;
   const std::string path = (dir / ("fuzz-input" + ext)).string();
   static std::string made;  // a folder the shipped tree lacks (sessions/), made once
@@ -64,8 +63,7 @@ std::string WriteInput(const std::string& subdir, const std::string& ext, const 
 
 void CheckMessage(const InputError& e) {
   const std::string_view m = e.what();
-  if (m.empty() || m.find('\n') != std::string_view::npos ||
-      m.find('\r') != std::string_view::npos) {
+  if (m.empty() || m.find('\n') != std::string_view::npos || m.find('\r') != std::string_view::npos) {
     std::fprintf(stderr, "fuzz: InputError message is not one non-empty line: [%s]\n", e.what());
     std::abort();
   }

@@ -22,16 +22,14 @@ namespace cybercue::fuzz {
 const std::string& ConfigCopy();
 
 // Writes the input to <scratch>/config/<subdir>/fuzz-input<ext> and returns that path.
-std::string WriteInput(const std::string& subdir, const std::string& ext, const uint8_t* data,
-                       size_t size);
+std::string WriteInput(const std::string& subdir, const std::string& ext, const uint8_t* data, size_t size);
 
 // Aborts with the message when an InputError's message breaks the one-line rule.
 void CheckMessage(const InputError& e);
 
 // Writes the input, calls load(path), accepts success or a one-line InputError.
 template <class Load>
-int Run(const std::string& subdir, const std::string& ext, const uint8_t* data, size_t size,
-        Load load) {
+int Run(const std::string& subdir, const std::string& ext, const uint8_t* data, size_t size, Load load) {
   const std::string path = WriteInput(subdir, ext, data, size);
   try {
     load(path);

@@ -3,6 +3,5 @@
 #include "fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  return cybercue::fuzz::Run("", ".csv", data, size,
-                             [](const std::string& path) { cybercue::io::ReadRunCsv(path); });
+  return cybercue::fuzz::Run("", ".csv", data, size, [](const std::string& path) { cybercue::io::ReadRunCsv(path); });
 }

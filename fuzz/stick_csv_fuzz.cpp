@@ -5,9 +5,8 @@
 #include "fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  constexpr double kDt = 0.01;     // s, the task's tick
+  constexpr double kDt = 0.01;      // s, the task's tick
   constexpr long long kTicks = 50;  // rows the seeds hold at least
-  return cybercue::fuzz::Run("", ".csv", data, size, [](const std::string& path) {
-    cybercue::io::LoadStickCsv(path, kDt, kTicks);
-  });
+  return cybercue::fuzz::Run("", ".csv", data, size,
+                             [](const std::string& path) { cybercue::io::LoadStickCsv(path, kDt, kTicks); });
 }

@@ -39,9 +39,7 @@ std::string ConfigDir() {
 std::string DefaultExperimentFile() { return ConfigDir() + "/roll-tracking.yaml"; }
 std::string DefaultPlatformFile() { return ConfigDir() + "/platform/simona.yaml"; }
 
-bool IsPathLike(const py::handle& o) {
-  return py::isinstance<py::str>(o) || py::hasattr(o, "__fspath__");
-}
+bool IsPathLike(const py::handle& o) { return py::isinstance<py::str>(o) || py::hasattr(o, "__fspath__"); }
 
 std::shared_ptr<Config> LoadConfig(const py::object& path) {
   const std::string f = PathArg(path);
@@ -103,12 +101,18 @@ py::dict ConditionDict(const washout::Condition& c) {
 const char* BlockTypeName(washout::BlockSpec::Type t) {
   using T = washout::BlockSpec::Type;
   switch (t) {
-    case T::kGain: return "gain";
-    case T::kHighPass: return "high_pass";
-    case T::kLowPass: return "low_pass";
-    case T::kIntegrator: return "integrator";
-    case T::kRateLimit: return "rate_limit";
-    case T::kMagnitudeLimit: return "magnitude_limit";
+    case T::kGain:
+      return "gain";
+    case T::kHighPass:
+      return "high_pass";
+    case T::kLowPass:
+      return "low_pass";
+    case T::kIntegrator:
+      return "integrator";
+    case T::kRateLimit:
+      return "rate_limit";
+    case T::kMagnitudeLimit:
+      return "magnitude_limit";
   }
   return "?";
 }
@@ -118,7 +122,9 @@ py::dict BlockDict(const washout::BlockSpec& b) {
   py::dict d;
   d["type"] = BlockTypeName(b.type);
   switch (b.type) {
-    case T::kGain: d["k"] = b.k; break;
+    case T::kGain:
+      d["k"] = b.k;
+      break;
     case T::kHighPass:
     case T::kLowPass:
       d["order"] = b.order;
@@ -127,9 +133,14 @@ py::dict BlockDict(const washout::BlockSpec& b) {
       if (b.type == T::kHighPass) d["omega_b"] = b.omega_b;
       d["k"] = b.k;
       break;
-    case T::kIntegrator: break;
-    case T::kRateLimit: d["rate"] = b.rate; break;
-    case T::kMagnitudeLimit: d["limit"] = b.limit; break;
+    case T::kIntegrator:
+      break;
+    case T::kRateLimit:
+      d["rate"] = b.rate;
+      break;
+    case T::kMagnitudeLimit:
+      d["limit"] = b.limit;
+      break;
   }
   return d;
 }
@@ -142,19 +153,26 @@ void BindConfig(py::module_& m) {
       "A task file (config/roll-tracking.yaml form), read-only, SI units. Config(path=None)\n"
       "or load_config(path=None); None: the shipped file. Accepted as config= wherever a file is.")
       .def(py::init(&LoadConfig), py::arg("path") = py::none())
-      .def_property_readonly("file", [](const Config& c) { return c.cfg.file; }, "The file it was read from.")
-      .def_property_readonly("dt", [](const Config& c) { return c.cfg.task.dt; }, "Tick period, s (1/sample_rate_hz).")
-      .def_property_readonly("sample_rate_hz", [](const Config& c) { return 1.0 / c.cfg.task.dt; }, "Tick rate, Hz.")
-      .def_property_readonly("duration", [](const Config& c) { return c.cfg.task.duration; }, "Run length, s.")
-      .def_property_readonly("window", [](const Config& c) { return c.cfg.task.window; },
-                             "Measurement window at the end of the run, s.")
-      .def_property_readonly("ticks", [](const Config& c) { return c.cfg.task.ticks(); }, "Ticks per run.")
-      .def_property_readonly("stick_gain", [](const Config& c) { return c.cfg.task.stick_gain; },
-                             "Ks: aircraft input = Ks u + fd_u.")
-      .def_property_readonly("target", [](const Config& c) { return MultisineDict(c.cfg.task.target); },
-                             "Target forcing ft: {'omega' (rad/s), 'amplitude' (rad), 'phase' (rad)} arrays.")
-      .def_property_readonly("disturbance", [](const Config& c) { return MultisineDict(c.cfg.task.disturbance); },
-                             "Disturbance fd (roll-equivalent), as target.")
+      .def_property_readonly(
+          "file", [](const Config& c) { return c.cfg.file; }, "The file it was read from.")
+      .def_property_readonly(
+          "dt", [](const Config& c) { return c.cfg.task.dt; }, "Tick period, s (1/sample_rate_hz).")
+      .def_property_readonly(
+          "sample_rate_hz", [](const Config& c) { return 1.0 / c.cfg.task.dt; }, "Tick rate, Hz.")
+      .def_property_readonly(
+          "duration", [](const Config& c) { return c.cfg.task.duration; }, "Run length, s.")
+      .def_property_readonly(
+          "window", [](const Config& c) { return c.cfg.task.window; }, "Measurement window at the end of the run, s.")
+      .def_property_readonly(
+          "ticks", [](const Config& c) { return c.cfg.task.ticks(); }, "Ticks per run.")
+      .def_property_readonly(
+          "stick_gain", [](const Config& c) { return c.cfg.task.stick_gain; }, "Ks: aircraft input = Ks u + fd_u.")
+      .def_property_readonly(
+          "target", [](const Config& c) { return MultisineDict(c.cfg.task.target); },
+          "Target forcing ft: {'omega' (rad/s), 'amplitude' (rad), 'phase' (rad)} arrays.")
+      .def_property_readonly(
+          "disturbance", [](const Config& c) { return MultisineDict(c.cfg.task.disturbance); },
+          "Disturbance fd (roll-equivalent), as target.")
       .def_property_readonly(
           "aircraft",
           [](const Config& c) {
@@ -179,21 +197,26 @@ void BindConfig(py::module_& m) {
             return l;
           },
           "Motion conditions [{'name', 'K' (-), 'omega' (rad/s, inf: no motion)}].")
-      .def("condition", [](const Config& c, const std::string& name) { return ConditionDict(config::ResolveCondition(c.cfg, name)); },
-           py::arg("name"), "A configured condition by name, or a k<K>-w<omega> pair, as --condition.")
-      .def("pilot_file", [](const Config& c, const std::string& name) {
-             return config::DefaultPilotFile(c.cfg, config::ResolveCondition(c.cfg, name));
-           }, py::arg("condition"), "The pilot file this config flies for a condition.")
+      .def(
+          "condition",
+          [](const Config& c, const std::string& name) { return ConditionDict(config::ResolveCondition(c.cfg, name)); },
+          py::arg("name"), "A configured condition by name, or a k<K>-w<omega> pair, as --condition.")
+      .def(
+          "pilot_file",
+          [](const Config& c, const std::string& name) {
+            return config::DefaultPilotFile(c.cfg, config::ResolveCondition(c.cfg, name));
+          },
+          py::arg("condition"), "The pilot file this config flies for a condition.")
       .def_property_readonly("criterion_file", [](const Config& c) { return c.cfg.criterion_file; })
-      .def_property_readonly("pilot_files", [](const Config& c) { return c.cfg.pilot_files; },
-                             "{condition name or 'motion'/'no-motion': pilot file}.")
+      .def_property_readonly(
+          "pilot_files", [](const Config& c) { return c.cfg.pilot_files; },
+          "{condition name or 'motion'/'no-motion': pilot file}.")
       .def_property_readonly("platform_file",
                              [](const Config& c) -> py::object {
                                if (c.cfg.platform_file.empty()) return py::none();
                                return py::str(c.cfg.platform_file);
                              })
       .def("__repr__", [](const Config& c) { return "cybercue.Config('" + c.cfg.file + "')"; });
-
 }
 
 void BindPlatform(py::module_& m) {
@@ -203,35 +226,49 @@ void BindPlatform(py::module_& m) {
       "or load_platform(path=None). Accepted as platform= wherever a file is.")
       .def(py::init(&LoadPlatform), py::arg("path") = py::none())
       .def_property_readonly("file", [](const Platform& p) { return p.file; })
-      .def_property_readonly("base_joints", [](const Platform& p) { return Joints(p.cfg.geometry.base_joints); },
-                             "(6, 3) lower joints, m, base frame (z down).")
-      .def_property_readonly("platform_joints", [](const Platform& p) { return Joints(p.cfg.geometry.platform_joints); },
-                             "(6, 3) upper joints, m, platform frame.")
-      .def_property_readonly("neutral_height", [](const Platform& p) { return p.cfg.geometry.neutral_height; }, "m.")
-      .def_property_readonly("leg_min", [](const Platform& p) { return p.cfg.geometry.leg_min; }, "m.")
-      .def_property_readonly("leg_max", [](const Platform& p) { return p.cfg.geometry.leg_max; }, "m.")
-      .def_property_readonly("leg_speed_max", [](const Platform& p) { return p.cfg.geometry.leg_speed_max; }, "m/s.")
-      .def_property_readonly("limiter", [](const Platform& p) {
+      .def_property_readonly(
+          "base_joints", [](const Platform& p) { return Joints(p.cfg.geometry.base_joints); },
+          "(6, 3) lower joints, m, base frame (z down).")
+      .def_property_readonly(
+          "platform_joints", [](const Platform& p) { return Joints(p.cfg.geometry.platform_joints); },
+          "(6, 3) upper joints, m, platform frame.")
+      .def_property_readonly(
+          "neutral_height", [](const Platform& p) { return p.cfg.geometry.neutral_height; }, "m.")
+      .def_property_readonly(
+          "leg_min", [](const Platform& p) { return p.cfg.geometry.leg_min; }, "m.")
+      .def_property_readonly(
+          "leg_max", [](const Platform& p) { return p.cfg.geometry.leg_max; }, "m.")
+      .def_property_readonly(
+          "leg_speed_max", [](const Platform& p) { return p.cfg.geometry.leg_speed_max; }, "m/s.")
+      .def_property_readonly(
+          "limiter",
+          [](const Platform& p) {
             py::dict d;
             d["knee"] = p.cfg.limiter.knee;
             return d;
-          }, "{'knee' (-)}: smooth limiting starts at this fraction of the stroke and of leg_speed_max.")
-      .def_property_readonly("engage", [](const Platform& p) {
+          },
+          "{'knee' (-)}: smooth limiting starts at this fraction of the stroke and of leg_speed_max.")
+      .def_property_readonly(
+          "engage",
+          [](const Platform& p) {
             py::dict d;
             d["leg_speed"] = p.cfg.ramp.leg_speed;
             d["min_duration_s"] = p.cfg.ramp.min_duration_s;
             return d;
-          }, "Engage/park ramps: {'leg_speed' (m/s), 'min_duration_s' (s)}.")
-      .def_property_readonly("motion_model", [](const Platform& p) {
+          },
+          "Engage/park ramps: {'leg_speed' (m/s), 'min_duration_s' (s)}.")
+      .def_property_readonly(
+          "motion_model",
+          [](const Platform& p) {
             py::dict d;
             d["enabled"] = p.cfg.motion_model.enabled;
             d["bandwidth_hz"] = p.cfg.motion_model.bandwidth_hz;
             d["damping"] = p.cfg.motion_model.damping;
             d["delay_s"] = p.cfg.motion_model.delay_s;
             return d;
-          }, "Actuator model: {'enabled', 'bandwidth_hz' (Hz), 'damping' (-), 'delay_s' (s)}.")
+          },
+          "Actuator model: {'enabled', 'bandwidth_hz' (Hz), 'damping' (-), 'delay_s' (s)}.")
       .def("__repr__", [](const Platform& p) { return "cybercue.Platform('" + p.file + "')"; });
-
 }
 
 void BindWashout(py::module_& m) {
@@ -267,22 +304,29 @@ void BindWashout(py::module_& m) {
             return l;
           },
           "[{'name', 'input', 'output', 'blocks': [{'type', parameters...}]}], rad/s and SI as chain.h.")
-      .def_property_readonly("scale", [](const Washout& w) {
+      .def_property_readonly(
+          "scale",
+          [](const Washout& w) {
             py::dict d;
             for (size_t i = 0; i < 6; ++i) d[kShapedInputs[i]] = w.spec.shaping.scale[i];
             return d;
-          }, "{fx, fy, fz, p, q, r: scale (-)}.")
-      .def_property_readonly("limit", [](const Washout& w) {
+          },
+          "{fx, fy, fz, p, q, r: scale (-)}.")
+      .def_property_readonly(
+          "limit",
+          [](const Washout& w) {
             py::dict d;
             for (size_t i = 0; i < 6; ++i) d[kShapedInputs[i]] = w.spec.shaping.limit[i];
             return d;
-          }, "{fx, fy, fz (m/s^2), p, q, r (rad/s): limit}; inf where none.")
-      .def_property_readonly("aircraft_point", [](const Washout& w) { return Vec3(w.spec.aircraft_point); },
-                             "Pilot reference point from the aircraft c.g., m, body axes.")
-      .def_property_readonly("cabin_point", [](const Washout& w) { return Vec3(w.spec.cabin_point); },
-                             "The same point from the platform origin, m, platform frame.")
+          },
+          "{fx, fy, fz (m/s^2), p, q, r (rad/s): limit}; inf where none.")
+      .def_property_readonly(
+          "aircraft_point", [](const Washout& w) { return Vec3(w.spec.aircraft_point); },
+          "Pilot reference point from the aircraft c.g., m, body axes.")
+      .def_property_readonly(
+          "cabin_point", [](const Washout& w) { return Vec3(w.spec.cabin_point); },
+          "The same point from the platform origin, m, platform frame.")
       .def("__repr__", [](const Washout& w) { return "cybercue.Washout('" + w.file + "')"; });
-
 }
 
 void BindPilot(py::module_& m) {
@@ -292,47 +336,64 @@ void BindPilot(py::module_& m) {
       "load_pilot(source): a pilot YAML file, an identify result JSON file, or a dict of either form\n"
       "(an identify() result: remnant off). Accepted as pilot= by simulate, loop and frf.")
       .def(py::init(&LoadPilot), py::arg("source"))
-      .def_property_readonly("file", [](const Pilot& p) -> py::object {
+      .def_property_readonly(
+          "file",
+          [](const Pilot& p) -> py::object {
             if (p.file.empty()) return py::none();
             return py::str(p.file);
-          }, "The file it was read from, or None.")
-      .def_property_readonly("K_v", [](const Pilot& p) { return p.p.K_v; }, "Visual gain, -.")
-      .def_property_readonly("T_L", [](const Pilot& p) { return p.p.T_L; }, "Visual lead, s.")
-      .def_property_readonly("tau_v", [](const Pilot& p) { return p.p.tau_v; }, "Visual delay, s.")
-      .def_property_readonly("K_m", [](const Pilot& p) { return p.p.K_m; }, "Motion gain, -.")
-      .def_property_readonly("tau_m", [](const Pilot& p) { return p.p.tau_m; }, "Motion delay, s.")
-      .def_property_readonly("omega_nm", [](const Pilot& p) { return p.p.omega_nm; }, "Neuromuscular frequency, rad/s.")
-      .def_property_readonly("zeta_nm", [](const Pilot& p) { return p.p.zeta_nm; }, "Neuromuscular damping, -.")
-      .def_property_readonly("K_n", [](const Pilot& p) { return p.p.remnant.K_n; }, "Remnant gain, rad s^0.5 (0: off).")
-      .def_property_readonly("T_n", [](const Pilot& p) { return p.p.remnant.T_n; }, "Remnant time constant, s.")
-      .def("hpv", [](const Pilot& p, const py::object& w) {
-             return Response(w, [&](double x) { return pilot::Hpv(p.p, x); });
-           }, py::arg("omega"),
-           "Hpv(j omega) = K_v (1 + T_L s) e^(-tau_v s) Hnm, complex, omega in rad/s (any shape).")
-      .def("hpm", [](const Pilot& p, const py::object& w) {
-             return Response(w, [&](double x) { return pilot::Hpm(p.p, x); });
-           }, py::arg("omega"), "Hpm(j omega) = K_m s^2 Hsc e^(-tau_m s) Hnm, complex, omega in rad/s.")
-      .def("to_dict", [](const Pilot& p) {
-             py::dict rem;
-             rem["K_n"] = p.p.remnant.K_n;
-             rem["T_n"] = p.p.remnant.T_n;
-             py::dict d;
-             d["K_v"] = p.p.K_v;
-             d["T_L"] = p.p.T_L;
-             d["tau_v"] = p.p.tau_v;
-             d["K_m"] = p.p.K_m;
-             d["tau_m"] = p.p.tau_m;
-             d["omega_nm"] = p.p.omega_nm;
-             d["zeta_nm"] = p.p.zeta_nm;
-             d["remnant"] = rem;
-             return d;
-           }, "The pilot YAML's keys as a dict (a pilot= argument that flies the same pilot).")
+          },
+          "The file it was read from, or None.")
+      .def_property_readonly(
+          "K_v", [](const Pilot& p) { return p.p.K_v; }, "Visual gain, -.")
+      .def_property_readonly(
+          "T_L", [](const Pilot& p) { return p.p.T_L; }, "Visual lead, s.")
+      .def_property_readonly(
+          "tau_v", [](const Pilot& p) { return p.p.tau_v; }, "Visual delay, s.")
+      .def_property_readonly(
+          "K_m", [](const Pilot& p) { return p.p.K_m; }, "Motion gain, -.")
+      .def_property_readonly(
+          "tau_m", [](const Pilot& p) { return p.p.tau_m; }, "Motion delay, s.")
+      .def_property_readonly(
+          "omega_nm", [](const Pilot& p) { return p.p.omega_nm; }, "Neuromuscular frequency, rad/s.")
+      .def_property_readonly(
+          "zeta_nm", [](const Pilot& p) { return p.p.zeta_nm; }, "Neuromuscular damping, -.")
+      .def_property_readonly(
+          "K_n", [](const Pilot& p) { return p.p.remnant.K_n; }, "Remnant gain, rad s^0.5 (0: off).")
+      .def_property_readonly(
+          "T_n", [](const Pilot& p) { return p.p.remnant.T_n; }, "Remnant time constant, s.")
+      .def(
+          "hpv",
+          [](const Pilot& p, const py::object& w) { return Response(w, [&](double x) { return pilot::Hpv(p.p, x); }); },
+          py::arg("omega"), "Hpv(j omega) = K_v (1 + T_L s) e^(-tau_v s) Hnm, complex, omega in rad/s (any shape).")
+      .def(
+          "hpm",
+          [](const Pilot& p, const py::object& w) { return Response(w, [&](double x) { return pilot::Hpm(p.p, x); }); },
+          py::arg("omega"), "Hpm(j omega) = K_m s^2 Hsc e^(-tau_m s) Hnm, complex, omega in rad/s.")
+      .def(
+          "to_dict",
+          [](const Pilot& p) {
+            py::dict rem;
+            rem["K_n"] = p.p.remnant.K_n;
+            rem["T_n"] = p.p.remnant.T_n;
+            py::dict d;
+            d["K_v"] = p.p.K_v;
+            d["T_L"] = p.p.T_L;
+            d["tau_v"] = p.p.tau_v;
+            d["K_m"] = p.p.K_m;
+            d["tau_m"] = p.p.tau_m;
+            d["omega_nm"] = p.p.omega_nm;
+            d["zeta_nm"] = p.p.zeta_nm;
+            d["remnant"] = rem;
+            return d;
+          },
+          "The pilot YAML's keys as a dict (a pilot= argument that flies the same pilot).")
       .def("__repr__", [](const Pilot& p) {
-             return "cybercue.Pilot(K_v=" + io::FormatNumber(p.p.K_v) + ", T_L=" + io::FormatNumber(p.p.T_L) + ", tau_v=" + io::FormatNumber(p.p.tau_v) +
-                    ", K_m=" + io::FormatNumber(p.p.K_m) + ", tau_m=" + io::FormatNumber(p.p.tau_m) + ", omega_nm=" + io::FormatNumber(p.p.omega_nm) +
-                    ", zeta_nm=" + io::FormatNumber(p.p.zeta_nm) + ", K_n=" + io::FormatNumber(p.p.remnant.K_n) + ", T_n=" + io::FormatNumber(p.p.remnant.T_n) + ")";
-           });
-
+        return "cybercue.Pilot(K_v=" + io::FormatNumber(p.p.K_v) + ", T_L=" + io::FormatNumber(p.p.T_L) +
+               ", tau_v=" + io::FormatNumber(p.p.tau_v) + ", K_m=" + io::FormatNumber(p.p.K_m) +
+               ", tau_m=" + io::FormatNumber(p.p.tau_m) + ", omega_nm=" + io::FormatNumber(p.p.omega_nm) +
+               ", zeta_nm=" + io::FormatNumber(p.p.zeta_nm) + ", K_n=" + io::FormatNumber(p.p.remnant.K_n) +
+               ", T_n=" + io::FormatNumber(p.p.remnant.T_n) + ")";
+      });
 }
 
 }  // namespace
@@ -354,7 +415,6 @@ void BindConfigObjects(py::module_& m) {
         "The folder the default files come from: $CYBERCUE_CONFIG_DIR, else the config/ an installed\n"
         "package carries, else the source tree's config/.");
   m.def("_set_bundled_config_dir", [](const std::string& d) { bundled_config_dir = d; });
-
 }
 
 }  // namespace cybercue::python

@@ -87,7 +87,6 @@ py::array_t<std::complex<double>> Response(const py::object& omega, F f) {
   return out;
 }
 
-
 // The classes Config, Platform, Washout and Pilot, and load_config,
 // load_platform, load_washout, load_pilot, config_dir.
 void BindConfigObjects(py::module_& m);

@@ -61,7 +61,8 @@ cueing::MotionSeries MotionArg(const py::object& motion) {
     const std::string f = py::str(py::module_::import("os").attr("fspath")(motion));
     return cueing::ReadMotionCsv(f);
   }
-  throw InputError("motion: expected a motion CSV file or a dict of arrays (t, fx, fy, fz, p, q, r[, phi, theta, psi])");
+  throw InputError(
+      "motion: expected a motion CSV file or a dict of arrays (t, fx, fy, fz, p, q, r[, phi, theta, psi])");
 }
 
 }  // namespace

@@ -62,9 +62,9 @@ namespace {
 // conversions round identically.
 
 // The run file's columns, in the order io::WriteRunCsv writes them.
-constexpr std::array<const char*, 20> kRunColumns = {
-    "t", "ft", "fd", "phi", "e", "phi_w", "u", "x", "y", "z", "roll", "pitch", "yaw",
-    "l1", "l2", "l3", "l4", "l5", "l6", "limited"};
+constexpr std::array<const char*, 20> kRunColumns = {"t",  "ft", "fd", "phi",  "e",     "phi_w",  "u",
+                                                     "x",  "y",  "z",  "roll", "pitch", "yaw",    "l1",
+                                                     "l2", "l3", "l4", "l5",   "l6",    "limited"};
 
 // Arguments that take a config object or a file (None: the default).
 config::TaskConfig ConfigArg(const py::object& o) {
@@ -162,15 +162,13 @@ std::vector<double> StickFromArray(const py::object& stick, long long ticks) {
   const Array a = Array::ensure(stick);
   if (!a) throw InputError("stick: expected a path to a t,u CSV or a 1-D array of u (deg)");
   if (a.ndim() != 1)
-    throw InputError("stick: expected a 1-D array of u (deg), got " + std::to_string(a.ndim()) +
-                     " dimensions");
+    throw InputError("stick: expected a 1-D array of u (deg), got " + std::to_string(a.ndim()) + " dimensions");
   if (a.size() < ticks)
-    throw InputError("stick: too short: " + std::to_string(a.size()) + " samples, need " +
-                     std::to_string(ticks) + " (one per tick)");
+    throw InputError("stick: too short: " + std::to_string(a.size()) + " samples, need " + std::to_string(ticks) +
+                     " (one per tick)");
   std::vector<double> u(a.data(), a.data() + ticks);
   for (size_t i = 0; i < u.size(); ++i) {
-    if (!std::isfinite(u[i]))
-      throw InputError("stick: sample " + std::to_string(i) + " is not finite");
+    if (!std::isfinite(u[i])) throw InputError("stick: sample " + std::to_string(i) + " is not finite");
     u[i] *= kDegToRad;
   }
   return u;
@@ -217,8 +215,8 @@ Rows6 ToRows6(const py::object& o, const char* what) {
   const double* d = r.a.data();
   for (py::ssize_t i = 0; i < r.n * 6; ++i)
     if (!std::isfinite(d[i]))
-      throw InputError(std::string(what) + ": row " + std::to_string(i / 6) + ", column " +
-                       std::to_string(i % 6) + " is not a finite number");
+      throw InputError(std::string(what) + ": row " + std::to_string(i / 6) + ", column " + std::to_string(i % 6) +
+                       " is not a finite number");
   return r;
 }
 
@@ -247,11 +245,9 @@ py::array Ik(const py::object& poses, const py::object& platform) {
     }
   }
   if (outside)
-    PyErr_WarnEx(PyExc_UserWarning,
-                 (std::to_string(outside) + " of " + std::to_string(in.n) +
-                  " poses need legs outside leg_length")
-                     .c_str(),
-                 1);
+    PyErr_WarnEx(
+        PyExc_UserWarning,
+        (std::to_string(outside) + " of " + std::to_string(in.n) + " poses need legs outside leg_length").c_str(), 1);
   return Shaped(out, in.single);
 }
 
@@ -267,8 +263,8 @@ py::array Fk(const py::object& lengths, const py::object& platform) {
     for (int i = 0; i < 6; ++i) {
       const double l = v[r * 6 + i];
       if (!(l >= g.leg_min && l <= g.leg_max))
-        throw InputError("lengths: " + (in.single ? std::string() : "row " + std::to_string(r) + ": ") +
-                         "l" + std::to_string(i + 1) + " = " + io::FormatNumber(l) + " m is outside leg_length [" +
+        throw InputError("lengths: " + (in.single ? std::string() : "row " + std::to_string(r) + ": ") + "l" +
+                         std::to_string(i + 1) + " = " + io::FormatNumber(l) + " m is outside leg_length [" +
                          io::FormatNumber(g.leg_min) + ", " + io::FormatNumber(g.leg_max) + "] m of " + file);
     }
   Array out({in.n, py::ssize_t{6}});
@@ -293,10 +289,9 @@ py::array Fk(const py::object& lengths, const py::object& platform) {
   }
   if (failed_row >= 0)
     throw InputError((in.single ? std::string() : "lengths: row " + std::to_string(failed_row) + ": ") +
-                     "forward kinematics from neutral failed: " +
-                     std::string(platform::FkStatusName(failed.status)) + " (residual " +
-                     io::FormatNumber(failed.residual) + " m after " + std::to_string(failed.iterations) +
-                     " iterations); these lengths have no nearby pose");
+                     "forward kinematics from neutral failed: " + std::string(platform::FkStatusName(failed.status)) +
+                     " (residual " + io::FormatNumber(failed.residual) + " m after " +
+                     std::to_string(failed.iterations) + " iterations); these lengths have no nearby pose");
   return Shaped(out, in.single);
 }
 
@@ -341,7 +336,8 @@ io::RunData RunFromDict(const py::dict& d, const std::string& name) {
         throw InputError(name + ": column '" + key + "', row " + std::to_string(i) + " is not finite");
       if (deg) out[i] *= kDegToRad;
     }
-    if (std::string(key) == "t") n = out.size();
+    if (std::string(key) == "t")
+      n = out.size();
     else if (out.size() != n)
       throw InputError(name + ": column '" + key + "' has " + std::to_string(out.size()) + " rows, 't' has " +
                        std::to_string(n));
@@ -424,17 +420,14 @@ py::dict ReadRun(const py::object& path) {
 std::mutex identify_mutex;
 
 py::dict Identify(const py::object& runs_arg, const std::optional<std::string>& model,
-                  std::optional<double> window_start, const py::object& config, uint64_t seed,
-                  int noise_ar) {
+                  std::optional<double> window_start, const py::object& config, uint64_t seed, int noise_ar) {
   // The options as `cybercue identify` builds them (apps/cybercue/identify.cpp).
   ident::Options o;
   const std::string m = model.value_or("");
   o.model = m.empty() ? ident::ModelKind::kAuto : ident::ParseModelKind(m);
-  if (o.model == ident::ModelKind::kAuto && !m.empty())
-    throw InputError("model: expected multimodal or visual");
+  if (o.model == ident::ModelKind::kAuto && !m.empty()) throw InputError("model: expected multimodal or visual");
   const config::TaskConfig cfg = ConfigArg(config);
-  if (window_start && !(*window_start >= 0))
-    throw InputError("window_start: expected a time >= 0 s");
+  if (window_start && !(*window_start >= 0)) throw InputError("window_start: expected a time >= 0 s");
   o.window_start_explicit = window_start.has_value();
   o.window_start = window_start ? *window_start : cfg.task.duration - cfg.task.window;
   o.run_ticks = static_cast<long>(cfg.task.ticks());
@@ -465,7 +458,8 @@ py::dict Frf(const py::object& runs_arg, const py::object& pilot_arg, std::optio
   const RunsArg runs = GatherRuns(runs_arg);
   const auto cfg = ConfigArg(config);
   std::optional<Pilot> model;
-  if (!pilot_arg.is_none()) model = py::isinstance<Pilot>(pilot_arg) ? pilot_arg.cast<const Pilot&>() : *LoadPilot(pilot_arg);
+  if (!pilot_arg.is_none())
+    model = py::isinstance<Pilot>(pilot_arg) ? pilot_arg.cast<const Pilot&>() : *LoadPilot(pilot_arg);
   std::vector<ident::FrfPoint> pts;
   {
     py::gil_scoped_release free;
@@ -610,9 +604,8 @@ PYBIND11_MODULE(_cybercue, m) {
   m.def("read_run", &ReadRun, py::arg("path"),
         "A run CSV (as simulate/replay/host --csv write it) as {column: numpy array}, every column in\n"
         "file order and units; `limited` as bool. The dict simulate() returns for the same run.");
-  m.def("identify", &Identify, py::arg("runs"), py::arg("model") = py::none(),
-        py::arg("window_start") = py::none(), py::arg("config") = py::none(), py::arg("seed") = 1,
-        py::arg("noise_ar") = 1,
+  m.def("identify", &Identify, py::arg("runs"), py::arg("model") = py::none(), py::arg("window_start") = py::none(),
+        py::arg("config") = py::none(), py::arg("seed") = 1, py::arg("noise_ar") = 1,
         "Identify the pilot model, as `cybercue identify RUN... --out result.json`.\n\n"
         "runs: run CSV paths and/or dicts of arrays as simulate() returns (columns t, ft, fd, phi,\n"
         "e, phi_w, u in the run file's units), averaged sample by sample; model: 'multimodal',\n"
@@ -637,15 +630,14 @@ PYBIND11_MODULE(_cybercue, m) {
         "'phase_crossover_rad_s', 'gain_margin_db', 'crossings_rad_s'}: NaN where there is no\n"
         "crossover, inf where the phase never reaches -180 deg.");
   // cybercue.cue (python/cue_binding.cpp), with this file's argument resolvers.
-  BindCue(m, CueArgs{
-                 [](const py::object& o) {
-                   if (py::isinstance<Washout>(o)) {
-                     const auto& w = o.cast<const Washout&>();
-                     return std::make_pair(w.spec, w.file);
-                   }
-                   const auto w = LoadWashout(o);
-                   return std::make_pair(w->spec, w->file);
-                 },
-                 [](const py::object& o) { return std::make_pair(PlatformArg(o), PlatformFileArg(o)); },
-                 [] { return ConfigDir(); }});
+  BindCue(m, CueArgs{[](const py::object& o) {
+                       if (py::isinstance<Washout>(o)) {
+                         const auto& w = o.cast<const Washout&>();
+                         return std::make_pair(w.spec, w.file);
+                       }
+                       const auto w = LoadWashout(o);
+                       return std::make_pair(w->spec, w->file);
+                     },
+                     [](const py::object& o) { return std::make_pair(PlatformArg(o), PlatformFileArg(o)); },
+                     [] { return ConfigDir(); }});
 }

@@ -24,7 +24,7 @@ PKGS=(
   libsdl2-dev openssl
   pybind11-dev python3-dev python3-pytest python3-yaml
   iproute2 util-linux
-  clang-16 libclang-rt-16-dev libomp-16-dev
+  clang-16 libclang-rt-16-dev libomp-16-dev clang-format-14
   libmatio-dev libhdf5-dev python3-scipy python3-h5py
 )
 # Pinned PyPI packages for the venv (all ship manylinux wheels for CPython 3.11).

@@ -136,6 +136,15 @@ add_test(NAME layers.check_catches_bad_graphs
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py --self-test)
 set_tests_properties(layers.include_graph layers.check_catches_bad_graphs PROPERTIES LABELS "unit;layers")
 
+# The C++ sources are formatted as .clang-format says (clang-format 14), and
+# the check fails on a file that is not (a generated one).
+add_test(NAME format.clang_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
+file(WRITE ${CMAKE_BINARY_DIR}/format_probe/unformatted.cpp "int  main( ){return 0;}\n")
+add_test(NAME format.check_catches_unformatted
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh ${CMAKE_BINARY_DIR}/format_probe/unformatted.cpp)
+set_tests_properties(format.check_catches_unformatted PROPERTIES WILL_FAIL TRUE)
+set_tests_properties(format.clang_format format.check_catches_unformatted PROPERTIES LABELS "unit;format")
+
 # Every value-parameterised test prints its parameter (a PrintTo beside the
 # struct): gtest lists an unprintable one as "N-byte object <..>", pointer bytes
 # included, and gtest_discover_tests copies that text into the ctest name, which

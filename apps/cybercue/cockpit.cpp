@@ -148,7 +148,9 @@ stick::StickProfile LoadCockpitProfile(const CockpitOptions& o) {
   stick::StickProfile profile;
   if (!o.no_stick) {
     if (o.stick_profile.empty())
-      throw InputError("--stick-profile: needed to fly (make one with --calibrate --out stick.yaml), or --no-stick for the display alone");
+      throw InputError(
+          "--stick-profile: needed to fly (make one with --calibrate --out stick.yaml), or --no-stick for the display "
+          "alone");
     profile = stick::LoadStickProfile(o.stick_profile);
   }
   return profile;
@@ -169,8 +171,7 @@ struct CockpitStick {
   int32_t was_state = -1;
 };
 
-void StartStick(const CockpitOptions& o, const stick::StickProfile& profile, transport::LcmBus& bus,
-                CockpitStick& s) {
+void StartStick(const CockpitOptions& o, const stick::StickProfile& profile, transport::LcmBus& bus, CockpitStick& s) {
   // --dds: the stick goes out on rt/cybercue/stick over Fast DDS with DDS
   // Security under the cockpit's identity (docs/dds-security.md), not on LCM.
   if (o.dds) {
@@ -204,17 +205,18 @@ void StartStick(const CockpitOptions& o, const stick::StickProfile& profile, tra
 void StickStatusHook(CockpitStick& s, display::CockpitLoopHooks& hooks) {
   s.next_status = rt::MonotonicNs();
   s.was_state = -1;
-  if (s.reader) hooks.before_frame = [&s](display::DisplayModel& m, int64_t now) {
-    if (now < s.next_status) return;
-    s.next_status += 100'000'000;
-    const auto st = s.reader->status();
-    display::SetText(m.stick_text, st.Text().c_str());
-    m.stick_warning = st.state != stick::StickState::kConnected;
-    if (static_cast<int32_t>(st.state) != s.was_state) {
-      s.was_state = static_cast<int32_t>(st.state);
-      Say("%s", st.Text().c_str());
-    }
-  };
+  if (s.reader)
+    hooks.before_frame = [&s](display::DisplayModel& m, int64_t now) {
+      if (now < s.next_status) return;
+      s.next_status += 100'000'000;
+      const auto st = s.reader->status();
+      display::SetText(m.stick_text, st.Text().c_str());
+      m.stick_warning = st.state != stick::StickState::kConnected;
+      if (static_cast<int32_t>(st.state) != s.was_state) {
+        s.was_state = static_cast<int32_t>(st.state);
+        Say("%s", st.Text().c_str());
+      }
+    };
 }
 
 // Stops the reader; its timing JSON member and its part of the timing line.
@@ -253,14 +255,15 @@ int RunCockpit(const CockpitOptions& o) {
   const stick::StickProfile profile = LoadCockpitProfile(o);
 #else
   if (!o.no_stick)
-    throw InputError("stick: this cybercue was built without the stick library (src/stick); use --no-stick for the display alone");
+    throw InputError(
+        "stick: this cybercue was built without the stick library (src/stick); use --no-stick for the display alone");
 #endif
   CheckWritable("--timing-out", o.timing_out);
   CheckWritable("--screenshot", o.screenshot);
 
   transport::LcmBus bus(o.lcm_url);
   SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");  // ours below: SIGINT/SIGTERM end the loop
-  display::Window win(WindowOptionsOf(o));  // InputError when the display cannot be opened
+  display::Window win(WindowOptionsOf(o));        // InputError when the display cannot be opened
 #ifdef CYBERCUE_COCKPIT_STICK
   CockpitStick stick_out;
   StartStick(o, profile, bus, stick_out);
@@ -290,9 +293,10 @@ int RunCockpit(const CockpitOptions& o) {
   // ---- The render loop (display::RunCockpitLoop). ----
   display::CockpitLoopHooks hooks;
   hooks.say = [](const char* line) { Say("%s", line); };
-  if (o.no_stick) hooks.before_frame = [](display::DisplayModel& m, int64_t) {
-    display::SetText(m.stick_text, "display only (--no-stick)");
-  };
+  if (o.no_stick)
+    hooks.before_frame = [](display::DisplayModel& m, int64_t) {
+      display::SetText(m.stick_text, "display only (--no-stick)");
+    };
 #ifdef CYBERCUE_COCKPIT_STICK
   StickStatusHook(stick_out, hooks);
 #endif
@@ -312,7 +316,8 @@ int RunCockpit(const CockpitOptions& o) {
   if (!o.screenshot.empty()) SaveScreenshot(win, stats, o.screenshot);
 
   Say("%s", display::CockpitTimingLine(stats, last, stick_line).c_str());
-  if (!o.timing_out.empty()) io::WriteTextFile(o.timing_out, display::CockpitTimingJson(stats, win, last, stick_member));
+  if (!o.timing_out.empty())
+    io::WriteTextFile(o.timing_out, display::CockpitTimingJson(stats, win, last, stick_member));
   return 0;
 }
 
@@ -322,28 +327,37 @@ Registrar reg{
     "stick published on CYBERCUE_STICK",
     [](CLI::App& sub) -> Action {
       auto o = std::make_shared<CockpitOptions>();
-      sub.add_option("--lcm-url", o->lcm_url, std::string("LCM provider URL (default ") + kDefaultLcmUrl + ", the host's)");
+      sub.add_option("--lcm-url", o->lcm_url,
+                     std::string("LCM provider URL (default ") + kDefaultLcmUrl + ", the host's)");
       sub.add_option("--stick-profile", o->stick_profile, "Stick profile YAML (device, axis, gain, calibration)");
       sub.add_flag("--no-stick", o->no_stick, "The display alone (an operator's screen, a second monitor)");
-      sub.add_flag("--dds", o->dds, "Publish the stick on rt/cybercue/stick over Fast DDS with DDS Security instead of LCM (host --stick dds)");
+      sub.add_flag(
+          "--dds", o->dds,
+          "Publish the stick on rt/cybercue/stick over Fast DDS with DDS Security instead of LCM (host --stick dds)");
       sub.add_option("--dds-security", o->dds_security, "With --dds: folder made by scripts/make-dds-security.sh");
-      sub.add_option("--dds-identity", o->dds_identity, "With --dds: identity name in --dds-security (default cockpit)");
+      sub.add_option("--dds-identity", o->dds_identity,
+                     "With --dds: identity name in --dds-security (default cockpit)");
       sub.add_option("--dds-domain", o->dds_domain, "With --dds: DDS domain id (default 0)");
       sub.add_flag("--dds-loopback", o->dds_loopback, "With --dds: UDPv4 on 127.0.0.1 only");
       sub.add_flag("--fullscreen", o->fullscreen, "Full screen (desktop resolution) on the chosen display");
       sub.add_option("--display", o->display, "SDL display index for the window (default: SDL's choice)");
       sub.add_option("--width", o->width, "Window width, pixels, when not full screen (default 1280)");
       sub.add_option("--height", o->height, "Window height, pixels, when not full screen (default 1024)");
-      sub.add_option("--timing-out", o->timing_out, "Timing summary JSON (state->present, frame period, missed vsyncs, render CPU, stick)");
-      sub.add_option("--duration", o->duration, "Exit after this many seconds (default: run until Ctrl-C or the window closes)");
+      sub.add_option("--timing-out", o->timing_out,
+                     "Timing summary JSON (state->present, frame period, missed vsyncs, render CPU, stick)");
+      sub.add_option("--duration", o->duration,
+                     "Exit after this many seconds (default: run until Ctrl-C or the window closes)");
       sub.add_option("--frames", o->frames, "Exit after this many frames");
       sub.add_option("--screenshot", o->screenshot, "At exit, save the last frame as a BMP");
       sub.add_flag("--software", o->software, "Use SDL's software renderer even when an accelerated one exists");
       sub.add_flag("--calibrate", o->calibrate, "Walk through the stick's centre and full deflections and write --out");
       sub.add_option("--out", o->out, "With --calibrate: the stick profile YAML to write");
-      sub.add_option("--calibrate-device", o->calibrate_device, "With --calibrate: device name substring or SDL GUID (default: the first joystick)");
-      sub.add_option("--calibrate-axis", o->calibrate_axis, "With --calibrate: axis index (default: the one moved most)");
-      sub.add_option("--calibrate-gain-deg", o->calibrate_gain_deg, "With --calibrate: degrees of u per full deflection (default 10)");
+      sub.add_option("--calibrate-device", o->calibrate_device,
+                     "With --calibrate: device name substring or SDL GUID (default: the first joystick)");
+      sub.add_option("--calibrate-axis", o->calibrate_axis,
+                     "With --calibrate: axis index (default: the one moved most)");
+      sub.add_option("--calibrate-gain-deg", o->calibrate_gain_deg,
+                     "With --calibrate: degrees of u per full deflection (default 10)");
       return [o] { return RunCockpit(*o); };
     }};
 

@@ -85,34 +85,34 @@ int RunCue(const CueCliOptions& o) {
   return 0;
 }
 
-Registrar reg{"cue",
-              "Cue an aircraft motion file through the complete chain (washout, limiter, IK, actuator model, FK): "
-              "the platform's pose, legs and what the simulator pilot feels",
-              [](CLI::App& sub) -> Action {
-                auto o = std::make_shared<CueCliOptions>();
-                sub.add_option("--motion", o->motion,
-                               "Motion CSV: t (s, uniform), fx fy fz (m/s^2), p q r (rad/s), optional phi theta psi "
-                               "(rad)")
-                    ->required();
-                sub.add_option("--washout", o->washout,
-                               "Washout chain file, a chain of config/washout/ (classical) or a condition name for Eq. (1)")
-                    ->required();
-                sub.add_option("--platform", o->platform, "Platform file (default: config/platform/simona.yaml)");
-                sub.add_flag("--no-actuator", o->no_actuator,
-                             "Drive the platform by its setpoints; by default the platform file's motion_model "
-                             "parameters are used even if it is not enabled there");
-                sub.add_option("--hold", o->hold,
-                               "How the inputs vary between samples: linear (default, as the host) or zoh");
-                sub.add_option("--specific-force", o->specific_force,
-                               "total (accelerometer: fz ~ -9.81 level) or incremental (level 1 g removed); "
-                               "required unless the file says '# specific_force: ...'");
-                o->rate_opt = sub.add_option("--rate", o->rate, "The chain's rate, Hz (default: the file's own rate)");
-                sub.add_option("--perception", o->perception,
-                               "Perception models (default: config/perception/telban-cardullo-2005.yaml)");
-                sub.add_flag("--no-figures", o->no_figures, "Do not run scripts/plot_cue.py");
-                sub.add_option("--out", o->out, "Output directory")->required();
-                return [o] { return RunCue(*o); };
-              }};
+Registrar reg{
+    "cue",
+    "Cue an aircraft motion file through the complete chain (washout, limiter, IK, actuator model, FK): "
+    "the platform's pose, legs and what the simulator pilot feels",
+    [](CLI::App& sub) -> Action {
+      auto o = std::make_shared<CueCliOptions>();
+      sub.add_option("--motion", o->motion,
+                     "Motion CSV: t (s, uniform), fx fy fz (m/s^2), p q r (rad/s), optional phi theta psi "
+                     "(rad)")
+          ->required();
+      sub.add_option("--washout", o->washout,
+                     "Washout chain file, a chain of config/washout/ (classical) or a condition name for Eq. (1)")
+          ->required();
+      sub.add_option("--platform", o->platform, "Platform file (default: config/platform/simona.yaml)");
+      sub.add_flag("--no-actuator", o->no_actuator,
+                   "Drive the platform by its setpoints; by default the platform file's motion_model "
+                   "parameters are used even if it is not enabled there");
+      sub.add_option("--hold", o->hold, "How the inputs vary between samples: linear (default, as the host) or zoh");
+      sub.add_option("--specific-force", o->specific_force,
+                     "total (accelerometer: fz ~ -9.81 level) or incremental (level 1 g removed); "
+                     "required unless the file says '# specific_force: ...'");
+      o->rate_opt = sub.add_option("--rate", o->rate, "The chain's rate, Hz (default: the file's own rate)");
+      sub.add_option("--perception", o->perception,
+                     "Perception models (default: config/perception/telban-cardullo-2005.yaml)");
+      sub.add_flag("--no-figures", o->no_figures, "Do not run scripts/plot_cue.py");
+      sub.add_option("--out", o->out, "Output directory")->required();
+      return [o] { return RunCue(*o); };
+    }};
 
 }  // namespace
 }  // namespace cybercue::app

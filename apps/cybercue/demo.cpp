@@ -40,12 +40,12 @@ int RunDemo(const DemoOptions& o) {
   const long long n = cfg.task.ticks();
   const size_t first = static_cast<size_t>(n - cfg.task.window_ticks());
 
-  std::printf("cybercue demo: %zu conditions, simulated pilot (seed %llu), %.0f s runs, "
-              "statistics over the last %.2f s\n\n",
-              cfg.conditions.size(), static_cast<unsigned long long>(o.seed), cfg.task.duration,
-              cfg.task.window);
-  std::printf("%-12s %9s %9s %11s %11s %9s %9s  %-7s %s\n", "condition", "rms_e_deg", "rms_u_deg",
-              "wc_d_rad_s", "wc_t_rad_s", "gain_1", "phase_1", "region", "pilot");
+  std::printf(
+      "cybercue demo: %zu conditions, simulated pilot (seed %llu), %.0f s runs, "
+      "statistics over the last %.2f s\n\n",
+      cfg.conditions.size(), static_cast<unsigned long long>(o.seed), cfg.task.duration, cfg.task.window);
+  std::printf("%-12s %9s %9s %11s %11s %9s %9s  %-7s %s\n", "condition", "rms_e_deg", "rms_u_deg", "wc_d_rad_s",
+              "wc_t_rad_s", "gain_1", "phase_1", "region", "pilot");
   for (const auto& c : cfg.conditions) {
     const std::string pilot_file = config::DefaultPilotFile(cfg, c);
     const auto params = config::LoadPilotFile(pilot_file);
@@ -57,13 +57,13 @@ int RunDemo(const DemoOptions& o) {
     const auto pt = fidelity::Evaluate(crit, c);
     std::printf("%-12s %9.4f %9.4f %11.3f %11.3f %9.3f %9.2f  %-7s %s%s\n", c.name.c_str(),
                 WindowRmsDeg(rows, first, &task::RunRow::e), WindowRmsDeg(rows, first, &task::RunRow::u),
-                loop.disturbance.crossover, loop.target.crossover, pt.gain, pt.phase_deg,
-                pt.region.c_str(), std::filesystem::path(pilot_file).filename().c_str(),
-                loop.stable ? "" : "  UNSTABLE");
+                loop.disturbance.crossover, loop.target.crossover, pt.gain, pt.phase_deg, pt.region.c_str(),
+                std::filesystem::path(pilot_file).filename().c_str(), loop.stable ? "" : "  UNSTABLE");
   }
-  std::printf("\nwc_d / wc_t: crossover of the disturbance / target open loop; gain_1, phase_1:\n"
-              "washout gain and phase (deg) at 1 rad/s (Schroeder, Fig. 6). Runs: %s/<condition>.csv\n",
-              o.out_dir.c_str());
+  std::printf(
+      "\nwc_d / wc_t: crossover of the disturbance / target open loop; gain_1, phase_1:\n"
+      "washout gain and phase (deg) at 1 rad/s (Schroeder, Fig. 6). Runs: %s/<condition>.csv\n",
+      o.out_dir.c_str());
   return 0;
 }
 
@@ -73,7 +73,8 @@ Registrar reg{"demo", "Fly every configured condition with the simulated pilot a
                 sub.add_option("--config", o->config, "Task file (default: shipped config/roll-tracking.yaml)");
                 sub.add_option("--out-dir", o->out_dir, "Where the run CSVs go")->capture_default_str();
                 sub.add_option("--seed", o->seed, "Remnant seed")->capture_default_str();
-                sub.add_option("--platform", o->platform, "Platform file (default: the config's, config/platform/simona.yaml)");
+                sub.add_option("--platform", o->platform,
+                               "Platform file (default: the config's, config/platform/simona.yaml)");
                 return [o] { return RunDemo(*o); };
               }};
 

@@ -33,9 +33,7 @@ namespace fs = std::filesystem;
 
 using Clock = std::chrono::steady_clock;
 
-double Seconds(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double>(b - a).count();
-}
+double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
 struct ExperimentCommand {
   experiment::ExperimentOptions run;
@@ -62,11 +60,15 @@ class Progress {
     total_ = e.total_work;
     done_ = e.work_done;
     switch (e.kind) {
-      case K::kStart: start_ = Clock::now(); break;
+      case K::kStart:
+        start_ = Clock::now();
+        break;
       case K::kWork:
         if (mode_ == 2) DrawBar("");
         break;
-      case K::kUnitDone: UnitDone(*e.unit); break;
+      case K::kUnitDone:
+        UnitDone(*e.unit);
+        break;
       case K::kFinish:
         if (mode_ == 2) std::fprintf(stderr, "\n");
         break;
@@ -83,7 +85,9 @@ class Progress {
     if (mode_ == 1) {
       std::fprintf(stderr, "experiment: %d/%d %s/%s %s%s\n", units_done_, units_, u.subject.c_str(),
                    u.condition.c_str(),
-                   !u.error.empty() ? "FAILED (error below)" : u.reused ? "up to date, skipped" : "done",
+                   !u.error.empty() ? "FAILED (error below)"
+                   : u.reused       ? "up to date, skipped"
+                                    : "done",
                    u.reused || !u.error.empty() ? "" : (" in " + Fixed(u.seconds, 1) + " s, ETA " + Eta()).c_str());
       std::fflush(stderr);
     } else if (mode_ == 2) {
@@ -110,8 +114,8 @@ class Progress {
     const int fill = static_cast<int>(f * kWidth);
     std::string bar(static_cast<size_t>(fill), '#');
     bar += std::string(static_cast<size_t>(kWidth - fill), '.');
-    std::fprintf(stderr, "\r\033[K[%s] %3.0f%%  %d/%d units  elapsed %.0f s  ETA %s  %s", bar.c_str(),
-                 100 * f, units_done_, units_, Seconds(start_, Clock::now()), Eta().c_str(), last.c_str());
+    std::fprintf(stderr, "\r\033[K[%s] %3.0f%%  %d/%d units  elapsed %.0f s  ETA %s  %s", bar.c_str(), 100 * f,
+                 units_done_, units_, Seconds(start_, Clock::now()), Eta().c_str(), last.c_str());
     std::fflush(stderr);
   }
 
@@ -124,8 +128,10 @@ class Progress {
 std::string Quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) {
-    if (c == '\'') q += "'\\''";
-    else q += c;
+    if (c == '\'')
+      q += "'\\''";
+    else
+      q += c;
   }
   return q + "'";
 }
@@ -156,8 +162,10 @@ experiment::FiguresOutcome PlotFigures(const ExperimentCommand& c, const std::st
   }
   const std::string cmd = Quote(py) + " " + Quote(script) + " " + Quote(out_dir);
   const int rc = std::system(cmd.c_str());
-  if (rc != 0) f.note = "plot script failed (exit " + std::to_string(rc) + "): " + cmd;
-  else f.written = true;
+  if (rc != 0)
+    f.note = "plot script failed (exit " + std::to_string(rc) + "): " + cmd;
+  else
+    f.written = true;
   return f;
 }
 
@@ -211,8 +219,8 @@ int RunExperimentCommand(const ExperimentCommand& c) {
   o.read_host_log = [](const std::string& path) { return transport::ReadHostLog(path); };
 #endif
   const auto r = experiment::RunExperiment(o);
-  std::printf("experiment: %zu units (%d up to date, reused) in %.1f s; total %.1f s\n",
-              r.units.size(), r.reused, r.seconds, r.total_seconds);
+  std::printf("experiment: %zu units (%d up to date, reused) in %.1f s; total %.1f s\n", r.units.size(), r.reused,
+              r.seconds, r.total_seconds);
   std::printf("experiment: wrote %s/summary.csv, stats.json, report.md%s\n", o.out_dir.c_str(),
               r.figures_written ? ", figures/*.png" : "");
   if (!r.figures_note.empty()) std::printf("experiment: %s\n", r.figures_note.c_str());
@@ -229,37 +237,35 @@ int RunExperimentCommand(const ExperimentCommand& c) {
   return 0;
 }
 
-Registrar reg{"experiment",
-              "Run an experiment plan: simulate or read runs, average, identify, statistics, figures, report",
-              [](CLI::App& sub) -> Action {
-                auto o = std::make_shared<ExperimentCommand>();
-                sub.add_option("--plan", o->run.plan_file, "Plan YAML (conditions, repetitions, seed, subjects | data)")
-                    ->required();
-                sub.add_option("--out", o->run.out_dir, "Output folder (created; resumable)")->required();
-                sub.add_option("--jobs", o->run.jobs, "Worker threads (default: all cores)")
-                    ->check(CLI::Range(1, 1024));
-                sub.add_flag("--force", o->run.force, "Redo every subject/condition, even if finished and up to date");
-                sub.add_option("--config", o->run.config_file,
-                               "Task file (default: the one session data was flown with, from its "
-                               "session.json; else the shipped config/roll-tracking.yaml). With session "
-                               "data, a file whose bytes differ from the session's is refused");
-                sub.add_flag("--allow-incomplete", o->run.allow_incomplete,
-                             "Analyse session data whose session is not complete (the runs its "
-                             "session.json lists)");
-                o->ident.AddOptions(sub, true);
-                sub.add_flag("--exclude-flagged", o->run.exclude_flagged,
-                             "Statistics over the units not flagged (default: over all units; report.md "
-                             "and stats.json give the other set too)");
-                sub.add_flag("--no-figures", [o](int64_t) { o->figures = false; },
-                             "Do not run scripts/plot_experiment.py");
-                sub.add_option("--python", o->python,
-                               "Python for the figures (default: $CYBERCUE_PYTHON, /usr/bin/python3, python3)");
-                sub.add_option("--progress", o->progress,
-                               "Progress: -1 auto (bar on a terminal), 0 none, 1 lines, 2 bar")
-                    ->check(CLI::Range(-1, 2))
-                    ->capture_default_str();
-                return [o] { return RunExperimentCommand(*o); };
-              }};
+Registrar reg{
+    "experiment", "Run an experiment plan: simulate or read runs, average, identify, statistics, figures, report",
+    [](CLI::App& sub) -> Action {
+      auto o = std::make_shared<ExperimentCommand>();
+      sub.add_option("--plan", o->run.plan_file, "Plan YAML (conditions, repetitions, seed, subjects | data)")
+          ->required();
+      sub.add_option("--out", o->run.out_dir, "Output folder (created; resumable)")->required();
+      sub.add_option("--jobs", o->run.jobs, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+      sub.add_flag("--force", o->run.force, "Redo every subject/condition, even if finished and up to date");
+      sub.add_option("--config", o->run.config_file,
+                     "Task file (default: the one session data was flown with, from its "
+                     "session.json; else the shipped config/roll-tracking.yaml). With session "
+                     "data, a file whose bytes differ from the session's is refused");
+      sub.add_flag("--allow-incomplete", o->run.allow_incomplete,
+                   "Analyse session data whose session is not complete (the runs its "
+                   "session.json lists)");
+      o->ident.AddOptions(sub, true);
+      sub.add_flag("--exclude-flagged", o->run.exclude_flagged,
+                   "Statistics over the units not flagged (default: over all units; report.md "
+                   "and stats.json give the other set too)");
+      sub.add_flag(
+          "--no-figures", [o](int64_t) { o->figures = false; }, "Do not run scripts/plot_experiment.py");
+      sub.add_option("--python", o->python,
+                     "Python for the figures (default: $CYBERCUE_PYTHON, /usr/bin/python3, python3)");
+      sub.add_option("--progress", o->progress, "Progress: -1 auto (bar on a terminal), 0 none, 1 lines, 2 bar")
+          ->check(CLI::Range(-1, 2))
+          ->capture_default_str();
+      return [o] { return RunExperimentCommand(*o); };
+    }};
 
 }  // namespace
 }  // namespace cybercue::app

@@ -65,17 +65,16 @@ int RunExport(const ExportArgs& a) {
   return 0;
 }
 
-Registrar reg{"export",
-              "Write runs and identification results as a MATLAB .mat (v5, v7.3) or HDF5 file",
-              [](CLI::App& sub) -> Action {
-                auto o = std::make_shared<ExportArgs>();
-                sub.add_option("--out", o->out, "Output file (.mat: v5; .h5/.hdf5: HDF5)")->required();
-                sub.add_option("--format", o->format, "mat (v5), mat73 or hdf5 (default: by --out's extension)");
-                sub.add_option("--mapping", o->mapping, "Mapping file for .mat/HDF5 runs among the inputs");
-                sub.add_option("files", o->files, "Run CSVs, host logs (.lcm), result JSONs, mapped data files")
-                    ->required();
-                return [o] { return RunExport(*o); };
-              }};
+Registrar reg{
+    "export", "Write runs and identification results as a MATLAB .mat (v5, v7.3) or HDF5 file",
+    [](CLI::App& sub) -> Action {
+      auto o = std::make_shared<ExportArgs>();
+      sub.add_option("--out", o->out, "Output file (.mat: v5; .h5/.hdf5: HDF5)")->required();
+      sub.add_option("--format", o->format, "mat (v5), mat73 or hdf5 (default: by --out's extension)");
+      sub.add_option("--mapping", o->mapping, "Mapping file for .mat/HDF5 runs among the inputs");
+      sub.add_option("files", o->files, "Run CSVs, host logs (.lcm), result JSONs, mapped data files")->required();
+      return [o] { return RunExport(*o); };
+    }};
 
 }  // namespace
 }  // namespace cybercue::app

@@ -31,8 +31,7 @@ int RunFrf(const FrfArgs& a) {
   // The forcing table is the experiment config's, always (the shipped one
   // unless --config): frequencies found in the data would be the window's
   // DFT bins, not the forcing's, whenever the window is not whole periods.
-  const config::TaskConfig cfg =
-      config::LoadTaskConfig(a.config.empty() ? config::DefaultTaskFile() : a.config);
+  const config::TaskConfig cfg = config::LoadTaskConfig(a.config.empty() ? config::DefaultTaskFile() : a.config);
   // Run CSVs, or .mat/HDF5 runs by --mapping (all of them averaged).
   const std::vector<io::RunData> runs = exchange::ReadRuns(a.runs, a.mapping);
   const auto pts = ident::TaskFrf(ident::ToRunSignals(runs), cfg.task, a.window_start);
@@ -54,30 +53,31 @@ int RunFrf(const FrfArgs& a) {
   return 0;
 }
 
-Registrar reg{"frf",
-              "Describing-function estimates of Hpv and Hpm at the forcing frequencies (CSV)",
-              [](CLI::App& sub) -> Action {
-                auto o = std::make_shared<FrfArgs>();
-                auto ws = std::make_shared<double>(0.0);
-                auto* ws_opt = sub.add_option("--window-start", *ws,
-                                              "Start of the measurement window, s (default: the run's last "
-                                              "measurement_window_s, 8.08 s in a 90 s run); the window must "
-                                              "span whole forcing periods (81.92 s)");
-                sub.add_option("--config", o->config,
-                               "Task file giving the forcing frequencies and the window (default: "
-                               "shipped config/roll-tracking.yaml)");
-                sub.add_option("--mapping", o->mapping,
-                               "Read the runs from .mat/HDF5 files by this mapping file (docs/data-exchange.md)");
-                sub.add_option("--pilot", o->pilot, "identify result JSON: add the model's Hpv, Hpm columns (a pilot-model file's result: its error and motion "
-                               "channels)");
-                sub.add_option("--out", o->out, "Output CSV (default: stdout)");
-                sub.add_option("runs", o->runs, "Run CSVs of one condition (averaged); with --mapping, data files")
-                    ->required();
-                return [o, ws, ws_opt] {
-                  if (ws_opt->count() > 0) o->window_start = *ws;
-                  return RunFrf(*o);
-                };
-              }};
+Registrar reg{
+    "frf", "Describing-function estimates of Hpv and Hpm at the forcing frequencies (CSV)",
+    [](CLI::App& sub) -> Action {
+      auto o = std::make_shared<FrfArgs>();
+      auto ws = std::make_shared<double>(0.0);
+      auto* ws_opt = sub.add_option("--window-start", *ws,
+                                    "Start of the measurement window, s (default: the run's last "
+                                    "measurement_window_s, 8.08 s in a 90 s run); the window must "
+                                    "span whole forcing periods (81.92 s)");
+      sub.add_option("--config", o->config,
+                     "Task file giving the forcing frequencies and the window (default: "
+                     "shipped config/roll-tracking.yaml)");
+      sub.add_option("--mapping", o->mapping,
+                     "Read the runs from .mat/HDF5 files by this mapping file (docs/data-exchange.md)");
+      sub.add_option(
+          "--pilot", o->pilot,
+          "identify result JSON: add the model's Hpv, Hpm columns (a pilot-model file's result: its error and motion "
+          "channels)");
+      sub.add_option("--out", o->out, "Output CSV (default: stdout)");
+      sub.add_option("runs", o->runs, "Run CSVs of one condition (averaged); with --mapping, data files")->required();
+      return [o, ws, ws_opt] {
+        if (ws_opt->count() > 0) o->window_start = *ws;
+        return RunFrf(*o);
+      };
+    }};
 
 }  // namespace
 }  // namespace cybercue::app

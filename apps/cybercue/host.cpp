@@ -53,9 +53,9 @@ struct HostOptions {
   bool dds = false;
   int dds_domain = 0;
   bool dds_loopback = false;
-  std::string dds_security;         // --stick dds: folder of scripts/make-dds-security.sh
+  std::string dds_security;           // --stick dds: folder of scripts/make-dds-security.sh
   std::string dds_identity = "host";  // its <name>_cert.pem, <name>_key.pem, permissions_<name>.p7s
-  int dds_wait_readers = 0;  // wait (up to 10 s) for this many matched readers per topic
+  int dds_wait_readers = 0;           // wait (up to 10 s) for this many matched readers per topic
   std::string log;
   std::string csv;
   std::string timing_out;
@@ -87,8 +87,10 @@ std::atomic<host::PlatformOutputs*> g_outputs{nullptr};
 extern "C" void HostOnPlatformSignal(int sig) {
   host::PlatformOutputs* o = g_outputs.load(std::memory_order_relaxed);
   if (!o) return;
-  if (sig == SIGUSR1) o->RequestReset();
-  else o->RequestEmergencyDisable();
+  if (sig == SIGUSR1)
+    o->RequestReset();
+  else
+    o->RequestEmergencyDisable();
 }
 
 // Fails early (before the run) if `path` cannot be written, without leaving
@@ -101,8 +103,8 @@ void CheckWritable(const std::string& path) {
 // motion as the chain used it (total), the setpoints flown, and the simulator
 // pilot's cue from the setpoints with the perceived motion of both; then
 // `extra` (the bases' columns with --platform-out), if any.
-void WriteMotionCsv(const std::string& path, const std::vector<host::MotionRow>& rows,
-                    const washout::ChainSpec& chain, double dt, const io::ExtraColumns* extra = nullptr) {
+void WriteMotionCsv(const std::string& path, const std::vector<host::MotionRow>& rows, const washout::ChainSpec& chain,
+                    double dt, const io::ExtraColumns* extra = nullptr) {
   const size_t n = rows.size();
   std::vector<double> t(n), limited(n);
   std::array<std::vector<double>, 6> u, legs;
@@ -119,9 +121,8 @@ void WriteMotionCsv(const std::string& path, const std::vector<host::MotionRow>&
     }
   }
   cueing::CueResult r;
-  r.table = cueing::CueTableOf(t, u, kGravity, poses, poses, legs, limited, chain.aircraft_point,
-                               chain.cabin_point, dt, cueing::LoadPerceptionFile(cueing::DefaultPerceptionFile()),
-                               washout::Hold::kLinear);
+  r.table = cueing::CueTableOf(t, u, kGravity, poses, poses, legs, limited, chain.aircraft_point, chain.cabin_point, dt,
+                               cueing::LoadPerceptionFile(cueing::DefaultPerceptionFile()), washout::Hold::kLinear);
   if (extra)
     for (size_t c = 0; c < extra->names.size(); ++c) {
       r.table.names.push_back(extra->names[c]);
@@ -250,7 +251,8 @@ void OpenStickSource(const HostOptions& o, const HostRun& run, HostEdges& e) {
 void OpenDdsStick(const HostOptions& o, HostEdges& e) {
   if (o.stick == "dds") {
     if (o.dds_security.empty())
-      throw InputError("--stick dds: needs --dds-security DIR (made by scripts/make-dds-security.sh, docs/dds-security.md)");
+      throw InputError(
+          "--stick dds: needs --dds-security DIR (made by scripts/make-dds-security.sh, docs/dds-security.md)");
     transport::DdsStickOptions so;
     so.domain = o.dds_domain;
     so.loopback_only = o.dds_loopback;
@@ -398,8 +400,8 @@ void PrintStickReport(const host::HostResult& r) {
                "waiting for the tick p50 %.1f p99 %.1f max %.1f, processing p50 %.1f p99 %.1f max %.1f\n",
                a.PercentileUs(0.5), a.PercentileUs(0.99), a.max_us(), static_cast<long long>(a.count()),
                static_cast<long long>(r.arrival_over_bound), static_cast<long long>((r.period_ns + 1'000'000) / 1000),
-               wt.PercentileUs(0.5), wt.PercentileUs(0.99), wt.max_us(), pr.PercentileUs(0.5),
-               pr.PercentileUs(0.99), pr.max_us());
+               wt.PercentileUs(0.5), wt.PercentileUs(0.99), wt.max_us(), pr.PercentileUs(0.5), pr.PercentileUs(0.99),
+               pr.max_us());
   const auto& h = r.sender_to_publish;
   std::fprintf(stderr,
                "cybercue host: stick->setpoint latency us (sender stamp to publish): p50 %.1f "
@@ -411,8 +413,8 @@ void PrintStickReport(const host::HostResult& r) {
 // stick, the motion source, the platform outputs, the writer's losses.
 void PrintReport(const HostOptions& o, const HostRun& run, const host::HostResult& r,
                  const host::PlatformOutputs* outputs) {
-  std::fprintf(stderr, "cybercue host: %.0f Hz %s, %lld run ticks%s\n", run.rate,
-               r.fifo ? "SCHED_FIFO" : "SCHED_OTHER", static_cast<long long>(r.run_ticks),
+  std::fprintf(stderr, "cybercue host: %.0f Hz %s, %lld run ticks%s\n", run.rate, r.fifo ? "SCHED_FIFO" : "SCHED_OTHER",
+               static_cast<long long>(r.run_ticks),
                r.interrupted && r.fault == host::FaultCode::kNone ? " (stopped by signal, parked)" : "");
   std::fprintf(stderr, "cybercue host: timing: %s\n", rt::TimingLine(r.timing).c_str());
   if (o.stick == "lcm" || o.stick == "dds") PrintStickReport(r);
@@ -488,14 +490,18 @@ Registrar reg{
       auto o = std::make_shared<HostOptions>();
       o->run.AddOptions(sub);
       sub.get_option("--condition")->required(false);  // not with --motion; checked in CheckRunFlags
-      sub.add_option("--stick", o->stick, "lcm (CYBERCUE_STICK), dds (rt/cybercue/stick, DDS Security), pilot, or a stick CSV (t,u); required unless --motion");
+      sub.add_option("--stick", o->stick,
+                     "lcm (CYBERCUE_STICK), dds (rt/cybercue/stick, DDS Security), pilot, or a stick CSV (t,u); "
+                     "required unless --motion");
       sub.add_option("--motion", o->motion,
                      "Fly a live flight model instead of the roll task: fgnetfdm://ADDR:PORT (FlightGear/JSBSim), "
                      "xplane://ADDR:PORT (X-Plane DATA), lcm (aircraft_motion_t on CYBERCUE_AIRCRAFT_MOTION) or dds "
-                     "(AircraftMotion on rt/cybercue/aircraft_motion, --dds-domain, --dds-loopback); --washout is then the chain (default classical)");
+                     "(AircraftMotion on rt/cybercue/aircraft_motion, --dds-domain, --dds-loopback); --washout is then "
+                     "the chain (default classical)");
       sub.add_option("--motion-timeout-ms", o->motion_timeout_ms,
                      "Live motion stale after this long without a valid sample (default 100)");
-      sub.add_option("--motion-fade-s", o->motion_fade_s, "A stale motion fades to neutral over this long (default 0.5)");
+      sub.add_option("--motion-fade-s", o->motion_fade_s,
+                     "A stale motion fades to neutral over this long (default 0.5)");
       sub.add_option("--motion-loss-s", o->motion_loss_s,
                      "Seconds stale after the fade before the fault motion_lost (default 2)");
       sub.add_option("--motion-wait-s", o->motion_wait_s,
@@ -509,13 +515,15 @@ Registrar reg{
       sub.add_option("--dds-security", o->dds_security,
                      "With --stick dds: folder with ca_cert.pem, governance.p7s and this identity's files "
                      "(scripts/make-dds-security.sh)");
-      sub.add_option("--dds-identity", o->dds_identity, "With --stick dds: identity name in --dds-security (default host)");
+      sub.add_option("--dds-identity", o->dds_identity,
+                     "With --stick dds: identity name in --dds-security (default host)");
       sub.add_option("--dds-wait-readers", o->dds_wait_readers,
                      "Before the run, wait up to 10 s for this many DDS readers on each topic (default 0)");
       sub.add_option("--log", o->log, "LCM event log of every channel (lcm-logger format)");
       sub.add_option("--csv", o->csv, "Run CSV, the same columns as replay");
       sub.add_option("--timing-out", o->timing_out, "Timing summary JSON");
-      sub.add_option("--stick-timeout-ms", o->stick_timeout_ms, "Stick stale after this long without a valid sample (default 100)");
+      sub.add_option("--stick-timeout-ms", o->stick_timeout_ms,
+                     "Stick stale after this long without a valid sample (default 100)");
       sub.add_option("--stick-fade-s", o->stick_fade_s, "A stale stick fades to 0 over this long (default 0.5)");
       sub.add_option("--stick-loss", o->stick_loss,
                      "A stick stale or invalid for --stick-loss-s after its fade: park (a fault, the "
@@ -528,14 +536,16 @@ Registrar reg{
       sub.add_option("--overrun-fault-count", o->overrun_fault_count,
                      "This many consecutive overruns are a fault (default 10)");
       o->pilot.AddOptions(sub, "With --stick pilot: ");
-      sub.add_flag("--no-platform", o->no_platform, "No platform attached: no engage/park ramps, setpoints published as zero with the no-platform bit");
+      sub.add_flag("--no-platform", o->no_platform,
+                   "No platform attached: no engage/park ramps, setpoints published as zero with the no-platform bit");
       sub.add_option("--platform-out", o->platform_out,
                      "Drive a motion base or rig beside LCM/DDS (repeatable): "
                      "moog6dof2000e://ADDR[:PORT]?heave=e11|e16[&bind=PORT] (the default --platform is then "
                      "config/platform/moog-6dof2000e.yaml), serial://DEVICE?format=FILE[&baud=N], "
                      "udp://ADDR:PORT?format=FILE (docs/platforms.md)");
-      sub.add_option("--platform-engage-timeout-s", o->platform_params.engage_timeout_s,
-                     "A Moog base not ENGAGED this long after ENGAGE is the fault platform_engage_timeout (default 20)");
+      sub.add_option(
+          "--platform-engage-timeout-s", o->platform_params.engage_timeout_s,
+          "A Moog base not ENGAGED this long after ENGAGE is the fault platform_engage_timeout (default 20)");
       sub.add_option("--platform-park-timeout-s", o->platform_params.park_timeout_s,
                      "Longest wait for a Moog base to report IDLE after PARK (or settled after a fault) "
                      "before the host exits (default 30)");

@@ -18,10 +18,10 @@
 namespace cybercue::app {
 
 struct IdentInputs {
-  std::string model;                   // --model; empty: the command's default
-  double window_start = -1;            // --window-start, s; < 0: not given
-  std::string initial_state = "auto";  // --initial-state
-  int noise_ar = 1;                    // --noise-ar
+  std::string model;                              // --model; empty: the command's default
+  double window_start = -1;                       // --window-start, s; < 0: not given
+  std::string initial_state = "auto";             // --initial-state
+  int noise_ar = 1;                               // --noise-ar
   double min_vaf = ident::kDefaultMinVafPercent;  // --min-vaf, %
 
   // experiment: the model is chosen per condition, so --model only narrows it.
@@ -65,8 +65,7 @@ struct IdentInputs {
     } else {
       o.model = model.empty() ? ident::ModelKind::kAuto : ident::ParseModelKind(model);
     }
-    if (window_start != -1 && !(window_start >= 0))
-      throw InputError("--window-start: expected a time >= 0 s");
+    if (window_start != -1 && !(window_start >= 0)) throw InputError("--window-start: expected a time >= 0 s");
     if (initial_state != "auto" && initial_state != "rest" && initial_state != "estimate")
       throw InputError("--initial-state: expected auto, rest or estimate, got '" + initial_state + "'");
     o.window_start_explicit = window_start >= 0;

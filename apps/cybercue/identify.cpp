@@ -28,12 +28,10 @@ struct IdentifyOptions {
   std::vector<std::string> runs;
 };
 
-
 int RunIdentify(const IdentifyOptions& a) {
   ident::Options o = a.ident.Apply({});
   // The experiment config gives the run's length and the window.
-  const config::TaskConfig cfg =
-      config::LoadTaskConfig(a.config.empty() ? config::DefaultTaskFile() : a.config);
+  const config::TaskConfig cfg = config::LoadTaskConfig(a.config.empty() ? config::DefaultTaskFile() : a.config);
   if (!o.window_start_explicit) o.window_start = cfg.task.duration - cfg.task.window;
   o.run_ticks = static_cast<long>(cfg.task.ticks());
   ident::ApplyTaskForcing(&o, cfg.task);
@@ -49,7 +47,7 @@ int RunIdentify(const IdentifyOptions& a) {
   std::vector<ident::FrfPoint> frf;
   if (!a.frf.empty())
     frf = ident::EstimateFrf(data, cfg.task.target.omega, cfg.task.disturbance.omega,
-                             window_given            ? ident::WindowStartFlag(o.window_start)
+                             window_given              ? ident::WindowStartFlag(o.window_start)
                              : o.window_start_explicit ? "measurement_window_s (the run's last " +
                                                              std::to_string(cfg.task.window_ticks()) + " samples)"
                                                        : "duration_s - measurement_window_s");
@@ -63,8 +61,7 @@ int RunIdentify(const IdentifyOptions& a) {
   return 0;
 }
 
-Registrar reg{"identify",
-              "Identify the multimodal pilot model (maximum likelihood, NLopt) from run CSVs",
+Registrar reg{"identify", "Identify the multimodal pilot model (maximum likelihood, NLopt) from run CSVs",
               [](CLI::App& sub) -> Action {
                 auto o = std::make_shared<IdentifyOptions>();
                 o->ident.AddOptions(sub, false);
@@ -77,8 +74,7 @@ Registrar reg{"identify",
                                "Also write describing-function estimates beside the fitted model (CSV)");
                 sub.add_option("--mapping", o->mapping,
                                "Read the runs from .mat/HDF5 files by this mapping file (docs/data-exchange.md)");
-                sub.add_option("runs", o->runs, "Run CSVs of one condition (averaged sample by sample)")
-                    ->required();
+                sub.add_option("runs", o->runs, "Run CSVs of one condition (averaged sample by sample)")->required();
                 return [o] { return RunIdentify(*o); };
               }};
 

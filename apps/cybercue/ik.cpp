@@ -33,8 +33,8 @@ std::vector<double> ParseList(const std::string& text, const char* option, size_
     char* end = nullptr;
     const double x = std::strtod(cell.c_str(), &end);
     if (cell.empty() || *end != '\0' || !std::isfinite(x))
-      throw InputError(std::string(option) + ": '" + cell + "' is not a finite number (expected " +
-                       std::to_string(n) + " comma-separated numbers)");
+      throw InputError(std::string(option) + ": '" + cell + "' is not a finite number (expected " + std::to_string(n) +
+                       " comma-separated numbers)");
     v.push_back(x);
     if (comma == std::string::npos) break;
     pos = comma + 1;
@@ -55,8 +55,9 @@ void WarnIfOutOfRange(const platform::StewartPlatform& sp, const platform::Legs&
   const auto& g = sp.geometry();
   for (int i = 0; i < 6; ++i)
     if (!(l[i] >= g.leg_min && l[i] <= g.leg_max))
-      std::fprintf(stderr, "cybercue: warning: %sl%d = %s m is outside leg_length [%s, %s] m\n",
-                   where.c_str(), i + 1, io::FormatNumber(l[i]).c_str(), io::FormatNumber(g.leg_min).c_str(), io::FormatNumber(g.leg_max).c_str());
+      std::fprintf(stderr, "cybercue: warning: %sl%d = %s m is outside leg_length [%s, %s] m\n", where.c_str(), i + 1,
+                   io::FormatNumber(l[i]).c_str(), io::FormatNumber(g.leg_min).c_str(),
+                   io::FormatNumber(g.leg_max).c_str());
 }
 
 struct IkOptions {
@@ -111,14 +112,16 @@ int RunFk(const FkOptions& o) {
   for (int i = 0; i < 6; ++i)
     if (!(l[i] >= g.leg_min && l[i] <= g.leg_max))
       throw InputError("--lengths: l" + std::to_string(i + 1) + " = " + io::FormatNumber(l[i]) +
-                       " m is outside leg_length [" + io::FormatNumber(g.leg_min) + ", " + io::FormatNumber(g.leg_max) + "] m of " + file);
+                       " m is outside leg_length [" + io::FormatNumber(g.leg_min) + ", " + io::FormatNumber(g.leg_max) +
+                       "] m of " + file);
   const auto r = sp.ForwardKinematics(l, platform::Pose::Zero());
   if (!r.ok())
     throw InputError("forward kinematics from neutral failed: " + std::string(platform::FkStatusName(r.status)) +
                      " (residual " + io::FormatNumber(r.residual) + " m after " + std::to_string(r.iterations) +
                      " iterations); these lengths have no nearby pose");
-  std::printf("x,y,z,roll,pitch,yaw\n%s,%s,%s,%s,%s,%s\n", io::FormatNumber(r.pose[0]).c_str(), io::FormatNumber(r.pose[1]).c_str(),
-              io::FormatNumber(r.pose[2]).c_str(), io::FormatNumber(r.pose[3] / kDegToRad).c_str(), io::FormatNumber(r.pose[4] / kDegToRad).c_str(),
+  std::printf("x,y,z,roll,pitch,yaw\n%s,%s,%s,%s,%s,%s\n", io::FormatNumber(r.pose[0]).c_str(),
+              io::FormatNumber(r.pose[1]).c_str(), io::FormatNumber(r.pose[2]).c_str(),
+              io::FormatNumber(r.pose[3] / kDegToRad).c_str(), io::FormatNumber(r.pose[4] / kDegToRad).c_str(),
               io::FormatNumber(r.pose[5] / kDegToRad).c_str());
   return 0;
 }
@@ -126,7 +129,8 @@ int RunFk(const FkOptions& o) {
 Registrar ik_reg{
     "ik", "Inverse kinematics: platform pose (m, deg) to the six leg lengths (m)", [](CLI::App& sub) -> Action {
       auto o = std::make_shared<IkOptions>();
-      sub.add_option("--platform", o->platform, "Platform geometry YAML (default: shipped config/platform/simona.yaml)");
+      sub.add_option("--platform", o->platform,
+                     "Platform geometry YAML (default: shipped config/platform/simona.yaml)");
       auto* pose = sub.add_option("--pose", o->pose,
                                   "x,y,z,roll,pitch,yaw: displacement from neutral in m, Euler angles in deg "
                                   "(use --pose=-0.1,... for a leading minus)");

@@ -32,8 +32,11 @@ int RunImport(const ImportArgs& a) {
     for (auto& r : exchange::ImportRuns(m, f)) {
       const fs::path p = fs::path(a.out) / (r.table.file + ".csv");
       for (const auto& q : paths)
-        if (q == p.string()) throw InputError(f + ": run '" + r.table.file + "' is also in another file; set output: "
-                                              "in " + a.mapping + " (e.g. \"{file}-{run}\")");
+        if (q == p.string())
+          throw InputError(f + ": run '" + r.table.file +
+                           "' is also in another file; set output: "
+                           "in " +
+                           a.mapping + " (e.g. \"{file}-{run}\")");
       paths.push_back(p.string());
       runs.push_back(std::move(r));
     }

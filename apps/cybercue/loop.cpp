@@ -41,12 +41,14 @@ constexpr io::NumberFormat kMarginJson = io::General(6, "null");
 
 std::string JsonMargins(const pilot::LoopMargins& m) {
   std::string crossings = "[";
-  for (size_t i = 0; i < m.crossings.size(); ++i) crossings += (i ? ", " : "") + io::FormatNumber(m.crossings[i], kMarginJson);
+  for (size_t i = 0; i < m.crossings.size(); ++i)
+    crossings += (i ? ", " : "") + io::FormatNumber(m.crossings[i], kMarginJson);
   crossings += "]";
-  return "{\"crossover_rad_s\": " + io::FormatNumber(m.crossover, kMarginJson) + ", \"phase_margin_deg\": " +
-         io::FormatNumber(m.phase_margin_deg, kMarginJson) + ", \"phase_crossover_rad_s\": " + io::FormatNumber(m.phase_crossover, kMarginJson) +
-         ", \"gain_margin_db\": " + io::FormatNumber(m.gain_margin_db, kMarginJson) + ", \"crossings_rad_s\": " + crossings +
-         "}";
+  return "{\"crossover_rad_s\": " + io::FormatNumber(m.crossover, kMarginJson) +
+         ", \"phase_margin_deg\": " + io::FormatNumber(m.phase_margin_deg, kMarginJson) +
+         ", \"phase_crossover_rad_s\": " + io::FormatNumber(m.phase_crossover, kMarginJson) +
+         ", \"gain_margin_db\": " + io::FormatNumber(m.gain_margin_db, kMarginJson) +
+         ", \"crossings_rad_s\": " + crossings + "}";
 }
 
 int RunLoop(const LoopCmdOptions& o) {
@@ -71,17 +73,17 @@ int RunLoop(const LoopCmdOptions& o) {
         "{\"condition\": %s, \"K\": %s, \"omega\": %s, \"pilot\": %s, \"stick_hold\": %s,\n"
         " \"disturbance\": %s,\n \"target\": %s,\n"
         " \"stable\": %s, \"rhp_closed_loop_poles\": %d, \"stability_method\": \"%s\"}\n",
-        JsonString(cond.name).c_str(), io::FormatNumber(cond.K, kMarginJson).c_str(), io::FormatNumber(cond.omega, kMarginJson).c_str(),
-        JsonString(pilot_file).c_str(), o.hold ? "true" : "false",
-        JsonMargins(f.disturbance).c_str(), JsonMargins(f.target).c_str(),
-        f.stable ? "true" : "false", f.rhp_closed_loop_poles, method);
+        JsonString(cond.name).c_str(), io::FormatNumber(cond.K, kMarginJson).c_str(),
+        io::FormatNumber(cond.omega, kMarginJson).c_str(), JsonString(pilot_file).c_str(), o.hold ? "true" : "false",
+        JsonMargins(f.disturbance).c_str(), JsonMargins(f.target).c_str(), f.stable ? "true" : "false",
+        f.rhp_closed_loop_poles, method);
     return 0;
   }
   std::printf("condition   %s (K %g, omega %g rad/s)\n", cond.name.c_str(), cond.K, cond.omega);
   std::printf("pilot       %s\n", pilot_file.c_str());
   std::printf("model       %s\n", o.hold ? "continuous + stick zero-order hold" : "continuous, delays exact");
-  std::printf("%-12s %16s %17s %20s %15s\n", "loop", "crossover_rad_s", "phase_margin_deg",
-              "phase_crossover_rad_s", "gain_margin_db");
+  std::printf("%-12s %16s %17s %20s %15s\n", "loop", "crossover_rad_s", "phase_margin_deg", "phase_crossover_rad_s",
+              "gain_margin_db");
   for (const auto& [name, m] : {std::pair{"disturbance", &f.disturbance}, std::pair{"target", &f.target}})
     std::printf("%-12s %16s %17s %20s %15s\n", name, Txt(m->crossover, "%.3f").c_str(),
                 Txt(m->phase_margin_deg, "%.1f").c_str(), Txt(m->phase_crossover, "%.3f").c_str(),
@@ -91,17 +93,19 @@ int RunLoop(const LoopCmdOptions& o) {
   return 0;
 }
 
-Registrar reg{"loop", "Crossover frequencies, margins and stability of the pilot-aircraft loops",
-              [](CLI::App& sub) -> Action {
-                auto o = std::make_shared<LoopCmdOptions>();
-                sub.add_option("--config", o->config, "Task file (default: shipped config/roll-tracking.yaml)");
-                sub.add_option("--condition", o->condition, "Motion condition name, or k<K>-w<omega>")->required();
-                sub.add_option("--pilot", o->pilot, "Pilot file, or an identify result JSON (of the seed's model or of a pilot-model file: its channels) "
-                               "(default: the config's pilots entry for the condition)");
-                sub.add_flag("--json", o->json, "Print JSON");
-                sub.add_flag("--hold", o->hold, "Include the stick's zero-order hold (one tick) in the aircraft");
-                return [o] { return RunLoop(*o); };
-              }};
+Registrar reg{
+    "loop", "Crossover frequencies, margins and stability of the pilot-aircraft loops", [](CLI::App& sub) -> Action {
+      auto o = std::make_shared<LoopCmdOptions>();
+      sub.add_option("--config", o->config, "Task file (default: shipped config/roll-tracking.yaml)");
+      sub.add_option("--condition", o->condition, "Motion condition name, or k<K>-w<omega>")->required();
+      sub.add_option(
+          "--pilot", o->pilot,
+          "Pilot file, or an identify result JSON (of the seed's model or of a pilot-model file: its channels) "
+          "(default: the config's pilots entry for the condition)");
+      sub.add_flag("--json", o->json, "Print JSON");
+      sub.add_flag("--hold", o->hold, "Include the stick's zero-order hold (one tick) in the aircraft");
+      return [o] { return RunLoop(*o); };
+    }};
 
 }  // namespace
 }  // namespace cybercue::app

@@ -22,8 +22,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("cybercue ") + CYBERCUE_VERSION);
 
   auto& reg = Registry();
-  std::sort(reg.begin(), reg.end(),
-            [](const CommandSpec& a, const CommandSpec& b) { return a.name < b.name; });
+  std::sort(reg.begin(), reg.end(), [](const CommandSpec& a, const CommandSpec& b) { return a.name < b.name; });
   std::vector<std::pair<CLI::App*, Action>> actions;
   for (auto& spec : reg) {
     CLI::App* sub = app.add_subcommand(spec.name, spec.description);

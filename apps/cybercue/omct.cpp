@@ -63,7 +63,9 @@ washout::ChainSpec ResolveWashout(const std::string& w, std::string* label) {
     *label = "Eq. (1) " + c.name;
     return washout::Eq1ChainSpec(c);
   }
-  throw InputError("--washout: '" + w + "' is neither a file nor a condition name (no-motion, k0.5-w0.5, k1-w0.5, one-to-one, k<K>-w<omega>)");
+  throw InputError(
+      "--washout: '" + w +
+      "' is neither a file nor a condition name (no-motion, k0.5-w0.5, k1-w0.5, one-to-one, k<K>-w<omega>)");
 }
 
 int RunOmctCommand(const OmctOptions& o) {
@@ -107,7 +109,8 @@ int RunOmctCommand(const OmctOptions& o) {
     for (size_t i = 0; i < points.size(); ++i) {
       const auto& p = points[i];
       csv << p.test << ',' << cueing::ChannelName(p.input) << ',' << cueing::SimOutputName(p.output) << ','
-          << io::FormatNumber(p.omega, io::General(10)) << ',' << io::FormatNumber(p.gain, io::General(10)) << ',' << io::FormatNumber(p.phase_deg, io::General(10)) << ',' << (p.limited ? 1 : 0);
+          << io::FormatNumber(p.omega, io::General(10)) << ',' << io::FormatNumber(p.gain, io::General(10)) << ','
+          << io::FormatNumber(p.phase_deg, io::General(10)) << ',' << (p.limited ? 1 : 0);
       if (perc) csv << ',' << io::FormatNumber(perr[i], io::General(10)) << ',' << (noticed[i] ? 1 : 0);
       csv << '\n';
     }
@@ -118,21 +121,28 @@ int RunOmctCommand(const OmctOptions& o) {
     js << "{\n  \"platform\": " << JsonString(pfile) << ",\n  \"washout\": " << JsonString(wlabel)
        << ",\n  \"tests_file\": " << JsonString(tfile) << ",\n  \"actuator\": " << (actuator ? "true" : "false");
     if (actuator)
-      js << ",\n  \"actuator_model\": {\"bandwidth_hz\": " << io::FormatNumber(pcfg.motion_model.bandwidth_hz, io::General(10))
-         << ", \"damping\": " << io::FormatNumber(pcfg.motion_model.damping, io::General(10)) << ", \"delay_s\": " << io::FormatNumber(pcfg.motion_model.delay_s, io::General(10))
-         << "}";
-    js << ",\n  \"cabin_point_m\": [" << io::FormatNumber(chain.cabin_point[0], io::General(10)) << ", " << io::FormatNumber(chain.cabin_point[1], io::General(10)) << ", "
-       << io::FormatNumber(chain.cabin_point[2], io::General(10)) << "],\n  \"seconds\": " << io::FormatNumber(secs, io::General(10)) << ",\n  \"points\": [";
+      js << ",\n  \"actuator_model\": {\"bandwidth_hz\": "
+         << io::FormatNumber(pcfg.motion_model.bandwidth_hz, io::General(10))
+         << ", \"damping\": " << io::FormatNumber(pcfg.motion_model.damping, io::General(10))
+         << ", \"delay_s\": " << io::FormatNumber(pcfg.motion_model.delay_s, io::General(10)) << "}";
+    js << ",\n  \"cabin_point_m\": [" << io::FormatNumber(chain.cabin_point[0], io::General(10)) << ", "
+       << io::FormatNumber(chain.cabin_point[1], io::General(10)) << ", "
+       << io::FormatNumber(chain.cabin_point[2], io::General(10))
+       << "],\n  \"seconds\": " << io::FormatNumber(secs, io::General(10)) << ",\n  \"points\": [";
     for (size_t i = 0; i < points.size(); ++i) {
       const auto& p = points[i];
       js << (i ? ",\n" : "\n") << "    {\"test\": " << JsonString(p.test) << ", \"input\": \""
          << cueing::ChannelName(p.input) << "\", \"output\": \"" << cueing::SimOutputName(p.output)
-         << "\", \"main\": " << (p.main ? "true" : "false") << ", \"omega\": " << io::FormatNumber(p.omega, io::General(10))
-         << ", \"gain\": " << io::FormatNumber(p.gain, io::General(10)) << ", \"phase_deg\": " << io::FormatNumber(p.phase_deg, io::General(10))
+         << "\", \"main\": " << (p.main ? "true" : "false")
+         << ", \"omega\": " << io::FormatNumber(p.omega, io::General(10))
+         << ", \"gain\": " << io::FormatNumber(p.gain, io::General(10))
+         << ", \"phase_deg\": " << io::FormatNumber(p.phase_deg, io::General(10))
          << ", \"limited\": " << (p.limited ? "true" : "false")
          << ", \"analytic_gain\": " << io::FormatNumber(std::abs(p.analytic), io::General(10))
          << ", \"analytic_phase_deg\": " << io::FormatNumber(std::arg(p.analytic) * 180.0 / M_PI, io::General(10));
-      if (perc) js << ", \"perceived_error\": " << io::FormatNumber(perr[i], io::General(10)) << ", \"noticeable\": " << (noticed[i] ? "true" : "false");
+      if (perc)
+        js << ", \"perceived_error\": " << io::FormatNumber(perr[i], io::General(10))
+           << ", \"noticeable\": " << (noticed[i] ? "true" : "false");
       js << "}";
     }
     js << "\n  ]";

@@ -32,8 +32,10 @@ int RunEmulatorCommand(const EmulatorOpts& o) {
   if (o.port < 1 || o.port > 65535) throw InputError("--port " + std::to_string(o.port) + ": must be in [1, 65535]");
   drivers::EmulatorParams p;
   p.port = static_cast<uint16_t>(o.port);
-  if (o.heave == "e11") p.heave = drivers::moog::Heave::kE11;
-  else if (o.heave != "e16") throw InputError("--heave '" + o.heave + "': must be e11 or e16");
+  if (o.heave == "e11")
+    p.heave = drivers::moog::Heave::kE11;
+  else if (o.heave != "e16")
+    throw InputError("--heave '" + o.heave + "': must be e11 or e16");
   const std::string file =
       o.platform.empty() ? config::DefaultConfigDir() + "/platform/moog-6dof2000e.yaml" : o.platform;
   const auto cfg = config::LoadPlatformConfig(file);

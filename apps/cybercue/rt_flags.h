@@ -16,8 +16,7 @@ inline void AddRtFlags(CLI::App& sub, rt::RtSettings& s) {
                  "SCHED_FIFO priority of the loop thread, 1..99; 0 keeps SCHED_OTHER (default 80)")
       ->check(CLI::Range(0, 99));
   sub.add_flag("!--no-mlock", s.lock_memory, "Do not mlockall() the process");
-  sub.add_option("--cpu", s.cpu, "Pin the loop thread to this CPU (default: no pinning)")
-      ->check(CLI::Range(-1, 1023));
+  sub.add_option("--cpu", s.cpu, "Pin the loop thread to this CPU (default: no pinning)")->check(CLI::Range(-1, 1023));
 }
 
 // Applies the settings to the calling thread; prints one warning line per

@@ -23,22 +23,20 @@ struct ProbeOptions {
 
 int RunProbe(const ProbeOptions& o) {
   rt::RtLoop loop(o.rate);
-  if (!(o.duration > 0.0))
-    throw InputError("--duration " + std::to_string(o.duration) + ": must be > 0 s");
+  if (!(o.duration > 0.0)) throw InputError("--duration " + std::to_string(o.duration) + ": must be > 0 s");
   const auto ticks = static_cast<int64_t>(o.duration * o.rate + 0.5);
   if (!o.timing_out.empty()) io::AtomicFile probe(o.timing_out);  // fail before measuring, not after
   ApplyRtSettingsOrWarn(o.rt, "rt-probe");
   loop.Run([](const rt::TickInfo&) noexcept { return true; }, ticks);
   const auto s = loop.stats().Summary();
-  std::fprintf(stderr, "cybercue rt-probe: %.0f Hz%s: %s\n", o.rate,
-               rt::IsFifo() ? " SCHED_FIFO" : " SCHED_OTHER", rt::TimingLine(s).c_str());
+  std::fprintf(stderr, "cybercue rt-probe: %.0f Hz%s: %s\n", o.rate, rt::IsFifo() ? " SCHED_FIFO" : " SCHED_OTHER",
+               rt::TimingLine(s).c_str());
   if (!o.timing_out.empty()) rt::WriteTimingJson(o.timing_out, s);
   std::fputs(rt::TimingJson(s).c_str(), stdout);
   return 0;
 }
 
-Registrar reg{"rt-probe",
-              "Measure this machine's wake latency with a bare real-time loop (like cyclictest)",
+Registrar reg{"rt-probe", "Measure this machine's wake latency with a bare real-time loop (like cyclictest)",
               [](CLI::App& sub) -> Action {
                 auto o = std::make_shared<ProbeOptions>();
                 sub.add_option("--rate", o->rate, "Loop rate, Hz, up to 1000 (default 100)");

@@ -40,15 +40,16 @@ struct RunInputs {
 // place that builds the pilot from them, so host and simulate fly the same
 // pilot bit for bit.
 struct PilotInputs {
-  std::string file;     // --pilot: YAML pilot or identify result JSON
-  uint64_t seed = 1;    // --seed: remnant noise seed
+  std::string file;            // --pilot: YAML pilot or identify result JSON
+  uint64_t seed = 1;           // --seed: remnant noise seed
   std::string remnant = "on";  // --remnant on|off
 
   void AddOptions(CLI::App& sub, const std::string& when = "") {
     sub.add_option("--pilot", file,
-                   when + "Pilot file: YAML (K_v, T_L, tau_v, K_m, tau_m, omega_nm, zeta_nm, "
-                          "remnant: {K_n, T_n}) or an identifier result JSON (remnant off). "
-                          "Default: the config's pilots entry for the condition");
+                   when +
+                       "Pilot file: YAML (K_v, T_L, tau_v, K_m, tau_m, omega_nm, zeta_nm, "
+                       "remnant: {K_n, T_n}) or an identifier result JSON (remnant off). "
+                       "Default: the config's pilots entry for the condition");
     sub.add_option("--seed", seed, when + "Remnant noise seed (unsigned 64-bit)")->capture_default_str();
     sub.add_option("--remnant", remnant, when + "Remnant noise: on or off")
         ->check(CLI::IsMember({"on", "off"}))

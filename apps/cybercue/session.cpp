@@ -23,16 +23,15 @@ Registrar reg{
     [](CLI::App& sub) -> Action {
       auto o = std::make_shared<Options>();
       auto& s = o->s;
-      sub.add_option("--protocol", s.protocol, "Protocol YAML (see config/protocols/ and docs/session.md)")
-          ->required();
+      sub.add_option("--protocol", s.protocol, "Protocol YAML (see config/protocols/ and docs/session.md)")->required();
       sub.add_option("--subject", s.subject, "Subject name (the folder DIR/<subject>/)")->required();
-      sub.add_option("--data", s.data, "Data folder: DIR/<subject>/<condition>/rep<N>.csv, as `experiment` reads with data: DIR")
+      sub.add_option("--data", s.data,
+                     "Data folder: DIR/<subject>/<condition>/rep<N>.csv, as `experiment` reads with data: DIR")
           ->required();
       sub.add_option("--pilot", s.pilot,
                      "Simulated pilot file (pilot YAML or identify JSON) in place of the cockpit: a "
                      "headless dry run; each run starts by itself");
-      sub.add_option("--lcm-url", s.lcm_url,
-                     std::string("LCM provider URL (default ") + session::kDefaultLcmUrl + ")");
+      sub.add_option("--lcm-url", s.lcm_url, std::string("LCM provider URL (default ") + session::kDefaultLcmUrl + ")");
       sub.add_option("--config", s.config, "Task file (overrides the protocol's `config`)");
       sub.add_option("--platform", s.platform, "Platform file (overrides the protocol's `platform`)");
       sub.add_flag("--no-platform", s.no_platform,

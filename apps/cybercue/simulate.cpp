@@ -41,15 +41,16 @@ int RunSimulate(const SimulateOptions& o) {
   return 0;
 }
 
-Registrar reg{"simulate", "Run the tracking loop closed by the simulated pilot model (seed Fig. 4)",
-              [](CLI::App& sub) -> Action {
-                auto o = std::make_shared<SimulateOptions>();
-                o->run.AddOptions(sub);
-                o->pilot.AddOptions(sub);
-                AddSimCueFlag(sub, &o->sim_cue);
-                sub.add_option("--out", o->out, "Output run CSV (t,ft,fd,phi,e,phi_w,u, then pose, legs, limited; degrees)")->required();
-                return [o] { return RunSimulate(*o); };
-              }};
+Registrar reg{
+    "simulate", "Run the tracking loop closed by the simulated pilot model (seed Fig. 4)", [](CLI::App& sub) -> Action {
+      auto o = std::make_shared<SimulateOptions>();
+      o->run.AddOptions(sub);
+      o->pilot.AddOptions(sub);
+      AddSimCueFlag(sub, &o->sim_cue);
+      sub.add_option("--out", o->out, "Output run CSV (t,ft,fd,phi,e,phi_w,u, then pose, legs, limited; degrees)")
+          ->required();
+      return [o] { return RunSimulate(*o); };
+    }};
 
 }  // namespace
 }  // namespace cybercue::app

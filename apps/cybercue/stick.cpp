@@ -42,8 +42,7 @@ struct StickOptions {
 
 int RunStick(const StickOptions& o) {
   const bool sine = o.sine_freq_hz != 0.0 || o.sine_amp_deg != 0.0;
-  if (sine == !o.file.empty())
-    throw InputError("cybercue stick: give exactly one of --file or --sine-amp/--sine-freq");
+  if (sine == !o.file.empty()) throw InputError("cybercue stick: give exactly one of --file or --sine-amp/--sine-freq");
   if (!(o.rate > 0.0 && o.rate <= 1000.0))
     throw InputError("--rate " + std::to_string(o.rate) + ": must be in (0, 1000] Hz");
   if (sine && !(std::isfinite(o.sine_amp_deg) && std::isfinite(o.sine_freq_hz) && o.sine_freq_hz >= 0))
@@ -83,8 +82,10 @@ int RunStick(const StickOptions& o) {
   const int64_t nonce = rand64();
 
   char what[600];
-  if (sine) std::snprintf(what, sizeof what, "sine %g deg %g Hz", o.sine_amp_deg, o.sine_freq_hz);
-  else std::snprintf(what, sizeof what, "file %s", o.file.c_str());
+  if (sine)
+    std::snprintf(what, sizeof what, "sine %g deg %g Hz", o.sine_amp_deg, o.sine_freq_hz);
+  else
+    std::snprintf(what, sizeof what, "file %s", o.file.c_str());
   const transport::StickInfoMsg info = stick::SyntheticStickInfo(publisher_id, nonce, what);
   int64_t next_info_ns = 0;
 
@@ -129,28 +130,27 @@ int RunStick(const StickOptions& o) {
   return 0;
 }
 
-Registrar reg{"stick", "Publish a stick (CSV t,u in degrees, or a sine) on CYBERCUE_STICK",
-              [](CLI::App& sub) -> Action {
-                auto o = std::make_shared<StickOptions>();
-                sub.add_option("--file", o->file, "Stick CSV with columns t,u (degrees), played in real time");
-                sub.add_option("--sine-amp", o->sine_amp_deg, "Sine amplitude, degrees");
-                sub.add_option("--sine-freq", o->sine_freq_hz, "Sine frequency, Hz");
-                sub.add_option("--rate", o->rate, "Sine sample rate, Hz, up to 1000 (default 100)");
-                sub.add_option("--duration", o->duration, "Seconds to publish (default: the file's length, or 10 s)");
-                sub.add_option("--nan-after", o->nan_after, "Send NaN from this time on (fault injection)");
-                sub.add_option("--publisher-id", o->publisher_id,
-                               "stick_t publisher_id to send (default: random per process)");
-                sub.add_option("--lcm-url", o->lcm_url, "LCM provider URL (default udpm://239.255.76.67:7667?ttl=0)");
-                sub.add_flag("--dds", o->dds,
-                             "Publish rt/cybercue/stick over Fast DDS with DDS Security instead of LCM");
-                sub.add_option("--dds-security", o->dds_security,
-                               "With --dds: folder with ca_cert.pem, governance.p7s and this identity's files "
-                               "(scripts/make-dds-security.sh)");
-                sub.add_option("--dds-identity", o->dds_identity, "With --dds: identity name in --dds-security (default cockpit)");
-                sub.add_option("--dds-domain", o->dds_domain, "With --dds: DDS domain id (default 0)");
-                sub.add_flag("--dds-loopback", o->dds_loopback, "With --dds: restrict DDS to UDPv4 on 127.0.0.1");
-                return [o] { return RunStick(*o); };
-              }};
+Registrar reg{
+    "stick", "Publish a stick (CSV t,u in degrees, or a sine) on CYBERCUE_STICK", [](CLI::App& sub) -> Action {
+      auto o = std::make_shared<StickOptions>();
+      sub.add_option("--file", o->file, "Stick CSV with columns t,u (degrees), played in real time");
+      sub.add_option("--sine-amp", o->sine_amp_deg, "Sine amplitude, degrees");
+      sub.add_option("--sine-freq", o->sine_freq_hz, "Sine frequency, Hz");
+      sub.add_option("--rate", o->rate, "Sine sample rate, Hz, up to 1000 (default 100)");
+      sub.add_option("--duration", o->duration, "Seconds to publish (default: the file's length, or 10 s)");
+      sub.add_option("--nan-after", o->nan_after, "Send NaN from this time on (fault injection)");
+      sub.add_option("--publisher-id", o->publisher_id, "stick_t publisher_id to send (default: random per process)");
+      sub.add_option("--lcm-url", o->lcm_url, "LCM provider URL (default udpm://239.255.76.67:7667?ttl=0)");
+      sub.add_flag("--dds", o->dds, "Publish rt/cybercue/stick over Fast DDS with DDS Security instead of LCM");
+      sub.add_option("--dds-security", o->dds_security,
+                     "With --dds: folder with ca_cert.pem, governance.p7s and this identity's files "
+                     "(scripts/make-dds-security.sh)");
+      sub.add_option("--dds-identity", o->dds_identity,
+                     "With --dds: identity name in --dds-security (default cockpit)");
+      sub.add_option("--dds-domain", o->dds_domain, "With --dds: DDS domain id (default 0)");
+      sub.add_flag("--dds-loopback", o->dds_loopback, "With --dds: restrict DDS to UDPv4 on 127.0.0.1");
+      return [o] { return RunStick(*o); };
+    }};
 
 }  // namespace
 }  // namespace cybercue::app

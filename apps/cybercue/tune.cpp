@@ -100,14 +100,17 @@ std::string Params(const cueing::TuneSpec& spec, const cueing::Evaluation& e) {
     const auto& p = spec.parameters[i];
     const double tol = 1e-6 * (p.hi - p.lo);
     s += (i ? ", " : "") + p.path + " = " + G4(e.x[i]) +
-         (e.x[i] <= p.lo + tol ? " (at min)" : e.x[i] >= p.hi - tol ? " (at max)" : "");
+         (e.x[i] <= p.lo + tol   ? " (at min)"
+          : e.x[i] >= p.hi - tol ? " (at max)"
+                                 : "");
   }
   return s;
 }
 
 std::string PerceivedFrequencies(const cueing::TuneSpec& spec) {
   std::string s;
-  for (size_t i = 0; i < spec.objective.frequencies.size(); ++i) s += (i ? ", " : "") + io::FormatNumber(spec.objective.frequencies[i]);
+  for (size_t i = 0; i < spec.objective.frequencies.size(); ++i)
+    s += (i ? ", " : "") + io::FormatNumber(spec.objective.frequencies[i]);
   return s;
 }
 
@@ -130,10 +133,10 @@ struct TuneOutcome {
   const cueing::TuneSpec& spec;
   size_t records = 0;  // motion records
   const cueing::TuneResult& res;
-  bool is_eq1 = false;      // the best chain is an Eq. (1) condition:
-  washout::Condition eq1;   // this one
-  fs::path dir;             // --out
-  std::string flight_condition;          // where the plan and simulate fly it
+  bool is_eq1 = false;                     // the best chain is an Eq. (1) condition:
+  washout::Condition eq1;                  // this one
+  fs::path dir;                            // --out
+  std::string flight_condition;            // where the plan and simulate fly it
   std::string exp_cmd, sim_cmd, omct_cmd;  // the commands that fly it
   bool perceived() const { return spec.objective.type == cueing::ObjectiveType::kPerceived; }
 };
@@ -169,9 +172,10 @@ std::pair<std::string, std::string> ExperimentFiles(const TuneOutcome& t) {
   pl << "# pilot " << Abs(pfile) << " (the experiment config's pilot for a motion condition).\n"
      << "conditions: [" << cond.name << "]\n";
   if (!is_eq1) pl << "washouts: {" << cond.name << ": " << Abs((dir / "washout.yaml").string()) << "}\n";
-  pl << "repetitions: " << spec.check_repetitions << "\nseed: 1\nsubjects:\n  S1:\n    "
-     << cond.name << ": {K_v: " << io::FormatNumber(pp.K_v) << ", T_L: " << io::FormatNumber(pp.T_L) << ", tau_v: " << io::FormatNumber(pp.tau_v)
-     << ", K_m: " << io::FormatNumber(pp.K_m) << ", tau_m: " << io::FormatNumber(pp.tau_m) << ", omega_nm: " << io::FormatNumber(pp.omega_nm)
+  pl << "repetitions: " << spec.check_repetitions << "\nseed: 1\nsubjects:\n  S1:\n    " << cond.name
+     << ": {K_v: " << io::FormatNumber(pp.K_v) << ", T_L: " << io::FormatNumber(pp.T_L)
+     << ", tau_v: " << io::FormatNumber(pp.tau_v) << ", K_m: " << io::FormatNumber(pp.K_m)
+     << ", tau_m: " << io::FormatNumber(pp.tau_m) << ", omega_nm: " << io::FormatNumber(pp.omega_nm)
      << ", zeta_nm: " << io::FormatNumber(pp.zeta_nm) << ", remnant: {K_n: " << io::FormatNumber(pp.remnant.K_n)
      << ", T_n: " << io::FormatNumber(pp.remnant.T_n) << "}}\n";
   return {exp_cfg_text, pl.str()};
@@ -187,7 +191,8 @@ std::string WashoutYaml(const TuneOutcome& t, const washout::ChainSpec& best_cha
           << "tuned: " << Params(spec, res.best) << "\n"
           << "stroke used " << F(res.best.stroke, 4) << " (limit " << F(res.stroke_limit, 3) << "), leg speed used "
           << F(res.best.speed, 4) << " (knee " << F(res.knee, 3) << "), limiter idle on " << t.records
-          << " records\nfidelity cost " << io::FormatNumber(res.best.cost) << ": " << PointsText(res.best, t.perceived());
+          << " records\nfidelity cost " << io::FormatNumber(res.best.cost) << ": "
+          << PointsText(res.best, t.perceived());
   return cueing::ChainToYaml(best_chain, comment.str());
 }
 
@@ -214,12 +219,14 @@ std::string ParetoCsv(const TuneOutcome& t) {
   for (size_t i = 0; i < res.sweep.size(); ++i) {
     const auto& e = res.sweep[i];
     const bool front = std::find(res.front.begin(), res.front.end(), i) != res.front.end();
-    csv << io::FormatNumber(e.budget) << ',' << io::FormatNumber(e.stroke) << ',' << io::FormatNumber(e.speed) << ',' << io::FormatNumber(e.cost) << ','
-        << (e.feasible ? 1 : 0) << ',' << (front ? 1 : 0);
-    for (size_t k = 0; k < spec.parameters.size(); ++k) csv << ',' << (k < e.x.size() ? io::FormatNumber(e.x[k]) : "nan");
+    csv << io::FormatNumber(e.budget) << ',' << io::FormatNumber(e.stroke) << ',' << io::FormatNumber(e.speed) << ','
+        << io::FormatNumber(e.cost) << ',' << (e.feasible ? 1 : 0) << ',' << (front ? 1 : 0);
+    for (size_t k = 0; k < spec.parameters.size(); ++k)
+      csv << ',' << (k < e.x.size() ? io::FormatNumber(e.x[k]) : "nan");
     for (size_t k = 0; k < labels.size(); ++k) {
       if (k < e.points.size()) {
-        csv << ',' << io::FormatNumber(e.points[k].gain) << ',' << io::FormatNumber(e.points[k].phase_deg) << ',' << e.points[k].region;
+        csv << ',' << io::FormatNumber(e.points[k].gain) << ',' << io::FormatNumber(e.points[k].phase_deg) << ','
+            << e.points[k].region;
         if (perceived_csv) csv << ',' << io::FormatNumber(e.points[k].distance);
       } else {
         csv << ",nan,nan,";
@@ -240,7 +247,7 @@ std::string TuneJson(const TuneOutcome& t) {
      << ",\n  \"chain\": " << JsonString(spec.chain_file) << ",\n  \"objective\": \""
      << (spec.objective.type == cueing::ObjectiveType::kSchroeder ? "schroeder"
          : spec.objective.type == cueing::ObjectiveType::kOmct    ? "omct"
-                                                                   : "perceived")
+                                                                  : "perceived")
      << "\","
      << (t.perceived() ? "\n  \"perception\": " + JsonString(spec.objective.perception_file) + "," : std::string())
      << "\n  \"stroke_margin\": " << JNum(spec.stroke_margin) << ",\n  \"stroke_limit\": " << JNum(res.stroke_limit)
@@ -248,8 +255,8 @@ std::string TuneJson(const TuneOutcome& t) {
      << ",\n  \"evaluations\": " << res.evaluations << ",\n  \"threads\": " << res.threads
      << ",\n  \"seconds\": " << JNum(res.seconds) << ",\n  \"parameters\": [";
   for (size_t i = 0; i < spec.parameters.size(); ++i)
-    js << (i ? ", " : "") << "{\"path\": " << JsonString(spec.parameters[i].path) << ", \"min\": "
-       << JNum(spec.parameters[i].lo) << ", \"max\": " << JNum(spec.parameters[i].hi)
+    js << (i ? ", " : "") << "{\"path\": " << JsonString(spec.parameters[i].path)
+       << ", \"min\": " << JNum(spec.parameters[i].lo) << ", \"max\": " << JNum(spec.parameters[i].hi)
        << ", \"log\": " << (spec.parameters[i].log ? "true" : "false") << "}";
   js << "],\n  \"criterion\": " << JsonString(spec.objective.criterion_file)
      << ",\n  \"start\": " << JsonEval(spec, res.start, true) << ",\n  \"best\": " << JsonEval(spec, res.best, true)
@@ -271,13 +278,15 @@ void ReportHead(std::ostringstream& md, const TuneOutcome& t) {
      << F(spec.platform.geometry.leg_min, 3) << "-" << F(spec.platform.geometry.leg_max, 3) << " m, limiter knee "
      << F(res.knee, 2) << ")\n- Chain: `" << spec.chain_file << "`\n- Objective: "
      << (spec.objective.type == cueing::ObjectiveType::kSchroeder
-             ? "Schroeder, sum over channels of ((1 - gain)/" + io::FormatNumber(spec.objective.gain_scale) + ")^2 + (phase/" +
-                   io::FormatNumber(spec.objective.phase_scale_deg) + " deg)^2 at " + io::FormatNumber(spec.objective.frequency) + " rad/s"
+             ? "Schroeder, sum over channels of ((1 - gain)/" + io::FormatNumber(spec.objective.gain_scale) +
+                   ")^2 + (phase/" + io::FormatNumber(spec.objective.phase_scale_deg) + " deg)^2 at " +
+                   io::FormatNumber(spec.objective.frequency) + " rad/s"
          : spec.objective.type == cueing::ObjectiveType::kOmct
              ? "OMCT target `" + spec.objective.target_file + "`"
              : "perceived error, mean over channels and frequencies (" + PerceivedFrequencies(spec) +
                    " rad/s) of the sum over the six simulator outputs of (perceived error / threshold)^2, "
-                   "perception `" + spec.objective.perception_file + "`")
+                   "perception `" +
+                   spec.objective.perception_file + "`")
      << (spec.objective.actuator ? ", actuator model included" : "") << " (0 = perfect)\n"
      << "- Constraints on every record: limiter idle (stroke and leg speed <= knee " << F(res.knee, 2)
      << "), stroke <= 1 - margin " << F(spec.stroke_margin, 2) << "; together stroke <= " << F(res.stroke_limit, 3)
@@ -296,10 +305,11 @@ std::string ReportMd(const TuneOutcome& t) {
   for (size_t i = 0; i < spec.parameters.size(); ++i) {
     const auto& p = spec.parameters[i];
     const double x = res.best.x[i], tol = 1e-6 * (p.hi - p.lo);
-    md << "| " << p.path << " | " << io::FormatNumber(p.lo) << " | " << io::FormatNumber(p.hi) << " | " << io::FormatNumber(res.start.x[i]) << " | **"
-       << io::FormatNumber(x) << "** | "
-       << (x <= p.lo + tol ? "at its lower bound: a wider bound may do better"
-                           : x >= p.hi - tol ? "at its upper bound: a wider bound may do better" : "")
+    md << "| " << p.path << " | " << io::FormatNumber(p.lo) << " | " << io::FormatNumber(p.hi) << " | "
+       << io::FormatNumber(res.start.x[i]) << " | **" << io::FormatNumber(x) << "** | "
+       << (x <= p.lo + tol   ? "at its lower bound: a wider bound may do better"
+           : x >= p.hi - tol ? "at its upper bound: a wider bound may do better"
+                             : "")
        << " |\n";
   }
   const bool perceived = t.perceived();
@@ -323,7 +333,8 @@ std::string ReportMd(const TuneOutcome& t) {
   }
   int infeasible = 0;
   for (const auto& e : res.sweep) infeasible += !e.feasible;
-  md << "\n" << res.front.size() << " non-dominated of " << res.sweep.size() << " budgets"
+  md << "\n"
+     << res.front.size() << " non-dominated of " << res.sweep.size() << " budgets"
      << (infeasible ? " (" + std::to_string(infeasible) + " with no feasible point)" : std::string()) << "; "
      << "pareto.csv has every budget, figures/ the plots.\n\n## Fly it\n\n";
   if (t.is_eq1)

@@ -9,6 +9,6 @@ namespace cybercue {
 inline constexpr double kPi = std::numbers::pi;
 inline constexpr double kDegToRad = std::numbers::pi / 180.0;  // rad per deg
 inline constexpr double kRadToDeg = 180.0 / std::numbers::pi;  // deg per rad
-inline constexpr double kGravity = 9.80665;  // m/s^2, standard gravity (ISO 80000-3)
+inline constexpr double kGravity = 9.80665;                    // m/s^2, standard gravity (ISO 80000-3)
 
 }  // namespace cybercue

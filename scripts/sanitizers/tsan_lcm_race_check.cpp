@@ -7,12 +7,19 @@
 #include <thread>
 #include <cstdio>
 int shared = 0;  // written by the LCM callback and by another thread, unsynchronised
-struct H { void f(const lcm::ReceiveBuffer*, const std::string&) { ++shared; } };
+struct H {
+  void f(const lcm::ReceiveBuffer*, const std::string&) { ++shared; }
+};
 int main() {
   lcm::LCM l("memq://");
   H h;
   l.subscribe("X", &H::f, &h);
-  std::thread t([&] { for (int i = 0; i < 100; ++i) { ++shared; l.publish("X", "ab", 2); } });
+  std::thread t([&] {
+    for (int i = 0; i < 100; ++i) {
+      ++shared;
+      l.publish("X", "ab", 2);
+    }
+  });
   for (int i = 0; i < 100; ++i) l.handleTimeout(10);
   t.join();
   std::printf("%d\n", shared);

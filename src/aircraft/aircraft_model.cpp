@@ -20,9 +20,12 @@ IntegratorKind ParseIntegratorKind(const std::string& s) {
 
 std::string ToString(IntegratorKind k) {
   switch (k) {
-    case IntegratorKind::kExact: return "exact";
-    case IntegratorKind::kArkode: return "arkode";
-    case IntegratorKind::kCvode: return "cvode";
+    case IntegratorKind::kExact:
+      return "exact";
+    case IntegratorKind::kArkode:
+      return "arkode";
+    case IntegratorKind::kCvode:
+      return "cvode";
   }
   return "?";
 }
@@ -103,8 +106,7 @@ class SundialsBase : public IntegratorBackend {
 
 class ArkodeIntegrator final : public SundialsBase {
  public:
-  ArkodeIntegrator(const signal::StateSpace& ss, const signal::Multisine& fd,
-                   const IntegratorParams& p)
+  ArkodeIntegrator(const signal::StateSpace& ss, const signal::Multisine& fd, const IntegratorParams& p)
       : SundialsBase(ss, fd) {
     mem_ = ERKStepCreate(Rhs, 0.0, y_, ctx_);
     if (!mem_) throw std::runtime_error("ERKStepCreate failed");
@@ -137,8 +139,7 @@ class ArkodeIntegrator final : public SundialsBase {
 
 class CvodeIntegrator final : public SundialsBase {
  public:
-  CvodeIntegrator(const signal::StateSpace& ss, const signal::Multisine& fd,
-                  const IntegratorParams& p)
+  CvodeIntegrator(const signal::StateSpace& ss, const signal::Multisine& fd, const IntegratorParams& p)
       : SundialsBase(ss, fd) {
     mem_ = CVodeCreate(CV_ADAMS, ctx_);
     if (!mem_) throw std::runtime_error("CVodeCreate failed");
@@ -170,8 +171,7 @@ class CvodeIntegrator final : public SundialsBase {
 // z = [x; s_1, c_1, ..., s_N, c_N] with s_k = sin(w_k t + p_k), c_k = cos(...).
 class ExactIntegrator final : public IntegratorBackend {
  public:
-  ExactIntegrator(const signal::StateSpace& ss, const signal::Multisine& fd, double dt)
-      : fd_(fd), n_(ss.order()) {
+  ExactIntegrator(const signal::StateSpace& ss, const signal::Multisine& fd, double dt) : fd_(fd), n_(ss.order()) {
     const int N = static_cast<int>(fd.size());
     const int m = n_ + 2 * N;
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(m, m);
@@ -222,8 +222,7 @@ class ExactIntegrator final : public IntegratorBackend {
 // ---------------------------------------------------------------------------
 AircraftModel::AircraftModel(const AircraftParams& params) : params_(params) {
   signal::ValidateTransferFunction(params_.tf);
-  if (!(params_.dt > 0.0) || !std::isfinite(params_.dt))
-    throw std::invalid_argument("dt must be positive and finite");
+  if (!(params_.dt > 0.0) || !std::isfinite(params_.dt)) throw std::invalid_argument("dt must be positive and finite");
   if (!std::isfinite(params_.stick_gain)) throw std::invalid_argument("stick gain must be finite");
   ss_ = signal::Realize(params_.tf);
   if (ss_.order() == 0) throw std::invalid_argument("aircraft model must have at least one state");
@@ -237,12 +236,10 @@ AircraftModel::AircraftModel(const AircraftParams& params) : params_(params) {
       integrator_ = std::make_unique<ExactIntegrator>(ss_, params_.input_disturbance, params_.dt);
       break;
     case IntegratorKind::kArkode:
-      integrator_ =
-          std::make_unique<ArkodeIntegrator>(ss_, params_.input_disturbance, params_.integrator);
+      integrator_ = std::make_unique<ArkodeIntegrator>(ss_, params_.input_disturbance, params_.integrator);
       break;
     case IntegratorKind::kCvode:
-      integrator_ =
-          std::make_unique<CvodeIntegrator>(ss_, params_.input_disturbance, params_.integrator);
+      integrator_ = std::make_unique<CvodeIntegrator>(ss_, params_.input_disturbance, params_.integrator);
       break;
   }
   // SUNDIALS allocates its workspace on the first step (~50 mallocs for
@@ -283,20 +280,12 @@ void AircraftModel::Step(double u) noexcept {
   UpdateInput();
 }
 
-Eigen::Map<const Eigen::VectorXd> AircraftModel::state() const {
-  return {integrator_->x(), ss_.order()};
-}
+Eigen::Map<const Eigen::VectorXd> AircraftModel::state() const { return {integrator_->x(), ss_.order()}; }
 
-double AircraftModel::roll() const noexcept {
-  return c_.dot(state()) + ss_.D(0, 0) * v_;
-}
+double AircraftModel::roll() const noexcept { return c_.dot(state()) + ss_.D(0, 0) * v_; }
 
-double AircraftModel::roll_rate() const noexcept {
-  return ca_.dot(state()) + cb_ * v_;
-}
+double AircraftModel::roll_rate() const noexcept { return ca_.dot(state()) + cb_ * v_; }
 
-double AircraftModel::roll_accel() const noexcept {
-  return ca2_.dot(state()) + cab_ * v_;
-}
+double AircraftModel::roll_accel() const noexcept { return ca2_.dot(state()) + cab_ * v_; }
 
 }  // namespace cybercue::aircraft

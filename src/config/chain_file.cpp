@@ -16,8 +16,7 @@ bool IsAccel(Input in) { return in == Input::kAx || in == Input::kAy || in == In
 
 std::string JoinInputs() {
   std::string s;
-  for (int i = 0; i < kInputCount; ++i)
-    s += (s.empty() ? "" : ", ") + std::string(InputName(static_cast<Input>(i)));
+  for (int i = 0; i < kInputCount; ++i) s += (s.empty() ? "" : ", ") + std::string(InputName(static_cast<Input>(i)));
   return s;
 }
 
@@ -51,8 +50,8 @@ BlockSpec ReadBlock(io::YamlMap& b) {
     s.type = T::kMagnitudeLimit;
     s.limit = b.Number("limit", {}, pos);
   } else {
-    b.Fail("type", "unknown block type '" + type +
-                       "' (gain, high_pass, low_pass, integrator, rate_limit, magnitude_limit)");
+    b.Fail("type",
+           "unknown block type '" + type + "' (gain, high_pass, low_pass, integrator, rate_limit, magnitude_limit)");
   }
   b.Finish();  // e.g. omega_b on an order-2 filter is an error, not ignored
   return s;
@@ -112,9 +111,8 @@ ChainSpec ChainSpecFromYaml(io::YamlMap& map) {
   if (map.Has("limit")) {
     auto li = map.Map("limit");
     for (int i = 0; i < 6; ++i)
-      spec.shaping.limit[static_cast<size_t>(i)] =
-          li.Number(kShaped[i], InputShaping::kNoLimit,
-                    {0.0, std::numeric_limits<double>::infinity(), true, false, true});
+      spec.shaping.limit[static_cast<size_t>(i)] = li.Number(
+          kShaped[i], InputShaping::kNoLimit, {0.0, std::numeric_limits<double>::infinity(), true, false, true});
     li.Finish();
   }
   auto channels = map.MapList("channels");

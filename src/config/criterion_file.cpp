@@ -18,7 +18,8 @@ SchroederCriterion LoadSchroederCriterion(const std::string& file) {
     Region reg;
     reg.name = r.String("name");
     const YAML::Node poly = r.Raw("polygon");
-    if (!poly.IsDefined() || !poly.IsSequence() || poly.size() < 3) r.Fail("polygon", "needs at least 3 [gain, phase_deg] vertices");
+    if (!poly.IsDefined() || !poly.IsSequence() || poly.size() < 3)
+      r.Fail("polygon", "needs at least 3 [gain, phase_deg] vertices");
     for (size_t i = 0; i < poly.size(); ++i) {
       if (!poly[i].IsSequence() || poly[i].size() != 2)
         r.Fail("polygon", "vertex " + std::to_string(i) + " must be [gain, phase_deg]");
@@ -29,8 +30,7 @@ SchroederCriterion LoadSchroederCriterion(const std::string& file) {
       } catch (const YAML::Exception&) {
         r.Fail("polygon", "vertex " + std::to_string(i) + " is not numeric");
       }
-      if (!std::isfinite(g) || !std::isfinite(p))
-        r.Fail("polygon", "vertex " + std::to_string(i) + " is not finite");
+      if (!std::isfinite(g) || !std::isfinite(p)) r.Fail("polygon", "vertex " + std::to_string(i) + " is not finite");
       reg.polygon.emplace_back(g, p);
     }
     r.Finish();

@@ -61,10 +61,11 @@ pilot::ModelStructure ParseModelMap(io::YamlMap root) {
     using pilot::ChannelInput;
     using pilot::Equalisation;
     using pilot::Vestibular;
-    c.input = ReadEnum(cm, "input",
-                       {ChannelInput::kError, ChannelInput::kAttitude, ChannelInput::kRate, ChannelInput::kAcceleration});
-    c.equalisation = ReadEnum(cm, "equalisation",
-                              {Equalisation::kGain, Equalisation::kLead, Equalisation::kLagLead, Equalisation::kDoubleLead});
+    c.input = ReadEnum(
+        cm, "input", {ChannelInput::kError, ChannelInput::kAttitude, ChannelInput::kRate, ChannelInput::kAcceleration});
+    c.equalisation =
+        ReadEnum(cm, "equalisation",
+                 {Equalisation::kGain, Equalisation::kLead, Equalisation::kLagLead, Equalisation::kDoubleLead});
     c.vestibular = ReadEnum(cm, "vestibular", {Vestibular::kNone, Vestibular::kCanals, Vestibular::kOtoliths});
     if (c.motion())
       for (const auto& o : m.channels)

@@ -22,8 +22,7 @@ const Range kNmDampRange{0.0, 10.0, true, false};       // zeta_nm: (0, 10]
 const Range kRemnantGainRange{0.0, 100.0};              // K_n: [0, 100] rad s^0.5
 const Range kRemnantTimeRange{0.0, 10.0, true, false};  // T_n: (0, 10] s
 
-const std::vector<std::string> kModelKeys = {"K_v",   "T_L",      "tau_v",  "K_m",
-                                             "tau_m", "omega_nm", "zeta_nm"};
+const std::vector<std::string> kModelKeys = {"K_v", "T_L", "tau_v", "K_m", "tau_m", "omega_nm", "zeta_nm"};
 
 void ReadModel(io::YamlMap& m, PilotParams* p) {
   p->K_v = m.Number("K_v", {}, kGainRange);

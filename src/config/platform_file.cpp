@@ -27,8 +27,8 @@ PlatformConfig PlatformConfigFromYaml(io::YamlMap& m) {
     g.leg_max = legs.Number("max", {}, io::Range::Positive());
     legs.Finish();
     if (!(g.leg_min < g.leg_max))
-      m.Fail("leg_length", "min must be < max (min " + std::to_string(g.leg_min) + " m, max " +
-                               std::to_string(g.leg_max) + " m)");
+      m.Fail("leg_length",
+             "min must be < max (min " + std::to_string(g.leg_min) + " m, max " + std::to_string(g.leg_max) + " m)");
   }
   g.leg_speed_max = m.Number("leg_speed_max", {}, io::Range::Positive());
   if (m.Has("limiter")) {

@@ -122,8 +122,7 @@ TaskConfig LoadTaskConfig(const std::string& file) {
     washout::Condition cond;
     cond.name = c.String("name");
     cond.K = c.Number("K", {}, Range::NonNegative());
-    cond.omega = c.Number("omega", {}, Range{0.0, std::numeric_limits<double>::infinity(), false,
-                                             false, true});
+    cond.omega = c.Number("omega", {}, Range{0.0, std::numeric_limits<double>::infinity(), false, false, true});
     c.Finish();
     for (const auto& other : cfg.conditions)
       if (other.name == cond.name) c.Fail("name", "duplicate condition '" + cond.name + "'");
@@ -137,8 +136,10 @@ TaskConfig LoadTaskConfig(const std::string& file) {
     for (const auto& key : p.Keys()) cfg.pilot_files[key] = ResolveRelative(p.String(key), file);
     p.Finish();
   }
-  if (root.Has("platform")) cfg.platform_file = ResolveRelative(root.String("platform"), file);
-  else root.Raw("platform");
+  if (root.Has("platform"))
+    cfg.platform_file = ResolveRelative(root.String("platform"), file);
+  else
+    root.Raw("platform");
   root.Finish();
   return cfg;
 }
@@ -169,8 +170,7 @@ std::string DefaultPilotFile(const TaskConfig& cfg, const washout::Condition& c)
   if (auto it = cfg.pilot_files.find(c.name); it != cfg.pilot_files.end()) return it->second;
   const char* key = washout::IsNoMotion(c) ? "no-motion" : "motion";
   if (auto it = cfg.pilot_files.find(key); it != cfg.pilot_files.end()) return it->second;
-  throw InputError(cfg.file + ": key 'pilots': no pilot for condition '" + c.name +
-                   "' (add '" + key + "')");
+  throw InputError(cfg.file + ": key 'pilots': no pilot for condition '" + c.name + "' (add '" + key + "')");
 }
 
 }  // namespace cybercue::config

@@ -98,26 +98,64 @@ void Compare(const Vec& a, const Vec& b, double* rms, double* corr) {
 
 const char* SpecificForceName(SpecificForce s) {
   switch (s) {
-    case SpecificForce::kTotal: return "total";
-    case SpecificForce::kIncremental: return "incremental";
-    default: return "undeclared";
+    case SpecificForce::kTotal:
+      return "total";
+    case SpecificForce::kIncremental:
+      return "incremental";
+    default:
+      return "undeclared";
   }
 }
 
 bool ParseSpecificForce(const std::string& s, SpecificForce* out) {
-  if (s == "total") *out = SpecificForce::kTotal;
-  else if (s == "incremental") *out = SpecificForce::kIncremental;
-  else return false;
+  if (s == "total")
+    *out = SpecificForce::kTotal;
+  else if (s == "incremental")
+    *out = SpecificForce::kIncremental;
+  else
+    return false;
   return true;
 }
 
 const std::vector<std::string>& CueColumnNames() {
-  static const std::vector<std::string> names = {
-      "t", "fx", "fy", "fz", "p", "q", "r", "x", "y", "z", "roll", "pitch", "yaw",
-      "l1", "l2", "l3", "l4", "l5", "l6", "limited",
-      "f_x_sim", "f_y_sim", "f_z_sim", "p_sim", "q_sim", "r_sim",
-      "fx_perc", "fy_perc", "fz_perc", "p_perc", "q_perc", "r_perc",
-      "f_x_sim_perc", "f_y_sim_perc", "f_z_sim_perc", "p_sim_perc", "q_sim_perc", "r_sim_perc"};
+  static const std::vector<std::string> names = {"t",
+                                                 "fx",
+                                                 "fy",
+                                                 "fz",
+                                                 "p",
+                                                 "q",
+                                                 "r",
+                                                 "x",
+                                                 "y",
+                                                 "z",
+                                                 "roll",
+                                                 "pitch",
+                                                 "yaw",
+                                                 "l1",
+                                                 "l2",
+                                                 "l3",
+                                                 "l4",
+                                                 "l5",
+                                                 "l6",
+                                                 "limited",
+                                                 "f_x_sim",
+                                                 "f_y_sim",
+                                                 "f_z_sim",
+                                                 "p_sim",
+                                                 "q_sim",
+                                                 "r_sim",
+                                                 "fx_perc",
+                                                 "fy_perc",
+                                                 "fz_perc",
+                                                 "p_perc",
+                                                 "q_perc",
+                                                 "r_perc",
+                                                 "f_x_sim_perc",
+                                                 "f_y_sim_perc",
+                                                 "f_z_sim_perc",
+                                                 "p_sim_perc",
+                                                 "q_sim_perc",
+                                                 "r_sim_perc"};
   return names;
 }
 
@@ -172,7 +210,8 @@ MotionSeries ReadMotionCsv(const std::string& file) {
         double v;
         const auto r = std::from_chars(c.data(), c.data() + c.size(), v);
         if (r.ec == std::errc() && r.ptr == c.data() + c.size())
-          throw InputError(file + ":" + std::to_string(lineno) + ": expected a header line of column names, got numbers");
+          throw InputError(file + ":" + std::to_string(lineno) +
+                           ": expected a header line of column names, got numbers");
       }
       header = cells;
       header_line = lineno;
@@ -190,8 +229,8 @@ MotionSeries ReadMotionCsv(const std::string& file) {
       double v = 0.0;
       const auto r = std::from_chars(p, e, v);
       if (cell.empty() || r.ec != std::errc() || r.ptr != e)
-        throw InputError(file + ":" + std::to_string(lineno) + ": column '" + header[c] + "': not a number: '" +
-                         cell + "'");
+        throw InputError(file + ":" + std::to_string(lineno) + ": column '" + header[c] + "': not a number: '" + cell +
+                         "'");
       if (!std::isfinite(v))
         throw InputError(file + ":" + std::to_string(lineno) + ": column '" + header[c] + "': value is " +
                          (std::isnan(v) ? "NaN" : "infinite"));
@@ -310,20 +349,22 @@ double CheckMotion(const MotionSeries& mo, bool att) {
     for (int c = 0; c < 9; ++c) {
       const Vec* v = c < 6 ? cols[c] : att ? acols[c - 6] : nullptr;
       if (v && !std::isfinite((*v)[k]))
-        throw InputError(Where(mo, k) + "column '" + names[c] + "': value is " + (std::isnan((*v)[k]) ? "NaN" : "infinite"));
+        throw InputError(Where(mo, k) + "column '" + names[c] + "': value is " +
+                         (std::isnan((*v)[k]) ? "NaN" : "infinite"));
     }
   }
   for (size_t k = 1; k < n; ++k)
     if (!(mo.t[k] > mo.t[k - 1]))
-      throw InputError(Where(mo, k) + "t is not increasing (t = " + io::FormatNumber(mo.t[k], io::General(9)) + " s after " +
-                       io::FormatNumber(mo.t[k - 1], io::General(9)) + " s)");
+      throw InputError(Where(mo, k) + "t is not increasing (t = " + io::FormatNumber(mo.t[k], io::General(9)) +
+                       " s after " + io::FormatNumber(mo.t[k - 1], io::General(9)) + " s)");
   const double t0 = mo.t[0];
   const double dt_in = (mo.t[n - 1] - t0) / static_cast<double>(n - 1);
   for (size_t k = 1; k < n; ++k) {
     const double grid = t0 + static_cast<double>(k) * dt_in;
     if (std::abs(mo.t[k] - grid) > 0.01 * dt_in)
-      throw InputError(Where(mo, k) + "t is not uniform (t = " + io::FormatNumber(mo.t[k], io::General(9)) + " s, the uniform grid of dt = " +
-                       io::FormatNumber(dt_in, io::General(9)) + " s has " + io::FormatNumber(grid, io::General(9)) + " s here)");
+      throw InputError(Where(mo, k) + "t is not uniform (t = " + io::FormatNumber(mo.t[k], io::General(9)) +
+                       " s, the uniform grid of dt = " + io::FormatNumber(dt_in, io::General(9)) + " s has " +
+                       io::FormatNumber(grid, io::General(9)) + " s here)");
   }
   return dt_in;
 }
@@ -339,7 +380,8 @@ SpecificForce ResolveSpecificForce(const MotionSeries& mo, SpecificForce sf) {
                      SpecificForceName(mo.declared) + ", the option says " + SpecificForceName(sf));
   if (sf == SpecificForce::kUndeclared) sf = mo.declared;
   if (sf == SpecificForce::kUndeclared)
-    throw InputError(mo.source + ": the specific-force convention is undeclared: pass --specific-force total|incremental "
+    throw InputError(mo.source +
+                     ": the specific-force convention is undeclared: pass --specific-force total|incremental "
                      "or add the header comment '# specific_force: total|incremental'");
   if (sf == SpecificForce::kIncremental) {
     double s = 0.0;
@@ -375,7 +417,8 @@ CueGrid GridOf(const MotionSeries& mo, double dt_in, double rate_hz) {
   g.dt = g.resample ? 1.0 / rate : dt_in;
   const double span = mo.t[n - 1] - mo.t[0];
   g.m = g.resample ? static_cast<size_t>(std::floor(span / g.dt + 1e-9)) + 1 : n;
-  if (g.m < 3) throw InputError(mo.source + ": fewer than 3 ticks at " + io::FormatNumber(rate, io::General(9)) + " Hz");
+  if (g.m < 3)
+    throw InputError(mo.source + ": fewer than 3 ticks at " + io::FormatNumber(rate, io::General(9)) + " Hz");
   return g;
 }
 
@@ -605,8 +648,7 @@ std::string CueJsonText(const CueResult& r) {
     js << "    \"actuator_model\": {\"bandwidth_hz\": " << JsonNumber(r.actuator_model.bandwidth_hz)
        << ", \"damping\": " << JsonNumber(r.actuator_model.damping)
        << ", \"delay_s\": " << JsonNumber(r.actuator_model.delay_s) << "},\n";
-  js
-     << "    \"attitude\": \"" << (r.attitude_from_file ? "file" : "integrated") << "\",\n"
+  js << "    \"attitude\": \"" << (r.attitude_from_file ? "file" : "integrated") << "\",\n"
      << "    \"aircraft_point_m\": " << arr(r.aircraft_point) << ",\n"
      << "    \"cabin_point_m\": " << arr(r.cabin_point) << "\n  },\n"
      << "  \"ticks\": " << r.ticks << ",\n"

@@ -95,8 +95,8 @@ Response6 LinearPoseResponse(const washout::ChainSpec& chain, Channel input, dou
   return pose;
 }
 
-Response6 LinearCueResponse(const washout::ChainSpec& chain, const platform::MotionModelParams* model,
-                            Channel input, double omega) {
+Response6 LinearCueResponse(const washout::ChainSpec& chain, const platform::MotionModelParams* model, Channel input,
+                            double omega) {
   Response6 q = LinearPoseResponse(chain, input, omega);
   const Complex A = ActuatorResponse(model, omega);
   for (auto& x : q) x *= A;

@@ -70,8 +70,8 @@ Complex SineFit(const std::vector<double>& t, const std::vector<double>& y, doub
   return {x[0], -x[1]};
 }
 
-SineRun RunSine(const washout::ChainSpec& chain, const platform::PlatformConfig& platform, bool actuator,
-                Channel input, double amplitude, double omega, double settle_s, double window_s, double dt) {
+SineRun RunSine(const washout::ChainSpec& chain, const platform::PlatformConfig& platform, bool actuator, Channel input,
+                double amplitude, double omega, double settle_s, double window_s, double dt) {
   if (!(omega > 0.0) || !std::isfinite(omega)) throw InputError("omct: frequency must be > 0");
   if (!(amplitude > 0.0) || !std::isfinite(amplitude)) throw InputError("omct: amplitude must be > 0");
   platform::PlatformConfig cfg = platform;
@@ -107,9 +107,21 @@ SineRun RunSine(const washout::ChainSpec& chain, const platform::PlatformConfig&
       uk = amplitude * std::cos(omega * tk);
       const double att = amplitude / omega * std::sin(omega * tk);
       const double acc = -amplitude * omega * std::sin(omega * tk);
-      if (c == 3) { m.p = uk; m.phi = att; m.p_dot = acc; }
-      if (c == 4) { m.q = uk; m.theta = att; m.q_dot = acc; }
-      if (c == 5) { m.r = uk; m.psi = att; m.r_dot = acc; }
+      if (c == 3) {
+        m.p = uk;
+        m.phi = att;
+        m.p_dot = acc;
+      }
+      if (c == 4) {
+        m.q = uk;
+        m.theta = att;
+        m.q_dot = acc;
+      }
+      if (c == 5) {
+        m.r = uk;
+        m.psi = att;
+        m.r_dot = acc;
+      }
     }
     const auto& out = ms.Step(m);
     if (out.limited) ++run.platform_limited_ticks;
@@ -140,8 +152,10 @@ std::vector<OmctPoint> RunOmct(const OmctDefinition& def, const washout::ChainSp
       const auto key = std::make_tuple(static_cast<int>(test.input), test.amplitude, w);
       auto it = cache.find(key);
       if (it == cache.end())
-        it = cache.emplace(key, RunSine(chain, platform, actuator, test.input, test.amplitude, w, def.settle_s,
-                                        def.window_s, dt)).first;
+        it = cache
+                 .emplace(key, RunSine(chain, platform, actuator, test.input, test.amplitude, w, def.settle_s,
+                                       def.window_s, dt))
+                 .first;
       const SineRun& run = it->second;
       const Response6 lin = LinearCueResponse(chain, model, test.input, w);
       std::vector<int> outs{test.output};

@@ -33,8 +33,8 @@ OrganModel ReadOrgan(io::YamlMap m, bool canal) {
     o.tau_a = m.Number("tau_a", {}, pos);
     o.tau_s = m.Number("tau_s", {}, pos);
   } else {
-    m.Fail("model", "'" + o.model + "' is not a " + (canal ? "canal model (hosman, telban_cardullo)"
-                                                            : "otolith model (telban_cardullo)"));
+    m.Fail("model", "'" + o.model + "' is not a " +
+                        (canal ? "canal model (hosman, telban_cardullo)" : "otolith model (telban_cardullo)"));
   }
   m.Finish();
   return o;
@@ -55,8 +55,7 @@ signal::TransferFunction CanalTf(const OrganModel& m) {
     RequirePositive(m.tau_l, "tau_l");
     RequirePositive(m.tau_a, "tau_a");
     RequirePositive(m.tau_s, "tau_s");
-    return {{m.tau_l * m.tau_a, 0.0, 0.0},
-            signal::PolyMul(signal::PolyMul(Lag(m.tau_l), Lag(m.tau_a)), Lag(m.tau_s))};
+    return {{m.tau_l * m.tau_a, 0.0, 0.0}, signal::PolyMul(signal::PolyMul(Lag(m.tau_l), Lag(m.tau_a)), Lag(m.tau_s))};
   }
   throw std::invalid_argument("unknown canal model '" + m.model + "'");
 }
@@ -106,8 +105,8 @@ double AxisThreshold(const PerceptionModel& m, int axis) {
 }
 
 std::array<std::vector<double>, 6> Perceive(const PerceptionModel& m,
-                                           const std::array<const std::vector<double>*, 6>& in, double dt,
-                                           washout::Hold hold) {
+                                            const std::array<const std::vector<double>*, 6>& in, double dt,
+                                            washout::Hold hold) {
   const auto oto = OtolithTf(m.otoliths);
   const auto can = CanalTf(m.canals);
   std::array<std::vector<double>, 6> out;

@@ -11,8 +11,7 @@ namespace cybercue::cueing {
 using washout::kGravity;
 using washout::Pose;
 
-SimCue CueFromPoses(const Pose& a, const Pose& b, const Pose& c, const Eigen::Vector3d& r,
-                    double dt) noexcept {
+SimCue CueFromPoses(const Pose& a, const Pose& b, const Pose& c, const Eigen::Vector3d& r, double dt) noexcept {
   const Eigen::Matrix3d Ra = platform::EulerToRotation(a[3], a[4], a[5]);
   const Eigen::Matrix3d Rb = platform::EulerToRotation(b[3], b[4], b[5]);
   const Eigen::Matrix3d Rc = platform::EulerToRotation(c[3], c[4], c[5]);

@@ -104,8 +104,7 @@ std::string Resolve(const washout::ChainSpec& c, const std::string& path, ParamR
     }
   }
   const auto b = path.find(".blocks[");
-  if (b == std::string::npos)
-    return "expected <channel>.blocks[<i>].<field>, scale.<input> or limit.<input>";
+  if (b == std::string::npos) return "expected <channel>.blocks[<i>].<field>, scale.<input> or limit.<input>";
   const std::string name = path.substr(0, b);
   const auto close = path.find("].", b);
   if (close == std::string::npos) return "expected <channel>.blocks[<i>].<field>";
@@ -131,7 +130,9 @@ std::string Resolve(const washout::ChainSpec& c, const std::string& path, ParamR
   using T = washout::BlockSpec::Type;
   std::vector<std::string> ok;
   switch (bs.type) {
-    case T::kGain: ok = {"k"}; break;
+    case T::kGain:
+      ok = {"k"};
+      break;
     case T::kHighPass:
       ok = {"k", "omega"};
       if (bs.order >= 2) ok.push_back("zeta");
@@ -141,15 +142,20 @@ std::string Resolve(const washout::ChainSpec& c, const std::string& path, ParamR
       ok = {"k", "omega"};
       if (bs.order == 2) ok.push_back("zeta");
       break;
-    case T::kIntegrator: break;
-    case T::kRateLimit: ok = {"rate"}; break;
-    case T::kMagnitudeLimit: ok = {"limit"}; break;
+    case T::kIntegrator:
+      break;
+    case T::kRateLimit:
+      ok = {"rate"};
+      break;
+    case T::kMagnitudeLimit:
+      ok = {"limit"};
+      break;
   }
   if (std::find(ok.begin(), ok.end(), r->field) == ok.end()) {
     std::string list;
     for (const auto& f : ok) list += (list.empty() ? "" : " ") + f;
-    return "block " + idx + " of channel '" + name + "' has no tunable field '" + r->field + "' (it has: " +
-           (list.empty() ? "none" : list) + ")";
+    return "block " + idx + " of channel '" + name + "' has no tunable field '" + r->field +
+           "' (it has: " + (list.empty() ? "none" : list) + ")";
   }
   r->positive = r->field != "k";
   return "";
@@ -173,8 +179,8 @@ void CheckTime(const std::vector<double>& t, double dt, const std::string& file)
   if (t.size() < 3) throw InputError(file + ": fewer than 3 rows");
   for (size_t k = 0; k < t.size(); ++k)
     if (std::abs(t[k] - static_cast<double>(k) * dt) > 1e-6 + 1e-9 * std::abs(t[k]))
-      throw InputError(file + ": column 't' must start at 0 with step " + io::FormatNumber(dt) + " s (row " + std::to_string(k + 1) +
-                       " has t = " + io::FormatNumber(t[k]) + ")");
+      throw InputError(file + ": column 't' must start at 0 with step " + io::FormatNumber(dt) + " s (row " +
+                       std::to_string(k + 1) + " has t = " + io::FormatNumber(t[k]) + ")");
 }
 
 std::vector<double> Diff(const std::vector<double>& x, double dt) {
@@ -266,7 +272,6 @@ void LoadParameters(io::YamlMap& root, TuneSpec& s) {
     p.Finish();
     s.parameters.push_back(t);
   }
-
 }
 
 // motion: the closed-loop sources, run files and aircraft files.
@@ -275,8 +280,8 @@ void LoadMotionSet(io::YamlMap& root, const std::string& file, TuneSpec& s) {
   if (m.Has("closed_loop")) {
     for (auto& c : m.MapList("closed_loop")) {
       ClosedLoopSource src;
-      src.experiment_file = c.Has("experiment") ? io::ResolveRelative(c.String("experiment"), file)
-                                                : config::DefaultTaskFile();
+      src.experiment_file =
+          c.Has("experiment") ? io::ResolveRelative(c.String("experiment"), file) : config::DefaultTaskFile();
       if (!c.Has("experiment")) c.Raw("experiment");
       src.condition = c.String("condition");
       src.runs = static_cast<int>(c.Integer("runs", 1, io::Range::Closed(1, 100)));
@@ -289,8 +294,10 @@ void LoadMotionSet(io::YamlMap& root, const std::string& file, TuneSpec& s) {
         c.Fail("condition", e.what());
       }
       if (std::abs(cfg.task.dt - s.dt) > 1e-12)
-        c.Fail("experiment", "the task's sample period " + io::FormatNumber(cfg.task.dt) + " s is not the tune's " + io::FormatNumber(s.dt) + " s");
-      src.pilot_file = c.Has("pilot") ? io::ResolveRelative(c.String("pilot"), file) : config::DefaultPilotFile(cfg, cond);
+        c.Fail("experiment", "the task's sample period " + io::FormatNumber(cfg.task.dt) + " s is not the tune's " +
+                                 io::FormatNumber(s.dt) + " s");
+      src.pilot_file =
+          c.Has("pilot") ? io::ResolveRelative(c.String("pilot"), file) : config::DefaultPilotFile(cfg, cond);
       if (!c.Has("pilot")) c.Raw("pilot");
       config::LoadPilotFile(src.pilot_file);  // errors now, not after the search
       c.Finish();
@@ -313,7 +320,6 @@ void LoadMotionSet(io::YamlMap& root, const std::string& file, TuneSpec& s) {
   m.Finish();
   if (s.closed_loop.empty() && s.run_files.empty() && s.aircraft_files.empty())
     root.Fail("motion", "the motion set is empty (give closed_loop, runs or aircraft)");
-
 }
 
 // objective: schroeder (default), perceived or omct, with their own keys.
@@ -341,9 +347,8 @@ void LoadObjective(io::YamlMap& root, const std::string& file, TuneSpec& s) {
     s.objective.frequency = o.Number("frequency_rad_s", 1.0, io::Range::Positive());
     s.objective.gain_scale = o.Number("gain_scale", 0.4, io::Range::Positive());
     s.objective.phase_scale_deg = o.Number("phase_scale_deg", 30.0, io::Range::Positive());
-    s.objective.criterion_file =
-        o.Has("criterion") ? io::ResolveRelative(o.String("criterion"), file)
-                           : config::DefaultConfigDir() + "/criteria/schroeder-roll.yaml";
+    s.objective.criterion_file = o.Has("criterion") ? io::ResolveRelative(o.String("criterion"), file)
+                                                    : config::DefaultConfigDir() + "/criteria/schroeder-roll.yaml";
     if (!o.Has("criterion")) o.Raw("criterion");
     config::LoadSchroederCriterion(s.objective.criterion_file);
     o.Raw("target");
@@ -369,7 +374,9 @@ void LoadObjective(io::YamlMap& root, const std::string& file, TuneSpec& s) {
     s.objective.perception = LoadPerceptionFile(s.objective.perception_file);  // its errors name its own lines
     for (const char* k : {"frequency_rad_s", "gain_scale", "phase_scale_deg", "criterion", "target"}) {
       o.Raw(k);
-      if (o.Has(k)) o.Fail(k, std::string("not for type perceived") + (std::string(k) == "frequency_rad_s" ? " (frequencies_rad_s: [..])" : ""));
+      if (o.Has(k))
+        o.Fail(k, std::string("not for type perceived") +
+                      (std::string(k) == "frequency_rad_s" ? " (frequencies_rad_s: [..])" : ""));
     }
   } else if (type == "omct") {
     s.objective.type = ObjectiveType::kOmct;
@@ -387,7 +394,6 @@ void LoadObjective(io::YamlMap& root, const std::string& file, TuneSpec& s) {
     o.Fail("type", "unknown objective '" + type + "' (schroeder, omct, perceived)");
   }
   o.Finish();
-
 }
 
 }  // namespace
@@ -400,7 +406,8 @@ const io::Schema<TuneSpec>& TuneSpecSchema() {
       d.Declared({key, type, "", def, range, help});
     };
     declared("platform", "path", "the shipped platform", "", "the platform the candidates must stay inside");
-    declared("chain", "path", "required", "", "the washout chain whose parameters are tuned; the output keeps its format");
+    declared("chain", "path", "required", "",
+             "the washout chain whose parameters are tuned; the output keeps its format");
     declared("parameters[].path", "string", "required", "in the chain, each once",
              "`<channel>.blocks[<i>].<field>` (k, omega, zeta, omega_b, rate, limit, as the block has them) or "
              "`scale.<in>` / `limit.<in>` (in = fx fy fz p q r); quote it inside `{ }`");
@@ -414,7 +421,8 @@ const io::Schema<TuneSpec>& TuneSpecSchema() {
     declared("motion.closed_loop[].experiment", "path", "the shipped task file", "its dt is the tune's",
              "the task file");
     declared("motion.closed_loop[].pilot", "path", "the task file's pilot of the condition", "", "the pilot file");
-    declared("motion.runs", "list of paths", "none", "existing files", "recorded run CSVs (phi; p, p_dot by central differences)");
+    declared("motion.runs", "list of paths", "none", "existing files",
+             "recorded run CSVs (phi; p, p_dot by central differences)");
     declared("motion.aircraft", "list of paths", "none", "existing files",
              "aircraft motion CSVs (`t fx fy fz p q r`, optional `phi theta psi`); with closed_loop and runs, at "
              "least one record in total");
@@ -428,18 +436,24 @@ const io::Schema<TuneSpec>& TuneSpecSchema() {
     declared("objective.frequencies_rad_s", "list, rad/s", "[1]", "> 0, >= 1", "perceived: the frequencies");
     declared("objective.perception", "path", "telban-cardullo-2005.yaml", "", "perceived: the perception models");
     declared("objective.actuator", "bool", "false", "", "include the actuator model in the response");
-    d.Number<double>("constraints.stroke_margin", [](S& s) -> double& { return s.stroke_margin; }, "", 0.05,
-                     io::Range{0.0, 0.5, false, true}, "stroke kept free: the limit is min(1 - margin, limiter knee)");
-    d.Integer<int>("search.global_evals", [](S& s) -> int& { return s.search.global_evals; }, 150,
-                   io::Range::Closed(1, 1e6), "evaluations of the global search (GN_DIRECT_L)");
-    d.Integer<int>("search.local_evals", [](S& s) -> int& { return s.search.local_evals; }, 60,
-                   io::Range::Closed(0, 1e6), "evaluations of the local polish (LN_COBYLA)");
-    d.Integer<int>("search.pareto_points", [](S& s) -> int& { return s.search.pareto_points; }, 6,
-                   io::Range::Closed(1, 100), "stroke limits of the Pareto sweep; the last is the answer");
-    d.Number<double>("search.pareto_min_stroke", [](S& s) -> double& { return s.search.pareto_min_stroke; }, "", 0.2,
-                     io::Range{0.0, 1.0, true, true}, "the sweep's first stroke limit; below the stroke limit");
-    d.Integer<int>("check.repetitions", [](S& s) -> int& { return s.check_repetitions; }, 2, io::Range::Closed(1, 100),
-                   "runs per subject of the written experiment plan");
+    d.Number<double>(
+        "constraints.stroke_margin", [](S& s) -> double& { return s.stroke_margin; }, "", 0.05,
+        io::Range{0.0, 0.5, false, true}, "stroke kept free: the limit is min(1 - margin, limiter knee)");
+    d.Integer<int>(
+        "search.global_evals", [](S& s) -> int& { return s.search.global_evals; }, 150, io::Range::Closed(1, 1e6),
+        "evaluations of the global search (GN_DIRECT_L)");
+    d.Integer<int>(
+        "search.local_evals", [](S& s) -> int& { return s.search.local_evals; }, 60, io::Range::Closed(0, 1e6),
+        "evaluations of the local polish (LN_COBYLA)");
+    d.Integer<int>(
+        "search.pareto_points", [](S& s) -> int& { return s.search.pareto_points; }, 6, io::Range::Closed(1, 100),
+        "stroke limits of the Pareto sweep; the last is the answer");
+    d.Number<double>(
+        "search.pareto_min_stroke", [](S& s) -> double& { return s.search.pareto_min_stroke; }, "", 0.2,
+        io::Range{0.0, 1.0, true, true}, "the sweep's first stroke limit; below the stroke limit");
+    d.Integer<int>(
+        "check.repetitions", [](S& s) -> int& { return s.check_repetitions; }, 2, io::Range::Closed(1, 100),
+        "runs per subject of the written experiment plan");
     return d;
   }();
   return x;
@@ -450,8 +464,8 @@ TuneSpec LoadTuneSpec(const std::string& file) {
   TuneSpec s;
   s.file = file;
   auto root = io::YamlMap::LoadFile(file);
-  s.platform_file = root.Has("platform") ? io::ResolveRelative(root.String("platform"), file)
-                                         : config::DefaultPlatformFile();
+  s.platform_file =
+      root.Has("platform") ? io::ResolveRelative(root.String("platform"), file) : config::DefaultPlatformFile();
   if (!root.Has("platform")) root.Raw("platform");
   s.platform = config::LoadPlatformConfig(s.platform_file);
   s.chain_file = io::ResolveRelative(root.String("chain"), file);
@@ -473,7 +487,8 @@ TuneSpec LoadTuneSpec(const std::string& file) {
   const double smax = std::min(1.0 - s.stroke_margin, s.platform.limiter.knee);
   if (s.search.pareto_points > 1 && !(s.search.pareto_min_stroke < smax))
     throw InputError(file + ": key 'search.pareto_min_stroke': " + io::FormatNumber(s.search.pareto_min_stroke) +
-                     " must be below the stroke limit " + io::FormatNumber(smax) + " (min(1 - stroke_margin, limiter knee))");
+                     " must be below the stroke limit " + io::FormatNumber(smax) +
+                     " (min(1 - stroke_margin, limiter knee))");
   return s;
 }
 
@@ -670,8 +685,8 @@ double FidelityCost(const TuneObjective& o, const washout::ChainSpec& chain, con
         const Response6 h = LinearCueResponse(chain, model, c, w);
         double d2 = 0.0;
         for (int out = 0; out < 6; ++out) {
-          const double e = PerceivedError(o.perception, i, out, h[static_cast<size_t>(out)], w) /
-                           AxisThreshold(o.perception, out);
+          const double e =
+              PerceivedError(o.perception, i, out, h[static_cast<size_t>(out)], w) / AxisThreshold(o.perception, out);
           d2 += e * e;
         }
         f += d2;
@@ -824,7 +839,8 @@ void Optimise(BudgetRun* b) {
       for (unsigned i = 0; i < n; ++i) {
         const auto& p = b->spec->parameters[i];
         const double x = b->best.x[i];
-        start[i] = p.log ? (std::log(x) - std::log(p.lo)) / (std::log(p.hi) - std::log(p.lo)) : (x - p.lo) / (p.hi - p.lo);
+        start[i] =
+            p.log ? (std::log(x) - std::log(p.lo)) / (std::log(p.hi) - std::log(p.lo)) : (x - p.lo) / (p.hi - p.lo);
         start[i] = std::clamp(start[i], 0.0, 1.0);
       }
     }
@@ -859,9 +875,9 @@ TuneResult RunTune(const TuneSpec& spec, const std::vector<MotionRecord>& record
     // Threads left over when there are fewer budgets than threads evaluate
     // the records of one candidate in parallel.
     b.threads = std::max(1, res.threads / np);
-    b.budget = np == 1 ? res.stroke_limit
-                       : spec.search.pareto_min_stroke +
-                             (res.stroke_limit - spec.search.pareto_min_stroke) * i / (np - 1.0);
+    b.budget =
+        np == 1 ? res.stroke_limit
+                : spec.search.pareto_min_stroke + (res.stroke_limit - spec.search.pareto_min_stroke) * i / (np - 1.0);
   }
   // The largest budget first: it is the answer and the slowest to settle.
   ParallelFor(runs.size(), res.threads, [&](size_t j) { Optimise(&runs[runs.size() - 1 - j]); });
@@ -928,11 +944,13 @@ std::string ChainToYaml(const washout::ChainSpec& c, const std::string& comment)
   std::ostringstream y;
   std::istringstream in(comment);
   for (std::string line; std::getline(in, line);) y << "# " << line << "\n";
-  y << "pilot_reference_point:\n  aircraft: [" << io::FormatNumber(c.aircraft_point[0]) << ", " << io::FormatNumber(c.aircraft_point[1]) << ", "
-    << io::FormatNumber(c.aircraft_point[2]) << "]   # m\n  cabin: [" << io::FormatNumber(c.cabin_point[0]) << ", " << io::FormatNumber(c.cabin_point[1])
-    << ", " << io::FormatNumber(c.cabin_point[2]) << "]      # m\n";
+  y << "pilot_reference_point:\n  aircraft: [" << io::FormatNumber(c.aircraft_point[0]) << ", "
+    << io::FormatNumber(c.aircraft_point[1]) << ", " << io::FormatNumber(c.aircraft_point[2]) << "]   # m\n  cabin: ["
+    << io::FormatNumber(c.cabin_point[0]) << ", " << io::FormatNumber(c.cabin_point[1]) << ", "
+    << io::FormatNumber(c.cabin_point[2]) << "]      # m\n";
   y << "scale: {";
-  for (int i = 0; i < 6; ++i) y << (i ? ", " : "") << kShapingNames[i] << ": " << io::FormatNumber(c.shaping.scale[static_cast<size_t>(i)]);
+  for (int i = 0; i < 6; ++i)
+    y << (i ? ", " : "") << kShapingNames[i] << ": " << io::FormatNumber(c.shaping.scale[static_cast<size_t>(i)]);
   y << "}\n";
   bool any = false;
   for (int i = 0; i < 6; ++i) any |= std::isfinite(c.shaping.limit[static_cast<size_t>(i)]);
@@ -955,7 +973,9 @@ std::string ChainToYaml(const washout::ChainSpec& c, const std::string& comment)
     for (const auto& b : ch.blocks) {
       y << "      - {type: ";
       switch (b.type) {
-        case T::kGain: y << "gain, k: " << io::FormatNumber(b.k); break;
+        case T::kGain:
+          y << "gain, k: " << io::FormatNumber(b.k);
+          break;
         case T::kHighPass:
           y << "high_pass, order: " << b.order << ", omega: " << io::FormatNumber(b.omega);
           if (b.order >= 2) y << ", zeta: " << io::FormatNumber(b.zeta);
@@ -967,9 +987,15 @@ std::string ChainToYaml(const washout::ChainSpec& c, const std::string& comment)
           if (b.order == 2) y << ", zeta: " << io::FormatNumber(b.zeta);
           y << ", k: " << io::FormatNumber(b.k);
           break;
-        case T::kIntegrator: y << "integrator"; break;
-        case T::kRateLimit: y << "rate_limit, rate: " << io::FormatNumber(b.rate); break;
-        case T::kMagnitudeLimit: y << "magnitude_limit, limit: " << io::FormatNumber(b.limit); break;
+        case T::kIntegrator:
+          y << "integrator";
+          break;
+        case T::kRateLimit:
+          y << "rate_limit, rate: " << io::FormatNumber(b.rate);
+          break;
+        case T::kMagnitudeLimit:
+          y << "magnitude_limit, limit: " << io::FormatNumber(b.limit);
+          break;
       }
       y << "}\n";
     }

@@ -151,8 +151,8 @@ LinkSnapshot CockpitLink::Read(int64_t now_ns) const noexcept {
     if (now_ns - ref > kStaleNs) s.stale = true;
   }
   if (session_running) {
-    const int64_t host = std::max({last_state, f.has_setpoints ? f.setpoints_arrival_ns : INT64_MIN,
-                                   f.session_running_since_ns});
+    const int64_t host =
+        std::max({last_state, f.has_setpoints ? f.setpoints_arrival_ns : INT64_MIN, f.session_running_since_ns});
     if (now_ns - host > kStaleNs) s.stale = true;
   }
   return s;
@@ -173,10 +173,11 @@ void FillModel(const LinkSnapshot& s, DisplayModel& m, FaultNameFn fault_name) n
   if (s.fault) {
     char buf[kModelTextMax];
     const char* what = (s.status & transport::status::kFaulted) ? "platform parked, fault latched"
-                       : (s.status & transport::status::kFault)   ? "safe park under way"
-                                                                  : "the host reports a fault";
+                       : (s.status & transport::status::kFault) ? "safe park under way"
+                                                                : "the host reports a fault";
     if (s.fault_code != 0 && fault_name)
-      std::snprintf(buf, sizeof buf, "fault %d (%s): %s", static_cast<int>(s.fault_code), fault_name(s.fault_code), what);
+      std::snprintf(buf, sizeof buf, "fault %d (%s): %s", static_cast<int>(s.fault_code), fault_name(s.fault_code),
+                    what);
     else if (s.fault_code != 0)
       std::snprintf(buf, sizeof buf, "fault %d: %s", static_cast<int>(s.fault_code), what);
     else

@@ -81,9 +81,8 @@ std::string HistText(const rt::Histogram& x) {
 
 }  // namespace
 
-CockpitLoopStats RunCockpitLoop(Window& win, CockpitLink& link, FaultNameFn fault_names,
-                                const CockpitLoopOptions& o, const CockpitLoopHooks& hooks,
-                                const std::atomic<int>& stop) {
+CockpitLoopStats RunCockpitLoop(Window& win, CockpitLink& link, FaultNameFn fault_names, const CockpitLoopOptions& o,
+                                const CockpitLoopHooks& hooks, const std::atomic<int>& stop) {
   auto say = [&](const char* line) {
     if (hooks.say) hooks.say(line);
   };

@@ -142,7 +142,8 @@ void ComposeText(const DisplayModel& m, int width, int height, FrameText& f) noe
   char buf[2 * kModelTextMax];
   using namespace transport::session_phase;
 
-  if (m.running) Add(f, TextRole::kRunCue, colour::kRunCue, margin + TextHeight(small) + small * 3, margin, small, false, "RUN");
+  if (m.running)
+    Add(f, TextRole::kRunCue, colour::kRunCue, margin + TextHeight(small) + small * 3, margin, small, false, "RUN");
 
   // The score is drawn where the phase shows one and it is finite (the link
   // gives NaN after an abort).
@@ -165,7 +166,8 @@ void ComposeText(const DisplayModel& m, int width, int height, FrameText& f) noe
     }
     if (m.condition[0] && m.phase != kRunning) {
       std::snprintf(buf, sizeof buf, "condition %s", m.condition);
-      Add(f, TextRole::kCondition, colour::kText, cx, y, FitScale(buf, width - 2 * margin, std::max(1, small - 1)), true, buf);
+      Add(f, TextRole::kCondition, colour::kText, cx, y, FitScale(buf, width - 2 * margin, std::max(1, small - 1)),
+          true, buf);
     }
     switch (m.phase) {
       case kCountdown: {
@@ -180,7 +182,8 @@ void ComposeText(const DisplayModel& m, int width, int height, FrameText& f) noe
       case kDone:
         if (show_score) {
           FormatScore(m.score, buf);
-          Add(f, TextRole::kScore, colour::kCountdown, cx, above, FitScale(buf, width - 2 * margin, small * 3), true, buf);
+          Add(f, TextRole::kScore, colour::kCountdown, cx, above, FitScale(buf, width - 2 * margin, small * 3), true,
+              buf);
         }
         if (m.phase == kBreak) {
           std::snprintf(buf, sizeof buf, "BREAK %d S", static_cast<int>(std::ceil(std::max(0.0, m.countdown_s))));
@@ -189,10 +192,17 @@ void ComposeText(const DisplayModel& m, int width, int height, FrameText& f) noe
           Add(f, TextRole::kPhaseDetail, colour::kText, cx, below, small * 2, true, "SESSION COMPLETE");
         }
         break;
-      case kPaused: Add(f, TextRole::kPhase, colour::kCountdown, cx, above, small * 3, true, "PAUSED"); break;
-      case kAborted: Add(f, TextRole::kPhase, colour::kStick, cx, above, small * 3, true, "RUN ABORTED"); break;
-      case kWaiting: Add(f, TextRole::kPhase, colour::kText, cx, above, small * 2, true, "WAITING FOR THE OPERATOR"); break;
-      default: break;
+      case kPaused:
+        Add(f, TextRole::kPhase, colour::kCountdown, cx, above, small * 3, true, "PAUSED");
+        break;
+      case kAborted:
+        Add(f, TextRole::kPhase, colour::kStick, cx, above, small * 3, true, "RUN ABORTED");
+        break;
+      case kWaiting:
+        Add(f, TextRole::kPhase, colour::kText, cx, above, small * 2, true, "WAITING FOR THE OPERATOR");
+        break;
+      default:
+        break;
     }
   }
   // Around the host's own run (with or without a session): "GET READY" holds
@@ -205,7 +215,8 @@ void ComposeText(const DisplayModel& m, int width, int height, FrameText& f) noe
   // Bottom: the stick's status (left) and a status line (centre).
   const int bottom = height - margin - TextHeight(small);
   if (m.stick_text[0])
-    Add(f, TextRole::kStick, m.stick_warning ? colour::kStick : colour::kText, margin, bottom, small, false, m.stick_text);
+    Add(f, TextRole::kStick, m.stick_warning ? colour::kStick : colour::kText, margin, bottom, small, false,
+        m.stick_text);
   if (m.status_text[0])
     Add(f, TextRole::kStatus, colour::kText, cx, bottom - 3 * TextHeight(small), small, true, m.status_text);
 

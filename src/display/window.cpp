@@ -34,8 +34,10 @@ Window::Window(const WindowOptions& o) {
   if (displays < 1) fail("cannot open the display (SDL video driver \"" + driver_ + "\"): no display: ");
   if (o.display >= 0 && o.display >= displays) {
     SDL_QuitSubSystem(SDL_INIT_VIDEO);
-    throw InputError("--display " + std::to_string(o.display) + ": SDL (video driver \"" + driver_ + "\") sees " +
-                     std::to_string(displays) + (displays == 1 ? " display (index 0)" : " displays (indices 0.." + std::to_string(displays - 1) + ")"));
+    throw InputError(
+        "--display " + std::to_string(o.display) + ": SDL (video driver \"" + driver_ + "\") sees " +
+        std::to_string(displays) +
+        (displays == 1 ? " display (index 0)" : " displays (indices 0.." + std::to_string(displays - 1) + ")"));
   }
   if (o.display < -1) {
     SDL_QuitSubSystem(SDL_INIT_VIDEO);
@@ -43,7 +45,8 @@ Window::Window(const WindowOptions& o) {
   }
   if (o.width < 16 || o.height < 16) {
     SDL_QuitSubSystem(SDL_INIT_VIDEO);
-    throw InputError("window size " + std::to_string(o.width) + "x" + std::to_string(o.height) + ": must be at least 16x16");
+    throw InputError("window size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
+                     ": must be at least 16x16");
   }
   display_index_ = o.display >= 0 ? o.display : 0;
   const int pos = o.display >= 0 ? static_cast<int>(SDL_WINDOWPOS_CENTERED_DISPLAY(o.display))
@@ -51,7 +54,9 @@ Window::Window(const WindowOptions& o) {
   Uint32 flags = SDL_WINDOW_SHOWN | SDL_WINDOW_ALLOW_HIGHDPI;
   if (o.fullscreen) flags |= SDL_WINDOW_FULLSCREEN_DESKTOP;
   window_ = SDL_CreateWindow(o.title.c_str(), pos, pos, o.width, o.height, flags);
-  if (!window_) fail("cannot open a window on display " + std::to_string(display_index_) + " (SDL video driver \"" + driver_ + "\"): ");
+  if (!window_)
+    fail("cannot open a window on display " + std::to_string(display_index_) + " (SDL video driver \"" + driver_ +
+         "\"): ");
   if (!o.software) {
     renderer_ = SDL_CreateRenderer(window_, -1, SDL_RENDERER_ACCELERATED | SDL_RENDERER_PRESENTVSYNC);
   } else {

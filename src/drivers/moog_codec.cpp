@@ -34,30 +34,48 @@ Dof GetDof(const uint8_t* p) noexcept {
 
 const char* CommandName(uint32_t w) {
   switch (static_cast<Command>(w)) {
-    case Command::kDisable: return "DISABLE";
-    case Command::kPark: return "PARK";
-    case Command::kEngage: return "ENGAGE";
-    case Command::kStart: return "START";
-    case Command::kDofMode: return "DOF_MODE";
-    case Command::kReset: return "RESET";
-    case Command::kInhibit: return "INHIBIT";
-    case Command::kNewPosition: return "NEW_POSITION";
+    case Command::kDisable:
+      return "DISABLE";
+    case Command::kPark:
+      return "PARK";
+    case Command::kEngage:
+      return "ENGAGE";
+    case Command::kStart:
+      return "START";
+    case Command::kDofMode:
+      return "DOF_MODE";
+    case Command::kReset:
+      return "RESET";
+    case Command::kInhibit:
+      return "INHIBIT";
+    case Command::kNewPosition:
+      return "NEW_POSITION";
   }
   return "UNKNOWN";
 }
 
 const char* StateName(uint32_t s) {
   switch (static_cast<State>(s & kStateMask)) {
-    case State::kPowerUp: return "POWER_UP";
-    case State::kIdle: return "IDLE";
-    case State::kStandby: return "STANDBY";
-    case State::kEngaged: return "ENGAGED";
-    case State::kParking: return "PARKING";
-    case State::kFault1: return "FAULT_1";
-    case State::kFault2: return "FAULT_2";
-    case State::kFault3: return "FAULT_3";
-    case State::kDisabled: return "DISABLED";
-    case State::kInhibited: return "INHIBITED";
+    case State::kPowerUp:
+      return "POWER_UP";
+    case State::kIdle:
+      return "IDLE";
+    case State::kStandby:
+      return "STANDBY";
+    case State::kEngaged:
+      return "ENGAGED";
+    case State::kParking:
+      return "PARKING";
+    case State::kFault1:
+      return "FAULT_1";
+    case State::kFault2:
+      return "FAULT_2";
+    case State::kFault3:
+      return "FAULT_3";
+    case State::kDisabled:
+      return "DISABLED";
+    case State::kInhibited:
+      return "INHIBITED";
   }
   return "UNKNOWN";
 }

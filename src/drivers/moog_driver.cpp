@@ -38,25 +38,38 @@ bool ClampToEnvelope(const platform::PoseLimits& l, double* q) noexcept {
 
 const char* DriverStateName(DriverState s) {
   switch (s) {
-    case DriverState::kIdle: return "idle";
-    case DriverState::kModeSelect: return "mode_select";
-    case DriverState::kEngaging: return "engaging";
-    case DriverState::kEngaged: return "engaged";
-    case DriverState::kParking: return "parking";
-    case DriverState::kParked: return "parked";
-    case DriverState::kFault: return "fault";
-    case DriverState::kResetting: return "resetting";
-    case DriverState::kDisabled: return "disabled";
+    case DriverState::kIdle:
+      return "idle";
+    case DriverState::kModeSelect:
+      return "mode_select";
+    case DriverState::kEngaging:
+      return "engaging";
+    case DriverState::kEngaged:
+      return "engaged";
+    case DriverState::kParking:
+      return "parking";
+    case DriverState::kParked:
+      return "parked";
+    case DriverState::kFault:
+      return "fault";
+    case DriverState::kResetting:
+      return "resetting";
+    case DriverState::kDisabled:
+      return "disabled";
   }
   return "?";
 }
 
 const char* DriverFaultName(DriverFault f) {
   switch (f) {
-    case DriverFault::kNone: return "none";
-    case DriverFault::kPlatformFault: return "platform_fault";
-    case DriverFault::kFeedbackLost: return "platform_feedback_lost";
-    case DriverFault::kEngageTimeout: return "platform_engage_timeout";
+    case DriverFault::kNone:
+      return "none";
+    case DriverFault::kPlatformFault:
+      return "platform_fault";
+    case DriverFault::kFeedbackLost:
+      return "platform_feedback_lost";
+    case DriverFault::kEngageTimeout:
+      return "platform_engage_timeout";
   }
   return "?";
 }
@@ -99,8 +112,8 @@ void MoogDriver::Fault(DriverFault f) noexcept {
 }
 
 bool MoogDriver::Commanding() const noexcept {
-  return state_ == DriverState::kModeSelect || state_ == DriverState::kEngaging ||
-         state_ == DriverState::kEngaged || state_ == DriverState::kParking;
+  return state_ == DriverState::kModeSelect || state_ == DriverState::kEngaging || state_ == DriverState::kEngaged ||
+         state_ == DriverState::kParking;
 }
 
 // Moves out_ toward target: inside the envelope, each axis by at most
@@ -135,9 +148,8 @@ CommandRecord MoogDriver::Step(int64_t now_ns, Request request, const washout::P
     engage_start_ns_ = commanding_since_ns_ = now_ns;
     park_timed_out_ = false;
     out_.setZero();
-  } else if (request == Request::kPark &&
-             (state_ == DriverState::kModeSelect || state_ == DriverState::kEngaging ||
-              state_ == DriverState::kEngaged)) {
+  } else if (request == Request::kPark && (state_ == DriverState::kModeSelect || state_ == DriverState::kEngaging ||
+                                           state_ == DriverState::kEngaged)) {
     start_phase(DriverState::kParking);
   } else if (request == Request::kReset) {
     if (state_ == DriverState::kFault && have_feedback_ && fb_state() == State::kFault2)
@@ -147,15 +159,13 @@ CommandRecord MoogDriver::Step(int64_t now_ns, Request request, const washout::P
   }
 
   // Faults reported by the base or by its silence (while commanding).
-  if (state_ != DriverState::kFault && state_ != DriverState::kDisabled &&
-      state_ != DriverState::kResetting && state_ != DriverState::kIdle) {
-    if (have_feedback_ && last_fb_ns_ >= commanding_since_ns_ &&
-        (moog::IsFault(fb_state()) || last_fb_.fault != 0))
+  if (state_ != DriverState::kFault && state_ != DriverState::kDisabled && state_ != DriverState::kResetting &&
+      state_ != DriverState::kIdle) {
+    if (have_feedback_ && last_fb_ns_ >= commanding_since_ns_ && (moog::IsFault(fb_state()) || last_fb_.fault != 0))
       Fault(DriverFault::kPlatformFault);
     else if (Commanding()) {
       const int64_t since = std::max(commanding_since_ns_, have_feedback_ ? last_fb_ns_ : int64_t{0});
-      if (static_cast<double>(now_ns - since) * 1e-9 > p_.feedback_timeout_s)
-        Fault(DriverFault::kFeedbackLost);
+      if (static_cast<double>(now_ns - since) * 1e-9 > p_.feedback_timeout_s) Fault(DriverFault::kFeedbackLost);
     }
   }
 
@@ -164,8 +174,7 @@ CommandRecord MoogDriver::Step(int64_t now_ns, Request request, const washout::P
   const bool fresh = have_feedback_ && last_fb_ns_ >= phase_start_ns_;
   switch (state_) {
     case DriverState::kModeSelect:
-      if (fresh && last_fb_.mode() == moog::kModeDof && fb_state() == State::kIdle)
-        start_phase(DriverState::kEngaging);
+      if (fresh && last_fb_.mode() == moog::kModeDof && fb_state() == State::kIdle) start_phase(DriverState::kEngaging);
       break;
     case DriverState::kEngaging:
       if (fresh && fb_state() == State::kEngaged) start_phase(DriverState::kEngaged);
@@ -186,7 +195,8 @@ CommandRecord MoogDriver::Step(int64_t now_ns, Request request, const washout::P
         state_ = DriverState::kFault;  // the reset did not take: back to PARK, still latched
       }
       break;
-    default: break;
+    default:
+      break;
   }
   if ((state_ == DriverState::kModeSelect || state_ == DriverState::kEngaging) &&
       static_cast<double>(now_ns - engage_start_ns_) * 1e-9 > p_.engage_timeout_s)
@@ -195,18 +205,30 @@ CommandRecord MoogDriver::Step(int64_t now_ns, Request request, const washout::P
   CommandRecord c;
   c.t_ns = now_ns;
   switch (state_) {
-    case DriverState::kIdle: c.word = 0; break;
-    case DriverState::kModeSelect: c.word = static_cast<uint32_t>(moog::Command::kDofMode); break;
-    case DriverState::kEngaging: c.word = static_cast<uint32_t>(moog::Command::kEngage); break;
+    case DriverState::kIdle:
+      c.word = 0;
+      break;
+    case DriverState::kModeSelect:
+      c.word = static_cast<uint32_t>(moog::Command::kDofMode);
+      break;
+    case DriverState::kEngaging:
+      c.word = static_cast<uint32_t>(moog::Command::kEngage);
+      break;
     case DriverState::kEngaged:
       Limit(setpoint);
       c.word = static_cast<uint32_t>(moog::Command::kNewPosition);
       break;
     case DriverState::kParking:
     case DriverState::kParked:
-    case DriverState::kFault: c.word = static_cast<uint32_t>(moog::Command::kPark); break;
-    case DriverState::kResetting: c.word = static_cast<uint32_t>(moog::Command::kReset); break;
-    case DriverState::kDisabled: c.word = static_cast<uint32_t>(moog::Command::kDisable); break;
+    case DriverState::kFault:
+      c.word = static_cast<uint32_t>(moog::Command::kPark);
+      break;
+    case DriverState::kResetting:
+      c.word = static_cast<uint32_t>(moog::Command::kReset);
+      break;
+    case DriverState::kDisabled:
+      c.word = static_cast<uint32_t>(moog::Command::kDisable);
+      break;
   }
   for (int i = 0; i < 6; ++i) c.pose[i] = out_[i];
   return c;
@@ -216,11 +238,9 @@ CommandRecord MoogDriver::Step(int64_t now_ns, Request request, const washout::P
 
 MoogLink::MoogLink(const LinkParams& p) : p_(p) {
   const std::string what = "moog6dof2000e://" + p.addr + ":" + std::to_string(p.port);
-  if (!(p.send_hz > 0.0 && p.send_hz <= 1000.0))
-    throw InputError(what + ": send rate must be in (0, 1000] Hz");
+  if (!(p.send_hz > 0.0 && p.send_hz <= 1000.0)) throw InputError(what + ": send rate must be in (0, 1000] Hz");
   in_addr a{};
-  if (inet_pton(AF_INET, p.addr.c_str(), &a) != 1)
-    throw InputError(what + ": '" + p.addr + "' is not an IPv4 address");
+  if (inet_pton(AF_INET, p.addr.c_str(), &a) != 1) throw InputError(what + ": '" + p.addr + "' is not an IPv4 address");
   fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   if (fd_ < 0) throw InputError(what + ": cannot open a UDP socket: " + std::strerror(errno));
   sockaddr_in local{};
@@ -317,7 +337,8 @@ void MoogLink::Run() {
     double q[6];
     for (int i = 0; i < 6; ++i) q[i] = cur.pose[i];
     if (have_prev && prev.word == cur.word && cur.t_ns > prev.t_ns && ts < cur.t_ns) {
-      const double a = std::clamp(static_cast<double>(ts - prev.t_ns) / static_cast<double>(cur.t_ns - prev.t_ns), 0.0, 1.0);
+      const double a =
+          std::clamp(static_cast<double>(ts - prev.t_ns) / static_cast<double>(cur.t_ns - prev.t_ns), 0.0, 1.0);
       for (int i = 0; i < 6; ++i) q[i] = prev.pose[i] + a * (cur.pose[i] - prev.pose[i]);
     }
     bool clamped = ClampToEnvelope(p_.limits, q);

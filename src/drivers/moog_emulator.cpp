@@ -65,7 +65,8 @@ void EmulatedBase::Command(const moog::CommandPacket& c, double t) noexcept {
         have_last_cmd_ = false;
       }
       return;
-    default: break;
+    default:
+      break;
   }
   if (moog::IsFault(state_) || state_ == State::kDisabled) return;
   switch (static_cast<moog::Command>(c.word)) {
@@ -110,7 +111,8 @@ void EmulatedBase::Command(const moog::CommandPacket& c, double t) noexcept {
       target_ = q;
       break;
     }
-    default: break;  // START, INHIBIT: not modelled
+    default:
+      break;  // START, INHIBIT: not modelled
   }
 }
 
@@ -125,8 +127,7 @@ void EmulatedBase::Advance(double t) noexcept {
   const double dt = std::max(0.0, t - t_);
   t_ = t;
   if (streaming_ && t - last_cmd_t_ > p_.command_timeout_s) Fault(moog::kFaultComm);
-  if (p_.fault_at_s >= 0.0 && engaged_t_ >= 0.0 && t - engaged_t_ >= p_.fault_at_s &&
-      !fault_at_fired_) {
+  if (p_.fault_at_s >= 0.0 && engaged_t_ >= 0.0 && t - engaged_t_ >= p_.fault_at_s && !fault_at_fired_) {
     fault_at_fired_ = true;  // once: a RESET clears it for good
     Fault(moog::kFaultEstop);
   }
@@ -141,7 +142,9 @@ void EmulatedBase::Advance(double t) noexcept {
       }
       break;
     }
-    case State::kEngaged: MoveToward(target_, dt); break;
+    case State::kEngaged:
+      MoveToward(target_, dt);
+      break;
     case State::kParking:
       MoveToward(settled_, dt);
       if ((pose_ - settled_).cwiseAbs().maxCoeff() < 1e-9) {
@@ -153,8 +156,11 @@ void EmulatedBase::Advance(double t) noexcept {
       break;
     case State::kFault1:
     case State::kFault2:
-    case State::kFault3: MoveToward(settled_, dt); break;
-    default: break;
+    case State::kFault3:
+      MoveToward(settled_, dt);
+      break;
+    default:
+      break;
   }
 }
 

@@ -79,8 +79,10 @@ PlatformUrl ParsePlatformUrl(const std::string& url) {
     u.port = moog::kBasePort;
     HostPort(url, rest, false, u);
     const std::string h = take("heave");
-    if (h == "e11") u.heave = moog::Heave::kE11;
-    else if (h == "e16") u.heave = moog::Heave::kE16;
+    if (h == "e11")
+      u.heave = moog::Heave::kE11;
+    else if (h == "e16")
+      u.heave = moog::Heave::kE16;
     else
       Bad(url, h.empty() ? "needs heave=e11 or heave=e16 (the base's firmware: the wrong one is a 0.23 m step)"
                          : "heave '" + h + "' must be e11 or e16");

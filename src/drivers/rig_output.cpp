@@ -25,18 +25,30 @@ namespace {
 
 speed_t BaudConstant(int baud) {
   switch (baud) {
-    case 9600: return B9600;
-    case 19200: return B19200;
-    case 38400: return B38400;
-    case 57600: return B57600;
-    case 115200: return B115200;
-    case 230400: return B230400;
-    case 460800: return B460800;
-    case 500000: return B500000;
-    case 921600: return B921600;
-    case 1000000: return B1000000;
-    case 2000000: return B2000000;
-    default: return 0;
+    case 9600:
+      return B9600;
+    case 19200:
+      return B19200;
+    case 38400:
+      return B38400;
+    case 57600:
+      return B57600;
+    case 115200:
+      return B115200;
+    case 230400:
+      return B230400;
+    case 460800:
+      return B460800;
+    case 500000:
+      return B500000;
+    case 921600:
+      return B921600;
+    case 1000000:
+      return B1000000;
+    case 2000000:
+      return B2000000;
+    default:
+      return 0;
   }
 }
 
@@ -76,7 +88,8 @@ RigOutput::RigOutput(const PlatformUrl& url, const platform::PlatformConfig& pla
   } else if (url.kind == PlatformUrl::Kind::kUdp) {
     udp_ = true;
     fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    if (fd_ < 0) throw InputError("--platform-out '" + url.text + "': cannot open a UDP socket: " + std::strerror(errno));
+    if (fd_ < 0)
+      throw InputError("--platform-out '" + url.text + "': cannot open a UDP socket: " + std::strerror(errno));
     sockaddr_in dst{};
     dst.sin_family = AF_INET;
     dst.sin_port = htons(url.port);
@@ -138,7 +151,8 @@ void RigOutput::Run() {
     RigSample out = cur;
     const int64_t ts = now - delay;
     if (have_prev && cur.t_ns > prev.t_ns && ts < cur.t_ns) {
-      const double a = std::clamp(static_cast<double>(ts - prev.t_ns) / static_cast<double>(cur.t_ns - prev.t_ns), 0.0, 1.0);
+      const double a =
+          std::clamp(static_cast<double>(ts - prev.t_ns) / static_cast<double>(cur.t_ns - prev.t_ns), 0.0, 1.0);
       for (int i = 0; i < 6; ++i) {
         out.legs[i] = prev.legs[i] + a * (cur.legs[i] - prev.legs[i]);
         out.pose[i] = prev.pose[i] + a * (cur.pose[i] - prev.pose[i]);

@@ -9,8 +9,8 @@
 namespace cybercue::drivers {
 namespace {
 
-const char* kSources[13] = {"leg1", "leg2", "leg3", "leg4", "leg5", "leg6", "x",
-                            "y",    "z",    "roll", "pitch", "yaw", "const"};
+const char* kSources[13] = {"leg1", "leg2", "leg3", "leg4",  "leg5", "leg6", "x",
+                            "y",    "z",    "roll", "pitch", "yaw",  "const"};
 
 }  // namespace
 
@@ -38,8 +38,7 @@ RigTemplate LoadRigTemplate(const std::string& file, const platform::PlatformCon
       r.source = -1;
       for (int s = 0; s < 13; ++s)
         if (src == kSources[s]) r.source = s;
-      if (r.source < 0)
-        it.Fail("field", "unknown source '" + src + "' (leg1..leg6, x, y, z, roll, pitch, yaw, const)");
+      if (r.source < 0) it.Fail("field", "unknown source '" + src + "' (leg1..leg6, x, y, z, roll, pitch, yaw, const)");
       r.bits = static_cast<int>(it.Integer("bits", {}, io::Range::Closed(1, 32)));
       r.width = static_cast<int>(it.Integer("bytes", (r.bits + 7) / 8, io::Range::Closed(1, 4)));
       if (r.bits > 8 * r.width)
@@ -87,8 +86,8 @@ RigTemplate LoadRigTemplate(const std::string& file, const platform::PlatformCon
       r.from = static_cast<int>(it.Integer("from", 0, io::Range::Closed(0, 4096)));
       r.to = static_cast<int>(it.Integer("to", static_cast<long long>(pos), io::Range::Closed(0, 4096)));
       if (r.to > static_cast<int>(pos) || r.from >= r.to)
-        it.Fail("to", "checksum range [" + std::to_string(r.from) + ", " + std::to_string(r.to) +
-                          ") must lie in the " + std::to_string(pos) + " bytes before it");
+        it.Fail("to", "checksum range [" + std::to_string(r.from) + ", " + std::to_string(r.to) + ") must lie in the " +
+                          std::to_string(pos) + " bytes before it");
       pos += 1;
     } else if (n_kinds == 1) {
       r.kind = RigItem::Kind::kBytes;
@@ -129,8 +128,7 @@ double RigCodeValue(const RigItem& f, int64_t code) noexcept {
   return f.lo + static_cast<double>(code - f.code_lo) / static_cast<double>(f.code_hi - f.code_lo) * (f.hi - f.lo);
 }
 
-size_t EncodeRigFrame(const RigTemplate& t, const double* legs, const double* pose, uint8_t* out,
-                      size_t cap) noexcept {
+size_t EncodeRigFrame(const RigTemplate& t, const double* legs, const double* pose, uint8_t* out, size_t cap) noexcept {
   if (cap < t.frame_bytes) return 0;
   size_t pos = 0;
   for (const auto& r : t.items) {
@@ -149,7 +147,8 @@ size_t EncodeRigFrame(const RigTemplate& t, const double* legs, const double* po
       }
       case RigItem::Kind::kChecksum: {
         uint8_t s = 0;
-        for (int k = r.from; k < r.to; ++k) s = r.xor_sum ? static_cast<uint8_t>(s ^ out[k]) : static_cast<uint8_t>(s + out[k]);
+        for (int k = r.from; k < r.to; ++k)
+          s = r.xor_sum ? static_cast<uint8_t>(s ^ out[k]) : static_cast<uint8_t>(s + out[k]);
         out[pos++] = s;
         break;
       }

@@ -24,8 +24,7 @@ struct Segment {
 // "runs(2).u" -> {runs,2} {u}; "/a/b" -> {a} {b}.
 // MATLAB (matlab = true): '/' or '.' separate, "(k)" indexes. HDF5: only
 // '/' separates ('.' is part of names such as "k1-w0.5"), no indexes.
-std::vector<Segment> Parse(const std::string& file, const std::string& path, const std::string& key,
-                           bool matlab) {
+std::vector<Segment> Parse(const std::string& file, const std::string& path, const std::string& key, bool matlab) {
   const bool allow_index = matlab;
   auto fail = [&](const std::string& why) -> std::vector<Segment> {
     throw InputError(file + ": " + key + " (variable '" + path + "'): " + why);
@@ -80,9 +79,12 @@ class MatFile : public ArrayFile {
   }
   std::string Kind() const override {
     switch (Mat_GetVersion(mat_)) {
-      case MAT_FT_MAT73: return "MAT v7.3";
-      case MAT_FT_MAT4: return "MAT v4";
-      default: return "MAT v5";
+      case MAT_FT_MAT73:
+        return "MAT v7.3";
+      case MAT_FT_MAT4:
+        return "MAT v4";
+      default:
+        return "MAT v5";
     }
   }
   Array Read(const std::string& path, const std::string& key) override {
@@ -114,8 +116,7 @@ class MatFile : public ArrayFile {
       const unsigned nf = Mat_VarGetNumberOfFields(m);
       char* const* names = Mat_VarGetStructFieldnames(m);
       const size_t count = numel(m);
-      if (!m->data || !names || nf == 0 || element >= count ||
-          m->nbytes / sizeof(matvar_t*) < count * nf)
+      if (!m->data || !names || nf == 0 || element >= count || m->nbytes / sizeof(matvar_t*) < count * nf)
         return nullptr;
       for (unsigned j = 0; j < nf; ++j)
         if (names[j] && name == names[j]) return static_cast<matvar_t**>(m->data)[element * nf + j];
@@ -169,8 +170,10 @@ class MatFile : public ArrayFile {
       bool overflow = false;
       for (int d = 0; d < info->rank; ++d) {
         const size_t k = info->dims[d];
-        if (k != 0 && n > std::numeric_limits<size_t>::max() / k) overflow = true;
-        else n *= k;
+        if (k != 0 && n > std::numeric_limits<size_t>::max() / k)
+          overflow = true;
+        else
+          n *= k;
       }
       const size_t es = std::max<size_t>(1, Mat_SizeOfClass(info->class_type));
       Mat_VarFree(info);
@@ -198,24 +201,55 @@ class MatFile : public ArrayFile {
     std::vector<double> col;  // MATLAB's column-major order
     col.reserve(n);
     switch (v->class_type) {
-      case MAT_C_DOUBLE: case MAT_C_SINGLE: case MAT_C_INT8: case MAT_C_UINT8: case MAT_C_INT16:
-      case MAT_C_UINT16: case MAT_C_INT32: case MAT_C_UINT32: case MAT_C_INT64: case MAT_C_UINT64:
+      case MAT_C_DOUBLE:
+      case MAT_C_SINGLE:
+      case MAT_C_INT8:
+      case MAT_C_UINT8:
+      case MAT_C_INT16:
+      case MAT_C_UINT16:
+      case MAT_C_INT32:
+      case MAT_C_UINT32:
+      case MAT_C_INT64:
+      case MAT_C_UINT64:
         break;
-      case MAT_C_EMPTY: return fail("empty");
-      default: return fail("not a numeric array (a struct, cell, char or sparse variable)");
+      case MAT_C_EMPTY:
+        return fail("empty");
+      default:
+        return fail("not a numeric array (a struct, cell, char or sparse variable)");
     }
     switch (v->data_type) {
-      case MAT_T_DOUBLE: Append<double>(v->data, n, &col); break;
-      case MAT_T_SINGLE: Append<float>(v->data, n, &col); break;
-      case MAT_T_INT8: Append<int8_t>(v->data, n, &col); break;
-      case MAT_T_UINT8: Append<uint8_t>(v->data, n, &col); break;
-      case MAT_T_INT16: Append<int16_t>(v->data, n, &col); break;
-      case MAT_T_UINT16: Append<uint16_t>(v->data, n, &col); break;
-      case MAT_T_INT32: Append<int32_t>(v->data, n, &col); break;
-      case MAT_T_UINT32: Append<uint32_t>(v->data, n, &col); break;
-      case MAT_T_INT64: Append<int64_t>(v->data, n, &col); break;
-      case MAT_T_UINT64: Append<uint64_t>(v->data, n, &col); break;
-      default: return fail("unsupported numeric storage type");
+      case MAT_T_DOUBLE:
+        Append<double>(v->data, n, &col);
+        break;
+      case MAT_T_SINGLE:
+        Append<float>(v->data, n, &col);
+        break;
+      case MAT_T_INT8:
+        Append<int8_t>(v->data, n, &col);
+        break;
+      case MAT_T_UINT8:
+        Append<uint8_t>(v->data, n, &col);
+        break;
+      case MAT_T_INT16:
+        Append<int16_t>(v->data, n, &col);
+        break;
+      case MAT_T_UINT16:
+        Append<uint16_t>(v->data, n, &col);
+        break;
+      case MAT_T_INT32:
+        Append<int32_t>(v->data, n, &col);
+        break;
+      case MAT_T_UINT32:
+        Append<uint32_t>(v->data, n, &col);
+        break;
+      case MAT_T_INT64:
+        Append<int64_t>(v->data, n, &col);
+        break;
+      case MAT_T_UINT64:
+        Append<uint64_t>(v->data, n, &col);
+        break;
+      default:
+        return fail("unsupported numeric storage type");
     }
     a.values.resize(n);
     for (size_t j = 0; j < a.cols; ++j)
@@ -264,8 +298,7 @@ class H5File : public ArrayFile {
       a.rows = rank == 2 ? dims[0] : 1;
       a.cols = rank == 2 ? dims[1] : (rank == 1 ? dims[0] : 1);
       a.values.resize(a.rows * a.cols);
-      if (!a.values.empty() &&
-          H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, a.values.data()) < 0)
+      if (!a.values.empty() && H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, a.values.data()) < 0)
         problem = "cannot be read as numbers";
     }
     H5Sclose(space);

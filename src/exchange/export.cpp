@@ -84,8 +84,7 @@ matvar_t* MatDouble(const std::vector<double>& v, bool column) {
 matvar_t* MatChar(const std::string& s) {
   size_t dims[2] = {1, s.size()};
   if (s.empty()) dims[0] = dims[1] = 0;
-  return Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT8, 2, dims, s.empty() ? nullptr : const_cast<char*>(s.data()),
-                       0);
+  return Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT8, 2, dims, s.empty() ? nullptr : const_cast<char*>(s.data()), 0);
 }
 matvar_t* MatBool(bool b) {
   size_t dims[2] = {1, 1};
@@ -132,10 +131,14 @@ matvar_t* MatFromJson(const YAML::Node& n) {
   }
   double v = 0.0;
   switch (ScalarKind(n, &v)) {
-    case Kind::kNull: return MatDouble({kNaN}, false);
-    case Kind::kBool: return MatBool(n.Scalar() == "true");
-    case Kind::kNumber: return MatDouble({v}, false);
-    case Kind::kString: break;
+    case Kind::kNull:
+      return MatDouble({kNaN}, false);
+    case Kind::kBool:
+      return MatBool(n.Scalar() == "true");
+    case Kind::kNumber:
+      return MatDouble({v}, false);
+    case Kind::kString:
+      break;
   }
   return MatChar(n.Scalar());
 }
@@ -280,10 +283,18 @@ class H5Writer {
     }
     double v = 0.0;
     switch (ScalarKind(n, &v)) {
-      case Kind::kNull: H5Dclose(Doubles(p, {kNaN}, true)); return;
-      case Kind::kNumber: H5Dclose(Doubles(p, {v}, true)); return;
-      case Kind::kBool: Uint8(p, n.Scalar() == "true"); return;
-      case Kind::kString: String(p, n.Scalar()); return;
+      case Kind::kNull:
+        H5Dclose(Doubles(p, {kNaN}, true));
+        return;
+      case Kind::kNumber:
+        H5Dclose(Doubles(p, {v}, true));
+        return;
+      case Kind::kBool:
+        Uint8(p, n.Scalar() == "true");
+        return;
+      case Kind::kString:
+        String(p, n.Scalar());
+        return;
     }
   }
   // '/' separates groups: a name gets '_' for it; "" and "." become "_".
@@ -317,9 +328,8 @@ class H5Writer {
   hid_t lcpl_ = -1;
 };
 
-void WriteHdf5(const std::string& path, const std::vector<io::RunData>& runs,
-               const std::vector<std::string>& run_names, const std::vector<std::string>& result_files,
-               const std::vector<std::string>& result_names) {
+void WriteHdf5(const std::string& path, const std::vector<io::RunData>& runs, const std::vector<std::string>& run_names,
+               const std::vector<std::string>& result_files, const std::vector<std::string>& result_names) {
   H5Writer w(path);
   for (size_t i = 0; i < runs.size(); ++i) {
     std::string g = "/runs";

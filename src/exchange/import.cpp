@@ -151,9 +151,8 @@ std::string Shape(const detail::Array& a) { return std::to_string(a.rows) + " x 
 }  // namespace
 
 const std::vector<std::string>& RunFileColumns() {
-  static const std::vector<std::string> c = {"t",    "ft",    "fd",  "phi", "e",  "phi_w", "u",  "x",
-                                             "y",    "z",     "roll", "pitch", "yaw", "l1",  "l2", "l3",
-                                             "l4",   "l5",    "l6",  "limited"};
+  static const std::vector<std::string> c = {"t",    "ft",    "fd",  "phi", "e",  "phi_w", "u",  "x",  "y",  "z",
+                                             "roll", "pitch", "yaw", "l1",  "l2", "l3",    "l4", "l5", "l6", "limited"};
   return c;
 }
 
@@ -184,9 +183,8 @@ std::vector<io::RunData> ImportRuns(const Mapping& m, const std::string& data_fi
     for (const auto& c : m.columns)
       if (!c.variable.empty()) matrix_runs = std::max(matrix_runs, runs_in(read(c, c.variable)));
     if (!labels.empty() && labels.size() != matrix_runs)
-      throw InputError(m.file + ": runs: " + std::to_string(labels.size()) + " labels, but " + data_file +
-                       " holds " + std::to_string(matrix_runs) + " runs (runs_along: " +
-                       (by_cols ? "columns" : "rows") + ")");
+      throw InputError(m.file + ": runs: " + std::to_string(labels.size()) + " labels, but " + data_file + " holds " +
+                       std::to_string(matrix_runs) + " runs (runs_along: " + (by_cols ? "columns" : "rows") + ")");
     if (labels.empty())
       for (size_t j = 0; j < matrix_runs; ++j) labels.push_back(std::to_string(j + 1));
   }
@@ -209,8 +207,9 @@ std::vector<io::RunData> ImportRuns(const Mapping& m, const std::string& data_fi
       if (m.along != Mapping::Along::kNone) {
         const size_t have = runs_in(a);
         if (have != matrix_runs && have != 1)
-          fail(src, path, "a " + Shape(a) + " matrix of " + std::to_string(have) + " runs; another variable has " +
-                              std::to_string(matrix_runs));
+          fail(src, path,
+               "a " + Shape(a) + " matrix of " + std::to_string(have) + " runs; another variable has " +
+                   std::to_string(matrix_runs));
         raw[c] = Slice(a, m.along, have == 1 ? 0 : r);
       } else {
         raw[c] = a.values;
@@ -239,8 +238,7 @@ std::vector<io::RunData> ImportRuns(const Mapping& m, const std::string& data_fi
       std::vector<double> v = raw[c];
       for (size_t k = 0; k < n; ++k) {
         if (!std::isfinite(v[k]))
-          fail(src, Replace(src.variable, "{run}", labels[r]),
-               "sample " + std::to_string(k + 1) + " is not finite");
+          fail(src, Replace(src.variable, "{run}", labels[r]), "sample " + std::to_string(k + 1) + " is not finite");
         if (src.column == "t" && k > 0 && !(v[k] > v[k - 1]))
           fail(src, Replace(src.variable, "{run}", labels[r]),
                "time is not increasing at sample " + std::to_string(k + 1));
@@ -265,7 +263,8 @@ std::vector<io::RunData> ImportRuns(const Mapping& m, const std::string& data_fi
       }
     }
     d.t = d.table.Column("t");
-    if (n < 2) throw InputError(data_file + ": " + n_from + ": " + std::to_string(n) + " samples; a run needs 2 or more");
+    if (n < 2)
+      throw InputError(data_file + ": " + n_from + ": " + std::to_string(n) + " samples; a run needs 2 or more");
     const std::string name = Replace(Replace(m.output, "{file}", stem), "{run}", labels[r]);
     if (!names.insert(name).second)
       throw InputError(m.file + ": output: '" + m.output + "' names two runs of " + data_file + " '" + name + "'");

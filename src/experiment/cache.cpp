@@ -52,11 +52,11 @@ std::string DescribeIdentifyOptions(const ident::Options& o) {
   static_assert(sizeof(ident::Options) == 320 + sizeof(std::optional<pilot::ModelStructure>) + 8,
                 "ident::Options changed: hash the new field here");
   std::ostringstream os;
-  os << "model:" << ident::ToString(o.model) << ",window_start:" << io::FormatNumber(o.window_start) << ",seed:" << o.seed
-     << ",bounds:";
-  for (int i = 0; i < ident::kNumParams; ++i) os << io::FormatNumber(o.bounds.lo[i]) << "," << io::FormatNumber(o.bounds.hi[i]) << ",";
-  os << "initial_state:" << static_cast<int>(o.initial_state) << ",global_search:" << o.global_search
-     << ",initial:";
+  os << "model:" << ident::ToString(o.model) << ",window_start:" << io::FormatNumber(o.window_start)
+     << ",seed:" << o.seed << ",bounds:";
+  for (int i = 0; i < ident::kNumParams; ++i)
+    os << io::FormatNumber(o.bounds.lo[i]) << "," << io::FormatNumber(o.bounds.hi[i]) << ",";
+  os << "initial_state:" << static_cast<int>(o.initial_state) << ",global_search:" << o.global_search << ",initial:";
   if (o.initial) {
     for (double v : ident::ToArray(*o.initial)) os << io::FormatNumber(v) << ",";
   } else {
@@ -65,7 +65,8 @@ std::string DescribeIdentifyOptions(const ident::Options& o) {
   os << "global_method:" << static_cast<int>(o.global_method) << ",max_global_evaluations:" << o.max_global_evaluations
      << ",min_window_samples:" << o.min_window_samples << ",noise_ar_order:" << o.noise_ar_order
      << ",run_ticks:" << o.run_ticks << ",window_start_explicit:" << o.window_start_explicit
-     << ",min_window_seconds:" << io::FormatNumber(o.min_window_seconds) << ",min_vaf:" << io::FormatNumber(o.min_vaf) << ",target_omega:";
+     << ",min_window_seconds:" << io::FormatNumber(o.min_window_seconds) << ",min_vaf:" << io::FormatNumber(o.min_vaf)
+     << ",target_omega:";
   for (double w : o.target_omega) os << io::FormatNumber(w) << ",";
   os << "disturbance_omega:";
   for (double w : o.disturbance_omega) os << io::FormatNumber(w) << ",";
@@ -87,8 +88,9 @@ uint64_t UnitInputHash(const UnitSetup& setup, const Unit& u) {
   if (u.pilot) {
     const auto& p = *u.pilot;
     std::ostringstream ps;
-    ps << "pilot:" << io::FormatNumber(p.K_v) << "," << io::FormatNumber(p.T_L) << "," << io::FormatNumber(p.tau_v) << "," << io::FormatNumber(p.K_m) << ","
-       << io::FormatNumber(p.tau_m) << "," << io::FormatNumber(p.omega_nm) << "," << io::FormatNumber(p.zeta_nm) << "," << io::FormatNumber(p.remnant.K_n) << ","
+    ps << "pilot:" << io::FormatNumber(p.K_v) << "," << io::FormatNumber(p.T_L) << "," << io::FormatNumber(p.tau_v)
+       << "," << io::FormatNumber(p.K_m) << "," << io::FormatNumber(p.tau_m) << "," << io::FormatNumber(p.omega_nm)
+       << "," << io::FormatNumber(p.zeta_nm) << "," << io::FormatNumber(p.remnant.K_n) << ","
        << io::FormatNumber(p.remnant.T_n) << "\nreps:" << setup.repetitions;
     for (int r = 1; r <= setup.repetitions; ++r) ps << "," << RunSeed(setup.seed, u.subject, u.condition.name, r);
     // (Only a pilot-model subject has these: every other hash stays as it was.)
@@ -116,8 +118,7 @@ std::optional<UnitSummary> LoadFinishedUnit(const std::string& marker, uint64_t 
   }
   io::YamlMap& m = *parsed;
   // Another format (an older cybercue) or other inputs: stale, redo.
-  if (!m.Has("format") || !m.node()["format"].IsScalar() || m.String("format") != kUnitFormat)
-    return std::nullopt;
+  if (!m.Has("format") || !m.node()["format"].IsScalar() || m.String("format") != kUnitFormat) return std::nullopt;
   if (m.String("input_hash") != Hex(hash)) return std::nullopt;
   // The current format with the current hash: everything as written, strictly.
   UnitSummary s;
@@ -155,8 +156,7 @@ std::optional<UnitSummary> LoadFinishedUnit(const std::string& marker, uint64_t 
 }
 
 void WriteUnitMarker(const std::string& marker, uint64_t hash, const Unit& u, const UnitSummary& s,
-                     const std::vector<std::string>& runs, const std::vector<uint64_t>& seeds,
-                     uint64_t ident_seed) {
+                     const std::vector<std::string>& runs, const std::vector<uint64_t>& seeds, uint64_t ident_seed) {
   std::ostringstream os;
   os << "{\n  \"format\": " << JsonString(kUnitFormat) << ",\n  \"input_hash\": " << JsonString(Hex(hash))
      << ",\n  \"subject\": " << JsonString(u.subject) << ",\n  \"condition\": " << JsonString(u.condition.name)

@@ -61,14 +61,19 @@ std::vector<std::string> RunFilesIn(const fs::path& dir, const std::string& wher
     const std::set<std::string> cs = stems(csv), ls = stems(lcm);
     std::string unpaired;
     for (const auto& s : ls)
-      if (!cs.count(s)) { unpaired = s + ".lcm has no " + s + ".csv"; break; }
+      if (!cs.count(s)) {
+        unpaired = s + ".lcm has no " + s + ".csv";
+        break;
+      }
     if (unpaired.empty())
       for (const auto& s : cs)
-        if (!ls.count(s)) { unpaired = s + ".csv has no " + s + ".lcm"; break; }
+        if (!ls.count(s)) {
+          unpaired = s + ".csv has no " + s + ".lcm";
+          break;
+        }
     if (!unpaired.empty())
-      throw InputError(where + ": " + dir.string() +
-                       " holds both run CSVs and .lcm host logs that do not pair up (" + unpaired +
-                       "); keep one kind per folder, or a .csv beside every .lcm");
+      throw InputError(where + ": " + dir.string() + " holds both run CSVs and .lcm host logs that do not pair up (" +
+                       unpaired + "); keep one kind per folder, or a .csv beside every .lcm");
     return csv;  // paired: each run once, from its CSV
   }
   if (csv.empty()) csv = lcm;
@@ -127,8 +132,7 @@ std::vector<std::string> LoadConditions(io::YamlMap& root, const std::string& fi
       names.push_back(n);
       continue;
     }
-    if (!e.IsMap())
-      root.Fail("conditions", "element " + std::to_string(i) + " is neither a condition name nor a map");
+    if (!e.IsMap()) root.Fail("conditions", "element " + std::to_string(i) + " is neither a condition name nor a map");
     io::YamlMap m(e, file, "conditions[" + std::to_string(i) + "]");
     const std::string n = m.String("name");
     m.Check(!n.empty() && n.find('/') == std::string::npos && n != "." && n != "..", "name",
@@ -220,10 +224,8 @@ uint64_t Fnv1a(const void* data, size_t size, uint64_t h) {
   return h;
 }
 
-uint64_t RunSeed(uint64_t master, const std::string& subject, const std::string& condition,
-                 int repetition) {
-  return SplitMix64(Fnv1a(std::to_string(master) + "/" + subject + "/" + condition + "/" +
-                          std::to_string(repetition)));
+uint64_t RunSeed(uint64_t master, const std::string& subject, const std::string& condition, int repetition) {
+  return SplitMix64(Fnv1a(std::to_string(master) + "/" + subject + "/" + condition + "/" + std::to_string(repetition)));
 }
 
 uint64_t IdentifySeed(uint64_t master, const std::string& subject, const std::string& condition) {
@@ -267,8 +269,7 @@ Plan LoadPlan(const std::string& file, const config::TaskConfig& cfg) {
       io::YamlMap sm = subjects.Map(s);
       std::vector<std::string> keys = sm.Keys();
       for (const auto& k : keys)
-        if (!seen.count(k))
-          sm.Fail(k, "condition '" + k + "' is not in conditions [" + Join(names) + "]");
+        if (!seen.count(k)) sm.Fail(k, "condition '" + k + "' is not in conditions [" + Join(names) + "]");
       for (const auto& c : plan.conditions) {
         if (!sm.Has(c.name)) subjects.Fail(s, "subject '" + s + "' has no pilot for condition '" + c.name + "'");
         Unit u;
@@ -283,33 +284,29 @@ Plan LoadPlan(const std::string& file, const config::TaskConfig& cfg) {
     const std::string data = root.String("data");
     plan.data_dir = io::ResolveRelative(data, file);
     const std::string where = file + ": key 'data'";
-    if (!fs::is_directory(plan.data_dir))
-      throw InputError(where + ": no such folder " + plan.data_dir);
+    if (!fs::is_directory(plan.data_dir)) throw InputError(where + ": no such folder " + plan.data_dir);
     for (const auto& e : fs::directory_iterator(plan.data_dir))
       if (e.is_directory()) plan.subjects.push_back(e.path().filename().string());
     std::sort(plan.subjects.begin(), plan.subjects.end());
     if (plan.subjects.empty())
-      throw InputError(where + ": empty data folder " + plan.data_dir +
-                       " (expected <subject>/<condition>/*.csv)");
+      throw InputError(where + ": empty data folder " + plan.data_dir + " (expected <subject>/<condition>/*.csv)");
     for (const auto& s : plan.subjects) {
       const fs::path sdir = fs::path(plan.data_dir) / s;
       for (const auto& e : fs::directory_iterator(sdir))
         if (e.is_directory() && !seen.count(e.path().filename().string()))
-          throw InputError(where + ": subject '" + s + "' has a folder for condition '" +
-                           e.path().filename().string() + "', which is not in conditions [" +
-                           Join(names) + "]");
+          throw InputError(where + ": subject '" + s + "' has a folder for condition '" + e.path().filename().string() +
+                           "', which is not in conditions [" + Join(names) + "]");
       for (const auto& c : plan.conditions) {
         if (!fs::is_directory(sdir / c.name))
-          throw InputError(where + ": subject '" + s + "' has no folder for condition '" + c.name +
-                           "' (" + (sdir / c.name).string() + ")");
+          throw InputError(where + ": subject '" + s + "' has no folder for condition '" + c.name + "' (" +
+                           (sdir / c.name).string() + ")");
         Unit u;
         u.subject = s;
         u.condition = c;
         u.files = RunFilesIn(sdir / c.name, where);
         if (plan.repetitions > 0 && static_cast<int>(u.files.size()) != plan.repetitions)
-          throw InputError(where + ": " + (sdir / c.name).string() + " holds " +
-                           std::to_string(u.files.size()) + " runs, repetitions is " +
-                           std::to_string(plan.repetitions));
+          throw InputError(where + ": " + (sdir / c.name).string() + " holds " + std::to_string(u.files.size()) +
+                           " runs, repetitions is " + std::to_string(plan.repetitions));
         plan.units.push_back(std::move(u));
       }
     }

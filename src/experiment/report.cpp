@@ -18,7 +18,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-
 // The report's tables and text write a missing or non-finite number as a dash.
 constexpr const char* kDash = "–";
 
@@ -35,10 +34,20 @@ std::string PEq(double p) {
 }
 
 // Units of the summary columns, for tables and stats.json.
-const std::map<std::string, std::string> kUnits = {
-    {"K_v", "-"},       {"T_L", "s"},        {"tau_v", "s"},     {"K_m", "-"},
-    {"tau_m", "s"},     {"omega_nm", "rad/s"}, {"zeta_nm", "-"}, {"vaf_total", "%"},
-    {"vaf_visual", "%"}, {"vaf_motion", "%"}, {"vaf_visual_partial", "%"}, {"vaf_motion_partial", "%"}, {"rms_e", "deg"},  {"rms_u", "deg"}};
+const std::map<std::string, std::string> kUnits = {{"K_v", "-"},
+                                                   {"T_L", "s"},
+                                                   {"tau_v", "s"},
+                                                   {"K_m", "-"},
+                                                   {"tau_m", "s"},
+                                                   {"omega_nm", "rad/s"},
+                                                   {"zeta_nm", "-"},
+                                                   {"vaf_total", "%"},
+                                                   {"vaf_visual", "%"},
+                                                   {"vaf_motion", "%"},
+                                                   {"vaf_visual_partial", "%"},
+                                                   {"vaf_motion_partial", "%"},
+                                                   {"rms_e", "deg"},
+                                                   {"rms_u", "deg"}};
 
 std::string JoinFlags(const std::vector<std::string>& flags) {
   std::string s;
@@ -79,7 +88,6 @@ std::vector<std::string> SplitCsvLine(const std::string& line) {
 }
 
 }  // namespace
-
 
 std::vector<ParameterStats> ComputeStats(const Plan& plan, const std::vector<UnitSummary>& units,
                                          bool exclude_flagged) {
@@ -229,13 +237,13 @@ void WriteParameters(std::ostringstream& os, const std::vector<ParameterStats>& 
   os << "{";
   for (size_t k = 0; k < stats.size(); ++k) {
     const auto& ps = stats[k];
-    os << (k ? "," : "") << "\n    " << JsonString(ps.name) << ": {\n      \"unit\": "
-       << JsonString(kUnits.at(ps.name)) << ",\n      \"by_condition\": {";
+    os << (k ? "," : "") << "\n    " << JsonString(ps.name) << ": {\n      \"unit\": " << JsonString(kUnits.at(ps.name))
+       << ",\n      \"by_condition\": {";
     for (size_t i = 0; i < ps.conditions.size(); ++i) {
       const auto& m = ps.by_condition[i];
       os << (i ? "," : "") << "\n        " << JsonString(ps.conditions[i]) << ": {\"n\": " << m.n
-         << ", \"mean\": " << JsonNumber(m.mean) << ", \"sd\": " << JsonNumber(m.sd)
-         << ", \"ci95\": [" << JsonNumber(m.lo) << ", " << JsonNumber(m.hi) << "]}";
+         << ", \"mean\": " << JsonNumber(m.mean) << ", \"sd\": " << JsonNumber(m.sd) << ", \"ci95\": ["
+         << JsonNumber(m.lo) << ", " << JsonNumber(m.hi) << "]}";
     }
     os << "\n      },\n      \"anova\": ";
     if (!ps.anova_valid) {
@@ -247,8 +255,8 @@ void WriteParameters(std::ostringstream& os, const std::vector<ParameterStats>& 
       os << "], \"subjects\": " << ps.anova_subjects.size() << ", \"F\": " << JsonNumber(ps.anova.F)
          << ", \"df1\": " << JsonNumber(ps.anova.df1) << ", \"df2\": " << JsonNumber(ps.anova.df2)
          << ", \"p\": " << JsonNumber(ps.anova.p) << ", \"ss_conditions\": " << JsonNumber(ps.anova.ss_conditions)
-         << ", \"ss_subjects\": " << JsonNumber(ps.anova.ss_subjects) << ", \"ss_error\": "
-         << JsonNumber(ps.anova.ss_error) << "}";
+         << ", \"ss_subjects\": " << JsonNumber(ps.anova.ss_subjects)
+         << ", \"ss_error\": " << JsonNumber(ps.anova.ss_error) << "}";
     }
     os << ",\n      \"pairwise\": [";
     for (size_t i = 0; i < ps.pairwise.size(); ++i) {
@@ -257,8 +265,7 @@ void WriteParameters(std::ostringstream& os, const std::vector<ParameterStats>& 
          << ", \"n\": " << p.test.n << ", \"mean_difference\": " << JsonNumber(p.test.mean_difference)
          << ", \"t\": " << JsonNumber(p.test.t) << ", \"df\": " << JsonNumber(p.test.df)
          << ", \"p\": " << JsonNumber(p.test.p) << ", \"p_bonferroni\": " << JsonNumber(p.p_bonferroni)
-         << ", \"significant\": " << (std::isfinite(p.p_bonferroni) && p.p_bonferroni < 0.05 ? "true" : "false")
-         << "}";
+         << ", \"significant\": " << (std::isfinite(p.p_bonferroni) && p.p_bonferroni < 0.05 ? "true" : "false") << "}";
     }
     os << (ps.pairwise.empty() ? "]" : "\n      ]") << "\n    }";
   }
@@ -272,21 +279,21 @@ void WriteStatsJson(const std::string& path, const Plan& plan, const std::vector
                     bool exclude_flagged) {
   std::ostringstream os;
   os << "{\n  \"confidence_level\": 0.95,\n  \"conditions\": [";
-  for (size_t i = 0; i < plan.conditions.size(); ++i)
-    os << (i ? ", " : "") << JsonString(plan.conditions[i].name);
+  for (size_t i = 0; i < plan.conditions.size(); ++i) os << (i ? ", " : "") << JsonString(plan.conditions[i].name);
   os << "],\n  \"subjects\": [";
   for (size_t i = 0; i < plan.subjects.size(); ++i) os << (i ? ", " : "") << JsonString(plan.subjects[i]);
   os << "],\n  \"flagged_units\": [";
   bool first = true;
   for (const auto& u : units) {
     if (!u.flagged()) continue;
-    os << (first ? "" : ",") << "\n    {\"subject\": " << JsonString(u.subject) << ", \"condition\": "
-       << JsonString(u.condition) << ", \"flags\": [";
+    os << (first ? "" : ",") << "\n    {\"subject\": " << JsonString(u.subject)
+       << ", \"condition\": " << JsonString(u.condition) << ", \"flags\": [";
     for (size_t i = 0; i < u.flags.size(); ++i) os << (i ? ", " : "") << JsonString(u.flags[i]);
     os << "]" << (u.error.empty() ? "" : ", \"error\": " + JsonString(u.error)) << "}";
     first = false;
   }
-  os << (first ? "]" : "\n  ]") << ",\n  \"statistics\": " << JsonString(exclude_flagged ? "unflagged units" : "all units")
+  os << (first ? "]" : "\n  ]")
+     << ",\n  \"statistics\": " << JsonString(exclude_flagged ? "unflagged units" : "all units")
      << ",\n  \"parameters\": ";
   WriteParameters(os, stats);
   os << ",\n  " << JsonString(exclude_flagged ? "parameters_all" : "parameters_unflagged") << ": ";
@@ -301,8 +308,7 @@ void WriteCriterionJson(const std::string& path, const config::TaskConfig& cfg, 
   os << "{\n  \"file\": " << JsonString(cfg.criterion_file) << ",\n";
   // The task's axis, for the figures' labels (absent: roll, the seed's).
   if (cfg.axis != "roll") os << "  \"axis\": " << JsonString(cfg.axis) << ",\n";
-  os << "  \"frequency_rad_s\": "
-     << JsonNumber(crit.frequency) << ",\n  \"fallback\": " << JsonString(crit.fallback)
+  os << "  \"frequency_rad_s\": " << JsonNumber(crit.frequency) << ",\n  \"fallback\": " << JsonString(crit.fallback)
      << ",\n  \"regions\": [";
   for (size_t i = 0; i < crit.regions.size(); ++i) {
     os << (i ? "," : "") << "\n    {\"name\": " << JsonString(crit.regions[i].name) << ", \"polygon\": [";
@@ -359,12 +365,16 @@ void MeansTable(std::ostringstream& os, const Plan& plan, const std::vector<Para
     const io::NumberFormat f = io::Fixed(pct ? 1 : 3, kDash);
     os << "| " << ps.name << " (" << kUnits.at(ps.name) << ") |";
     for (const auto& m : ps.by_condition) {
-      if (m.n == 0) os << " – |";
-      else os << " " << io::FormatNumber(m.mean, f) << " [" << io::FormatNumber(m.lo, f) << ", " << io::FormatNumber(m.hi, f) << "] |";
+      if (m.n == 0)
+        os << " – |";
+      else
+        os << " " << io::FormatNumber(m.mean, f) << " [" << io::FormatNumber(m.lo, f) << ", "
+           << io::FormatNumber(m.hi, f) << "] |";
     }
     if (ps.anova_valid)
-      os << " F(" << io::FormatNumber(ps.anova.df1, io::Fixed(0, kDash)) << "," << io::FormatNumber(ps.anova.df2, io::Fixed(0, kDash)) << ") = "
-         << io::FormatNumber(ps.anova.F, io::Fixed(2, kDash)) << ", " << PEq(ps.anova.p) << " |\n";
+      os << " F(" << io::FormatNumber(ps.anova.df1, io::Fixed(0, kDash)) << ","
+         << io::FormatNumber(ps.anova.df2, io::Fixed(0, kDash))
+         << ") = " << io::FormatNumber(ps.anova.F, io::Fixed(2, kDash)) << ", " << PEq(ps.anova.p) << " |\n";
     else
       os << " – (" << ps.anova_note << ") |\n";
   }
@@ -372,12 +382,14 @@ void MeansTable(std::ostringstream& os, const Plan& plan, const std::vector<Para
 
 // Where rms_e and the identification's window are: "the measurement window (t = ...)".
 std::string WindowText(const ExperimentResult& r) {
-  std::string window = "the measurement window (t = " + io::FormatNumber(r.window_start, io::Fixed(2, kDash)) + " s to the run's end" +
-                       (std::isfinite(r.window_seconds) ? ", " + io::FormatNumber(r.window_seconds, io::Fixed(2, kDash)) + " s" : "");
+  std::string window =
+      "the measurement window (t = " + io::FormatNumber(r.window_start, io::Fixed(2, kDash)) + " s to the run's end" +
+      (std::isfinite(r.window_seconds) ? ", " + io::FormatNumber(r.window_seconds, io::Fixed(2, kDash)) + " s" : "");
   // Recorded runs shorter than the config's run (the window alone, or cut
   // mid-flight) are identified over their last measurement_window_s.
   if (r.plan.recorded && std::isfinite(r.window_seconds))
-    window += "; in a run shorter than the config's, its last " + io::FormatNumber(r.window_seconds, io::Fixed(2, kDash)) + " s";
+    window += "; in a run shorter than the config's, its last " +
+              io::FormatNumber(r.window_seconds, io::Fixed(2, kDash)) + " s";
   window += ")";
   return window;
 }
@@ -387,16 +399,17 @@ std::string WindowText(const ExperimentResult& r) {
 void ConditionsTable(std::ostringstream& os, const Plan& plan, const std::string& axis) {
   if (axis != "roll")
     os << "Axis: " << axis << " (the experiment config's `axis`): phi is the " << axis
-       << " angle of the controlled element, phi_w the " << axis << " the motion presents, e = ft - phi the "
-       << axis << " tracking error on the display.\n\n";
+       << " angle of the controlled element, phi_w the " << axis << " the motion presents, e = ft - phi the " << axis
+       << " tracking error on the display.\n\n";
   if (!plan.settings.empty()) {
     os << "## Conditions\n\n| condition | washout K | washout omega, rad/s | controlled element | forcing | "
           "display gain |\n|---|---|---|---|---|---|\n";
     for (const auto& c : plan.conditions) {
       const auto it = plan.settings.find(c.name);
       const ConditionSettings* st = it == plan.settings.end() ? nullptr : it->second.get();
-      os << "| " << c.name << " | " << io::FormatNumber(c.K, io::General(6, kDash)) << " | " << (std::isinf(c.omega) ? "inf" : io::FormatNumber(c.omega, io::General(6, kDash)))
-         << " | " << (st && st->controlled_element ? st->ElementText() : "the config's") << " | "
+      os << "| " << c.name << " | " << io::FormatNumber(c.K, io::General(6, kDash)) << " | "
+         << (std::isinf(c.omega) ? "inf" : io::FormatNumber(c.omega, io::General(6, kDash))) << " | "
+         << (st && st->controlled_element ? st->ElementText() : "the config's") << " | "
          << (st && st->forcing ? "the plan's (" + std::to_string(st->task.target.omega.size()) + " + " +
                                      std::to_string(st->task.disturbance.omega.size()) + " sines)"
                                : "the config's")
@@ -489,8 +502,10 @@ void PairwiseTable(std::ostringstream& os, const Plan& plan, const std::vector<P
       const ParameterStats::Pair* hit = nullptr;
       for (const auto& q : ps.pairwise)
         if (q.a == p.first && q.b == p.second) hit = &q;
-      if (!hit) os << " – |";
-      else os << " " << FmtP(hit->p_bonferroni) << (hit->p_bonferroni < 0.05 ? " *" : "") << " |";
+      if (!hit)
+        os << " – |";
+      else
+        os << " " << FmtP(hit->p_bonferroni) << (hit->p_bonferroni < 0.05 ? " *" : "") << " |";
     }
     os << "\n";
   }
@@ -524,7 +539,8 @@ void EstimatesTable(std::ostringstream& os, const ExperimentResult& r, const std
   for (const auto& u : r.units) {
     os << "| " << u.subject << " | " << u.condition << (u.flagged() ? " †" : "") << " |";
     for (size_t i = 0; i < u.values.size(); ++i)
-      os << " " << io::FormatNumber(u.values[i], io::Fixed(kUnits.at(kSummaryColumns[i]) == "%" ? 1 : 3, kDash)) << " |";
+      os << " " << io::FormatNumber(u.values[i], io::Fixed(kUnits.at(kSummaryColumns[i]) == "%" ? 1 : 3, kDash))
+         << " |";
     os << " " << JoinFlags(u.flags) << " |\n";
   }
   os << "\n† flagged (Quality, above). rms_e, rms_u: RMS over " << window
@@ -544,13 +560,12 @@ void WriteReport(const std::string& path, const ExperimentOptions& options, cons
   std::ostringstream os;
   os << "# Experiment report\n\n"
      << "Plan `" << options.plan_file << "`: " << plan.subjects.size() << " "
-     << (plan.recorded ? "recorded" : "simulated") << " subjects x " << plan.conditions.size()
-     << " conditions";
+     << (plan.recorded ? "recorded" : "simulated") << " subjects x " << plan.conditions.size() << " conditions";
   if (plan.repetitions > 0) os << " x " << plan.repetitions << " repetitions";
   os << (plan.recorded ? " (runs from `" + plan.data_dir + "`)" : "") << ", seed " << plan.seed << ". "
      << r.units.size() << " identifications (" << r.reused << " reused from an earlier run), "
-     << "batch " << io::FormatNumber(r.seconds, io::Fixed(1, kDash)) << " s wall time with " << (options.jobs > 0 ? std::to_string(options.jobs) : "all")
-     << " jobs.\n\n"
+     << "batch " << io::FormatNumber(r.seconds, io::Fixed(1, kDash)) << " s wall time with "
+     << (options.jobs > 0 ? std::to_string(options.jobs) : "all") << " jobs.\n\n"
      << "Per subject and condition the repetitions were averaged sample by sample and the pilot "
         "model of the seed's Fig. 4 identified from the average (visual model for no motion, "
         "multimodal otherwise). Means with t-based 95% confidence intervals over subjects; "
@@ -565,18 +580,20 @@ void WriteReport(const std::string& path, const ExperimentOptions& options, cons
      << " of each run, in degrees, averaged over the repetitions; not the score a session shows the pilot "
         "(session.json `score`, RMS e over the whole run, run-in included). Details: docs/experiment.md.\n\n";
   ConditionsTable(os, plan, r.axis);
-  os << "Statistics: over " << (options.exclude_flagged ? "the units not flagged" : "all units")
-     << " (the default" << (options.exclude_flagged ? " set by --exclude-flagged" : "; --exclude-flagged leaves flagged units out")
+  os << "Statistics: over " << (options.exclude_flagged ? "the units not flagged" : "all units") << " (the default"
+     << (options.exclude_flagged ? " set by --exclude-flagged" : "; --exclude-flagged leaves flagged units out")
      << "); " << flagged << " of " << r.units.size() << " units flagged (below)"
      << (flagged ? ", marked † in the tables and in red in the figures" : "") << ".\n\n";
 
   for (const auto& n : r.sessions.notes) os << "> Session: " << n << "\n\n";
   if (r.sessions.sessions > 0)
     os << "Session data: " << r.sessions.sessions << " subject(s) with a session manifest; config `"
-       << r.sessions.config_file << "` (the one the sessions were flown with); every condition folder holds "
+       << r.sessions.config_file
+       << "` (the one the sessions were flown with); every condition folder holds "
           "exactly the measurement runs its manifest lists.\n\n";
   if (r.failed > 0)
-    os << "> **" << r.failed << " unit(s) failed** (no estimates; their error below). The other units' results "
+    os << "> **" << r.failed
+       << " unit(s) failed** (no estimates; their error below). The other units' results "
           "are complete.\n\n";
 
   if (!r.figures_note.empty()) os << "> Figures: " << r.figures_note << "\n\n";
@@ -584,8 +601,8 @@ void WriteReport(const std::string& path, const ExperimentOptions& options, cons
   QualitySection(os, options, r, flagged);
 
   // Means tables.
-  os << "## Parameters per condition: mean [95% CI], "
-     << (options.exclude_flagged ? "units not flagged" : "all units") << "\n\n";
+  os << "## Parameters per condition: mean [95% CI], " << (options.exclude_flagged ? "units not flagged" : "all units")
+     << "\n\n";
   MeansTable(os, plan, stats);
   if (flagged > 0) {
     os << "\n### The same " << (options.exclude_flagged ? "over all units" : "without the flagged units") << "\n\n";

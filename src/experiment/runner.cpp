@@ -26,17 +26,14 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Seconds(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double>(b - a).count();
-}
+double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
 using io::ReadFileBytes;
 
 // Counts the work and hands events to the caller's callback one at a time.
 class ProgressReporter {
  public:
-  ProgressReporter(const std::function<void(const ProgressEvent&)>& cb, int units, double total)
-      : cb_(cb) {
+  ProgressReporter(const std::function<void(const ProgressEvent&)>& cb, int units, double total) : cb_(cb) {
     ev_.units = units;
     ev_.total_work = total;
   }
@@ -133,23 +130,24 @@ ExperimentResult RunExperiment(const ExperimentOptions& options) {
   result.sessions = CheckSessions(PlanDataDir(options.plan_file), options.read_session, options.config_file,
                                   options.allow_incomplete);
   const std::string cfg_file = !result.sessions.config_file.empty() ? result.sessions.config_file
-                               : options.config_file.empty()         ? config::DefaultTaskFile()
-                                                                     : options.config_file;
+                               : options.config_file.empty()        ? config::DefaultTaskFile()
+                                                                    : options.config_file;
   const config::TaskConfig cfg = config::LoadTaskConfig(cfg_file);
   result.plan = LoadPlan(options.plan_file, cfg);  // every plan error before any work
   result.axis = cfg.axis;
-  result.window_start = options.identify.window_start_explicit ? options.identify.window_start
-                                                                : cfg.task.duration - cfg.task.window;
+  result.window_start =
+      options.identify.window_start_explicit ? options.identify.window_start : cfg.task.duration - cfg.task.window;
   // (An explicit start may come with shorter runs: the length is then the runs'.)
-  result.window_seconds = options.identify.window_start_explicit ? std::numeric_limits<double>::quiet_NaN()
-                                                                 : cfg.task.window;
+  result.window_seconds =
+      options.identify.window_start_explicit ? std::numeric_limits<double>::quiet_NaN() : cfg.task.window;
   const Plan& plan = result.plan;
   if (!options.read_host_log)
     for (const auto& u : plan.units)
       for (const auto& f : u.files)
         if (fs::path(f).extension() == ".lcm")
-          throw InputError(f + ": an LCM host log, and no host-log reader was given "
-                               "(ExperimentOptions::read_host_log)");
+          throw InputError(f +
+                           ": an LCM host log, and no host-log reader was given "
+                           "(ExperimentOptions::read_host_log)");
   fs::create_directories(options.out_dir);
   io::WriteTextFile((fs::path(options.out_dir) / "plan.yaml").string(), ReadFileBytes(options.plan_file));
 
@@ -188,8 +186,7 @@ ExperimentResult RunExperiment(const ExperimentOptions& options) {
         s = FailedUnit(u, e.what());
         progress.Work(UnitWork(plan, u) - reported);
       }
-      if (const auto it = result.sessions.flags.find({u.subject, u.condition.name});
-          it != result.sessions.flags.end())
+      if (const auto it = result.sessions.flags.find({u.subject, u.condition.name}); it != result.sessions.flags.end())
         s.flags.insert(s.flags.end(), it->second.begin(), it->second.end());
       progress.UnitDone(s);
     });

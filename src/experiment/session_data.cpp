@@ -61,8 +61,10 @@ SessionCheck CheckSessions(const std::string& data_dir, const SessionReader& rea
   std::vector<std::string> without;
   for (const auto& s : subjects) {
     auto rec = read((fs::path(data_dir) / s).string());
-    if (rec) records.emplace_back(s, std::move(*rec));
-    else without.push_back(s);
+    if (rec)
+      records.emplace_back(s, std::move(*rec));
+    else
+      without.push_back(s);
   }
   out.sessions = static_cast<int>(records.size());
   if (records.empty()) return out;
@@ -80,9 +82,9 @@ SessionCheck CheckSessions(const std::string& data_dir, const SessionReader& rea
   if (!config_file.empty()) {
     const std::string h = HashFileFnv1a64(config_file);
     if (h != r0.config_hash)
-      throw InputError("--config " + config_file + ": its hash " + h + " differs from the config the session was flown with (" +
-                       r0.manifest + ": " + r0.config_file + ", " + r0.config_hash +
-                       "); leave --config out to use the session's");
+      throw InputError("--config " + config_file + ": its hash " + h +
+                       " differs from the config the session was flown with (" + r0.manifest + ": " + r0.config_file +
+                       ", " + r0.config_hash + "); leave --config out to use the session's");
     out.config_file = config_file;
   } else {
     if (!fs::is_regular_file(r0.config_file))
@@ -128,8 +130,7 @@ SessionCheck CheckSessions(const std::string& data_dir, const SessionReader& rea
           if (e.is_regular_file() && IsRunFile(e.path())) present.insert(e.path().filename().string());
       const auto& want = expected[folder];
       for (const auto& f : want)
-        if (!present.count(f))
-          missing.push_back((sdir / folder / f).string() + " (" + what[folder + "/" + f] + ")");
+        if (!present.count(f)) missing.push_back((sdir / folder / f).string() + " (" + what[folder + "/" + f] + ")");
       for (const auto& f : present)
         if (!want.count(f)) extra.push_back((sdir / folder / f).string());
     }

@@ -49,8 +49,7 @@ double RegularizedIncompleteBeta(double a, double b, double x) {
   if (!(a > 0.0) || !(b > 0.0) || !(x >= 0.0 && x <= 1.0)) return kNaN;
   if (x == 0.0) return 0.0;
   if (x == 1.0) return 1.0;
-  const double ln_front = std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) +
-                          b * std::log1p(-x);
+  const double ln_front = std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x);
   const double front = std::exp(ln_front);
   // Use the continued fraction where it converges fast, symmetry otherwise.
   if (x < (a + 1.0) / (a + b + 2.0)) return front * BetaContinuedFraction(a, b, x) / a;
@@ -76,7 +75,10 @@ double StudentTQuantile(double p, double df) {
   while (upper(hi) > target && hi < 1e300) hi *= 2.0;
   for (int i = 0; i < 400 && hi - lo > 1e-15 * std::max(1.0, hi); ++i) {
     const double mid = 0.5 * (lo + hi);
-    if (upper(mid) > target) lo = mid; else hi = mid;
+    if (upper(mid) > target)
+      lo = mid;
+    else
+      hi = mid;
   }
   return 0.5 * (lo + hi);
 }
@@ -92,7 +94,10 @@ MeanCi MeanConfidence(const std::vector<double>& x, double level) {
   MeanCi r;
   double sum = 0.0;
   for (double v : x)
-    if (!std::isnan(v)) { sum += v; ++r.n; }
+    if (!std::isnan(v)) {
+      sum += v;
+      ++r.n;
+    }
   if (r.n == 0) {
     r.mean = r.sd = r.lo = r.hi = r.half_width = kNaN;
     return r;

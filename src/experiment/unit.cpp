@@ -32,8 +32,9 @@ bool HasMotion(const washout::Condition& c) { return !washout::IsNoMotion(c); }
 std::string PilotYaml(const pilot::PilotParams& p) {
   std::ostringstream os;
   os << "# True parameters of this simulated subject and condition (from the plan).\n"
-     << "K_v: " << io::FormatNumber(p.K_v) << "\nT_L: " << io::FormatNumber(p.T_L) << "\ntau_v: " << io::FormatNumber(p.tau_v)
-     << "\nK_m: " << io::FormatNumber(p.K_m) << "\ntau_m: " << io::FormatNumber(p.tau_m) << "\nomega_nm: " << io::FormatNumber(p.omega_nm)
+     << "K_v: " << io::FormatNumber(p.K_v) << "\nT_L: " << io::FormatNumber(p.T_L)
+     << "\ntau_v: " << io::FormatNumber(p.tau_v) << "\nK_m: " << io::FormatNumber(p.K_m)
+     << "\ntau_m: " << io::FormatNumber(p.tau_m) << "\nomega_nm: " << io::FormatNumber(p.omega_nm)
      << "\nzeta_nm: " << io::FormatNumber(p.zeta_nm) << "\nremnant:\n  K_n: " << io::FormatNumber(p.remnant.K_n)
      << "\n  T_n: " << io::FormatNumber(p.remnant.T_n) << "\n";
   return os.str();
@@ -116,8 +117,9 @@ ident::Options UnitIdentifyOptions(const UnitSetup& setup, const Unit& u) {
 
 Repetition SimulateRepetition(const UnitSetup& setup, const Unit& u, int repetition) {
   const auto& task = setup.TaskFor(u);
-  if (!u.pilot) throw std::invalid_argument("SimulateRepetition: unit " + u.subject + "/" + u.condition.name +
-                                            " is recorded, not simulated");
+  if (!u.pilot)
+    throw std::invalid_argument("SimulateRepetition: unit " + u.subject + "/" + u.condition.name +
+                                " is recorded, not simulated");
   Repetition rep;
   rep.index = repetition;
   rep.seed = RunSeed(setup.seed, u.subject, u.condition.name, repetition);
@@ -125,8 +127,10 @@ Repetition SimulateRepetition(const UnitSetup& setup, const Unit& u, int repetit
   // The plan's pilot: the seed's Fig. 4, or a pilot-model file's structure.
   std::optional<pilot::SimulatedPilot> seed_pilot;
   std::optional<pilot::StructuredPilot> structured;
-  if (u.pilot_model) structured.emplace(*u.pilot_model, u.pilot_values, u.pilot->remnant, task.dt, rep.seed, true);
-  else seed_pilot.emplace(*u.pilot, task.dt, rep.seed, true);
+  if (u.pilot_model)
+    structured.emplace(*u.pilot_model, u.pilot_values, u.pilot->remnant, task.dt, rep.seed, true);
+  else
+    seed_pilot.emplace(*u.pilot, task.dt, rep.seed, true);
   // Remnant part of u, for the true single-run VAF (diagnostic only).
   // The condition's display shows display_gain * e: the pilot perceives that.
   struct Recorder final : task::StickSource {
@@ -230,9 +234,20 @@ UnitAnalysis AnalyzeUnit(const UnitSetup& setup, const Unit& u, const std::vecto
   s.condition = u.condition.name;
   s.model = ident::ToString(res.model);
   s.runs = static_cast<int>(runs.size());
-  s.values = {p.K_v, p.T_L, p.tau_v, motion ? p.K_m : kNaN, motion ? p.tau_m : kNaN, p.omega_nm,
-              p.zeta_nm, res.vaf.total, res.vaf.visual, motion ? res.vaf.motion : kNaN,
-              motion ? res.vaf.visual_partial : kNaN, motion ? res.vaf.motion_partial : kNaN, rms_e, rms_u};
+  s.values = {p.K_v,
+              p.T_L,
+              p.tau_v,
+              motion ? p.K_m : kNaN,
+              motion ? p.tau_m : kNaN,
+              p.omega_nm,
+              p.zeta_nm,
+              res.vaf.total,
+              res.vaf.visual,
+              motion ? res.vaf.motion : kNaN,
+              motion ? res.vaf.visual_partial : kNaN,
+              motion ? res.vaf.motion_partial : kNaN,
+              rms_e,
+              rms_u};
   s.true_vaf_single_run = kNaN;
   if (res.structure && res.model_source != "built-in")
     for (size_t i = 0; i < res.structure->model.params.size(); ++i)
@@ -274,9 +289,9 @@ UnitSummary RunUnit(const UnitSetup& setup, const Unit& u, const std::string& di
   std::vector<double> true_vaf;
   seeds->clear();
   if (u.pilot) {
-    io::WriteTextFile((dir / "pilot.yaml").string(),
-                      u.pilot_model ? StructuredPilotYaml(*u.pilot_model, u.pilot_values, u.pilot->remnant)
-                                    : PilotYaml(*u.pilot));
+    io::WriteTextFile(
+        (dir / "pilot.yaml").string(),
+        u.pilot_model ? StructuredPilotYaml(*u.pilot_model, u.pilot_values, u.pilot->remnant) : PilotYaml(*u.pilot));
     for (int r = 1; r <= setup.repetitions; ++r) {
       const Repetition rep = SimulateRepetition(setup, u, r);
       const std::string f = (dir / ("rep" + std::to_string(r) + ".csv")).string();

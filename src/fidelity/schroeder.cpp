@@ -3,7 +3,6 @@
 #include <cmath>
 #include <numbers>
 
-
 namespace cybercue::fidelity {
 
 bool InsidePolygon(const std::vector<std::pair<double, double>>& poly, double x, double y) {
@@ -15,9 +14,8 @@ bool InsidePolygon(const std::vector<std::pair<double, double>>& poly, double x,
     const auto [xj, yj] = poly[j];
     // On-edge test.
     const double cross = (xj - xi) * (y - yi) - (yj - yi) * (x - xi);
-    if (std::abs(cross) < kEdgeTol && x >= std::min(xi, xj) - kEdgeTol &&
-        x <= std::max(xi, xj) + kEdgeTol && y >= std::min(yi, yj) - kEdgeTol &&
-        y <= std::max(yi, yj) + kEdgeTol)
+    if (std::abs(cross) < kEdgeTol && x >= std::min(xi, xj) - kEdgeTol && x <= std::max(xi, xj) + kEdgeTol &&
+        y >= std::min(yi, yj) - kEdgeTol && y <= std::max(yi, yj) + kEdgeTol)
       return true;
     if ((yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi) inside = !inside;
   }

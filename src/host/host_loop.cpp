@@ -63,8 +63,9 @@ void CheckInputs(const HostParams& p, const HostIo& io) {
   // A platform may listen on any network bus: a faster-than-real-time clock
   // is allowed only where no setpoint can reach one.
   if (p.fast_clock && p.platform_on && (io.dds || (io.bus && !io.bus->is_private())))
-    throw InputError("host: a faster-than-real-time clock is for tests and dry runs only, never with a "
-                     "platform attached (use --no-platform)");
+    throw InputError(
+        "host: a faster-than-real-time clock is for tests and dry runs only, never with a "
+        "platform attached (use --no-platform)");
   if (io.platform && (p.fast_clock || !p.platform_on))
     throw InputError("--platform-out: needs a platform and the real-time clock (not --no-platform)");
 }
@@ -88,35 +89,58 @@ void Schedule(const HostParams& p, Writer& writer, unsigned long rx, HostResult&
 
 const char* StateName(HostState s) {
   switch (s) {
-    case HostState::kParked: return "parked";
-    case HostState::kEngaging: return "engaging";
-    case HostState::kRunning: return "running";
-    case HostState::kParking: return "parking";
-    case HostState::kFault: return "fault";
-    case HostState::kFaulted: return "faulted";
+    case HostState::kParked:
+      return "parked";
+    case HostState::kEngaging:
+      return "engaging";
+    case HostState::kRunning:
+      return "running";
+    case HostState::kParking:
+      return "parking";
+    case HostState::kFault:
+      return "fault";
+    case HostState::kFaulted:
+      return "faulted";
   }
   return "?";
 }
 
 const char* FaultName(FaultCode f) {
   switch (f) {
-    case FaultCode::kNone: return "none";
-    case FaultCode::kTaskNonFinite: return "task_non_finite";
-    case FaultCode::kIntegrator: return "integrator_failed";
-    case FaultCode::kKinematics: return "kinematics_failed";
-    case FaultCode::kLimiterGate: return "limiter_gate";
-    case FaultCode::kSetpointRange: return "setpoint_out_of_range";
-    case FaultCode::kStickLost: return "stick_lost";
-    case FaultCode::kSecondStick: return "second_stick";
-    case FaultCode::kOverruns: return "overruns";
-    case FaultCode::kWriterQueue: return "writer_queue_full";
-    case FaultCode::kPublish: return "publish_errors";
-    case FaultCode::kParkRamp: return "park_ramp_failed";
-    case FaultCode::kMotionLost: return "motion_lost";
-    case FaultCode::kPlatformFault: return "platform_fault";
-    case FaultCode::kPlatformFeedbackLost: return "platform_feedback_lost";
-    case FaultCode::kPlatformEngageTimeout: return "platform_engage_timeout";
-    case FaultCode::kWashoutPlanner: return "washout_planner";
+    case FaultCode::kNone:
+      return "none";
+    case FaultCode::kTaskNonFinite:
+      return "task_non_finite";
+    case FaultCode::kIntegrator:
+      return "integrator_failed";
+    case FaultCode::kKinematics:
+      return "kinematics_failed";
+    case FaultCode::kLimiterGate:
+      return "limiter_gate";
+    case FaultCode::kSetpointRange:
+      return "setpoint_out_of_range";
+    case FaultCode::kStickLost:
+      return "stick_lost";
+    case FaultCode::kSecondStick:
+      return "second_stick";
+    case FaultCode::kOverruns:
+      return "overruns";
+    case FaultCode::kWriterQueue:
+      return "writer_queue_full";
+    case FaultCode::kPublish:
+      return "publish_errors";
+    case FaultCode::kParkRamp:
+      return "park_ramp_failed";
+    case FaultCode::kMotionLost:
+      return "motion_lost";
+    case FaultCode::kPlatformFault:
+      return "platform_fault";
+    case FaultCode::kPlatformFeedbackLost:
+      return "platform_feedback_lost";
+    case FaultCode::kPlatformEngageTimeout:
+      return "platform_engage_timeout";
+    case FaultCode::kWashoutPlanner:
+      return "washout_planner";
   }
   return "?";
 }
@@ -169,8 +193,7 @@ HostResult RunHost(const RunSetup& setup, const HostParams& p, const HostIo& io)
   rt::LatestSample slot;
   rt::LiveStick live_stick(slot, p.stick_guard);
   // (--motion has no stick: the live stick stands in, never read.)
-  task::StickSource& stick =
-      io.live_stick || live_motion ? static_cast<task::StickSource&>(live_stick) : *io.source;
+  task::StickSource& stick = io.live_stick || live_motion ? static_cast<task::StickSource&>(live_stick) : *io.source;
 
   HostResult res;
   if (p.keep_rows && !live_motion) res.rows.reserve(static_cast<size_t>(p.run_ticks));  // the tick never grows it

@@ -16,8 +16,8 @@ namespace {
 namespace st = transport::status;
 // Slack of the final setpoint check: the limiter's own gate is exact, this
 // only absorbs the rounding of |a - b| <= v dt.
-constexpr double kLegTol = 1e-12;      // m
-constexpr double kSpeedRelTol = 1e-9;  // relative
+constexpr double kLegTol = 1e-12;                   // m
+constexpr double kSpeedRelTol = 1e-9;               // relative
 constexpr double kMaxAngle = std::numbers::pi / 2;  // rad, see SetpointOk
 constexpr double kIkTol = 1e-9;                     // m, legs against IK(pose)
 // A park ramp whose final gate holds this many ticks in a row cannot go on:
@@ -50,8 +50,8 @@ void EulerRates(const double* w, double ph, double tt, double out[3]) noexcept {
 // their feedback into the record (the log); returns a new platform fault.
 // Runs in the tick: no allocation, no locks, no blocking.
 FaultCode PlatformTick(PlatformOutputs& out, TickRecord& rec, const rt::TickInfo& ti, HostState state) noexcept {
-  const FaultCode f = out.Tick(ti.wake_ns, rec.utime, ti.k, state, rec.row.pose, rec.row.legs,
-                               rec.has_state || rec.has_motion);
+  const FaultCode f =
+      out.Tick(ti.wake_ns, rec.utime, ti.k, state, rec.row.pose, rec.row.legs, rec.has_state || rec.has_motion);
   rec.n_base = out.feedback_count();
   for (int i = 0; i < rec.n_base; ++i) rec.base[i] = out.feedback(i);
   return f;
@@ -333,8 +333,7 @@ void HostMachine::StickLockStatus(const rt::TickInfo& ti) noexcept {
   }
   const int64_t last = lock_.foreign_last_ns.load(std::memory_order_acquire);
   const int64_t start = lock_.foreign_run_start_ns.load(std::memory_order_relaxed);
-  if (last >= 0 && start >= 0 && ti.wake_ns - last <= kForeignGapNs && last - start >= second_stick_ns_ &&
-      foreign > 1)
+  if (last >= 0 && start >= 0 && ti.wake_ns - last <= kForeignGapNs && last - start >= second_stick_ns_ && foreign > 1)
     OnFault(FaultCode::kSecondStick, ti.k);
   const int64_t inv = lock_.invalid_last_ns.load(std::memory_order_acquire);
   if (inv >= 0 && ti.wake_ns - inv <= stale_ns_) status_ |= st::kStickInvalid;
@@ -408,8 +407,7 @@ void HostMachine::LiveStickStatus(const rt::TickInfo& ti) noexcept {
     rec_.stick_utime = g.last_utime();
     rec_.stick_arrival_ns = g.last_arrival_ns();
   }
-  if (stale_since_ns_ >= 0 && ti.wake_ns - stale_since_ns_ >= stick_loss_ns_ &&
-      p_.stick_loss == StickLossAction::kPark)
+  if (stale_since_ns_ >= 0 && ti.wake_ns - stale_since_ns_ >= stick_loss_ns_ && p_.stick_loss == StickLossAction::kPark)
     OnFault(FaultCode::kStickLost, ti.k);
 }
 
@@ -530,7 +528,7 @@ washout::AircraftMotion HostMachine::ChainInput(const double u[6], int64_t i, bo
   double* wd[3] = {&a.p_dot, &a.q_dot, &a.r_dot};
   for (int c = 0; c < 3; ++c) {
     const int j = c + 3;
-    *wd[c] = i == 0 ? (u[j] - m_.cur[j]) / dt
+    *wd[c] = i == 0     ? (u[j] - m_.cur[j]) / dt
              : last_row ? (m_.cur[j] - m_.prev[j]) / dt
                         : (u[j] - m_.prev[j]) / (2.0 * dt);
   }
@@ -609,12 +607,12 @@ bool HostMachine::EndTick(const rt::TickInfo& ti) noexcept {
   if (state_ == HostState::kFault) status_ |= st::kFault;
   if (state_ == HostState::kFaulted) {
     // Parked only when it is: a failed safe path holds the setpoint where it is.
-    status_ |= st::kFault | st::kFaulted |
-               (!platform_on_ || motion_.phase() == platform::Phase::kParked ? st::kParked : 0);
+    status_ |=
+        st::kFault | st::kFaulted | (!platform_on_ || motion_.phase() == platform::Phase::kParked ? st::kParked : 0);
     last_tick_ = base_done_;  // the bases' park (bounded) outlasts a held setpoint too
   }
   if (platform_on_ && !run_tick_) CheckRampSetpoint(ti);  // (run ticks were checked above)
-  if (platform_on_ && !row_ok_) HoldLast();  // never publish a setpoint that fails the check
+  if (platform_on_ && !row_ok_) HoldLast();               // never publish a setpoint that fails the check
   if (io_.platform)
     if (const FaultCode f = PlatformTick(*io_.platform, rec_, ti, state_); f != FaultCode::kNone) OnFault(f, ti.k);
   rec_.status = status_;

@@ -40,11 +40,11 @@ struct MachineParts {
   cueing::SimulatorCue* sim_cue;   // --motion only
   task::StickSource& stick;
   const rt::LiveStick& live_stick;
-  const StickLock& lock;           // the stick receiver's
-  MotionReceiver* motion_rx;       // --motion only
+  const StickLock& lock;      // the stick receiver's
+  MotionReceiver* motion_rx;  // --motion only
   Writer& writer;
-  HostResult& res;                 // rows and motion_rows (reserved) grow in the tick
-  double dt;                       // s, the tick
+  HostResult& res;  // rows and motion_rows (reserved) grow in the tick
+  double dt;        // s, the tick
 };
 
 class HostMachine {
@@ -126,9 +126,9 @@ class HostMachine {
   int stop_value_ = 0;
   // The loop's own fault counters.
   int64_t dropped_ = 0;
-  int64_t limited_ticks_ = 0;  // run ticks whose setpoint the limiter changed
+  int64_t limited_ticks_ = 0;      // run ticks whose setpoint the limiter changed
   int64_t washout_fallbacks_ = 0;  // the planner stage's fallbacks over the run
-  int64_t writer_waits_ = 0;  // fast clock: ticks that waited for room in the writer's queue
+  int64_t writer_waits_ = 0;       // fast clock: ticks that waited for room in the writer's queue
   int consecutive_overruns_ = 0;
   int ramp_stall_ = 0;
   int64_t stale_since_ns_ = -1;
@@ -150,9 +150,9 @@ class HostMachine {
     int64_t fresh_ns = -1, stale_since_ns = -1, wait_start_ns = -1;
     bool started = false;
     double held[6] = {0, 0, -kGravity, 0, 0, 0};  // the last valid sample (total)
-    double weight = 0.0;                           // 1: the live motion, 0: neutral (the fade)
-    int64_t inputs = 0;                            // inputs taken since the first valid sample
-    double prev[6] = {}, cur[6] = {};              // inputs i - 1 and i (total)
+    double weight = 0.0;                          // 1: the live motion, 0: neutral (the fade)
+    int64_t inputs = 0;                           // inputs taken since the first valid sample
+    double prev[6] = {}, cur[6] = {};             // inputs i - 1 and i (total)
     bool cur_stale = false;
     double att[3] = {0, 0, 0};  // phi theta psi of row i - 1, integrated as cue does
   } m_;

@@ -38,7 +38,8 @@ void StickReceiver::OnMessage(const transport::StickMsg* m, const void* data, in
       // Another publisher, or a second seq stream under the same id.
       lock.foreign.fetch_add(1, std::memory_order_relaxed);
       const int64_t last = lock.foreign_last_ns.load(std::memory_order_relaxed);
-      if (last < 0 || arrival - last > kForeignGapNs) lock.foreign_run_start_ns.store(arrival, std::memory_order_relaxed);
+      if (last < 0 || arrival - last > kForeignGapNs)
+        lock.foreign_run_start_ns.store(arrival, std::memory_order_relaxed);
       lock.foreign_last_ns.store(arrival, std::memory_order_release);
     } else {
       lock.last_seq = m->seq;
@@ -98,9 +99,12 @@ void MotionReceiver::Loop(transport::MotionSource& src) {
     }
     const transport::SampleCheck c = transport::CheckSample(s, last);
     if (c != transport::SampleCheck::kOk) {
-      if (c == transport::SampleCheck::kNonFinite) ++counts_.nonfinite;
-      else if (c == transport::SampleCheck::kOutOfRange) ++counts_.out_of_range;
-      else ++counts_.out_of_order;
+      if (c == transport::SampleCheck::kNonFinite)
+        ++counts_.nonfinite;
+      else if (c == transport::SampleCheck::kOutOfRange)
+        ++counts_.out_of_range;
+      else
+        ++counts_.out_of_order;
       rejected_.fetch_add(1, std::memory_order_relaxed);
       continue;
     }

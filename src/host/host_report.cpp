@@ -24,12 +24,13 @@ void TimingReport(const Writer& writer, bool live_stick, double rate_hz, HostRes
              "\"stick_foreign_rejected\": " + std::to_string(res.stick.foreign) + ", " +
              "\"stick_invalid\": " + std::to_string(res.stick.invalid);
   }
-  extra += ", \"state\": \"" + std::string(StateName(res.final_state)) + "\", \"fault_code\": " +
-           std::to_string(static_cast<int>(res.fault)) + ", \"fault\": \"" + FaultName(res.fault) +
-           "\", \"fault_tick\": " + std::to_string(res.fault_tick) + ", \"run_ticks\": " +
-           std::to_string(res.run_ticks) + ", \"dropped\": " + std::to_string(res.dropped) +
-           ", \"writer_waits\": " + std::to_string(res.writer_waits) + ", \"publish_errors\": " +
-           std::to_string(res.publish_errors) + ", \"dds_errors\": " + std::to_string(res.dds_errors) +
+  extra += ", \"state\": \"" + std::string(StateName(res.final_state)) +
+           "\", \"fault_code\": " + std::to_string(static_cast<int>(res.fault)) + ", \"fault\": \"" +
+           FaultName(res.fault) + "\", \"fault_tick\": " + std::to_string(res.fault_tick) +
+           ", \"run_ticks\": " + std::to_string(res.run_ticks) + ", \"dropped\": " + std::to_string(res.dropped) +
+           ", \"writer_waits\": " + std::to_string(res.writer_waits) +
+           ", \"publish_errors\": " + std::to_string(res.publish_errors) +
+           ", \"dds_errors\": " + std::to_string(res.dds_errors) +
            ", \"limited_ticks\": " + std::to_string(res.limited_ticks) +
            ", \"washout_fallbacks\": " + std::to_string(res.washout_fallbacks);
   res.timing_extra = extra;

@@ -73,7 +73,9 @@ class Writer {
         timing_every_(std::max<int64_t>(1, std::llround(rate_hz))),
         period_ns_(std::llround(1e9 / rate_hz)) {}
 
-  void Start() { thread_ = std::thread([this] { Loop(); }); }
+  void Start() {
+    thread_ = std::thread([this] { Loop(); });
+  }
   unsigned long native_handle() { return thread_.native_handle(); }
   void Stop() {
     done_.store(true, std::memory_order_release);

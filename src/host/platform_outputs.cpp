@@ -27,10 +27,14 @@ constexpr double kSettledTolRad = 0.005;  // rad
 
 FaultCode ToHostFault(DriverFault f) noexcept {
   switch (f) {
-    case DriverFault::kNone: return FaultCode::kNone;
-    case DriverFault::kPlatformFault: return FaultCode::kPlatformFault;
-    case DriverFault::kFeedbackLost: return FaultCode::kPlatformFeedbackLost;
-    case DriverFault::kEngageTimeout: return FaultCode::kPlatformEngageTimeout;
+    case DriverFault::kNone:
+      return FaultCode::kNone;
+    case DriverFault::kPlatformFault:
+      return FaultCode::kPlatformFault;
+    case DriverFault::kFeedbackLost:
+      return FaultCode::kPlatformFeedbackLost;
+    case DriverFault::kEngageTimeout:
+      return FaultCode::kPlatformEngageTimeout;
   }
   return FaultCode::kPlatformFault;
 }
@@ -78,8 +82,8 @@ void PlatformOutputParams::Validate() const {
   positive(feedback_timeout_s, "--platform-feedback-timeout-s");
 }
 
-PlatformOutputs::PlatformOutputs(const std::vector<std::string>& urls, const platform::PlatformConfig& plat,
-                                 double dt, const PlatformOutputParams& p)
+PlatformOutputs::PlatformOutputs(const std::vector<std::string>& urls, const platform::PlatformConfig& plat, double dt,
+                                 const PlatformOutputParams& p)
     : p_(p) {
   p.Validate();
   for (const auto& text : urls) {
@@ -160,7 +164,8 @@ bool PlatformOutputs::done(int64_t now_ns) const noexcept {
     switch (d.state()) {
       case DriverState::kIdle:
       case DriverState::kParked:
-      case DriverState::kDisabled: break;
+      case DriverState::kDisabled:
+        break;
       case DriverState::kFault: {
         // A base in FAULT parks itself and stays latched: done once it reports
         // IDLE or a settled pose, or the bounded wait is over.
@@ -176,7 +181,8 @@ bool PlatformOutputs::done(int64_t now_ns) const noexcept {
           if (std::abs(q[i] - settled[i]) > (i < 3 ? kSettledTolM : kSettledTolRad)) return false;
         break;
       }
-      default: return false;  // engaging, engaged, parking, resetting
+      default:
+        return false;  // engaging, engaged, parking, resetting
     }
   }
   return true;
@@ -297,22 +303,23 @@ std::vector<std::string> PlatformOutputs::Report() const {
       s += std::string(", base ") + moog::StateName(static_cast<uint32_t>(f.state()));
       if (f.fault != 0) s += " fault word " + FaultBits(f.fault);
       if (moog::IsFault(f.state()))
-        s += f.state() == moog::State::kFault2
-                 ? ": the base stays in FAULT_2 (latched; an operator RESET, SIGUSR1, clears it once the cause is fixed)"
-                 : ": the base stays in FAULT (latched; FAULT_1/3 are not reset by the host)";
+        s +=
+            f.state() == moog::State::kFault2
+                ? ": the base stays in FAULT_2 (latched; an operator RESET, SIGUSR1, clears it once the cause is fixed)"
+                : ": the base stays in FAULT (latched; FAULT_1/3 are not reset by the host)";
     } else {
       s += ", no feedback from the base";
     }
     if (d.park_timed_out()) s += "; no IDLE within " + std::to_string(p_.park_timeout_s) + " s of PARK";
-    s += "; commands sent " + std::to_string(c.sent) + ", feedback " + std::to_string(c.received) +
-         ", undecodable " + std::to_string(c.undecodable) + ", clamped " + std::to_string(c.clamped) +
-         ", send errors " + std::to_string(c.send_errors) + ", resets sent " + std::to_string(b.resets_sent) +
-         ", resets refused " + std::to_string(d.resets_refused());
+    s += "; commands sent " + std::to_string(c.sent) + ", feedback " + std::to_string(c.received) + ", undecodable " +
+         std::to_string(c.undecodable) + ", clamped " + std::to_string(c.clamped) + ", send errors " +
+         std::to_string(c.send_errors) + ", resets sent " + std::to_string(b.resets_sent) + ", resets refused " +
+         std::to_string(d.resets_refused());
     lines.push_back(s);
   }
   for (size_t i = 0; i < rigs_.size(); ++i)
-    lines.push_back("platform " + rig_urls_[i] + ": frames " + std::to_string(rigs_[i]->frames()) +
-                    ", write errors " + std::to_string(rigs_[i]->write_errors()));
+    lines.push_back("platform " + rig_urls_[i] + ": frames " + std::to_string(rigs_[i]->frames()) + ", write errors " +
+                    std::to_string(rigs_[i]->write_errors()));
   return lines;
 }
 
@@ -324,14 +331,14 @@ std::string PlatformOutputs::JsonMember() const {
     const Base& b = *bp;
     const auto& d = *b.driver;
     const auto c = b.link->counts();
-    s += std::string(first ? "" : ", ") + "{\"url\": " + io::JsonString(b.url) + ", \"driver_state\": " +
-         io::JsonString(drivers::DriverStateName(d.state())) + ", \"driver_fault\": " +
-         io::JsonString(drivers::DriverFaultName(d.fault())) + ", \"base_state\": " +
+    s += std::string(first ? "" : ", ") + "{\"url\": " + io::JsonString(b.url) +
+         ", \"driver_state\": " + io::JsonString(drivers::DriverStateName(d.state())) +
+         ", \"driver_fault\": " + io::JsonString(drivers::DriverFaultName(d.fault())) + ", \"base_state\": " +
          (d.has_feedback() ? io::JsonString(moog::StateName(static_cast<uint32_t>(d.last_feedback().state())))
                            : std::string("null")) +
          ", \"base_fault_word\": " + num(d.has_feedback() ? d.last_feedback().fault : 0) +
-         ", \"park_timed_out\": " + (d.park_timed_out() ? "true" : "false") + ", \"commands_sent\": " +
-         num(c.sent) + ", \"feedback\": " + num(c.received) + ", \"undecodable\": " + num(c.undecodable) +
+         ", \"park_timed_out\": " + (d.park_timed_out() ? "true" : "false") + ", \"commands_sent\": " + num(c.sent) +
+         ", \"feedback\": " + num(c.received) + ", \"undecodable\": " + num(c.undecodable) +
          ", \"clamped\": " + num(c.clamped) + ", \"send_errors\": " + num(c.send_errors) +
          ", \"resets_sent\": " + num(b.resets_sent) + ", \"resets_refused\": " + num(d.resets_refused()) + "}";
     first = false;

@@ -36,8 +36,7 @@ constexpr std::array<double, 4> kEnd{-2.0, -1.0, 0.0, 1.0};
 
 }  // namespace
 
-CubicHoldDiscretization DiscretizeCubicHold(const Eigen::MatrixXd& A, const Eigen::VectorXd& B,
-                                            double dt) {
+CubicHoldDiscretization DiscretizeCubicHold(const Eigen::MatrixXd& A, const Eigen::VectorXd& B, double dt) {
   const int n = static_cast<int>(A.rows());
   Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + 4, n + 4);
   M.topLeftCorner(n, n) = A * dt;
@@ -58,8 +57,7 @@ CubicHoldDiscretization DiscretizeCubicHold(const Eigen::MatrixXd& A, const Eige
   return d;
 }
 
-std::vector<double> FilterCubicHold(const signal::TransferFunction& tf, double dt,
-                                    const std::vector<double>& x) {
+std::vector<double> FilterCubicHold(const signal::TransferFunction& tf, double dt, const std::vector<double>& x) {
   const auto ss = signal::Realize(tf);
   const size_t n = x.size();
   std::vector<double> y(n, 0.0);
@@ -92,8 +90,7 @@ std::vector<double> FilterCubicHold(const signal::TransferFunction& tf, double d
   return y;
 }
 
-void DelaySamples(const double* z, size_t n, double tau, double dt, size_t begin, size_t end,
-                  double* out) {
+void DelaySamples(const double* z, size_t n, double tau, double dt, size_t begin, size_t end, double* out) {
   if (!(tau >= 0.0) || !std::isfinite(tau)) throw std::invalid_argument("delay must be >= 0");
   const double r = tau / dt;
   const long m = static_cast<long>(std::floor(r));

@@ -54,8 +54,8 @@ Coeffs At(const Data& d, const std::vector<double>& f, const std::vector<double>
   return c;
 }
 
-void Solve(const Coeffs& own, size_t i, const std::vector<double>& w_other, const Coeffs& other,
-           double omega, bool motion, FrfPoint* pt) {
+void Solve(const Coeffs& own, size_t i, const std::vector<double>& w_other, const Coeffs& other, double omega,
+           bool motion, FrfPoint* pt) {
   if (!motion) {
     pt->hpv = own.u[i] / own.e[i];
     pt->hpm = C(kNaN, kNaN);
@@ -67,8 +67,7 @@ void Solve(const Coeffs& own, size_t i, const std::vector<double>& w_other, cons
     rp.push_back(other.p[j] / other.f[j]);
     ru.push_back(other.u[j] / other.f[j]);
   }
-  const C e2 = Interp(w_other, re, omega), p2 = Interp(w_other, rp, omega),
-          u2 = Interp(w_other, ru, omega);
+  const C e2 = Interp(w_other, re, omega), p2 = Interp(w_other, rp, omega), u2 = Interp(w_other, ru, omega);
   // [e1 -p1; e2 -p2] [hpv; hpm] = [u1; u2]
   const C e1 = own.e[i], p1 = own.p[i], u1 = own.u[i];
   const C det = -e1 * p2 + p1 * e2;
@@ -103,8 +102,9 @@ std::vector<FrfPoint> EstimateFrf(const Data& d, const std::vector<double>& targ
                                   const std::vector<double>& disturbance_omega, const std::string& window_key) {
   const std::string label = d.files.empty() ? std::string("frf") : d.files[0];
   if (target_omega.empty() || disturbance_omega.empty())
-    throw InputError(label + ": no forcing table: describing functions need the task's target and "
-                             "disturbance frequencies (forcing.target.n, forcing.disturbance.n)");
+    throw InputError(label +
+                     ": no forcing table: describing functions need the task's target and "
+                     "disturbance frequencies (forcing.target.n, forcing.disturbance.n)");
   std::vector<double> wt = target_omega, wd = disturbance_omega;
   std::sort(wt.begin(), wt.end());
   std::sort(wd.begin(), wd.end());
@@ -118,19 +118,20 @@ std::vector<FrfPoint> EstimateFrf(const Data& d, const std::vector<double>& targ
   std::vector<double> all = wt;
   all.insert(all.end(), wd.begin(), wd.end());
   const double period = ForcingCommonPeriod(all);
-  const std::string need = period > 0.0 ? "whole periods of the forcing, a multiple of its common period " +
-                                               io::FormatNumber(period) + " s"
-                                         : "whole periods of every forcing sine";
-  const std::string window = "the window from t = " + io::FormatNumber(t_begin) + " s (" + std::to_string(n) + " samples, " +
-                             io::FormatNumber(T) + " s)";
+  const std::string need =
+      period > 0.0 ? "whole periods of the forcing, a multiple of its common period " + io::FormatNumber(period) + " s"
+                   : "whole periods of every forcing sine";
+  const std::string window = "the window from t = " + io::FormatNumber(t_begin) + " s (" + std::to_string(n) +
+                             " samples, " + io::FormatNumber(T) + " s)";
   if (n < kFrfMinSamples)
     throw InputError(label + ": " + window_key + ": " + window + " is too short for describing functions: need " +
                      std::to_string(kFrfMinSamples) + " samples or more, spanning " + need);
   for (double w : all) {
     const double periods = w * T / (2.0 * std::numbers::pi);
     if (std::abs(periods - std::round(periods)) > kFrfPeriodTol)
-      throw InputError(label + ": " + window_key + ": " + window + " holds " + io::FormatNumber(periods, io::General(4)) +
-                       " periods of the forcing frequency " + io::FormatNumber(w, io::General(4)) + " rad/s; the window must span " + need);
+      throw InputError(label + ": " + window_key + ": " + window + " holds " +
+                       io::FormatNumber(periods, io::General(4)) + " periods of the forcing frequency " +
+                       io::FormatNumber(w, io::General(4)) + " rad/s; the window must span " + need);
   }
   for (double a : wt)
     for (double b : wd)
@@ -199,12 +200,12 @@ Options FrfOptions(const std::vector<RunSignals>& runs, const task::TaskParams& 
   const double dt = r.t[1] - r.t[0];
   const long long nw = dt > 0.0 ? std::llround(task.window / dt) : 0;
   if (nw < 1 || static_cast<long long>(r.t.size()) < nw)
-    throw InputError(r.name + ": " + std::to_string(r.t.size()) + " samples, fewer than the " +
-                     std::to_string(nw) + " of the measurement window (measurement_window_s: " + io::FormatNumber(task.window) +
+    throw InputError(r.name + ": " + std::to_string(r.t.size()) + " samples, fewer than the " + std::to_string(nw) +
+                     " of the measurement window (measurement_window_s: " + io::FormatNumber(task.window) +
                      "); give --window-start");
   o.window_start = r.t[r.t.size() - static_cast<size_t>(nw)];
-  *window_key = "measurement_window_s " + io::FormatNumber(task.window) + " (the run's last " + io::FormatNumber(task.window) +
-                " s, from t = " + io::FormatNumber(o.window_start) + " s)";
+  *window_key = "measurement_window_s " + io::FormatNumber(task.window) + " (the run's last " +
+                io::FormatNumber(task.window) + " s, from t = " + io::FormatNumber(o.window_start) + " s)";
   return o;
 }
 
@@ -223,8 +224,8 @@ std::string FrfCsvWith(const std::vector<FrfPoint>& pts, bool model, const std::
   std::ostringstream os;
   os.precision(10);
   auto cols = [&](const std::string& pre) {
-    return pre + "hpv_re," + pre + "hpv_im," + pre + "hpv_mag," + pre + "hpv_phase_deg," + pre + "hpm_re," +
-           pre + "hpm_im," + pre + "hpm_mag," + pre + "hpm_phase_deg";
+    return pre + "hpv_re," + pre + "hpv_im," + pre + "hpv_mag," + pre + "hpv_phase_deg," + pre + "hpm_re," + pre +
+           "hpm_im," + pre + "hpm_mag," + pre + "hpm_phase_deg";
   };
   os << "omega,target," << cols("");
   if (model) os << "," << cols("model_");
@@ -234,8 +235,7 @@ std::string FrfCsvWith(const std::vector<FrfPoint>& pts, bool model, const std::
       os << ",nan,nan,nan,nan";
       return;
     }
-    os << "," << h.real() << "," << h.imag() << "," << std::abs(h) << ","
-       << std::arg(h) * 180.0 / std::numbers::pi;
+    os << "," << h.real() << "," << h.imag() << "," << std::abs(h) << "," << std::arg(h) * 180.0 / std::numbers::pi;
   };
   for (const auto& p : pts) {
     os << p.omega << "," << (p.target ? 1 : 0);
@@ -251,8 +251,7 @@ std::string FrfCsvWith(const std::vector<FrfPoint>& pts, bool model, const std::
 }
 }  // namespace
 
-std::string FrfCsv(const std::vector<FrfPoint>& pts, const pilot::PilotParams* model,
-                   bool model_has_motion) {
+std::string FrfCsv(const std::vector<FrfPoint>& pts, const pilot::PilotParams* model, bool model_has_motion) {
   return FrfCsvWith(
       pts, model != nullptr, [&](double w) { return pilot::Hpv(*model, w); },
       [&](double w) { return model_has_motion ? pilot::Hpm(*model, w) : C(kNaN, kNaN); });

@@ -51,8 +51,7 @@ class Evaluator {
       wsc_ = FilterCubicHold(pilot::SemicircularCanalTf(), d.dt, d.phi_w);
       if (canal_) {
         g_.resize(n_);
-        for (size_t k = 0; k < n_; ++k)
-          g_[k] = std::exp(-static_cast<double>(k) * d.dt / kCanalTimeConstant);
+        for (size_t k = 0; k < n_; ++k) g_[k] = std::exp(-static_cast<double>(k) * d.dt / kCanalTimeConstant);
       }
     }
     s1_.resize(n_);
@@ -138,8 +137,8 @@ class Evaluator {
   }
 
   // The same columns over the whole run (for SimulateModel).
-  void ComputeFull(double tau_v, double tau_m, double w, double z, std::vector<double>* r1,
-                   std::vector<double>* r2, std::vector<double>* r3) {
+  void ComputeFull(double tau_v, double tau_m, double w, double z, std::vector<double>* r1, std::vector<double>* r2,
+                   std::vector<double>* r3) {
     Eigen::Matrix2d A;
     A << 0.0, 1.0, -w * w, -2.0 * z * w;
     Eigen::Vector2d B(0.0, w * w);
@@ -170,8 +169,15 @@ class Evaluator {
       double s00 = 0, s01 = 0, s02 = 0, s11 = 0, s12 = 0, s22 = 0, g0 = 0, g1 = 0, g2 = 0;
       for (size_t k = 0; k < nw_; ++k) {
         const double a = c0[k], b = c1[k], c = c2[k], y = u[k];
-        s00 += a * a; s01 += a * b; s02 += a * c; s11 += b * b; s12 += b * c; s22 += c * c;
-        g0 += a * y; g1 += b * y; g2 += c * y;
+        s00 += a * a;
+        s01 += a * b;
+        s02 += a * c;
+        s11 += b * b;
+        s12 += b * c;
+        s22 += c * c;
+        g0 += a * y;
+        g1 += b * y;
+        g2 += c * y;
       }
       G << s00, s01, s02, s01, s11, s12, s02, s12, s22;
       g << g0, g1, g2;
@@ -395,12 +401,14 @@ struct Fit {
 
 }  // namespace
 
-
 std::string ToString(ModelKind k) {
   switch (k) {
-    case ModelKind::kAuto: return "auto";
-    case ModelKind::kMultimodal: return "multimodal";
-    case ModelKind::kVisual: return "visual";
+    case ModelKind::kAuto:
+      return "auto";
+    case ModelKind::kMultimodal:
+      return "multimodal";
+    case ModelKind::kVisual:
+      return "visual";
   }
   return "?";
 }
@@ -470,8 +478,7 @@ RemnantEstimate EstimateRemnant(const std::vector<double>& r, double dt, double 
   return est;
 }
 
-Vaf ComputeVafs(const std::vector<double>& u, const std::vector<double>& visual,
-                const std::vector<double>& motion) {
+Vaf ComputeVafs(const std::vector<double>& u, const std::vector<double>& visual, const std::vector<double>& motion) {
   Vaf v;
   if (u.empty()) return v;
   std::vector<double> total(u.size());
@@ -490,9 +497,12 @@ Vaf ComputeVafs(const std::vector<double>& u, const std::vector<double>& visual,
 
 std::string ToString(InitialState s) {
   switch (s) {
-    case InitialState::kAuto: return "auto";
-    case InitialState::kRest: return "rest";
-    case InitialState::kEstimate: return "estimate";
+    case InitialState::kAuto:
+      return "auto";
+    case InitialState::kRest:
+      return "rest";
+    case InitialState::kEstimate:
+      return "estimate";
   }
   return "?";
 }
@@ -595,20 +605,20 @@ void CheckRunsMatch(const std::vector<RunSignals>& runs) {
   for (size_t i = 1; i < runs.size(); ++i) {
     const auto& r = runs[i];
     if (r.t.size() != n)
-      throw InputError("runs " + r0.name + " (" + std::to_string(n) + " samples) and " + r.name +
-                       " (" + std::to_string(r.t.size()) +
+      throw InputError("runs " + r0.name + " (" + std::to_string(n) + " samples) and " + r.name + " (" +
+                       std::to_string(r.t.size()) +
                        " samples) have different lengths; average runs of one condition only");
     for (size_t k = 0; k < n; ++k)
       if (std::abs(r.t[k] - r0.t[k]) > kSampleTimeTolRel * std::max(1.0, std::abs(r0.t[k])))
         throw InputError("runs " + r0.name + " and " + r.name + " have different sample times (row " +
-                         std::to_string(k + 1) + ": t = " + io::FormatNumber(r0.t[k]) + " vs " + io::FormatNumber(r.t[k]) + ")");
+                         std::to_string(k + 1) + ": t = " + io::FormatNumber(r0.t[k]) + " vs " +
+                         io::FormatNumber(r.t[k]) + ")");
     auto same = [&](const std::vector<double>& a, const std::vector<double>& b, const char* col) {
       if (a.empty() || b.empty()) return;
       for (size_t k = 0; k < n; ++k)
         if (std::abs(a[k] - b[k]) > kForcingTol)
-          throw InputError("runs " + r0.name + " and " + r.name +
-                           " have different forcing functions (" + col + " differs at t = " +
-                           io::FormatNumber(r0.t[k]) + " s); average runs of one condition only");
+          throw InputError("runs " + r0.name + " and " + r.name + " have different forcing functions (" + col +
+                           " differs at t = " + io::FormatNumber(r0.t[k]) + " s); average runs of one condition only");
     };
     same(r0.ft, r.ft, "ft");
     same(r0.fd, r.fd, "fd");
@@ -664,18 +674,17 @@ Data PrepareData(const std::vector<RunSignals>& runs, const Options& o) {
   for (const auto& r : runs) {
     d.files.push_back(r.name);
     const size_t n = r.t.size();
-    if (r.e.size() != n || r.phi_w.size() != n || r.u.size() != n ||
-        (!r.ft.empty() && r.ft.size() != n) || (!r.fd.empty() && r.fd.size() != n) ||
-        (!r.phi.empty() && r.phi.size() != n))
+    if (r.e.size() != n || r.phi_w.size() != n || r.u.size() != n || (!r.ft.empty() && r.ft.size() != n) ||
+        (!r.fd.empty() && r.fd.size() != n) || (!r.phi.empty() && r.phi.size() != n))
       throw InputError(r.name + ": columns t, e, phi_w, u have different lengths");
     if (n < 4)
-      throw InputError(r.name + ": too few samples: " + std::to_string(n) +
-                       " rows; the window needs at least " + std::to_string(o.min_window_samples));
+      throw InputError(r.name + ": too few samples: " + std::to_string(n) + " rows; the window needs at least " +
+                       std::to_string(o.min_window_samples));
     auto check_finite = [&](const std::vector<double>& v, const char* col) {
       for (size_t k = 0; k < v.size(); ++k)
         if (!std::isfinite(v[k]))
-          throw InputError(r.name + ": row " + std::to_string(k + 1) + " (t = " +
-                           (std::isfinite(r.t[k]) ? io::FormatNumber(r.t[k]) : std::string("?")) +
+          throw InputError(r.name + ": row " + std::to_string(k + 1) +
+                           " (t = " + (std::isfinite(r.t[k]) ? io::FormatNumber(r.t[k]) : std::string("?")) +
                            " s): " + col + " is not finite (" + io::FormatNumber(v[k]) + ")");
     };
     check_finite(r.t, "t");
@@ -728,29 +737,26 @@ Data PrepareData(const std::vector<RunSignals>& runs, const Options& o) {
   // the forcing functions' common period (every forcing sine whole).
   if (o.run_ticks > 0 && static_cast<long>(n) < o.run_ticks) {
     const double wlen = static_cast<double>(nw) * d.dt;
-    const bool exempt =
-        o.window_start_explicit && wlen >= o.min_window_seconds - 0.5 * d.dt;
+    const bool exempt = o.window_start_explicit && wlen >= o.min_window_seconds - 0.5 * d.dt;
     if (!exempt) {
       if (o.window_start_explicit)
         throw InputError(r0.name + ": " + std::to_string(n) + " samples, fewer than the " +
                          std::to_string(o.run_ticks) + " of the experiment config's run, and the window from t = " +
-                         io::FormatNumber(o.window_start) + " s is " + io::FormatNumber(wlen) + " s, shorter than the forcing's period of " +
-                         io::FormatNumber(o.min_window_seconds) + " s");
-      throw InputError(r0.name + ": " + std::to_string(n) + " samples, fewer than the " +
-                       std::to_string(o.run_ticks) +
+                         io::FormatNumber(o.window_start) + " s is " + io::FormatNumber(wlen) +
+                         " s, shorter than the forcing's period of " + io::FormatNumber(o.min_window_seconds) + " s");
+      throw InputError(r0.name + ": " + std::to_string(n) + " samples, fewer than the " + std::to_string(o.run_ticks) +
                        " of the experiment config's run (a truncated run?); give --window-start explicitly "
                        "to accept a shorter run whose window spans at least " +
                        io::FormatNumber(o.min_window_seconds) + " s");
     }
   }
   if (nw < static_cast<size_t>(o.min_window_samples))
-    throw InputError(r0.name + ": too few samples: " + std::to_string(n) + " rows (t = " +
-                     io::FormatNumber(d.t0) + " .. " + io::FormatNumber(r0.t.back()) + " s) leave " + std::to_string(nw) +
+    throw InputError(r0.name + ": too few samples: " + std::to_string(n) + " rows (t = " + io::FormatNumber(d.t0) +
+                     " .. " + io::FormatNumber(r0.t.back()) + " s) leave " + std::to_string(nw) +
                      " in the window from t = " + io::FormatNumber(o.window_start) + " s; need at least " +
                      std::to_string(o.min_window_samples));
   return d;
 }
-
 
 ModelOutput SimulateModel(const Data& data, const pilot::PilotParams& p) {
   const bool motion = data.motion_present() && p.K_m != 0.0;
@@ -783,8 +789,10 @@ std::vector<double> GlobalSearch(const Objective& f, const SearchBox& box, const
   loc.set_xtol_rel(1e-4);
   loc.set_ftol_rel(1e-7);
   loc.set_maxeval(400);
-  if (go.method != GlobalMethod::kCrs2) glob.set_local_optimizer(loc);
-  else glob.set_ftol_rel(1e-9);
+  if (go.method != GlobalMethod::kCrs2)
+    glob.set_local_optimizer(loc);
+  else
+    glob.set_ftol_rel(1e-9);
   glob.set_lower_bounds(box.lo);
   glob.set_upper_bounds(box.hi);
   glob.set_min_objective(CallObjective, const_cast<Objective*>(&f));
@@ -816,8 +824,7 @@ std::vector<double> Polish(const Objective& f, const SearchBox& box, std::vector
 std::vector<double> EstimateArNoise(const std::vector<double>& rr, int q) {
   std::vector<double> g(static_cast<size_t>(q) + 1, 0.0);
   for (int l = 0; l <= q; ++l)
-    for (size_t k = 0; k + static_cast<size_t>(l) < rr.size(); ++k)
-      g[static_cast<size_t>(l)] += rr[k] * rr[k + l];
+    for (size_t k = 0; k + static_cast<size_t>(l) < rr.size(); ++k) g[static_cast<size_t>(l)] += rr[k] * rr[k + l];
   Eigen::MatrixXd R(q, q);
   Eigen::VectorXd rhs(q);
   for (int i = 0; i < q; ++i) {
@@ -828,8 +835,7 @@ std::vector<double> EstimateArNoise(const std::vector<double>& rr, int q) {
   return std::vector<double>(an.data(), an.data() + q);
 }
 
-Covariance EstimateCovariance(const Eigen::MatrixXd& J, const std::vector<double>& resid,
-                              double residual_variance) {
+Covariance EstimateCovariance(const Eigen::MatrixXd& J, const std::vector<double>& resid, double residual_variance) {
   Covariance c;
   const size_t nw = resid.size();
   const double N = static_cast<double>(nw);
@@ -901,8 +907,9 @@ ModelChoice ChooseModel(const Data& data, const Options& o) {
   if (c.kind == ModelKind::kAuto) c.kind = has_motion ? ModelKind::kMultimodal : ModelKind::kVisual;
   const std::string label = data.files.empty() ? std::string("identify") : data.files[0];
   if (c.kind == ModelKind::kMultimodal && !has_motion)
-    throw InputError(label + ": phi_w is zero throughout, so the motion channel (K_m, tau_m) "
-                             "cannot be identified; use --model visual");
+    throw InputError(label +
+                     ": phi_w is zero throughout, so the motion channel (K_m, tau_m) "
+                     "cannot be identified; use --model visual");
   c.motion = c.kind == ModelKind::kMultimodal;
   for (int i = 0; i < kNumParams; ++i)
     if (!(o.bounds.lo[i] < o.bounds.hi[i]))
@@ -933,8 +940,8 @@ ModelChoice ChooseModel(const Data& data, const Options& o) {
       st.handling = "transient_discarded";
       st.discarded_seconds = static_cast<double>(settle - data.window_begin) * data.dt;
       st.reason = found + "; " + canal + "the first " + io::FormatNumber(st.discarded_seconds) +
-                  " s of the window are discarded so that the fast modes settle (" + io::FormatNumber(kSettlingSeconds) +
-                  " s from the first sample)" + asked;
+                  " s of the window are discarded so that the fast modes settle (" +
+                  io::FormatNumber(kSettlingSeconds) + " s from the first sample)" + asked;
     }
   }
   const size_t n = data.e.size();
@@ -1028,7 +1035,8 @@ std::vector<double> FitNoiseModel(Fit& fit, const Options& o, std::vector<double
     const std::vector<double> next = EstimateArNoise(rr, q);
     double change = 0.0;
     for (int i = 0; i < q; ++i)
-      change = std::max(change, std::abs(next[static_cast<size_t>(i)] - (ar.empty() ? 0.0 : ar[static_cast<size_t>(i)])));
+      change =
+          std::max(change, std::abs(next[static_cast<size_t>(i)] - (ar.empty() ? 0.0 : ar[static_cast<size_t>(i)])));
     ar = next;
     fit.ev.SetWhitening(ar);
     fit.scale = 1.0 / std::max(fit.ev.uu(), 1e-300);
@@ -1043,8 +1051,7 @@ std::vector<double> FitNoiseModel(Fit& fit, const Options& o, std::vector<double
 // Stage 4: the Jacobian at the optimum (analytic in the gains, central
 // differences in the nonlinear parameters, on the prewhitened signals when
 // there is a noise model) and the covariance from it.
-void Uncertainty(Fit& fit, bool canal, const std::vector<double>& xf, const std::vector<double>& resid,
-                 Result* res) {
+void Uncertainty(Fit& fit, bool canal, const std::vector<double>& xf, const std::vector<double>& resid, Result* res) {
   const ParamLayout& lay = fit.lay;
   Evaluator& ev = fit.ev;
   const size_t nw = ev.nw();
@@ -1146,9 +1153,8 @@ QualityInputs QualityInputsFor(const ParamLayout& lay, const Options& o, const s
 // The result of the fit xf under the noise model ar (empty: white): the
 // likelihood of the (prewhitened) residual, the standard errors, the VAFs
 // and the remnant on the unwhitened signals, the bounds and the quality flags.
-void EvaluateFit(Fit& fit, const ModelChoice& model, const Options& o, const Data& data,
-                 const std::vector<double>& xf, const std::vector<double>& ar,
-                 const std::vector<double>& full_step, Result* out) {
+void EvaluateFit(Fit& fit, const ModelChoice& model, const Options& o, const Data& data, const std::vector<double>& xf,
+                 const std::vector<double>& ar, const std::vector<double>& full_step, Result* out) {
   Evaluator& ev = fit.ev;
   const ParamLayout& lay = fit.lay;
   const bool canal = model.canal;

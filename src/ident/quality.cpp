@@ -6,9 +6,7 @@
 
 namespace cybercue::ident {
 
-bool Quality::flagged() const {
-  return !at_bound.empty() || !near_bound.empty() || !nonfinite_se.empty() || low_vaf;
-}
+bool Quality::flagged() const { return !at_bound.empty() || !near_bound.empty() || !nonfinite_se.empty() || low_vaf; }
 
 std::vector<std::string> Quality::Reasons() const {
   std::vector<std::string> out;

@@ -18,9 +18,7 @@
 #include "cybercue/pilot/simulated_pilot.h"
 
 namespace cybercue::ident {
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 namespace {
 
@@ -33,7 +31,8 @@ std::string WashoutJson(const std::vector<WashoutEstimate>& w) {
   std::ostringstream os;
   os << "{\"K\": " << io::JsonNumber(w[0].K) << ", \"omega\": " << io::JsonNumber(w[0].omega) << ", \"per_run\": [";
   for (size_t i = 0; i < w.size(); ++i)
-    os << (i ? ", " : "") << "{\"K\": " << io::JsonNumber(w[i].K) << ", \"omega\": " << io::JsonNumber(w[i].omega) << "}";
+    os << (i ? ", " : "") << "{\"K\": " << io::JsonNumber(w[i].K) << ", \"omega\": " << io::JsonNumber(w[i].omega)
+       << "}";
   os << "]}";
   return os.str();
 }
@@ -41,10 +40,11 @@ std::string WashoutJson(const std::vector<WashoutEstimate>& w) {
 std::string RemnantJson(const RemnantEstimate& e) {
   if (!e.valid) return "null";
   std::ostringstream os;
-  os << "{\"K_n\": " << io::JsonNumber(e.K_n) << ", \"T_n\": " << io::JsonNumber(e.T_n) << ", \"std_errors\": {\"K_n\": "
-     << io::JsonNumber(e.se_K_n) << ", \"T_n\": " << io::JsonNumber(e.se_T_n) << "}, \"K_n_single_run\": "
-     << io::JsonNumber(e.K_n_single_run) << ", \"variance\": " << io::JsonNumber(e.variance)
-     << ", \"share_of_var_u\": " << io::JsonNumber(e.share_of_var_u) << "}";
+  os << "{\"K_n\": " << io::JsonNumber(e.K_n) << ", \"T_n\": " << io::JsonNumber(e.T_n)
+     << ", \"std_errors\": {\"K_n\": " << io::JsonNumber(e.se_K_n) << ", \"T_n\": " << io::JsonNumber(e.se_T_n)
+     << "}, \"K_n_single_run\": " << io::JsonNumber(e.K_n_single_run)
+     << ", \"variance\": " << io::JsonNumber(e.variance) << ", \"share_of_var_u\": " << io::JsonNumber(e.share_of_var_u)
+     << "}";
   return os.str();
 }
 
@@ -68,10 +68,12 @@ std::string RecordStartJson(const RecordStart& st) {
   std::ostringstream os;
   os << "{\"at_rest\": " << (st.at_rest ? "true" : "false") << ", \"test\": " << JsonString(st.signal)
      << ", \"ratio\": " << io::JsonNumber(st.ratio) << ", \"threshold\": " << io::JsonNumber(kRestRatio)
-     << ", \"slope_ratio\": " << io::JsonNumber(st.slope_ratio) << ", \"slope_threshold\": " << io::JsonNumber(kRestSlopeRatio)
+     << ", \"slope_ratio\": " << io::JsonNumber(st.slope_ratio)
+     << ", \"slope_threshold\": " << io::JsonNumber(kRestSlopeRatio)
      << ", \"initial_state\": " << JsonString(ToString(st.initial_state))
-     << ", \"handling\": " << JsonString(st.handling) << ", \"discarded_seconds\": " << io::JsonNumber(st.discarded_seconds)
-     << ", \"reason\": " << JsonString(st.reason) << "}";
+     << ", \"handling\": " << JsonString(st.handling)
+     << ", \"discarded_seconds\": " << io::JsonNumber(st.discarded_seconds) << ", \"reason\": " << JsonString(st.reason)
+     << "}";
   return os.str();
 }
 
@@ -96,8 +98,7 @@ std::string NoiseModelJson(const NoiseModelChoice& n) {
      << ", \"unit_root\": " << (n.unit_root ? "true" : "false")
      << ", \"describing_function_error\": {\"ar\": " << io::JsonNumber(n.df_error_ar)
      << ", \"output_error\": " << io::JsonNumber(n.df_error_output_error) << "}"
-     << ", \"reason\": " << JsonString(n.reason)
-     << ", \"alternative\": ";
+     << ", \"reason\": " << JsonString(n.reason) << ", \"alternative\": ";
   if (!n.alternative) {
     os << "null}";
     return os.str();
@@ -110,7 +111,8 @@ std::string NoiseModelJson(const NoiseModelChoice& n) {
   } else {
     auto named = [&](const std::vector<double>& v) {
       std::string o = "{";
-      for (size_t i = 0; i < a.names.size(); ++i) o += (i ? ", " : "") + JsonString(a.names[i]) + ": " + io::JsonNumber(v[i]);
+      for (size_t i = 0; i < a.names.size(); ++i)
+        o += (i ? ", " : "") + JsonString(a.names[i]) + ": " + io::JsonNumber(v[i]);
       return o + "}";
     };
     os << ", \"parameters\": " << named(a.values) << ", \"std_errors\": " << named(a.value_std_errors);
@@ -138,7 +140,8 @@ std::string StructureJson(const pilot::ModelStructure& m) {
   auto pname = [&](int i) { return i < 0 ? std::string("null") : JsonString(m.params[static_cast<size_t>(i)].name); };
   for (size_t c = 0; c < m.channels.size(); ++c) {
     const auto& ch = m.channels[c];
-    os << (c ? ", " : "") << "{\"name\": " << JsonString(ch.name) << ", \"input\": " << JsonString(pilot::ToString(ch.input))
+    os << (c ? ", " : "") << "{\"name\": " << JsonString(ch.name)
+       << ", \"input\": " << JsonString(pilot::ToString(ch.input))
        << ", \"equalisation\": " << JsonString(pilot::ToString(ch.equalisation))
        << ", \"vestibular\": " << JsonString(pilot::ToString(ch.vestibular)) << ", \"gain\": " << pname(ch.gain)
        << ", \"lead\": " << pname(ch.lead) << ", \"lead2\": " << pname(ch.lead2) << ", \"lag\": " << pname(ch.lag)
@@ -180,7 +183,8 @@ std::string ToJson(const Result& r) {
   }
   if (!r.notes.empty()) os << ",\n \"notes\": " << NameList(r.notes);
   os << ",\n \"vaf\": {\"total\": " << io::JsonNumber(r.vaf.total) << ", \"visual\": " << io::JsonNumber(r.vaf.visual)
-     << ", \"motion\": " << io::JsonNumber(r.vaf.motion) << ", \"visual_partial\": " << io::JsonNumber(r.vaf.visual_partial)
+     << ", \"motion\": " << io::JsonNumber(r.vaf.motion)
+     << ", \"visual_partial\": " << io::JsonNumber(r.vaf.visual_partial)
      << ", \"motion_partial\": " << io::JsonNumber(r.vaf.motion_partial) << "},\n";
   os << " \"residual_variance\": " << io::JsonNumber(r.residual_variance)
      << ", \"log_likelihood\": " << io::JsonNumber(r.log_likelihood) << ", \"aic\": " << io::JsonNumber(r.aic)
@@ -189,18 +193,18 @@ std::string ToJson(const Result& r) {
   for (size_t i = 0; i < r.at_bound.size(); ++i) os << (i ? ", " : "") << JsonString(r.at_bound[i]);
   os << "], \"evaluations\": " << r.evaluations << ", \"seconds\": " << io::JsonNumber(r.seconds)
      << ", \"runs\": " << r.runs << ", \"samples\": " << r.samples
-     << ",\n \"window\": {\"start\": " << io::JsonNumber(r.window_start) << ", \"seconds\": " << io::JsonNumber(r.window_seconds)
-     << ", \"samples\": " << r.samples << "}"
-     << ",\n \"washout\": " << WashoutJson(r.washouts)
-     << ",\n \"remnant\": " << RemnantJson(r.remnant)
+     << ",\n \"window\": {\"start\": " << io::JsonNumber(r.window_start)
+     << ", \"seconds\": " << io::JsonNumber(r.window_seconds) << ", \"samples\": " << r.samples << "}"
+     << ",\n \"washout\": " << WashoutJson(r.washouts) << ",\n \"remnant\": "
+     << RemnantJson(r.remnant)
      // How the run-in was handled: the model simulated from rest at
      // the first sample, or the semicircular canals' slow initial state
      // estimated alongside (recordings that do not start at t = 0).
      << ",\n \"initial_state\": "
      << (r.canal_state_estimated ? (r.structure ? "\"slow_modes_estimated\"" : "\"canal_estimated\"") : "\"rest\"")
      << ",\n \"record_start\": " << RecordStartJson(r.record_start)
-     << ",\n \"noise_model\": " << NoiseModelJson(r.noise_model)
-     << ",\n \"quality\": " << QualityJson(r.quality) << "}\n";
+     << ",\n \"noise_model\": " << NoiseModelJson(r.noise_model) << ",\n \"quality\": " << QualityJson(r.quality)
+     << "}\n";
   return os.str();
 }
 
@@ -208,7 +212,8 @@ std::string FormatTable(const Result& r) {
   std::ostringstream os;
   char line[256];
   std::snprintf(line, sizeof line, "model %s, %d run(s), %zu window samples (%.2f s from t = %.2f s)\n",
-                r.structure ? r.structure->model.name.c_str() : ToString(r.model).c_str(), r.runs, r.samples, r.window_seconds, r.window_start);
+                r.structure ? r.structure->model.name.c_str() : ToString(r.model).c_str(), r.runs, r.samples,
+                r.window_seconds, r.window_start);
   os << line;
   if (!r.washouts.empty()) os << "washout (Eq. (1) fitted to phi, phi_w): " << DescribeWashout(r.washouts[0]) << "\n";
   if (!r.record_start.reason.empty()) os << "record start: " << r.record_start.reason << "\n";
@@ -236,8 +241,8 @@ std::string FormatTable(const Result& r) {
           return std::find(v.begin(), v.end(), kParamNames[i]) != v.end();
         };
         const char* mark = in(r.at_bound) ? "  AT BOUND" : in(r.quality.near_bound) ? "  NEAR BOUND" : "";
-        std::snprintf(line, sizeof line, "%-9s %12.5g %12.3g %12.3g  %-5s%s\n", kParamNames[i], pv[i],
-                      r.std_errors[i], r.std_errors_white[i], kParamUnits[i], mark);
+        std::snprintf(line, sizeof line, "%-9s %12.5g %12.3g %12.3g  %-5s%s\n", kParamNames[i], pv[i], r.std_errors[i],
+                      r.std_errors_white[i], kParamUnits[i], mark);
       }
       os << line;
     }
@@ -265,17 +270,19 @@ std::string FormatTable(const Result& r) {
     os << line;
   }
   if (r.noise_ar.empty()) {
-    os << "noise model: white (output error); std.error: sandwich-corrected for coloured residuals (lag "
-       << r.hac_lag << ")\n";
+    os << "noise model: white (output error); std.error: sandwich-corrected for coloured residuals (lag " << r.hac_lag
+       << ")\n";
   } else {
     os << "noise model: AR(" << r.noise_ar.size() << "), a =";
     for (double a : r.noise_ar) os << " " << a;
     os << " (prewhitened ML); std.error: sandwich CRB on whitened residuals (lag " << r.hac_lag << ")\n";
   }
   if (r.noise_model.unit_root) os << "noise model near a unit root: " << r.noise_model.reason << "\n";
-  std::snprintf(line, sizeof line, "%ld model evaluations, %.3f s, seed %llu%s\n", r.evaluations,
-                r.seconds, static_cast<unsigned long long>(r.seed),
-                r.canal_state_estimated ? (r.structure ? ", slow initial states estimated" : ", canal initial state estimated") : "");
+  std::snprintf(line, sizeof line, "%ld model evaluations, %.3f s, seed %llu%s\n", r.evaluations, r.seconds,
+                static_cast<unsigned long long>(r.seed),
+                r.canal_state_estimated
+                    ? (r.structure ? ", slow initial states estimated" : ", canal initial state estimated")
+                    : "");
   os << line;
   if (r.quality.flagged()) {
     os << "QUALITY FLAGGED:";
@@ -283,14 +290,14 @@ std::string FormatTable(const Result& r) {
     for (size_t i = 0; i < reasons.size(); ++i) os << (i ? "; " : " ") << reasons[i];
     os << "\n";
   } else {
-    std::snprintf(line, sizeof line, "quality: no flags (no parameter at or near a bound, finite standard errors, "
-                  "total VAF >= %g %%)\n", r.quality.min_vaf);
+    std::snprintf(line, sizeof line,
+                  "quality: no flags (no parameter at or near a bound, finite standard errors, "
+                  "total VAF >= %g %%)\n",
+                  r.quality.min_vaf);
     os << line;
   }
   return os.str();
 }
-
-
 
 void WriteResultJson(const std::string& path, const Result& r) { io::WriteTextFile(path, ToJson(r)); }
 
@@ -305,8 +312,7 @@ Quality ParseQuality(io::YamlMap m, const std::vector<std::string>& known) {
   auto names = [&](const char* key) {
     std::vector<std::string> v = m.Strings(key);
     for (const auto& n : v)
-      if (std::find(known.begin(), known.end(), n) == known.end())
-        m.Fail(key, "unknown parameter '" + n + "'");
+      if (std::find(known.begin(), known.end(), n) == known.end()) m.Fail(key, "unknown parameter '" + n + "'");
     return v;
   };
   q.at_bound = names("at_bound");
@@ -358,13 +364,15 @@ void ParseStructureResult(io::YamlMap& root, ResultFile* r) {
     using pilot::ChannelInput;
     using pilot::Equalisation;
     using pilot::Vestibular;
-    c.input = pick(cm, "input", std::initializer_list<ChannelInput>{ChannelInput::kError, ChannelInput::kAttitude,
-                                                                     ChannelInput::kRate, ChannelInput::kAcceleration});
+    c.input = pick(cm, "input",
+                   std::initializer_list<ChannelInput>{ChannelInput::kError, ChannelInput::kAttitude,
+                                                       ChannelInput::kRate, ChannelInput::kAcceleration});
     c.equalisation = pick(cm, "equalisation",
                           std::initializer_list<Equalisation>{Equalisation::kGain, Equalisation::kLead,
                                                               Equalisation::kLagLead, Equalisation::kDoubleLead});
-    c.vestibular = pick(cm, "vestibular",
-                        std::initializer_list<Vestibular>{Vestibular::kNone, Vestibular::kCanals, Vestibular::kOtoliths});
+    c.vestibular =
+        pick(cm, "vestibular",
+             std::initializer_list<Vestibular>{Vestibular::kNone, Vestibular::kCanals, Vestibular::kOtoliths});
     c.gain = param(cm, "gain", pilot::ParamRole::kGain, ci);
     c.lead = param(cm, "lead", pilot::ParamRole::kLead, ci);
     c.lead2 = param(cm, "lead2", pilot::ParamRole::kLead2, ci);
@@ -400,8 +408,7 @@ void ParseStructureResult(io::YamlMap& root, ResultFile* r) {
 
 ResultFile ParseResult(io::YamlMap root) {
   // Not a result (a pilot YAML, a run CSV, ...): say so at the key.
-  if (!root.Has("parameters"))
-    root.Fail("parameters", "missing required key (not a `cybercue identify --out` result)");
+  if (!root.Has("parameters")) root.Fail("parameters", "missing required key (not a `cybercue identify --out` result)");
   ResultFile r;
   if (root.Has("structure")) {
     ParseStructureResult(root, &r);
@@ -409,9 +416,12 @@ ResultFile ParseResult(io::YamlMap root) {
     return r;
   }
   const std::string model = root.String("model");
-  if (model == "multimodal") r.model = ModelKind::kMultimodal;
-  else if (model == "visual") r.model = ModelKind::kVisual;
-  else root.Fail("model", "expected multimodal or visual, got '" + model + "'");
+  if (model == "multimodal")
+    r.model = ModelKind::kMultimodal;
+  else if (model == "visual")
+    r.model = ModelKind::kVisual;
+  else
+    root.Fail("model", "expected multimodal or visual, got '" + model + "'");
   r.params = config::ParsePilotMap(root);
   if (root.Has("quality"))
     r.quality = ParseQuality(root.Map("quality"), std::vector<std::string>(kParamNames.begin(), kParamNames.end()));

@@ -166,15 +166,15 @@ std::vector<ParamRow> ParamRows(const Result& r) {
   if (r.structure) {
     const ModelStructure& m = r.structure->model;
     for (size_t i = 0; i < m.params.size(); ++i)
-      rows.push_back({m.params[i].name, pilot::RoleUnit(m.params[i].role), r.structure->values[i],
-                      r.structure->std_errors[i]});
+      rows.push_back(
+          {m.params[i].name, pilot::RoleUnit(m.params[i].role), r.structure->values[i], r.structure->std_errors[i]});
     return rows;
   }
   const ParamLayout lay(r.model != ModelKind::kVisual);
   const auto v = ToArray(r.params);
   for (int i : lay.free())
-    rows.push_back({kParamNames[static_cast<size_t>(i)], kParamUnits[static_cast<size_t>(i)],
-                    v[static_cast<size_t>(i)], r.std_errors[static_cast<size_t>(i)]});
+    rows.push_back({kParamNames[static_cast<size_t>(i)], kParamUnits[static_cast<size_t>(i)], v[static_cast<size_t>(i)],
+                    r.std_errors[static_cast<size_t>(i)]});
   return rows;
 }
 
@@ -196,9 +196,7 @@ bool IsNonlinear(ParamRole r) {
 
 // Number of linear coefficients of an equalisation: K; K, K T_L; K,
 // K (T_L + T_L2), K T_L T_L2.
-int LinearCount(Equalisation e) {
-  return e == Equalisation::kGain ? 1 : e == Equalisation::kDoubleLead ? 3 : 2;
-}
+int LinearCount(Equalisation e) { return e == Equalisation::kGain ? 1 : e == Equalisation::kDoubleLead ? 3 : 2; }
 
 // Filters x through 1/den(s), den monic of order N (2 or 3), in controllable
 // canonical form (states z, z', z''), with the cubic-hold exact
@@ -257,11 +255,11 @@ void FilterCompanion(const std::array<double, N>& a, double b, double dt, const 
 }
 
 struct ChannelPlan {
-  int index = 0;        // channel in the structure
-  double sign = 1.0;    // +1 error channel, -1 motion channel
-  int lin = 1;          // linear coefficients
-  int first_col = 0;    // its first column
-  int shift = 0;        // derivative order of its first column in the filter's states
+  int index = 0;      // channel in the structure
+  double sign = 1.0;  // +1 error channel, -1 motion channel
+  int lin = 1;        // linear coefficients
+  int first_col = 0;  // its first column
+  int shift = 0;      // derivative order of its first column in the filter's states
   bool lag = false;
   std::vector<double> w;  // s^a V(s) x, whole record
 };
@@ -288,8 +286,10 @@ class StructureEvaluator {
       const std::vector<double>& x = cs.motion() ? d.phi_w : d.e;
       signal::TransferFunction pre = pilot::VestibularTf(cs.vestibular);
       for (int i = 0; i < a; ++i) pre.num.push_back(0.0);
-      if (a == 0 && cs.vestibular == Vestibular::kNone) p.w = x;
-      else p.w = FilterCubicHold(pre, d.dt, x);
+      if (a == 0 && cs.vestibular == Vestibular::kNone)
+        p.w = x;
+      else
+        p.w = FilterCubicHold(pre, d.dt, x);
       p.first_col = col;
       col += p.lin;
       plans_.push_back(std::move(p));
@@ -372,8 +372,10 @@ class StructureEvaluator {
       }
       // Gain and sign enter with the input, so the states are the columns.
       const double b = p.sign * g;
-      if (order == 2) FilterCompanion<2>({a[0], a[1]}, b, d_.dt, p.w, &states_);
-      else FilterCompanion<3>(a, b, d_.dt, p.w, &states_);
+      if (order == 2)
+        FilterCompanion<2>({a[0], a[1]}, b, d_.dt, p.w, &states_);
+      else
+        FilterCompanion<3>(a, b, d_.dt, p.w, &states_);
       const double tau = v[static_cast<size_t>(cs.delay)];
       for (int j = 0; j < p.lin; ++j) {
         const int k = p.shift + j;  // derivative order of this column
@@ -538,13 +540,20 @@ class StructureEvaluator {
 
   void Gram(Eigen::MatrixXd* G, Eigen::VectorXd* g) const {
     switch (p_) {
-      case 1: return GramFused<1>(G, g);
-      case 2: return GramFused<2>(G, g);
-      case 3: return GramFused<3>(G, g);
-      case 4: return GramFused<4>(G, g);
-      case 5: return GramFused<5>(G, g);
-      case 6: return GramFused<6>(G, g);
-      default: break;
+      case 1:
+        return GramFused<1>(G, g);
+      case 2:
+        return GramFused<2>(G, g);
+      case 3:
+        return GramFused<3>(G, g);
+      case 4:
+        return GramFused<4>(G, g);
+      case 5:
+        return GramFused<5>(G, g);
+      case 6:
+        return GramFused<6>(G, g);
+      default:
+        break;
     }
     for (int i = 0; i < p_; ++i) {
       const double* ci = cols_[static_cast<size_t>(i)].data();
@@ -650,8 +659,10 @@ struct StructureFit {
   void ComputeAt(const std::vector<double>& v) {
     bool same = have_last && ev.whitening() == last_ar;
     for (int i : nonlinear)
-      if (!same) break;
-      else if (v[static_cast<size_t>(i)] != last[static_cast<size_t>(i)]) same = false;
+      if (!same)
+        break;
+      else if (v[static_cast<size_t>(i)] != last[static_cast<size_t>(i)])
+        same = false;
     if (same) return;
     ev.Compute(v);
     last = v;
@@ -755,7 +766,8 @@ std::vector<double> FitNoise(StructureFit& fit, const Options& o, std::vector<do
     const std::vector<double> next = EstimateArNoise(rr, q);
     double change = 0.0;
     for (int i = 0; i < q; ++i)
-      change = std::max(change, std::abs(next[static_cast<size_t>(i)] - (ar.empty() ? 0.0 : ar[static_cast<size_t>(i)])));
+      change =
+          std::max(change, std::abs(next[static_cast<size_t>(i)] - (ar.empty() ? 0.0 : ar[static_cast<size_t>(i)])));
     ar = next;
     fit.ev.SetWhitening(ar);
     fit.scale = 1.0 / std::max(fit.ev.uu(), 1e-300);
@@ -839,12 +851,14 @@ void Evaluate(StructureFit& fit, const Options& o, const Data& data, const std::
   for (const ChannelPlan& p : ev.plans()) {
     std::vector<double>& y = m.channels[static_cast<size_t>(p.index)].motion() ? ymo : yv;
     for (int j = 0; j < p.lin; ++j)
-      for (size_t k = 0; k < nw; ++k) y[k] += fit.theta[static_cast<size_t>(p.first_col + j)] * ev.col(p.first_col + j)[k];
+      for (size_t k = 0; k < nw; ++k)
+        y[k] += fit.theta[static_cast<size_t>(p.first_col + j)] * ev.col(p.first_col + j)[k];
   }
   for (int i = 0; i < nuis; ++i) {
     const int c = ev.NuisanceChannel(i);
     std::vector<double>& y = m.channels[static_cast<size_t>(c)].motion() ? ymo : yv;
-    for (size_t k = 0; k < nw; ++k) y[k] += fit.theta[static_cast<size_t>(ev.linear() + i)] * ev.col(ev.linear() + i)[k];
+    for (size_t k = 0; k < nw; ++k)
+      y[k] += fit.theta[static_cast<size_t>(ev.linear() + i)] * ev.col(ev.linear() + i)[k];
   }
   const auto& uw = ev.uw();
   res->vaf_unclipped = ComputeVafs(uw, yv, ymo);

@@ -9,12 +9,9 @@
 #include "cybercue/io/number.h"
 
 namespace cybercue::ident {
-namespace {
+namespace {}  // namespace
 
-}  // namespace
-
-WashoutEstimate EstimateWashout(const std::vector<double>& phi, const std::vector<double>& phi_w,
-                                double dt) {
+WashoutEstimate EstimateWashout(const std::vector<double>& phi, const std::vector<double>& phi_w, double dt) {
   WashoutEstimate w;
   const size_t n = std::min(phi.size(), phi_w.size());
   double amp = 0.0, amp_phi = 0.0;
@@ -51,8 +48,8 @@ WashoutEstimate EstimateWashout(const std::vector<double>& phi, const std::vecto
     w.K = (say * sbb - sby * sab) / det;
     w.omega = (saa * sby - sab * say) / det;
   }
-  const double rss = syy - 2.0 * (w.K * say + w.omega * sby) + w.K * w.K * saa +
-                     2.0 * w.K * w.omega * sab + w.omega * w.omega * sbb;
+  const double rss =
+      syy - 2.0 * (w.K * say + w.omega * sby) + w.K * w.K * saa + 2.0 * w.K * w.omega * sab + w.omega * w.omega * sbb;
   w.rms_fit = std::sqrt(std::max(0.0, rss) / static_cast<double>(n));
   return w;
 }
@@ -67,15 +64,15 @@ bool SameWashout(const WashoutEstimate& a, const WashoutEstimate& b) {
 
 std::string DescribeWashout(const WashoutEstimate& w) {
   if (w.no_motion()) return "no motion";
-  return "K " + io::FormatNumber(w.K, io::General(3)) + ", omega " + io::FormatNumber(w.omega, io::General(3)) + " rad/s";
+  return "K " + io::FormatNumber(w.K, io::General(3)) + ", omega " + io::FormatNumber(w.omega, io::General(3)) +
+         " rad/s";
 }
 
-void CheckSameWashout(const std::vector<std::string>& names,
-                      const std::vector<WashoutEstimate>& est) {
+void CheckSameWashout(const std::vector<std::string>& names, const std::vector<WashoutEstimate>& est) {
   for (size_t i = 1; i < est.size(); ++i)
     if (!SameWashout(est[0], est[i]))
-      throw InputError("runs " + names[0] + " (" + DescribeWashout(est[0]) + ") and " + names[i] +
-                       " (" + DescribeWashout(est[i]) +
+      throw InputError("runs " + names[0] + " (" + DescribeWashout(est[0]) + ") and " + names[i] + " (" +
+                       DescribeWashout(est[i]) +
                        ") were flown with different washouts (Eq. (1), fitted to phi and phi_w); "
                        "average runs of one condition only");
 }

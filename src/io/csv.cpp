@@ -73,9 +73,8 @@ CsvTable ReadCsv(const std::string& path, bool allow_non_finite) {
       continue;
     }
     if (cells.size() != t.header.size())
-      throw InputError(path + ":" + std::to_string(lineno) + ": expected " +
-                       std::to_string(t.header.size()) + " values, got " +
-                       std::to_string(cells.size()));
+      throw InputError(path + ":" + std::to_string(lineno) + ": expected " + std::to_string(t.header.size()) +
+                       " values, got " + std::to_string(cells.size()));
     for (size_t c = 0; c < cells.size(); ++c) {
       const std::string& s = cells[c];
       double v = 0;
@@ -85,19 +84,18 @@ CsvTable ReadCsv(const std::string& path, bool allow_non_finite) {
       auto r = std::from_chars(b, e, v);
       if (s.empty() || r.ec != std::errc() || r.ptr != e) {
         // from_chars rejects "inf"/"nan" spellings in some forms; handle them explicitly.
-        if (s == "nan" || s == "NaN" || s == "-nan" || s == "inf" || s == "-inf" || s == "Inf" ||
-            s == "-Inf") {
+        if (s == "nan" || s == "NaN" || s == "-nan" || s == "inf" || s == "-inf" || s == "Inf" || s == "-Inf") {
           v = (s.find("nan") != std::string::npos || s.find("NaN") != std::string::npos)
                   ? std::nan("")
                   : (s[0] == '-' ? -INFINITY : INFINITY);
         } else {
-          throw InputError(path + ":" + std::to_string(lineno) + ": column '" + t.header[c] +
-                           "': not a number: '" + s + "'");
+          throw InputError(path + ":" + std::to_string(lineno) + ": column '" + t.header[c] + "': not a number: '" + s +
+                           "'");
         }
       }
       if (!allow_non_finite && !std::isfinite(v))
-        throw InputError(path + ":" + std::to_string(lineno) + ": column '" + t.header[c] +
-                         "': value is " + (std::isnan(v) ? "NaN" : "infinite"));
+        throw InputError(path + ":" + std::to_string(lineno) + ": column '" + t.header[c] + "': value is " +
+                         (std::isnan(v) ? "NaN" : "infinite"));
       t.columns[c].push_back(v);
     }
     t.line_of_row.push_back(lineno);

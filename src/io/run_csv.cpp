@@ -6,11 +6,9 @@
 #include "cybercue/units.h"
 
 namespace cybercue::io {
-namespace {
-}  // namespace
+namespace {}  // namespace
 
-void WriteRunCsv(const std::string& path, const std::vector<task::RunRow>& rows,
-                 const ExtraColumns* extra) {
+void WriteRunCsv(const std::string& path, const std::vector<task::RunRow>& rows, const ExtraColumns* extra) {
   AtomicFile out(path);
   std::FILE* f = out.get();
   std::string header = "t,ft,fd,phi,e,phi_w,u,x,y,z,roll,pitch,yaw,l1,l2,l3,l4,l5,l6,limited";
@@ -60,21 +58,19 @@ std::vector<double> LoadStickCsv(const std::string& path, double dt, long long t
   const auto& tc = t.Column("t");
   const auto& uc = t.Column("u");
   if (static_cast<long long>(t.rows()) < ticks)
-    throw InputError(path + ": too short: " + std::to_string(t.rows()) + " rows, need " +
-                     std::to_string(ticks) + " (one per tick)");
+    throw InputError(path + ": too short: " + std::to_string(t.rows()) + " rows, need " + std::to_string(ticks) +
+                     " (one per tick)");
   const double kTimeTol = 1e-6;
   for (size_t i = 0; i < static_cast<size_t>(ticks); ++i) {
     const std::string where = path + ":" + std::to_string(t.line_of_row[i]) + ": ";
     if (i > 0 && !(tc[i] > tc[i - 1]))
-      throw InputError(where + "time is not increasing (t = " + std::to_string(tc[i]) +
-                       " after " + std::to_string(tc[i - 1]) + ")");
+      throw InputError(where + "time is not increasing (t = " + std::to_string(tc[i]) + " after " +
+                       std::to_string(tc[i - 1]) + ")");
     const double expect = static_cast<double>(i) / (1.0 / dt);
     if (std::abs(tc[i] - expect) > kTimeTol) {
-      if (i == 0)
-        throw InputError(where + "time must start at 0, got " + std::to_string(tc[i]));
-      throw InputError(where + "wrong sample rate: t = " + std::to_string(tc[i]) +
-                       ", expected " + std::to_string(expect) + " (" +
-                       std::to_string(1.0 / dt) + " Hz, one row per tick)");
+      if (i == 0) throw InputError(where + "time must start at 0, got " + std::to_string(tc[i]));
+      throw InputError(where + "wrong sample rate: t = " + std::to_string(tc[i]) + ", expected " +
+                       std::to_string(expect) + " (" + std::to_string(1.0 / dt) + " Hz, one row per tick)");
     }
   }
   std::vector<double> u(uc.begin(), uc.begin() + ticks);

@@ -13,7 +13,8 @@ std::string SchemaNumber(double v) {
 std::string SchemaRange(const Range& r) {
   const bool lo = std::isfinite(r.lo), hi = std::isfinite(r.hi);
   if (lo && hi)
-    return std::string(r.lo_open ? "(" : "[") + SchemaNumber(r.lo) + ", " + SchemaNumber(r.hi) + (r.hi_open ? ")" : "]");
+    return std::string(r.lo_open ? "(" : "[") + SchemaNumber(r.lo) + ", " + SchemaNumber(r.hi) +
+           (r.hi_open ? ")" : "]");
   if (lo) return std::string(r.lo_open ? "> " : ">= ") + SchemaNumber(r.lo);
   if (hi) return std::string(r.hi_open ? "< " : "<= ") + SchemaNumber(r.hi);
   return "";

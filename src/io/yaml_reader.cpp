@@ -17,8 +17,8 @@ std::string KeyText(const YAML::Node& k, const std::string& file, const std::str
   if (!k.IsScalar()) {
     const auto m = k.Mark();
     throw InputError(file + (m.line >= 0 ? ":" + std::to_string(m.line + 1) : "") + ": " +
-                             (path.empty() ? "top level" : "'" + path + "'") +
-                             ": keys must be plain strings, not lists or maps");
+                     (path.empty() ? "top level" : "'" + path + "'") +
+                     ": keys must be plain strings, not lists or maps");
   }
   return k.Scalar();
 }
@@ -52,8 +52,7 @@ YamlMap YamlMap::FromString(const std::string& text, const std::string& file_lab
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw InputError(file_label + ":" + std::to_string(e.mark.line + 1) +
-                             ": YAML parse error: " + e.msg);
+    throw InputError(file_label + ":" + std::to_string(e.mark.line + 1) + ": YAML parse error: " + e.msg);
   }
   if (!root.IsMap()) throw InputError(file_label + ": top level must be a mapping of keys");
   return YamlMap(root, file_label, "");
@@ -73,9 +72,7 @@ std::string YamlMap::Where(const YAML::Node& n) const {
   return file_;
 }
 
-std::string YamlMap::KeyPath(const std::string& key) const {
-  return path_.empty() ? key : path_ + "." + key;
-}
+std::string YamlMap::KeyPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
 void YamlMap::Fail(const std::string& key, const std::string& problem) const {
   YAML::Node n = node_[key];
@@ -144,8 +141,7 @@ std::vector<double> YamlMap::Numbers(const std::string& key, size_t expected_siz
   if (!n.IsDefined() || n.IsNull()) Fail(key, "missing required key");
   if (!n.IsSequence()) Fail(key, "expected a list of numbers");
   if (expected_size && n.size() != expected_size)
-    Fail(key, "expected " + std::to_string(expected_size) + " numbers, got " +
-                  std::to_string(n.size()));
+    Fail(key, "expected " + std::to_string(expected_size) + " numbers, got " + std::to_string(n.size()));
   std::vector<double> out;
   out.reserve(n.size());
   for (size_t i = 0; i < n.size(); ++i) {
@@ -168,13 +164,11 @@ std::vector<double> YamlMap::Numbers(const std::string& key, size_t expected_siz
   return out;
 }
 
-std::vector<std::vector<double>> YamlMap::NumberRows(const std::string& key, size_t rows,
-                                                     size_t cols) {
+std::vector<std::vector<double>> YamlMap::NumberRows(const std::string& key, size_t rows, size_t cols) {
   const YAML::Node n = Get(key);
   if (!n.IsDefined() || n.IsNull()) Fail(key, "missing required key");
   if (!n.IsSequence()) Fail(key, "expected a list of " + std::to_string(rows) + " rows");
-  if (n.size() != rows)
-    Fail(key, "expected " + std::to_string(rows) + " rows, got " + std::to_string(n.size()));
+  if (n.size() != rows) Fail(key, "expected " + std::to_string(rows) + " rows, got " + std::to_string(n.size()));
   std::vector<std::vector<double>> out;
   for (size_t i = 0; i < n.size(); ++i) {
     const YAML::Node r = n[i];
@@ -186,11 +180,9 @@ std::vector<std::vector<double>> YamlMap::NumberRows(const std::string& key, siz
       try {
         v = r[j].as<double>();
       } catch (const YAML::Exception&) {
-        Fail(key, "row " + std::to_string(i) + " element " + std::to_string(j) +
-                      " is not a number");
+        Fail(key, "row " + std::to_string(i) + " element " + std::to_string(j) + " is not a number");
       }
-      if (!std::isfinite(v))
-        Fail(key, "row " + std::to_string(i) + " element " + std::to_string(j) + " is not finite");
+      if (!std::isfinite(v)) Fail(key, "row " + std::to_string(i) + " element " + std::to_string(j) + " is not finite");
       row.push_back(v);
     }
     out.push_back(std::move(row));
@@ -269,8 +261,7 @@ YAML::Node YamlMap::Raw(const std::string& key) { return Get(key); }
 void YamlMap::Finish() const {
   for (const auto& kv : node_) {
     const std::string k = KeyText(kv.first, file_, path_);
-    if (!read_.count(k))
-      throw InputError(Where(kv.first) + ": key '" + KeyPath(k) + "': unknown key");
+    if (!read_.count(k)) throw InputError(Where(kv.first) + ": key '" + KeyPath(k) + "': unknown key");
   }
 }
 
@@ -278,8 +269,7 @@ void YamlMap::RequireExactly(const std::vector<std::string>& keys) const {
   const std::set<std::string> allowed(keys.begin(), keys.end());
   for (const auto& kv : node_) {
     const std::string k = KeyText(kv.first, file_, path_);
-    if (!allowed.count(k))
-      throw InputError(Where(kv.first) + ": key '" + KeyPath(k) + "': unknown key");
+    if (!allowed.count(k)) throw InputError(Where(kv.first) + ": key '" + KeyPath(k) + "': unknown key");
   }
   for (const auto& k : keys)
     if (!node_[k].IsDefined()) Fail(k, "missing required key");

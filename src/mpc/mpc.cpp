@@ -25,7 +25,7 @@ using MpcMapMut = Eigen::Map<Eigen::MatrixXd, Eigen::Unaligned, Eigen::Stride<Ei
 using MpcMap = Eigen::Map<const Eigen::MatrixXd, Eigen::Unaligned, Eigen::Stride<Eigen::Dynamic, 1>>;
 template <>
 inline void noalias_mul_add_impl<MpcMapMut, MpcMap, MpcMap, double>(MpcMapMut dst, MpcMap lhs, MpcMap rhs,
-                                                                   double factor) {
+                                                                    double factor) {
   const isize nrows = dst.rows(), ncols = dst.cols(), depth = lhs.cols();
   if (nrows == 0 || ncols == 0 || depth == 0) return;
   if (nrows == 1 || ncols == 1) {
@@ -134,16 +134,19 @@ void MpcSpec::Validate() const {
     double a = acceleration[static_cast<size_t>(i)];
     if (i == 3 || i == 4) a += acceleration[static_cast<size_t>(i + 3)];
     if (!(position[static_cast<size_t>(i)] > a * step_s * step_s / 8.0))
-      fail("limits.position", "below the control step's overshoot margin acceleration step_s^2 / 8: infeasible at neutral");
+      fail("limits.position",
+           "below the control step's overshoot margin acceleration step_s^2 / 8: infeasible at neutral");
   }
   pos("limits.velocity", velocity.data(), kDofs);
   pos("limits.acceleration", acceleration.data(), kInputs);
   if (!(tilt_angle > 0.0)) fail("limits.tilt_angle", "must be > 0");
   if (!(tilt_rate > 0.0)) fail("limits.tilt_rate", "must be > 0");
   if (rotation_threshold > 0.0 && !(tilt_rate < rotation_threshold))
-    fail("limits.tilt_rate", io::FormatNumber(tilt_rate, io::General(4)) + " rad/s (" + io::FormatNumber(tilt_rate * kRadToDeg, io::General(4)) +
+    fail("limits.tilt_rate", io::FormatNumber(tilt_rate, io::General(4)) + " rad/s (" +
+                                 io::FormatNumber(tilt_rate * kRadToDeg, io::General(4)) +
                                  " deg/s) is not below the perception file's rotation threshold " +
-                                 io::FormatNumber(rotation_threshold, io::General(4)) + " rad/s (" + io::FormatNumber(rotation_threshold * kRadToDeg, io::General(4)) +
+                                 io::FormatNumber(rotation_threshold, io::General(4)) + " rad/s (" +
+                                 io::FormatNumber(rotation_threshold * kRadToDeg, io::General(4)) +
                                  " deg/s, the lower of roll and pitch): the tilt would be felt as rotation");
   if (reference == Reference::kOracle) {
     if (!oracle || oracle->cols() < 1) fail("reference.file", "the oracle has no recorded motion");
@@ -154,7 +157,8 @@ void MpcSpec::Validate() const {
   if (!(leg_speed_margin >= 0.0)) fail("limits.leg_speed_margin", "must be >= 0");
   for (int i = 0; i < 6; ++i)
     if (!(neutral_legs[i] > leg_min + leg_margin && neutral_legs[i] < leg_max - leg_margin))
-      fail("limits.leg_margin", "the neutral legs are outside [leg_min + margin, leg_max - margin]: infeasible at neutral");
+      fail("limits.leg_margin",
+           "the neutral legs are outside [leg_min + margin, leg_max - margin]: infeasible at neutral");
   if (!(leg_speed_max - leg_speed_margin > 0.0))
     fail("limits.leg_speed_margin", "must be below the platform's leg_speed_max");
   if (max_iter < 1) fail("solver.max_iter", "must be >= 1");
@@ -163,8 +167,9 @@ void MpcSpec::Validate() const {
   // Budget estimate: a dense ProxQP solve costs about (n^2 m) flops per
   // iteration (n variables, m rows); 8 N variables and 36 N rows. Past
   // N = 40 (320 variables) the p99 on these machines exceeds 2 ms.
-  if (steps > 40) fail("horizon.steps", "more than 40 control steps (" + std::to_string(8 * steps) +
-                                            " QP variables) cannot meet the 2 ms tick budget");
+  if (steps > 40)
+    fail("horizon.steps", "more than 40 control steps (" + std::to_string(8 * steps) +
+                              " QP variables) cannot meet the 2 ms tick budget");
 }
 
 struct MpcPlanner::Impl {
@@ -173,13 +178,13 @@ struct MpcPlanner::Impl {
   // Perception alone (aircraft reference): z+ = Ap z + Bp s, y = Cp z+ + Dp s.
   MatrixXd Ap, Bp, Cp, Dp;
   // Condensed: costs and constraints as functions of U (nu) and x0 (nx).
-  MatrixXd H, M, Gr;       // H: nu x nu; g = M x0 - Gr r + rate term
-  MatrixXd Ccon, Phicon;   // constraint rows: Ccon U + Phicon x0 in [lo, hi]
+  MatrixXd H, M, Gr;      // H: nu x nu; g = M x0 - Gr r + rate term
+  MatrixXd Ccon, Phicon;  // constraint rows: Ccon U + Phicon x0 in [lo, hi]
   VectorXd lo, hi;
   VectorXd x, z_ac, z_tmp, z_pred, z_commit, s_ac, s_k, r, g, l, u, x_tmp, y_tmp, plan_tick, warm;
-  MatrixXd plan;           // kInputs x T: the last solved plan, per tick
+  MatrixXd plan;                                                     // kInputs x T: the last solved plan, per tick
   const Eigen::Matrix<double, 6, Eigen::Dynamic>* oracle = nullptr;  // spec_.oracle's, or null
-  int plan_index = 0;      // ticks since the plan was made
+  int plan_index = 0;                                                // ticks since the plan was made
   bool plan_valid = false;
   double du_prev_w[kInputs]{};
   std::optional<pq::dense::QP<double>> qp;
@@ -199,8 +204,9 @@ MpcPlanner::MpcPlanner(const MpcSpec& spec, double dt) : impl_(std::make_unique<
   if (spec_.reference == Reference::kOracle) {
     // The oracle indexes the recording by tick: it must be at the chain's rate.
     if (std::abs(spec_.oracle_dt - dt) > 1e-6 * dt)
-      throw InputError(spec.source + ": reference.file: the recording's period " + io::FormatNumber(spec_.oracle_dt, io::General(4)) +
-                       " s is not the chain's " + io::FormatNumber(dt, io::General(4)) + " s (the oracle reads row k at tick k)");
+      throw InputError(spec.source + ": reference.file: the recording's period " +
+                       io::FormatNumber(spec_.oracle_dt, io::General(4)) + " s is not the chain's " +
+                       io::FormatNumber(dt, io::General(4)) + " s (the oracle reads row k at tick k)");
     impl_->oracle = spec_.oracle.get();
   }
   const int np = BuildModel();
@@ -612,11 +618,11 @@ washout::Pose MpcPlanner::Step(const washout::AircraftMotion& in) noexcept {
   model.l.noalias() -= I.Phicon * I.x;
   model.u = I.hi;
   model.u.noalias() -= I.Phicon * I.x;
-  I.qp->update(std::nullopt, std::nullopt, std::nullopt, std::nullopt, std::nullopt, std::nullopt,
-               std::nullopt, false);
+  I.qp->update(std::nullopt, std::nullopt, std::nullopt, std::nullopt, std::nullopt, std::nullopt, std::nullopt, false);
   I.qp->solve();
   const auto& res = I.qp->results;
-  counters_.max_iterations = std::max<std::uint64_t>(counters_.max_iterations, static_cast<std::uint64_t>(res.info.iter));
+  counters_.max_iterations =
+      std::max<std::uint64_t>(counters_.max_iterations, static_cast<std::uint64_t>(res.info.iter));
   const bool closest = res.info.status == pq::QPSolverOutput::PROXQP_SOLVED_CLOSEST_PRIMAL_FEASIBLE;
   const bool ok = (res.info.status == pq::QPSolverOutput::PROXQP_SOLVED || closest) && res.x.allFinite();
   if (closest) ++counters_.infeasible_solves;
@@ -728,13 +734,13 @@ MpcSpec MpcSpecFromYaml(io::YamlMap& map) {
         cueing::SpecificForce given{};
         if (!cueing::ParseSpecificForce(v, &given)) r.Fail("specific_force", "'" + v + "' is not total or incremental");
         if (sf != cueing::SpecificForce::kUndeclared && sf != given)
-          r.Fail("specific_force", v + " disagrees with the recording's header comment (" +
-                                       cueing::SpecificForceName(sf) + ")");
+          r.Fail("specific_force",
+                 v + " disagrees with the recording's header comment (" + cueing::SpecificForceName(sf) + ")");
         sf = given;
       }
       if (sf == cueing::SpecificForce::kUndeclared)
-        r.Fail("specific_force", "missing: " + s.oracle_file +
-                                     " does not declare its specific force (total or incremental)");
+        r.Fail("specific_force",
+               "missing: " + s.oracle_file + " does not declare its specific force (total or incremental)");
       const size_t n = mo.t.size();
       if (n < 2) r.Fail("file", s.oracle_file + " has fewer than 2 rows");
       s.oracle_dt = (mo.t.back() - mo.t.front()) / static_cast<double>(n - 1);

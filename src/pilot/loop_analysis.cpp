@@ -15,9 +15,9 @@ namespace cybercue::pilot {
 namespace {
 
 using cd = std::complex<double>;
-constexpr double kMaxStep = 0.3;  // rad, largest phase increment between traced points
-constexpr int kMaxDepth = 40;     // subdivision depth limit
-constexpr int kBisect = 80;       // bisection iterations (log w)
+constexpr double kMaxStep = 0.3;         // rad, largest phase increment between traced points
+constexpr int kMaxDepth = 40;            // subdivision depth limit
+constexpr int kBisect = 80;              // bisection iterations (log w)
 constexpr double kNyquistEndGain = 0.5;  // trace until |H_ol| stays below this
 
 cd Zoh(double w, double T) {
@@ -26,9 +26,7 @@ cd Zoh(double w, double T) {
   return (1.0 - std::exp(-sT)) / sT;
 }
 
-cd Hw(const washout::Condition& c, double w) {
-  return signal::FrequencyResponse(washout::RollWashoutTf(c), w);
-}
+cd Hw(const washout::Condition& c, double w) { return signal::FrequencyResponse(washout::RollWashoutTf(c), w); }
 
 // Trailing zero coefficients (roots at s = 0) of a descending polynomial.
 int ZerosAtOrigin(const std::vector<double>& p) {
@@ -94,8 +92,7 @@ Trace TraceLoop(const std::function<cd(double)>& f, int q, const LoopOptions& op
   tr.pts.push_back({opt.w_min, L0, ph, fph});
   double w_end = opt.w_max;
   while (std::abs(f(w_end)) >= kNyquistEndGain && w_end < 1e7) w_end *= 10.0;
-  const int n = std::max(2, static_cast<int>(std::ceil(std::log10(w_end / opt.w_min) *
-                                                       opt.points_per_decade)));
+  const int n = std::max(2, static_cast<int>(std::ceil(std::log10(w_end / opt.w_min) * opt.points_per_decade)));
   const double r = std::pow(w_end / opt.w_min, 1.0 / n);
   double w = opt.w_min;
   for (int i = 1; i <= n; ++i) {
@@ -121,7 +118,10 @@ LoopMargins Margins(const std::function<cd(double)>& f, const Trace& tr) {
       for (int it = 0; it < kBisect; ++it) {
         const double mid = 0.5 * (lo + hi);
         const double gm = std::log(std::abs(f(std::exp(mid))));
-        if ((gm > 0.0) == (g0 > 0.0)) lo = mid; else hi = mid;
+        if ((gm > 0.0) == (g0 > 0.0))
+          lo = mid;
+        else
+          hi = mid;
       }
       const double wc = std::exp(0.5 * (lo + hi));
       m.crossings.push_back(wc);
@@ -133,7 +133,10 @@ LoopMargins Margins(const std::function<cd(double)>& f, const Trace& tr) {
       for (int it = 0; it < kBisect; ++it) {
         const double mid = 0.5 * (lo + hi);
         const double ph = p[i].phase + Incr(p[i].L, f(std::exp(mid)));
-        if (ph > -kPi) lo = mid; else hi = mid;
+        if (ph > -kPi)
+          lo = mid;
+        else
+          hi = mid;
       }
       m.phase_crossover = std::exp(0.5 * (lo + hi));
       m.gain_margin_db = -20.0 * std::log10(std::abs(f(m.phase_crossover)));
@@ -194,8 +197,8 @@ LoopFigures AnalyzeOpenLoops(const std::function<cd(double)>& fd, const std::fun
 
 }  // namespace
 
-LoopFigures AnalyzeLoop(const PilotParams& p, const signal::TransferFunction& hc,
-                        const washout::Condition& c, const LoopOptions& opt) {
+LoopFigures AnalyzeLoop(const PilotParams& p, const signal::TransferFunction& hc, const washout::Condition& c,
+                        const LoopOptions& opt) {
   auto fd = [&](double w) { return DisturbanceOpenLoop(p, hc, c, w, opt.hold_dt); };
   auto ft = [&](double w) { return TargetOpenLoop(p, hc, c, w, opt.hold_dt); };
   return AnalyzeOpenLoops(fd, ft, hc, opt);

@@ -11,29 +11,40 @@ namespace cybercue::pilot {
 
 std::string ToString(ChannelInput v) {
   switch (v) {
-    case ChannelInput::kError: return "error";
-    case ChannelInput::kAttitude: return "attitude";
-    case ChannelInput::kRate: return "rate";
-    case ChannelInput::kAcceleration: return "acceleration";
+    case ChannelInput::kError:
+      return "error";
+    case ChannelInput::kAttitude:
+      return "attitude";
+    case ChannelInput::kRate:
+      return "rate";
+    case ChannelInput::kAcceleration:
+      return "acceleration";
   }
   return "?";
 }
 
 std::string ToString(Equalisation v) {
   switch (v) {
-    case Equalisation::kGain: return "gain";
-    case Equalisation::kLead: return "lead";
-    case Equalisation::kLagLead: return "lag-lead";
-    case Equalisation::kDoubleLead: return "double-lead";
+    case Equalisation::kGain:
+      return "gain";
+    case Equalisation::kLead:
+      return "lead";
+    case Equalisation::kLagLead:
+      return "lag-lead";
+    case Equalisation::kDoubleLead:
+      return "double-lead";
   }
   return "?";
 }
 
 std::string ToString(Vestibular v) {
   switch (v) {
-    case Vestibular::kNone: return "none";
-    case Vestibular::kCanals: return "canals";
-    case Vestibular::kOtoliths: return "otoliths";
+    case Vestibular::kNone:
+      return "none";
+    case Vestibular::kCanals:
+      return "canals";
+    case Vestibular::kOtoliths:
+      return "otoliths";
   }
   return "?";
 }
@@ -41,9 +52,12 @@ std::string ToString(Vestibular v) {
 const char* RoleUnit(ParamRole r) {
   switch (r) {
     case ParamRole::kGain:
-    case ParamRole::kZetaNm: return "-";
-    case ParamRole::kOmegaNm: return "rad/s";
-    default: return "s";
+    case ParamRole::kZetaNm:
+      return "-";
+    case ParamRole::kOmegaNm:
+      return "rad/s";
+    default:
+      return "s";
   }
 }
 
@@ -159,12 +173,15 @@ void ModelStructure::Validate() const {
     if (in(c.lead) && params[static_cast<size_t>(c.lead)].lo < 0.0) bad("channel " + c.name + ": lead lower bound < 0");
     if (in(c.lead2) && params[static_cast<size_t>(c.lead2)].lo < 0.0)
       bad("channel " + c.name + ": second lead lower bound < 0");
-    if (in(c.lag) && !(params[static_cast<size_t>(c.lag)].lo > 0.0)) bad("channel " + c.name + ": lag lower bound must be > 0");
+    if (in(c.lag) && !(params[static_cast<size_t>(c.lag)].lo > 0.0))
+      bad("channel " + c.name + ": lag lower bound must be > 0");
     if (c.motion() && params[static_cast<size_t>(c.gain)].lo < 0.0)
       bad("channel " + c.name + ": motion gain lower bound < 0 (the channel enters u negated)");
     // Proper: numerator degree (lead terms + derivative) <= denominator
     // degree (Hnm 2, lag 1, vestibular relative degree).
-    const int num = (c.equalisation == Equalisation::kGain ? 0 : c.equalisation == Equalisation::kDoubleLead ? 2 : 1) +
+    const int num = (c.equalisation == Equalisation::kGain         ? 0
+                     : c.equalisation == Equalisation::kDoubleLead ? 2
+                                                                   : 1) +
                     c.derivative();
     const int den = 2 + (in(c.lag) ? 1 : 0) + RelativeDegree(VestibularTf(c.vestibular));
     if (num > den)
@@ -196,9 +213,12 @@ std::string Describe(const ModelStructure& m) {
 
 signal::TransferFunction VestibularTf(Vestibular v) {
   switch (v) {
-    case Vestibular::kNone: return {{1.0}, {1.0}};
-    case Vestibular::kCanals: return SemicircularCanalTf();
-    case Vestibular::kOtoliths: return {{13.2, 1.0}, signal::PolyMul({5.33, 1.0}, {0.66, 1.0})};
+    case Vestibular::kNone:
+      return {{1.0}, {1.0}};
+    case Vestibular::kCanals:
+      return SemicircularCanalTf();
+    case Vestibular::kOtoliths:
+      return {{13.2, 1.0}, signal::PolyMul({5.33, 1.0}, {0.66, 1.0})};
   }
   return {{1.0}, {1.0}};
 }

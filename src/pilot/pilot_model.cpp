@@ -24,13 +24,11 @@ signal::TransferFunction MotionTf(const PilotParams& p) {
 }
 
 std::complex<double> Hpv(const PilotParams& p, double omega) {
-  return signal::FrequencyResponse(VisualTf(p), omega) *
-         std::exp(std::complex<double>(0.0, -omega * p.tau_v));
+  return signal::FrequencyResponse(VisualTf(p), omega) * std::exp(std::complex<double>(0.0, -omega * p.tau_v));
 }
 
 std::complex<double> Hpm(const PilotParams& p, double omega) {
-  return signal::FrequencyResponse(MotionTf(p), omega) *
-         std::exp(std::complex<double>(0.0, -omega * p.tau_m));
+  return signal::FrequencyResponse(MotionTf(p), omega) * std::exp(std::complex<double>(0.0, -omega * p.tau_m));
 }
 
 }  // namespace cybercue::pilot

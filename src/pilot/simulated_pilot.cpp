@@ -6,15 +6,13 @@
 #include <string>
 #include <vector>
 
-
 namespace cybercue::pilot {
 namespace {
 
 void CheckParams(const PilotParams& p, double dt) {
   auto bad = [](const char* what) { throw std::invalid_argument(std::string("pilot: ") + what); };
   if (!(dt > 0.0) || !std::isfinite(dt)) bad("dt must be > 0");
-  const double v[] = {p.K_v, p.T_L, p.tau_v, p.K_m, p.tau_m, p.omega_nm, p.zeta_nm,
-                      p.remnant.K_n, p.remnant.T_n};
+  const double v[] = {p.K_v, p.T_L, p.tau_v, p.K_m, p.tau_m, p.omega_nm, p.zeta_nm, p.remnant.K_n, p.remnant.T_n};
   for (double x : v)
     if (!std::isfinite(x)) bad("parameters must be finite");
   if (p.tau_v < 0.0 || p.tau_m < 0.0) bad("delays must be >= 0");
@@ -85,8 +83,7 @@ double GaussianNoise::Next() noexcept {
 Remnant::Remnant(const RemnantParams& p, double dt, uint64_t seed) : rng_(seed), seed_(seed) {
   if (!(dt > 0.0)) throw std::invalid_argument("remnant: dt must be > 0");
   if (!(p.K_n >= 0.0) || !std::isfinite(p.K_n)) throw std::invalid_argument("remnant: K_n must be >= 0");
-  if (p.K_n > 0.0 && !(p.T_n > 0.0 && std::isfinite(p.T_n)))
-    throw std::invalid_argument("remnant: T_n must be > 0");
+  if (p.K_n > 0.0 && !(p.T_n > 0.0 && std::isfinite(p.T_n))) throw std::invalid_argument("remnant: T_n must be > 0");
   if (p.K_n > 0.0) {
     a_ = std::exp(-dt / p.T_n);
     sigma_ = p.K_n / std::sqrt(2.0 * p.T_n);
@@ -115,8 +112,7 @@ double Remnant::Step() noexcept {
 
 // ---------------------------------------------------------------- pilot
 
-SimulatedPilot::SimulatedPilot(const PilotParams& params, double dt, uint64_t seed,
-                               bool remnant_on)
+SimulatedPilot::SimulatedPilot(const PilotParams& params, double dt, uint64_t seed, bool remnant_on)
     : params_((CheckParams(params, dt), params)),
       remnant_on_(remnant_on && params.remnant.K_n > 0.0),
       visual_(VisualTf(params), params.tau_v, dt),

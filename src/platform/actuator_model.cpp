@@ -9,8 +9,7 @@
 namespace cybercue::platform {
 
 ActuatorModel::ActuatorModel(const MotionModelParams& p, double dt) {
-  if (!(p.bandwidth_hz > 0 && std::isfinite(p.bandwidth_hz)))
-    throw InputError("motion_model.bandwidth_hz must be > 0");
+  if (!(p.bandwidth_hz > 0 && std::isfinite(p.bandwidth_hz))) throw InputError("motion_model.bandwidth_hz must be > 0");
   if (!(p.damping > 0 && std::isfinite(p.damping))) throw InputError("motion_model.damping must be > 0");
   if (!(p.delay_s >= 0 && std::isfinite(p.delay_s))) throw InputError("motion_model.delay_s must be >= 0");
   if (!(dt > 0 && std::isfinite(dt))) throw InputError("motion model: dt must be > 0");

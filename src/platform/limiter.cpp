@@ -20,8 +20,7 @@ namespace {
 // [0, 1]); that only happens when f jumps (the stroke guard of stage 2
 // returns +inf), where bisection would otherwise run to kMaxIter.
 template <typename F, typename K>
-double SolveFeasible(F f, K keep, double target, double lo, double f_lo, double hi,
-                     double f_hi) noexcept {
+double SolveFeasible(F f, K keep, double target, double lo, double f_lo, double hi, double f_hi) noexcept {
   constexpr int kMaxIter = 40;
   constexpr double kRelTol = 1e-6;  // of usage: ~0.6 um of leg on the shipped platform
   constexpr double kXTol = 1e-7;    // of the step: <= 1e-7 of one tick's leg motion
@@ -58,8 +57,7 @@ double SolveFeasible(F f, K keep, double target, double lo, double f_lo, double 
 
 }  // namespace
 
-SetpointLimiter::SetpointLimiter(const StewartPlatform& platform, const LimiterParams& params,
-                                 double dt)
+SetpointLimiter::SetpointLimiter(const StewartPlatform& platform, const LimiterParams& params, double dt)
     : sp_(platform), knee_(params.knee), dt_(dt) {
   if (!(knee_ > 0.0 && knee_ < 1.0))
     throw InputError(platform.geometry().source + ": key 'limiter.knee': must be in (0, 1)");

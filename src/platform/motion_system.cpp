@@ -23,26 +23,25 @@ PlatformConfig Validated(const PlatformConfig& c) {
 
 const char* PhaseName(Phase p) {
   switch (p) {
-    case Phase::kParked: return "parked";
-    case Phase::kEngaging: return "engaging";
-    case Phase::kRunning: return "running";
-    case Phase::kParking: return "parking";
+    case Phase::kParked:
+      return "parked";
+    case Phase::kEngaging:
+      return "engaging";
+    case Phase::kRunning:
+      return "running";
+    case Phase::kParking:
+      return "parking";
   }
   return "?";
 }
 
 MotionSystem::MotionSystem(const washout::ChainSpec& chain, const PlatformConfig& platform, double dt)
-    : cfg_(Validated(platform)),
-      dt_(dt),
-      sp_(cfg_.geometry),
-      chain_(chain, dt),
-      limiter_(sp_, cfg_.limiter, dt) {
+    : cfg_(Validated(platform)), dt_(dt), sp_(cfg_.geometry), chain_(chain, dt), limiter_(sp_, cfg_.limiter, dt) {
   if (cfg_.motion_model.enabled) model_.emplace(cfg_.motion_model, dt);
   Reset();
 }
 
-MotionSystem MotionSystem::ForCondition(const washout::Condition& c, const PlatformConfig& platform,
-                                        double dt) {
+MotionSystem MotionSystem::ForCondition(const washout::Condition& c, const PlatformConfig& platform, double dt) {
   return MotionSystem(washout::Eq1ChainSpec(c), platform, dt);
 }
 
@@ -72,8 +71,7 @@ MotionSystem::Segment MotionSystem::MakeSegment(const Pose& from, const Pose& to
     const Pose q = from + (static_cast<double>(i) / kRampSamples) * d;
     peak = std::max(peak, (sp_.JacobianAt(q) * d).cwiseAbs().maxCoeff());
   }
-  const double t = std::max(cfg_.ramp.min_duration_s,
-                            kRampSafety * kMinJerkPeakSlope * peak / cfg_.ramp.leg_speed);
+  const double t = std::max(cfg_.ramp.min_duration_s, kRampSafety * kMinJerkPeakSlope * peak / cfg_.ramp.leg_speed);
   Segment s{from, to, std::max<int64_t>(1, static_cast<int64_t>(std::ceil(t / dt_)))};
   return s;
 }

@@ -20,8 +20,7 @@ std::string ParamProblem(const PlatformConfig& c, std::string* key) {
   const auto& m = c.motion_model;
   if (!(std::isfinite(m.bandwidth_hz) && m.bandwidth_hz > 0.0))
     return fail("motion_model.bandwidth_hz", "must be finite and > 0");
-  if (!(std::isfinite(m.damping) && m.damping > 0.0))
-    return fail("motion_model.damping", "must be finite and > 0");
+  if (!(std::isfinite(m.damping) && m.damping > 0.0)) return fail("motion_model.damping", "must be finite and > 0");
   if (!(std::isfinite(m.delay_s) && m.delay_s >= 0.0 && m.delay_s <= 1.0))
     return fail("motion_model.delay_s", "must be in [0, 1] s");
   return {};

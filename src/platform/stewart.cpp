@@ -16,15 +16,18 @@ namespace {
 struct Trig {
   double cr, sr, cp, sp, cy, sy;
   explicit Trig(const Pose& q)
-      : cr(std::cos(q[3])), sr(std::sin(q[3])), cp(std::cos(q[4])), sp(std::sin(q[4])),
-        cy(std::cos(q[5])), sy(std::sin(q[5])) {}
+      : cr(std::cos(q[3])),
+        sr(std::sin(q[3])),
+        cp(std::cos(q[4])),
+        sp(std::sin(q[4])),
+        cy(std::cos(q[5])),
+        sy(std::sin(q[5])) {}
 };
 
 Eigen::Matrix3d Rot(const Trig& t) {
   Eigen::Matrix3d R;
-  R << t.cy * t.cp, t.cy * t.sp * t.sr - t.sy * t.cr, t.cy * t.sp * t.cr + t.sy * t.sr,
-      t.sy * t.cp, t.sy * t.sp * t.sr + t.cy * t.cr, t.sy * t.sp * t.cr - t.cy * t.sr,
-      -t.sp, t.cp * t.sr, t.cp * t.cr;
+  R << t.cy * t.cp, t.cy * t.sp * t.sr - t.sy * t.cr, t.cy * t.sp * t.cr + t.sy * t.sr, t.sy * t.cp,
+      t.sy * t.sp * t.sr + t.cy * t.cr, t.sy * t.sp * t.cr - t.cy * t.sr, -t.sp, t.cp * t.sr, t.cp * t.cr;
   return R;
 }
 
@@ -44,11 +47,16 @@ Eigen::Matrix3d EulerToRotation(double roll, double pitch, double yaw) {
 
 const char* FkStatusName(FkStatus s) {
   switch (s) {
-    case FkStatus::kConverged: return "converged";
-    case FkStatus::kMaxIterations: return "did not converge within the iteration limit";
-    case FkStatus::kSingular: return "Jacobian is singular (platform at or near a singularity)";
-    case FkStatus::kDiverged: return "Newton iteration diverged";
-    case FkStatus::kBadInput: return "leg lengths or guess are not finite";
+    case FkStatus::kConverged:
+      return "converged";
+    case FkStatus::kMaxIterations:
+      return "did not converge within the iteration limit";
+    case FkStatus::kSingular:
+      return "Jacobian is singular (platform at or near a singularity)";
+    case FkStatus::kDiverged:
+      return "Newton iteration diverged";
+    case FkStatus::kBadInput:
+      return "leg lengths or guess are not finite";
   }
   return "?";
 }
@@ -58,7 +66,7 @@ std::string GeometryProblem(const StewartGeometry& g, std::string* key) {
     *key = k;
     return why;
   };
-  constexpr double kCentroidTol = 1e-6;  // m
+  constexpr double kCentroidTol = 1e-6;    // m
   constexpr double kMinSeparation = 1e-3;  // m, distinct joints
   for (int which = 0; which < 2; ++which) {
     const auto& j = which == 0 ? g.base_joints : g.platform_joints;
@@ -69,22 +77,21 @@ std::string GeometryProblem(const StewartGeometry& g, std::string* key) {
       c += p / 6.0;
     }
     if (c.norm() > kCentroidTol)
-      return fail(k, "centroid of the joints is " + Vec(c) +
-                         " m; the frame origin must be the centroid (shift the joints)");
+      return fail(
+          k, "centroid of the joints is " + Vec(c) + " m; the frame origin must be the centroid (shift the joints)");
     for (int a = 0; a < 6; ++a)
       for (int b = a + 1; b < 6; ++b)
         if ((j[a] - j[b]).norm() < kMinSeparation)
-          return fail(k, "joints " + std::to_string(a + 1) + " and " + std::to_string(b + 1) +
-                             " coincide: degenerate layout");
+          return fail(
+              k, "joints " + std::to_string(a + 1) + " and " + std::to_string(b + 1) + " coincide: degenerate layout");
   }
   if (!(std::isfinite(g.neutral_height) && g.neutral_height > 0))
     return fail("neutral_height", "must be finite and > 0");
   if (!(std::isfinite(g.leg_min) && g.leg_min > 0)) return fail("leg_length.min", "must be > 0");
   if (!(std::isfinite(g.leg_max) && g.leg_min < g.leg_max))
-    return fail("leg_length", "min must be < max (min " + std::to_string(g.leg_min) + ", max " +
-                                  std::to_string(g.leg_max) + ")");
-  if (!(std::isfinite(g.leg_speed_max) && g.leg_speed_max > 0))
-    return fail("leg_speed_max", "must be finite and > 0");
+    return fail("leg_length",
+                "min must be < max (min " + std::to_string(g.leg_min) + ", max " + std::to_string(g.leg_max) + ")");
+  if (!(std::isfinite(g.leg_speed_max) && g.leg_speed_max > 0)) return fail("leg_speed_max", "must be finite and > 0");
   // Neutral legs and the Jacobian there.
   Jacobian J;
   Legs l0;
@@ -186,9 +193,7 @@ Jacobian StewartPlatform::JacobianAt(const Pose& q) const noexcept {
   return J;
 }
 
-Legs StewartPlatform::LegRates(const Pose& q, const Pose& q_dot) const noexcept {
-  return JacobianAt(q) * q_dot;
-}
+Legs StewartPlatform::LegRates(const Pose& q, const Pose& q_dot) const noexcept { return JacobianAt(q) * q_dot; }
 
 FkResult StewartPlatform::ForwardKinematics(const Legs& target, const Pose& guess) const noexcept {
   FkResult r;

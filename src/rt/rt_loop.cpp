@@ -37,16 +37,14 @@ std::vector<std::string> ApplyRtSettings(const RtSettings& s) {
     CPU_ZERO(&set);
     CPU_SET(s.cpu, &set);
     if (const int rc = pthread_setaffinity_np(pthread_self(), sizeof set, &set); rc != 0)
-      warnings.push_back("cannot pin the loop to CPU " + std::to_string(s.cpu) + " (" +
-                         std::strerror(rc) + ")");
+      warnings.push_back("cannot pin the loop to CPU " + std::to_string(s.cpu) + " (" + std::strerror(rc) + ")");
   }
   if (s.fifo_priority > 0) {
     sched_param sp{};
     sp.sched_priority = s.fifo_priority;
     if (const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp); rc != 0)
-      warnings.push_back("SCHED_FIFO priority " + std::to_string(s.fifo_priority) +
-                         " not permitted (" + std::strerror(rc) +
-                         "); running SCHED_OTHER. Grant rtprio (limits.conf) or CAP_SYS_NICE");
+      warnings.push_back("SCHED_FIFO priority " + std::to_string(s.fifo_priority) + " not permitted (" +
+                         std::strerror(rc) + "); running SCHED_OTHER. Grant rtprio (limits.conf) or CAP_SYS_NICE");
   }
   return warnings;
 }
@@ -55,8 +53,8 @@ std::string SetThreadFifo(unsigned long handle, int priority) {
   sched_param sp{};
   sp.sched_priority = priority;
   if (const int rc = pthread_setschedparam(static_cast<pthread_t>(handle), SCHED_FIFO, &sp); rc != 0)
-    return "helper thread: SCHED_FIFO priority " + std::to_string(priority) + " not permitted (" +
-           std::strerror(rc) + ")";
+    return "helper thread: SCHED_FIFO priority " + std::to_string(priority) + " not permitted (" + std::strerror(rc) +
+           ")";
   return {};
 }
 

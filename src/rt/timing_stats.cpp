@@ -51,8 +51,7 @@ double Histogram::PercentileUs(double q) const noexcept {
   return max_us();
 }
 
-void TimingStats::Record(int64_t wake_latency_ns, int64_t step_ns, bool overrun,
-                         int64_t skipped) noexcept {
+void TimingStats::Record(int64_t wake_latency_ns, int64_t step_ns, bool overrun, int64_t skipped) noexcept {
   wake_.Record(wake_latency_ns);
   step_.Record(step_ns);
   ++ticks_;
@@ -80,8 +79,8 @@ std::string TimingJson(const TimingSummary& s, const std::string& extra) {
                 "{\"ticks\": %lld, \"overruns\": %lld, "
                 "\"wake_latency_us\": {\"p50\": %.3f, \"p99\": %.3f, \"max\": %.3f}, "
                 "\"step_time_us\": {\"p50\": %.3f, \"p99\": %.3f, \"max\": %.3f}",
-                static_cast<long long>(s.ticks), static_cast<long long>(s.overruns), s.wake_p50_us,
-                s.wake_p99_us, s.wake_max_us, s.step_p50_us, s.step_p99_us, s.step_max_us);
+                static_cast<long long>(s.ticks), static_cast<long long>(s.overruns), s.wake_p50_us, s.wake_p99_us,
+                s.wake_max_us, s.step_p50_us, s.step_p99_us, s.step_max_us);
   std::string j = buf;
   if (!extra.empty()) j += ", " + extra;
   j += "}\n";
@@ -90,9 +89,8 @@ std::string TimingJson(const TimingSummary& s, const std::string& extra) {
 
 std::string HistogramJsonMember(const std::string& name, const Histogram& h) {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "\"%s\": {\"p50\": %.3f, \"p99\": %.3f, \"max\": %.3f, \"count\": %lld}",
-                name.c_str(), h.PercentileUs(0.5), h.PercentileUs(0.99), h.max_us(),
-                static_cast<long long>(h.count()));
+  std::snprintf(buf, sizeof buf, "\"%s\": {\"p50\": %.3f, \"p99\": %.3f, \"max\": %.3f, \"count\": %lld}", name.c_str(),
+                h.PercentileUs(0.5), h.PercentileUs(0.99), h.max_us(), static_cast<long long>(h.count()));
   return buf;
 }
 
@@ -109,8 +107,8 @@ std::string TimingLine(const TimingSummary& s) {
                 "ticks %lld, overruns %lld (skipped deadlines %lld); wake latency us p50 %.1f "
                 "p99 %.1f max %.1f; step time us p50 %.1f p99 %.1f max %.1f",
                 static_cast<long long>(s.ticks), static_cast<long long>(s.overruns),
-                static_cast<long long>(s.skipped_deadlines), s.wake_p50_us, s.wake_p99_us,
-                s.wake_max_us, s.step_p50_us, s.step_p99_us, s.step_max_us);
+                static_cast<long long>(s.skipped_deadlines), s.wake_p50_us, s.wake_p99_us, s.wake_max_us, s.step_p50_us,
+                s.step_p99_us, s.step_max_us);
   return buf;
 }
 

@@ -7,8 +7,7 @@
 namespace cybercue::session {
 
 double SpreadPct(const std::vector<double>& scores, int last) {
-  if (last < 1 || static_cast<int>(scores.size()) < last)
-    return std::numeric_limits<double>::quiet_NaN();
+  if (last < 1 || static_cast<int>(scores.size()) < last) return std::numeric_limits<double>::quiet_NaN();
   const auto b = scores.end() - last;
   const auto [mn, mx] = std::minmax_element(b, scores.end());
   double sum = 0;

@@ -49,24 +49,27 @@ std::string StickJson(const StickProvenance& p) {
 
 std::string RunJson(const RunRecord& r, const std::string& ind, bool with_score) {
   std::ostringstream o;
-  o << "{\"condition\": " << Quote(r.condition) << ", \"kind\": " << Quote(r.kind)
-    << ", \"index\": " << r.index;
+  o << "{\"condition\": " << Quote(r.condition) << ", \"kind\": " << Quote(r.kind) << ", \"index\": " << r.index;
   // "score" is kept for readers of the first manifests; "score_rms_e_run"
   // says what it is: RMS e over the whole run, not over the window.
-  if (with_score) o << ", \"score\": " << io::JsonNumber(r.score) << ", \"score_rms_e_run\": " << io::JsonNumber(r.score);
-  o << ",\n" << ind << " \"start_utc\": " << Quote(r.start_utc)
+  if (with_score)
+    o << ", \"score\": " << io::JsonNumber(r.score) << ", \"score_rms_e_run\": " << io::JsonNumber(r.score);
+  o << ",\n"
+    << ind << " \"start_utc\": " << Quote(r.start_utc)
     << ", \"end_utc\": " << (r.end_utc.empty() ? "null" : Quote(r.end_utc))
     << ", \"seed\": " << (r.seed ? std::to_string(*r.seed) : "null")
     << ", \"platform_on\": " << (r.platform_on ? "true" : "false") << ",\n"
     << ind << " \"files\": [";
   for (size_t i = 0; i < r.files.size(); ++i) o << (i ? ", " : "") << Quote(r.files[i]);
-  o << "],\n" << ind << " \"synthetic_stick\": " << (r.synthetic_stick ? "true" : "false")
+  o << "],\n"
+    << ind << " \"synthetic_stick\": " << (r.synthetic_stick ? "true" : "false")
     << ", \"stick\": " << (r.stick ? StickJson(*r.stick) : "null");
   return o.str();
 }
 
 [[noreturn]] void Bad(const std::string& file, const std::string& what) {
-  throw InputError(file + ": " + what + " (not a session manifest of this cybercue; move it away "
+  throw InputError(file + ": " + what +
+                   " (not a session manifest of this cybercue; move it away "
                    "to start the subject afresh)");
 }
 
@@ -98,8 +101,10 @@ RunRecord ParseRun(const YAML::Node& n, const std::string& file, const std::stri
   if (r.kind != kTraining && r.kind != kMeasurement) Bad(file, where + "unknown kind '" + r.kind + "'");
   r.index = Get<int>(n, "index", file, where);
   const char* score_key = n["score_rms_e_run"].IsDefined() ? "score_rms_e_run" : "score";
-  if (n[score_key].IsDefined() && !n[score_key].IsNull()) r.score = Get<double>(n, score_key, file, where);
-  else r.score = std::nan("");
+  if (n[score_key].IsDefined() && !n[score_key].IsNull())
+    r.score = Get<double>(n, score_key, file, where);
+  else
+    r.score = std::nan("");
   r.start_utc = Get<std::string>(n, "start_utc", file, where);
   if (n["end_utc"].IsDefined() && !n["end_utc"].IsNull()) r.end_utc = Get<std::string>(n, "end_utc", file, where);
   if (n["seed"].IsDefined() && !n["seed"].IsNull()) r.seed = Get<uint64_t>(n, "seed", file, where);
@@ -147,8 +152,8 @@ std::string ManifestJson(const Manifest& m) {
   o << "  \"hash_algorithm\": \"fnv1a64\",\n";
   o << "  \"inputs\": [";
   for (size_t i = 0; i < m.inputs.size(); ++i)
-    o << (i ? ",\n" : "\n") << "    {\"role\": " << Quote(m.inputs[i].role)
-      << ", \"file\": " << Quote(m.inputs[i].file) << ", \"hash\": " << Quote(m.inputs[i].hash) << "}";
+    o << (i ? ",\n" : "\n") << "    {\"role\": " << Quote(m.inputs[i].role) << ", \"file\": " << Quote(m.inputs[i].file)
+      << ", \"hash\": " << Quote(m.inputs[i].hash) << "}";
   o << (m.inputs.empty() ? "],\n" : "\n  ],\n");
   o << "  \"runs\": [";
   for (size_t i = 0; i < m.runs.size(); ++i)
@@ -158,8 +163,8 @@ std::string ManifestJson(const Manifest& m) {
   for (size_t i = 0; i < m.aborted.size(); ++i) {
     const auto& a = m.aborted[i];
     o << (i ? ",\n" : "\n") << "    " << RunJson(a.run, "    ", true) << ",\n"
-      << "     \"reason\": " << Quote(a.reason) << ", \"detail\": " << Quote(a.detail)
-      << ", \"ticks\": " << a.ticks << "}";
+      << "     \"reason\": " << Quote(a.reason) << ", \"detail\": " << Quote(a.detail) << ", \"ticks\": " << a.ticks
+      << "}";
   }
   o << (m.aborted.empty() ? "],\n" : "\n  ],\n");
   o << "  \"blind\": " << (m.blind ? "true" : "false") << ",\n";
@@ -173,8 +178,7 @@ std::string ManifestJson(const Manifest& m) {
       << ", \"max_runs_without_asymptote\": " << (t.max_runs_without_asymptote ? "true" : "false") << "}";
   }
   o << (m.training.empty() ? "],\n" : "\n  ],\n");
-  o << "  \"in_progress\": " << (m.in_progress ? RunJson(*m.in_progress, "  ", false) + "}" : "null")
-    << ",\n";
+  o << "  \"in_progress\": " << (m.in_progress ? RunJson(*m.in_progress, "  ", false) + "}" : "null") << ",\n";
   o << "  \"complete\": " << (m.complete ? "true" : "false") << ",\n";
   o << "  \"created_utc\": " << Quote(m.created_utc) << ",\n";
   o << "  \"updated_utc\": " << Quote(m.updated_utc) << "\n";
@@ -268,8 +272,8 @@ std::string HashFile(const std::string& file) {
 
 uint64_t SessionRunSeed(uint64_t master, const std::string& subject, const std::string& condition,
                         const std::string& kind, int index) {
-  uint64_t z = Fnv1a64(std::to_string(master) + "/" + subject + "/" + condition + "/" + kind + "/" +
-                       std::to_string(index));
+  uint64_t z =
+      Fnv1a64(std::to_string(master) + "/" + subject + "/" + condition + "/" + kind + "/" + std::to_string(index));
   // splitmix64, as experiment::RunSeed
   z += 0x9E3779B97F4A7C15ull;
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
@@ -284,8 +288,8 @@ std::string UtcNow() {
   std::tm tm{};
   gmtime_r(&s, &tm);
   char b[80];
-  std::snprintf(b, sizeof b, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900, tm.tm_mon + 1,
-                tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(ms % 1000));
+  std::snprintf(b, sizeof b, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday,
+                tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(ms % 1000));
   return b;
 }
 

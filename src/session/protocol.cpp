@@ -29,8 +29,10 @@ std::string Join(const std::vector<std::string>& v) {
 std::string WhyNotAnalysable(const AnalysisWindow& w) {
   const std::string cfg = w.config_file;
   if (w.run_length_s + 1e-9 < w.duration_s)
-    return io::FormatNumber(w.run_length_s, io::General(6)) + " s is shorter than the experiment config's run (duration_s " + io::FormatNumber(w.duration_s, io::General(6)) +
-           " s in " + cfg + "); the identifier refuses a run shorter than its config's";
+    return io::FormatNumber(w.run_length_s, io::General(6)) +
+           " s is shorter than the experiment config's run (duration_s " +
+           io::FormatNumber(w.duration_s, io::General(6)) + " s in " + cfg +
+           "); the identifier refuses a run shorter than its config's";
   // The window `experiment` takes: from t = duration_s - measurement_window_s
   // (rounded up to a tick, as ident::PrepareData does) to the run's end.
   const double start = w.duration_s - w.window_s;
@@ -38,18 +40,23 @@ std::string WhyNotAnalysable(const AnalysisWindow& w) {
   const long begin = std::max(0L, static_cast<long>(std::ceil(start / w.dt - 1e-6)));
   const long nw = n - begin;
   if (nw < w.min_window_samples)
-    return io::FormatNumber(w.run_length_s, io::General(6)) + " s runs leave " + std::to_string(nw) + " samples in the measurement window (t = " +
-           io::FormatNumber(start, io::General(6)) + " .. " + io::FormatNumber(w.run_length_s, io::General(6)) + " s: measurement_window_s " + io::FormatNumber(w.window_s, io::General(6)) + " of " + cfg +
-           "); the identifier needs at least " + std::to_string(w.min_window_samples) + " (" +
-           io::FormatNumber(w.min_window_samples * w.dt, io::General(6)) + " s at this rate)";
+    return io::FormatNumber(w.run_length_s, io::General(6)) + " s runs leave " + std::to_string(nw) +
+           " samples in the measurement window (t = " + io::FormatNumber(start, io::General(6)) + " .. " +
+           io::FormatNumber(w.run_length_s, io::General(6)) + " s: measurement_window_s " +
+           io::FormatNumber(w.window_s, io::General(6)) + " of " + cfg + "); the identifier needs at least " +
+           std::to_string(w.min_window_samples) + " (" + io::FormatNumber(w.min_window_samples * w.dt, io::General(6)) +
+           " s at this rate)";
   const double T = static_cast<double>(nw) * w.dt;
   for (double om : w.omega) {
     const double periods = om * T / (2.0 * std::numbers::pi);
     if (std::fabs(periods - std::round(periods)) > 1e-3) {
       const double common = ident::ForcingCommonPeriod(w.omega);
-      return io::FormatNumber(w.run_length_s, io::General(6)) + " s runs give a measurement window of " + io::FormatNumber(T, io::General(6)) + " s (t = " + io::FormatNumber(start, io::General(6)) +
-             " .. " + io::FormatNumber(w.run_length_s, io::General(6)) + " s), which holds " + io::FormatNumber(periods, io::General(6)) + " periods of the forcing sine at " +
-             io::FormatNumber(om, io::General(6)) + " rad/s, not a whole number; the window must be a multiple of the forcing's common period " +
+      return io::FormatNumber(w.run_length_s, io::General(6)) + " s runs give a measurement window of " +
+             io::FormatNumber(T, io::General(6)) + " s (t = " + io::FormatNumber(start, io::General(6)) + " .. " +
+             io::FormatNumber(w.run_length_s, io::General(6)) + " s), which holds " +
+             io::FormatNumber(periods, io::General(6)) + " periods of the forcing sine at " +
+             io::FormatNumber(om, io::General(6)) +
+             " rad/s, not a whole number; the window must be a multiple of the forcing's common period " +
              io::FormatNumber(common, io::General(6)) + " s (forcing.base_period_s and measurement_window_s in " + cfg +
              "), and run_length_s equal to its duration_s";
     }
@@ -67,41 +74,50 @@ const io::Schema<Protocol>& ProtocolSchema() {
                 "the order every subject flies"});
     x.Declared({"subject_index", "integer", "", "the subject's index in the data folder", ">= 0",
                 "picks the Latin-square row (see *Order*)"});
-    x.Integer<int>("training.min_runs", [](P& p) -> int& { return p.training.min_runs; }, {},
-                   io::Range::Closed(1, 1000), "training runs per condition at least; <= `max_runs`");
-    x.Integer<int>("training.max_runs", [](P& p) -> int& { return p.training.max_runs; }, {},
-                   io::Range::Closed(1, 1000), "training runs per condition at most");
-    x.Integer<int>("training.asymptote.last", [](P& p) -> int& { return p.training.last; }, {},
-                   io::Range::Closed(2, 1000),
-                   "the asymptote rule looks at the last L training scores; L <= `max_runs` when `min_runs` < `max_runs`");
-    x.Number<double>("training.asymptote.change_pct", [](P& p) -> double& { return p.training.change_pct; }, "%", {},
-                     io::Range{0.0, 1000.0, true, false},
-                     "training stops early, after `min_runs`, once those L scores spread by less than this % of "
-                     "their mean");
-    x.Integer<int>("measurement_runs", [](P& p) -> int& { return p.measurement_runs; }, {},
-                   io::Range::Closed(1, 1000), "measurement runs per condition (the seed uses 5)");
-    x.Number<double>("run_length_s", [](P& p) -> double& { return p.run_length_s; }, "s", {},
-                     io::Range{0.0, 3600.0, true, false},
-                     "seconds of tracking per run: a whole number of ticks, and analysable (see *Analysable by "
-                     "construction*): with the shipped task file exactly 90 s, or 8.08 s plus a whole number of "
-                     "81.92 s periods. The seed uses 90");
-    x.Number<double>("break_s", [](P& p) -> double& { return p.break_s; }, "s", {}, io::Range::Closed(0.0, 3600.0),
-                     "rest after each run's score");
+    x.Integer<int>(
+        "training.min_runs", [](P& p) -> int& { return p.training.min_runs; }, {}, io::Range::Closed(1, 1000),
+        "training runs per condition at least; <= `max_runs`");
+    x.Integer<int>(
+        "training.max_runs", [](P& p) -> int& { return p.training.max_runs; }, {}, io::Range::Closed(1, 1000),
+        "training runs per condition at most");
+    x.Integer<int>(
+        "training.asymptote.last", [](P& p) -> int& { return p.training.last; }, {}, io::Range::Closed(2, 1000),
+        "the asymptote rule looks at the last L training scores; L <= `max_runs` when `min_runs` < `max_runs`");
+    x.Number<double>(
+        "training.asymptote.change_pct", [](P& p) -> double& { return p.training.change_pct; }, "%", {},
+        io::Range{0.0, 1000.0, true, false},
+        "training stops early, after `min_runs`, once those L scores spread by less than this % of "
+        "their mean");
+    x.Integer<int>(
+        "measurement_runs", [](P& p) -> int& { return p.measurement_runs; }, {}, io::Range::Closed(1, 1000),
+        "measurement runs per condition (the seed uses 5)");
+    x.Number<double>(
+        "run_length_s", [](P& p) -> double& { return p.run_length_s; }, "s", {}, io::Range{0.0, 3600.0, true, false},
+        "seconds of tracking per run: a whole number of ticks, and analysable (see *Analysable by "
+        "construction*): with the shipped task file exactly 90 s, or 8.08 s plus a whole number of "
+        "81.92 s periods. The seed uses 90");
+    x.Number<double>(
+        "break_s", [](P& p) -> double& { return p.break_s; }, "s", {}, io::Range::Closed(0.0, 3600.0),
+        "rest after each run's score");
     x.Declared({"stick_profile", "path", "", "required unless `--pilot`", "",
                 "the cockpit's stick profile. It is checked as the cockpit reads it (`stick::LoadStickProfile`), "
                 "so a bad value is found before the subject sits down, and hashed into the manifest"});
-    x.Number<double>("countdown_s", [](P& p) -> double& { return p.countdown_s; }, "s", 5.0,
-                     io::Range::Closed(0.0, 600.0), "countdown before each run");
-    x.Number<double>("score_s", [](P& p) -> double& { return p.score_s; }, "s", 5.0, io::Range::Closed(0.0, 600.0),
-                     "how long the score is shown before the break");
+    x.Number<double>(
+        "countdown_s", [](P& p) -> double& { return p.countdown_s; }, "s", 5.0, io::Range::Closed(0.0, 600.0),
+        "countdown before each run");
+    x.Number<double>(
+        "score_s", [](P& p) -> double& { return p.score_s; }, "s", 5.0, io::Range::Closed(0.0, 600.0),
+        "how long the score is shown before the break");
     x.Declared({"config", "path", "", "the shipped `config/roll-tracking.yaml`", "",
                 "the task file (`--config` overrides it)"});
-    x.Declared({"platform", "path", "", "the task file's `platform`", "",
-                "the platform file (`--platform` overrides it)"});
-    x.Integer<uint64_t>("seed", [](P& p) -> uint64_t& { return p.seed; }, 1, io::Range::NonNegative(),
-                        "master seed of the simulated pilot's remnant");
-    x.Bool("blind", [](P& p) -> bool& { return p.blind; }, false,
-           "`true`: condition names are not sent to the pilot station (see *Blind*)");
+    x.Declared(
+        {"platform", "path", "", "the task file's `platform`", "", "the platform file (`--platform` overrides it)"});
+    x.Integer<uint64_t>(
+        "seed", [](P& p) -> uint64_t& { return p.seed; }, 1, io::Range::NonNegative(),
+        "master seed of the simulated pilot's remnant");
+    x.Bool(
+        "blind", [](P& p) -> bool& { return p.blind; }, false,
+        "`true`: condition names are not sent to the pilot station (see *Blind*)");
     return x;
   }();
   return s;
@@ -126,8 +142,7 @@ Protocol LoadProtocol(const std::string& file, const ProtocolOptions& o) {
   } else if (root.Has("platform")) {
     p.platform = io::ResolveRelative(root.String("platform"), file);
   }
-  const config::TaskConfig cfg =
-      config::LoadTaskConfig(p.config.empty() ? config::DefaultTaskFile() : p.config);
+  const config::TaskConfig cfg = config::LoadTaskConfig(p.config.empty() ? config::DefaultTaskFile() : p.config);
 
   p.conditions = root.Strings("conditions");
   if (p.conditions.empty()) root.Fail("conditions", "empty list");
@@ -139,8 +154,8 @@ Protocol LoadProtocol(const std::string& file, const ProtocolOptions& o) {
     } catch (const InputError&) {
       std::vector<std::string> known;
       for (const auto& c : cfg.conditions) known.push_back(c.name);
-      root.Fail("conditions", "unknown condition '" + n + "' (configured in " + cfg.file + ": " +
-                                  Join(known) + "; or a pair k<K>-w<omega>)");
+      root.Fail("conditions", "unknown condition '" + n + "' (configured in " + cfg.file + ": " + Join(known) +
+                                  "; or a pair k<K>-w<omega>)");
     }
   }
   // The platform (and each condition's motion setup) must load before a run.
@@ -154,15 +169,15 @@ Protocol LoadProtocol(const std::string& file, const ProtocolOptions& o) {
         root.Fail("order", "'" + n + "' is not in conditions [" + Join(p.conditions) +
                                "]; order must be a permutation of conditions");
       if (!in_order.insert(n).second)
-        root.Fail("order", "'" + n + "' listed twice; order must be a permutation of conditions [" +
-                               Join(p.conditions) + "]");
+        root.Fail("order",
+                  "'" + n + "' listed twice; order must be a permutation of conditions [" + Join(p.conditions) + "]");
     }
     if (p.order.size() != p.conditions.size()) {
       std::vector<std::string> missing;
       for (const auto& n : p.conditions)
         if (!in_order.count(n)) missing.push_back(n);
-      root.Fail("order", "missing " + Join(missing) +
-                             "; order must be a permutation of conditions [" + Join(p.conditions) + "]");
+      root.Fail("order", "missing " + Join(missing) + "; order must be a permutation of conditions [" +
+                             Join(p.conditions) + "]");
     }
   }
   if (root.Has("subject_index"))
@@ -186,12 +201,14 @@ Protocol LoadProtocol(const std::string& file, const ProtocolOptions& o) {
   const double dt = cfg.task.dt;
   const double ticks = p.run_length_s / dt;
   if (std::fabs(ticks - std::round(ticks)) > 1e-6)
-    root.Fail("run_length_s", io::FormatNumber(p.run_length_s, io::General(6)) + " s is not a whole number of ticks of " + io::FormatNumber(dt, io::General(6)) +
+    root.Fail("run_length_s", io::FormatNumber(p.run_length_s, io::General(6)) +
+                                  " s is not a whole number of ticks of " + io::FormatNumber(dt, io::General(6)) +
                                   " s (" + cfg.file + ")");
   if (p.run_length_s + 1e-9 < cfg.task.window)
-    root.Fail("run_length_s", io::FormatNumber(p.run_length_s, io::General(6)) + " s is shorter than the measurement window (" +
-                                  io::FormatNumber(cfg.task.window, io::General(6)) + " s, measurement_window_s in " + cfg.file +
-                                  "), which the identification needs");
+    root.Fail("run_length_s", io::FormatNumber(p.run_length_s, io::General(6)) +
+                                  " s is shorter than the measurement window (" +
+                                  io::FormatNumber(cfg.task.window, io::General(6)) + " s, measurement_window_s in " +
+                                  cfg.file + "), which the identification needs");
   {
     AnalysisWindow w;
     w.run_length_s = p.run_length_s;

@@ -71,8 +71,7 @@ std::string Join(const std::vector<std::string>& v) {
 
 void CheckSubjectName(const std::string& s) {
   bool ok = !s.empty() && s.size() <= 64 && s[0] != '.';
-  for (char c : s)
-    ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.');
+  for (char c : s) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.');
   if (!ok)
     throw InputError("--subject '" + s +
                      "': must be a folder name of 1-64 letters, digits, '_', '-' or '.', not "
@@ -198,11 +197,16 @@ class OperatorInput {
       }
       return;
     }
-    if (s.empty()) Push(Cmd::kStart);
-    else if (s == "p") Push(Cmd::kPause);
-    else if (s == "a") Push(Cmd::kAbort);
-    else if (s == "q") Push(Cmd::kQuit);
-    else std::fprintf(console_, "session: unknown key '%s' (Enter start, p pause, a abort, q quit)\n", s.c_str());
+    if (s.empty())
+      Push(Cmd::kStart);
+    else if (s == "p")
+      Push(Cmd::kPause);
+    else if (s == "a")
+      Push(Cmd::kAbort);
+    else if (s == "q")
+      Push(Cmd::kQuit);
+    else
+      std::fprintf(console_, "session: unknown key '%s' (Enter start, p pause, a abort, q quit)\n", s.c_str());
   }
   void Loop() {
     std::string line;
@@ -245,14 +249,13 @@ class OperatorInput {
 // ---------------------------------------------------------------------------
 // Files of a run, relative to the subject folder.
 struct RunPaths {
-  std::string stem;      // rep3 | run3
-  fs::path dir;          // condition folder or its training/
+  std::string stem;  // rep3 | run3
+  fs::path dir;      // condition folder or its training/
   fs::path csv, lcm, part;
   std::string rel_csv, rel_lcm, rel_part;
 };
 
-RunPaths PathsFor(const fs::path& subject_dir, const std::string& condition, const std::string& kind,
-                  int index) {
+RunPaths PathsFor(const fs::path& subject_dir, const std::string& condition, const std::string& kind, int index) {
   RunPaths p;
   const bool training = kind == kTraining;
   p.stem = (training ? "run" : "rep") + std::to_string(index);
@@ -470,8 +473,9 @@ void Session::Prepare() {
   CheckSubjectName(o_.subject);
   pilot_ = !o_.pilot.empty();
   if (o_.fast_clock && !(pilot_ && o_.no_platform))
-    throw InputError("--fast-clock: only with --pilot and --no-platform (tests and dry runs; never "
-                     "with a human or a platform)");
+    throw InputError(
+        "--fast-clock: only with --pilot and --no-platform (tests and dry runs; never "
+        "with a human or a platform)");
   if (o_.data.empty()) throw InputError("--data: empty path");
   ProtocolOptions po;
   po.pilot = pilot_;
@@ -498,12 +502,10 @@ void Session::Prepare() {
   // Inputs, hashed: what defines the runs, plus the stick profile.
   const config::TaskConfig& cfg = setups_.front().cfg;
   std::vector<InputHash> inputs;
-  auto add = [&](const std::string& role, const std::string& file) {
-    inputs.push_back({role, file, HashFile(file)});
-  };
+  auto add = [&](const std::string& role, const std::string& file) { inputs.push_back({role, file, HashFile(file)}); };
   add("protocol", p_.file);
   add("config", cfg.file);
-  add("platform", !p_.platform.empty()        ? p_.platform
+  add("platform", !p_.platform.empty()         ? p_.platform
                   : !cfg.platform_file.empty() ? cfg.platform_file
                                                : config::DefaultPlatformFile());
   if (pilot_) add("pilot", o_.pilot);
@@ -514,8 +516,7 @@ void Session::Prepare() {
   if (fs::exists(manifest_path_)) {
     m_ = ReadManifest(manifest_path_.string());
     const std::string mf = manifest_path_.string();
-    if (m_.subject != o_.subject)
-      throw InputError(mf + ": subject is '" + m_.subject + "', not '" + o_.subject + "'");
+    if (m_.subject != o_.subject) throw InputError(mf + ": subject is '" + m_.subject + "', not '" + o_.subject + "'");
     if (m_.mode != (pilot_ ? "pilot" : "human"))
       throw InputError(mf + ": the session was started " +
                        (m_.mode == "pilot" ? "with --pilot (simulated pilot)" : "with a human subject") +
@@ -529,9 +530,8 @@ void Session::Prepare() {
         for (const auto& h : inputs)
           if (h.role == role) file = h.file;
         throw InputError(mf + ": the " + std::string(role) + (file.empty() ? "" : " file " + file) +
-                         " changed since the session started (" + (was.empty() ? "none" : was) +
-                         ", now " + (now.empty() ? "none" : now) +
-                         "); restore it, or start a new subject folder");
+                         " changed since the session started (" + (was.empty() ? "none" : was) + ", now " +
+                         (now.empty() ? "none" : now) + "); restore it, or start a new subject folder");
       }
     }
     std::vector<std::string> sorted_was = m_.order, sorted_now = p_.conditions;
@@ -580,8 +580,8 @@ void Session::Recover() {
     for (const auto& rel : a.run.files)
       if (fs::exists(subject_dir_ / rel)) moved.push_back(MoveToAborted(subject_dir_, rel, a.run.condition, serial));
     a.run.files = moved;
-    Say("%s %s run %d was interrupted: recorded as aborted, %zu file(s) moved to %s/aborted/",
-        a.run.condition.c_str(), a.run.kind.c_str(), a.run.index, moved.size(), a.run.condition.c_str());
+    Say("%s %s run %d was interrupted: recorded as aborted, %zu file(s) moved to %s/aborted/", a.run.condition.c_str(),
+        a.run.kind.c_str(), a.run.index, moved.size(), a.run.condition.c_str());
     m_.aborted.push_back(std::move(a));
     m_.in_progress.reset();
   }
@@ -736,7 +736,8 @@ Session::Wait Session::WaitForStart(const std::string& text) {
       if (!warned_no_stick && (last < 0 || rt::MonotonicNs() - last > 1'000'000'000LL)) {
         warned_no_stick = true;
         Say("no valid stick on %s in the last second (is `cybercue cockpit` running with its stick?); "
-            "Enter again starts anyway", transport::kStickChannel);
+            "Enter again starts anyway",
+            transport::kStickChannel);
         continue;
       }
       if (last >= 0 && !StickAllowsStart()) continue;
@@ -750,8 +751,7 @@ Session::Wait Session::WaitForStart(const std::string& text) {
 
 bool Session::AllDone() const {
   for (const auto& c : m_.order)
-    if (!TrainingDone(TrainingScores(c), p_.training) || Completed(c, kMeasurement) < p_.measurement_runs)
-      return false;
+    if (!TrainingDone(TrainingScores(c), p_.training) || Completed(c, kMeasurement) < p_.measurement_runs) return false;
   return true;
 }
 
@@ -999,21 +999,23 @@ bool Session::StickAllowsStart() {
     if (!o_.allow_synthetic_stick) {
       Say("refused: the stick on %s (publisher %s) is not a cockpit's device: %s. A human session needs "
           "`cybercue cockpit` with its stick; --allow-synthetic-stick rehearses with this one (its runs are "
-          "marked synthetic_stick)", transport::kStickChannel, Hex(id).c_str(), v.why.c_str());
+          "marked synthetic_stick)",
+          transport::kStickChannel, Hex(id).c_str(), v.why.c_str());
       return false;
     }
     if (said_.insert("synthetic/" + Hex(id)).second)
       Say("rehearsal (--allow-synthetic-stick): the stick (publisher %s) is not a cockpit's device: %s; its runs "
-          "are marked synthetic_stick in the manifest", Hex(id).c_str(), v.why.c_str());
+          "are marked synthetic_stick in the manifest",
+          Hex(id).c_str(), v.why.c_str());
   }
   // The cockpit's profile against the protocol's: said before the run (a
   // recalibration is legitimate; the run records the cockpit's).
   if (v.info && !protocol_stick_hash_.empty() && v.info->source == transport::stick_source::kDevice &&
       v.info->profile_hash != protocol_stick_hash_ && said_.insert("profile/" + v.info->profile_hash).second)
     Say("warning: the cockpit's stick profile %s (%s) is not the protocol's stick_profile %s (%s); the runs "
-        "record the cockpit's", v.info->profile_file.c_str(),
-        v.info->profile_hash.empty() ? "no hash" : v.info->profile_hash.c_str(), p_.stick_profile.c_str(),
-        protocol_stick_hash_.c_str());
+        "record the cockpit's",
+        v.info->profile_file.c_str(), v.info->profile_hash.empty() ? "no hash" : v.info->profile_hash.c_str(),
+        p_.stick_profile.c_str(), protocol_stick_hash_.c_str());
   return true;
 }
 
@@ -1043,10 +1045,10 @@ StickProvenance Session::RunStick() {
   p.publisher_id = best;
   p.other_publishers = publishers - 1;
   const StickVerdict v = Verdict(best, p.synthetic_samples > 0);
-  p.source = v.device ? "device" : (p.synthetic_samples > 0 || (v.info && v.info->source ==
-                                                                   transport::stick_source::kSynthetic))
-                                       ? "synthetic"
-                                       : "unknown";
+  p.source = v.device ? "device"
+             : (p.synthetic_samples > 0 || (v.info && v.info->source == transport::stick_source::kSynthetic))
+                 ? "synthetic"
+                 : "unknown";
   if (v.info) {
     p.session_nonce = v.info->session_nonce;
     p.publisher = v.info->publisher;
@@ -1088,8 +1090,8 @@ int Session::Run() {
   int code = -1;
   for (size_t oi = 0; oi < m_.order.size() && code < 0; ++oi) {
     const std::string& c = m_.order[oi];
-    const size_t ci = static_cast<size_t>(
-        std::find(p_.conditions.begin(), p_.conditions.end(), c) - p_.conditions.begin());
+    const size_t ci =
+        static_cast<size_t>(std::find(p_.conditions.begin(), p_.conditions.end(), c) - p_.conditions.begin());
     while (code < 0 && !TrainingDone(TrainingScores(c), p_.training))
       code = FlyRun(ci, kTraining, NextIndex(c, kTraining), p_.training.max_runs);
     while (code < 0 && Completed(c, kMeasurement) < p_.measurement_runs)

@@ -67,8 +67,7 @@ double FractionalDelay::Step(double x) noexcept {
   return w_[1] * At(2) + w_[2] * At(1) + w_[3] * At(0);
 }
 
-DelayedLti::DelayedLti(const TransferFunction& tf, double tau, double dt)
-    : delay_(tau, dt), filter_(tf, dt) {}
+DelayedLti::DelayedLti(const TransferFunction& tf, double tau, double dt) : delay_(tau, dt), filter_(tf, dt) {}
 
 void DelayedLti::Reset() noexcept {
   delay_.Reset();

@@ -24,13 +24,11 @@ void ValidateTransferFunction(const TransferFunction& tf) {
     if (!std::isfinite(c)) throw std::invalid_argument("numerator has a non-finite coefficient");
   for (double c : tf.den)
     if (!std::isfinite(c)) throw std::invalid_argument("denominator has a non-finite coefficient");
-  if (tf.den.front() == 0.0)
-    throw std::invalid_argument("leading denominator coefficient is zero");
+  if (tf.den.front() == 0.0) throw std::invalid_argument("leading denominator coefficient is zero");
   const auto num = TrimLeadingZeros(tf.num);
   if (num.size() > tf.den.size())
-    throw std::invalid_argument("improper transfer function: numerator degree " +
-                                std::to_string(num.size() - 1) + " > denominator degree " +
-                                std::to_string(tf.den.size() - 1));
+    throw std::invalid_argument("improper transfer function: numerator degree " + std::to_string(num.size() - 1) +
+                                " > denominator degree " + std::to_string(tf.den.size() - 1));
 }
 
 std::vector<double> PolyMul(const std::vector<double>& a, const std::vector<double>& b) {

@@ -12,8 +12,7 @@ double Multisine::Value(double t) const noexcept {
 
 double Multisine::Derivative(double t) const noexcept {
   double acc = 0.0;
-  for (size_t k = 0; k < omega.size(); ++k)
-    acc += amplitude[k] * omega[k] * std::cos(omega[k] * t + phase[k]);
+  for (size_t k = 0; k < omega.size(); ++k) acc += amplitude[k] * omega[k] * std::cos(omega[k] * t + phase[k]);
   return acc;
 }
 

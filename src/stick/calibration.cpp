@@ -187,8 +187,8 @@ StickProfile Calibrate(const CalibrationOptions& o, std::istream& in, std::FILE*
   p.min = std::min(right.lo[a], left.lo[a]);
   p.max = std::max(right.hi[a], left.hi[a]);
   ValidateStickProfile(p, "calibration");
-  std::fprintf(out, "Result: %s, centre %d, min %d, max %d, invert %s, gain %g deg per full deflection.\n",
-               ax.c_str(), p.centre, p.min, p.max, p.invert ? "true" : "false", p.gain_deg);
+  std::fprintf(out, "Result: %s, centre %d, min %d, max %d, invert %s, gain %g deg per full deflection.\n", ax.c_str(),
+               p.centre, p.min, p.max, p.invert ? "true" : "false", p.gain_deg);
   std::fflush(out);
   return p;
 }

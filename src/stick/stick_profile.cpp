@@ -20,7 +20,8 @@ void CheckValues(const StickProfile& p, FailFn fail) {
   if (p.axis < 0 || p.axis > kMaxAxis)
     fail("axis", "value " + std::to_string(p.axis) + " is outside [0, " + std::to_string(kMaxAxis) + "]");
   if (!(std::isfinite(p.gain_deg) && p.gain_deg > 0.0))
-    fail("gain", "value " + io::FormatNumber(p.gain_deg) + " must be finite and > 0 (degrees of u per full deflection)");
+    fail("gain",
+         "value " + io::FormatNumber(p.gain_deg) + " must be finite and > 0 (degrees of u per full deflection)");
   if (!(p.deadband >= 0.0 && p.deadband < 1.0))
     fail("deadband", "value " + io::FormatNumber(p.deadband) + " is outside [0, 1) (a fraction of the half-range)");
   if (p.min < kRawMin || p.min > kRawMax)
@@ -85,8 +86,7 @@ void WriteStickProfile(const std::string& path, const StickProfile& p) {
 
 double Deflection(const StickProfile& p, int raw) noexcept {
   const double off = static_cast<double>(raw) - static_cast<double>(p.centre);
-  double d = off >= 0.0 ? off / static_cast<double>(p.max - p.centre)
-                        : off / static_cast<double>(p.centre - p.min);
+  double d = off >= 0.0 ? off / static_cast<double>(p.max - p.centre) : off / static_cast<double>(p.centre - p.min);
   if (d > 1.0) d = 1.0;
   if (d < -1.0) d = -1.0;
   const double a = std::fabs(d);

@@ -86,8 +86,8 @@ std::vector<std::string> StickReader::Start() {
   SDL_Joystick* j = index >= 0 ? SDL_JoystickOpen(index) : nullptr;
   SDL_UnlockJoysticks();
   if (index < 0) {
-    const std::string what = profile_.device.empty() ? "no joystick found"
-                                                     : "no joystick matches '" + profile_.device + "'";
+    const std::string what =
+        profile_.device.empty() ? "no joystick found" : "no joystick matches '" + profile_.device + "'";
     throw InputError(label + ": key 'device': " + what + "; " + DescribeJoysticks());
   }
   if (!j)
@@ -98,9 +98,9 @@ std::vector<std::string> StickReader::Start() {
   if (profile_.axis >= naxes) {
     const std::string name = SDL_JoystickName(j) ? SDL_JoystickName(j) : "?";
     SDL_JoystickClose(j);
-    throw InputError(label + ": key 'axis': " + std::to_string(profile_.axis) + ", but '" + name + "' has " +
-                     (naxes > 0 ? std::to_string(naxes) + " axes (0.." + std::to_string(naxes - 1) + ")"
-                                : std::string("no axes")));
+    throw InputError(
+        label + ": key 'axis': " + std::to_string(profile_.axis) + ", but '" + name + "' has " +
+        (naxes > 0 ? std::to_string(naxes) + " axes (0.." + std::to_string(naxes - 1) + ")" : std::string("no axes")));
   }
   nonce_.store(RandomNonzero(), std::memory_order_relaxed);
   polls_ = skipped_ = published_ = invalid_ = events_ = unplugs_ = replugs_ = 0;

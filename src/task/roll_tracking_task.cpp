@@ -23,8 +23,7 @@ RollTrackingTask::RollTrackingTask(const TaskParams& params, const washout::Cond
       condition_(condition),
       aircraft_(params.AircraftParamsFor()),
       motion_(motion.chain ? platform::MotionSystem(*motion.chain, motion.platform, params.dt)
-                           : platform::MotionSystem::ForCondition(condition, motion.platform,
-                                                                  params.dt)) {
+                           : platform::MotionSystem::ForCondition(condition, motion.platform, params.dt)) {
   Reset();
 }
 

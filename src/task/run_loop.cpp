@@ -14,8 +14,7 @@ std::vector<RunRow> RunOffline(RollTrackingTask& task, StickSource& source, long
     rows.push_back(task.Row(u));
     task.Step(u);
   }
-  if (task.failed())
-    throw std::runtime_error("aircraft integrator failed during the run; check the aircraft model");
+  if (task.failed()) throw std::runtime_error("aircraft integrator failed during the run; check the aircraft model");
   return rows;
 }
 

@@ -30,8 +30,7 @@ Participant::Participant(const ParticipantOptions& o, const char* name) {
     udp->interfaceWhiteList.emplace_back("127.0.0.1");
     pqos.transport().user_transports.push_back(udp);
   }
-  p_ = dds::DomainParticipantFactory::get_instance()->create_participant(static_cast<dds::DomainId_t>(o.domain),
-                                                                          pqos);
+  p_ = dds::DomainParticipantFactory::get_instance()->create_participant(static_cast<dds::DomainId_t>(o.domain), pqos);
   if (!p_) throw InputError(where_ + ": Fast DDS cannot create " + o.what);
 }
 
@@ -46,8 +45,7 @@ dds::Topic* Participant::MakeTopic(dds::TypeSupport& ts, const char* name, const
 }
 
 dds::DataWriter* Participant::MakeWriter(dds::Topic* topic, const TopicQos& q, bool own_path,
-                                         dds::DataWriterListener* l, const dds::StatusMask& mask,
-                                         const char* hint) {
+                                         dds::DataWriterListener* l, const dds::StatusMask& mask, const char* hint) {
   if (!pub_ && !(pub_ = p_->create_publisher(dds::PUBLISHER_QOS_DEFAULT))) Fail("cannot create a publisher");
   dds::DataWriterQos wq = dds::DATAWRITER_QOS_DEFAULT;
   Apply(q, wq);
@@ -58,8 +56,7 @@ dds::DataWriter* Participant::MakeWriter(dds::Topic* topic, const TopicQos& q, b
 }
 
 dds::DataReader* Participant::MakeReader(dds::Topic* topic, const TopicQos& q, bool own_path,
-                                         dds::DataReaderListener* l, const dds::StatusMask& mask,
-                                         const char* hint) {
+                                         dds::DataReaderListener* l, const dds::StatusMask& mask, const char* hint) {
   if (!sub_ && !(sub_ = p_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT))) Fail("cannot create a subscriber");
   dds::DataReaderQos rq = dds::DATAREADER_QOS_DEFAULT;
   Apply(q, rq);

@@ -97,11 +97,9 @@ class Participant {
   // A writer (reader) on `topic` with the topic's QoS. own_path switches data
   // sharing off, so every sample goes through the participant's transport
   // (and its crypto plugin, when secured). `hint` ends the error line.
-  dds::DataWriter* MakeWriter(dds::Topic* topic, const TopicQos& q, bool own_path,
-                              dds::DataWriterListener* l = nullptr,
+  dds::DataWriter* MakeWriter(dds::Topic* topic, const TopicQos& q, bool own_path, dds::DataWriterListener* l = nullptr,
                               const dds::StatusMask& mask = dds::StatusMask::all(), const char* hint = "");
-  dds::DataReader* MakeReader(dds::Topic* topic, const TopicQos& q, bool own_path,
-                              dds::DataReaderListener* l = nullptr,
+  dds::DataReader* MakeReader(dds::Topic* topic, const TopicQos& q, bool own_path, dds::DataReaderListener* l = nullptr,
                               const dds::StatusMask& mask = dds::StatusMask::all(), const char* hint = "");
 
   [[noreturn]] void Fail(const std::string& what);  // tears down, throws "<where>: Fast DDS <what>"
@@ -125,8 +123,7 @@ bool WaitForUnread(dds::DataReader* r, int timeout_ms);
 // stick's and the aircraft motion's endpoints.
 template <typename PubSub>
 struct OneTopic {
-  OneTopic(const ParticipantOptions& o, const char* name, const char* topic_name, const TopicQos& q,
-           const char* hint)
+  OneTopic(const ParticipantOptions& o, const char* name, const char* topic_name, const TopicQos& q, const char* hint)
       : p(o, name), topic(p.MakeTopic<PubSub>(topic_name, q, hint)) {}
   Participant p;
   dds::Topic* topic;

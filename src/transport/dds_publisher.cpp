@@ -106,8 +106,7 @@ class Forwarder : public dds_endpoint::MatchCount {
 }  // namespace
 
 struct DdsSubscriber::Impl {
-  Impl(const DdsOptions& o, std::function<void(const StateMsg&)> a,
-       std::function<void(const SetpointsMsg&)> b)
+  Impl(const DdsOptions& o, std::function<void(const StateMsg&)> a, std::function<void(const SetpointsMsg&)> b)
       : state_f(std::move(a)), setpoints_f(std::move(b)), ep(o, "cybercue_reader") {
     const bool own_path = o.transport != nullptr;
     ep.p.MakeReader(ep.state, kQos, own_path, &state_f);

@@ -24,8 +24,8 @@ DdsSecurity DdsSecurity::FromDir(const std::string& dir, const std::string& name
 }
 
 void CheckSecurityFiles(const DdsSecurity& s, const std::string& flag) {
-  for (const std::string* f : {&s.identity_ca, &s.identity_certificate, &s.private_key, &s.permissions_ca,
-                               &s.governance, &s.permissions}) {
+  for (const std::string* f :
+       {&s.identity_ca, &s.identity_certificate, &s.private_key, &s.permissions_ca, &s.governance, &s.permissions}) {
     if (f->empty()) throw InputError(flag + ": a security file is not given");
     std::ifstream in(*f, std::ios::binary);
     if (!in || in.peek() == std::ifstream::traits_type::eof())
@@ -82,12 +82,16 @@ dds_endpoint::ParticipantOptions Options(const DdsStickOptions& o) {
 
 // Fast DDS's refusals of the topic or an endpoint point at the permissions
 // (governance or permissions documents that deny them).
-constexpr dds_endpoint::OneTopicOptions kReader{.topic = kDdsStickTopic, .qos = kQos, .own_path = kOwnPath,
-                                               .topic_hint = " (not permitted?)",
-                                               .endpoint_hint = " (not permitted?)"};
-constexpr dds_endpoint::OneTopicOptions kWriter{.topic = kDdsStickTopic, .qos = kQos, .own_path = kOwnPath,
-                                               .topic_hint = " (not permitted?)",
-                                               .endpoint_hint = " (this identity's permissions do not grant it?)"};
+constexpr dds_endpoint::OneTopicOptions kReader{.topic = kDdsStickTopic,
+                                                .qos = kQos,
+                                                .own_path = kOwnPath,
+                                                .topic_hint = " (not permitted?)",
+                                                .endpoint_hint = " (not permitted?)"};
+constexpr dds_endpoint::OneTopicOptions kWriter{.topic = kDdsStickTopic,
+                                                .qos = kQos,
+                                                .own_path = kOwnPath,
+                                                .topic_hint = " (not permitted?)",
+                                                .endpoint_hint = " (this identity's permissions do not grant it?)"};
 
 }  // namespace
 

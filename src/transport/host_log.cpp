@@ -22,13 +22,11 @@ io::RunData ReadHostLog(const std::string& path) {
       throw InputError(path + ": event " + std::to_string(ev->eventnum) +
                        ": CYBERCUE_STATE message does not decode as tracking_state_t");
     if (expect_seq >= 0 && m.seq != expect_seq)
-      throw InputError(path + ": event " + std::to_string(ev->eventnum) + ": seq " +
-                       std::to_string(m.seq) + " after " + std::to_string(expect_seq - 1) +
-                       " (messages missing from the log)");
+      throw InputError(path + ": event " + std::to_string(ev->eventnum) + ": seq " + std::to_string(m.seq) + " after " +
+                       std::to_string(expect_seq - 1) + " (messages missing from the log)");
     expect_seq = m.seq + 1;
     for (double v : {m.t, m.ft, m.fd, m.phi, m.e, m.phi_w, m.u})
-      if (!std::isfinite(v))
-        throw InputError(path + ": event " + std::to_string(ev->eventnum) + ": non-finite value");
+      if (!std::isfinite(v)) throw InputError(path + ": event " + std::to_string(ev->eventnum) + ": non-finite value");
     AppendToRecord(m, d);
   }
   if (d.t.empty()) throw InputError(path + ": no CYBERCUE_STATE messages in the log");

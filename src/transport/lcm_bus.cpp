@@ -57,14 +57,12 @@ LcmBus::LcmBus(const std::string& url, const std::string& flag) {
     const auto sep = url.find("://");
     const std::string provider = sep == std::string::npos ? std::string() : url.substr(0, sep);
     if (provider != "udpm" && provider != "memq" && provider != "file" && provider != "tcpq")
-      throw InputError(flag + " " + url +
-                       ": not an LCM URL (expected udpm://, memq://, file:// or tcpq://)");
+      throw InputError(flag + " " + url + ": not an LCM URL (expected udpm://, memq://, file:// or tcpq://)");
   }
   private_ = url.rfind("memq://", 0) == 0 || url.rfind("file://", 0) == 0;
   impl_ = std::make_unique<Impl>(url);
   if (!impl_->lcm.good())
-    throw InputError(flag + " " + (url.empty() ? std::string("(default)") : url) +
-                     ": LCM cannot open this URL");
+    throw InputError(flag + " " + (url.empty() ? std::string("(default)") : url) + ": LCM cannot open this URL");
 }
 LcmBus::~LcmBus() = default;
 

@@ -148,20 +148,28 @@ MotionSample ToMotionSample(const AircraftMotionMsg& m) noexcept {
 
 const char* PacketResultName(PacketResult r) {
   switch (r) {
-    case PacketResult::kOk: return "ok";
-    case PacketResult::kBadVersion: return "unknown packet version";
-    case PacketResult::kBadSize: return "bad packet size";
-    case PacketResult::kNotMine: return "not a packet of this format";
+    case PacketResult::kOk:
+      return "ok";
+    case PacketResult::kBadVersion:
+      return "unknown packet version";
+    case PacketResult::kBadSize:
+      return "bad packet size";
+    case PacketResult::kNotMine:
+      return "not a packet of this format";
   }
   return "?";
 }
 
 const char* SampleCheckName(SampleCheck c) {
   switch (c) {
-    case SampleCheck::kOk: return "ok";
-    case SampleCheck::kNonFinite: return "not finite";
-    case SampleCheck::kOutOfRange: return "out of physical range";
-    case SampleCheck::kOutOfOrder: return "out of order";
+    case SampleCheck::kOk:
+      return "ok";
+    case SampleCheck::kNonFinite:
+      return "not finite";
+    case SampleCheck::kOutOfRange:
+      return "out of physical range";
+    case SampleCheck::kOutOfOrder:
+      return "out of order";
   }
   return "?";
 }
@@ -226,8 +234,8 @@ SampleCheck CheckSample(const MotionSample& s, const MotionSample& last) noexcep
     if (std::abs(f) > kMaxSpecificForce) return SampleCheck::kOutOfRange;
   for (double w : {s.p, s.q, s.r})
     if (std::abs(w) > kMaxBodyRate) return SampleCheck::kOutOfRange;
-  if (s.has_attitude && (std::abs(s.phi) > 2.0 * kPi || std::abs(s.theta) > 0.5 * kPi + 1e-6 ||
-                         std::abs(s.psi) > 2.0 * kPi))
+  if (s.has_attitude &&
+      (std::abs(s.phi) > 2.0 * kPi || std::abs(s.theta) > 0.5 * kPi + 1e-6 || std::abs(s.psi) > 2.0 * kPi))
     return SampleCheck::kOutOfRange;
   if (s.seq >= 0 && last.seq >= 0 && s.seq <= last.seq) return SampleCheck::kOutOfOrder;
   if (!std::isnan(s.t) && !std::isnan(last.t) && !(s.t > last.t)) return SampleCheck::kOutOfOrder;

@@ -47,9 +47,7 @@ LowPass::LowPass(const LowPassParams& p, double dt, Hold hold) : p_(p) {
   f_ = HeldFilter(Tf(p), dt, hold);
 }
 
-Integrator::Integrator(double dt, Hold hold) : half_dt_(0.5 * dt), dt_(dt), zoh_(hold == Hold::kZoh) {
-  CheckDt(dt);
-}
+Integrator::Integrator(double dt, Hold hold) : half_dt_(0.5 * dt), dt_(dt), zoh_(hold == Hold::kZoh) { CheckDt(dt); }
 
 RateLimit::RateLimit(double rate, double dt) : rate_(rate), step_(rate * dt) {
   CheckDt(dt);

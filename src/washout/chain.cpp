@@ -15,15 +15,30 @@ struct NamedInput {
   const char* name;
   Input input;
 };
-constexpr NamedInput kInputs[] = {
-    {"fx", Input::kFx},       {"fy", Input::kFy},       {"fz", Input::kFz},
-    {"p", Input::kP},         {"q", Input::kQ},         {"r", Input::kR},
-    {"p_dot", Input::kPDot},  {"q_dot", Input::kQDot},  {"r_dot", Input::kRDot},
-    {"phi", Input::kPhi},     {"theta", Input::kTheta}, {"psi", Input::kPsi},
-    {"fx_s", Input::kFxS},    {"fy_s", Input::kFyS},    {"fz_s", Input::kFzS},
-    {"p_s", Input::kPS},      {"q_s", Input::kQS},      {"r_s", Input::kRS},
-    {"phi_dot", Input::kPhiDot}, {"theta_dot", Input::kThetaDot}, {"psi_dot", Input::kPsiDot},
-    {"ax", Input::kAx},       {"ay", Input::kAy},       {"az", Input::kAz}};
+constexpr NamedInput kInputs[] = {{"fx", Input::kFx},
+                                  {"fy", Input::kFy},
+                                  {"fz", Input::kFz},
+                                  {"p", Input::kP},
+                                  {"q", Input::kQ},
+                                  {"r", Input::kR},
+                                  {"p_dot", Input::kPDot},
+                                  {"q_dot", Input::kQDot},
+                                  {"r_dot", Input::kRDot},
+                                  {"phi", Input::kPhi},
+                                  {"theta", Input::kTheta},
+                                  {"psi", Input::kPsi},
+                                  {"fx_s", Input::kFxS},
+                                  {"fy_s", Input::kFyS},
+                                  {"fz_s", Input::kFzS},
+                                  {"p_s", Input::kPS},
+                                  {"q_s", Input::kQS},
+                                  {"r_s", Input::kRS},
+                                  {"phi_dot", Input::kPhiDot},
+                                  {"theta_dot", Input::kThetaDot},
+                                  {"psi_dot", Input::kPsiDot},
+                                  {"ax", Input::kAx},
+                                  {"ay", Input::kAy},
+                                  {"az", Input::kAz}};
 constexpr const char* kShaped[] = {"fx", "fy", "fz", "p", "q", "r"};
 constexpr int kFirstDerived = static_cast<int>(Input::kFxS);
 bool IsDerived(Input in) { return static_cast<int>(in) >= kFirstDerived; }
@@ -35,9 +50,8 @@ constexpr const char* kOutputs[] = {"x", "y", "z", "roll", "pitch", "yaw"};
 Eigen::Matrix3d Rotation(double sr, double cr, double sp, double cp, double yaw) noexcept {
   const double cy = std::cos(yaw), sy = std::sin(yaw);
   Eigen::Matrix3d R;
-  R << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
-       sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
-       -sp, cp * sr, cp * cr;
+  R << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr, sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
+      -sp, cp * sr, cp * cr;
   return R;
 }
 
@@ -74,12 +88,18 @@ signal::TransferFunction ChannelTf(const ChannelSpec& ch) {
 
 Block BlockSpec::Build(double dt, Hold hold) const {
   switch (type) {
-    case Type::kGain: return Gain(k);
-    case Type::kHighPass: return HighPass({order, omega, zeta, omega_b, k}, dt, hold);
-    case Type::kLowPass: return LowPass({order, omega, zeta, k}, dt, hold);
-    case Type::kIntegrator: return Integrator(dt, hold);
-    case Type::kRateLimit: return RateLimit(rate, dt);
-    case Type::kMagnitudeLimit: return MagnitudeLimit(limit);
+    case Type::kGain:
+      return Gain(k);
+    case Type::kHighPass:
+      return HighPass({order, omega, zeta, omega_b, k}, dt, hold);
+    case Type::kLowPass:
+      return LowPass({order, omega, zeta, k}, dt, hold);
+    case Type::kIntegrator:
+      return Integrator(dt, hold);
+    case Type::kRateLimit:
+      return RateLimit(rate, dt);
+    case Type::kMagnitudeLimit:
+      return MagnitudeLimit(limit);
   }
   throw std::invalid_argument("unknown block type");
 }
@@ -89,10 +109,14 @@ signal::TransferFunction BlockSpec::Tf() const {
     case Type::kGain:
       if (!std::isfinite(k)) throw std::invalid_argument("k must be finite");
       return {{k}, {1.0}};
-    case Type::kHighPass: return HighPass::Tf({order, omega, zeta, omega_b, k});
-    case Type::kLowPass: return LowPass::Tf({order, omega, zeta, k});
-    case Type::kIntegrator: return {{1.0}, {1.0, 0.0}};
-    default: throw std::invalid_argument("not a linear block");
+    case Type::kHighPass:
+      return HighPass::Tf({order, omega, zeta, omega_b, k});
+    case Type::kLowPass:
+      return LowPass::Tf({order, omega, zeta, k});
+    case Type::kIntegrator:
+      return {{1.0}, {1.0, 0.0}};
+    default:
+      throw std::invalid_argument("not a linear block");
   }
 }
 
@@ -147,9 +171,9 @@ WashoutChain::WashoutChain(const ChainSpec& spec, double dt) : spec_(spec), dt_(
         while (j < ch.blocks.size() && ch.blocks[j].IsLinear()) ++j;
         if (j - i >= 2) {
           for (size_t b = i; b < j; ++b) (void)ch.blocks[b].Build(dt);  // validates
-          c.blocks.push_back(LinearFilter(
-              Fuse({ch.blocks.begin() + static_cast<long>(i), ch.blocks.begin() + static_cast<long>(j)}),
-              dt, spec.hold));
+          c.blocks.push_back(
+              LinearFilter(Fuse({ch.blocks.begin() + static_cast<long>(i), ch.blocks.begin() + static_cast<long>(j)}),
+                           dt, spec.hold));
           i = j;
         } else {
           c.blocks.push_back(ch.blocks[i].Build(dt, spec.hold));
@@ -157,8 +181,7 @@ WashoutChain::WashoutChain(const ChainSpec& spec, double dt) : spec_(spec), dt_(
         }
       }
     } catch (const std::invalid_argument& e) {
-      throw InputError(spec.source + ": channel '" + ch.name + "' block " + std::to_string(i + 1) +
-                       ": " + e.what());
+      throw InputError(spec.source + ": channel '" + ch.name + "' block " + std::to_string(i + 1) + ": " + e.what());
     }
     if (IsDerived(ch.input)) needs_derived_ = true;
     if (IsAccel(ch.input)) needs_accel_ = true;

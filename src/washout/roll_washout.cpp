@@ -8,8 +8,7 @@ namespace cybercue::washout {
 
 std::vector<Condition> SeedConditions() {
   const double inf = std::numeric_limits<double>::infinity();
-  return {{"no-motion", 0.0, inf}, {"k0.5-w0.5", 0.5, 0.5}, {"k1-w0.5", 1.0, 0.5},
-          {"one-to-one", 1.0, 0.0}};
+  return {{"no-motion", 0.0, inf}, {"k0.5-w0.5", 0.5, 0.5}, {"k1-w0.5", 1.0, 0.5}, {"one-to-one", 1.0, 0.0}};
 }
 
 bool ParseConditionName(const std::string& name, Condition* out) {

@@ -102,8 +102,7 @@ TEST(AircraftModel, RollRateAndAccelerationAreDerivatives) {
     m.Step(0.01);  // constant stick keeps p smooth
   }
   // Central differences of phi approximate p to O(dt^2).
-  for (int k = 100; k < 1999; k += 97)
-    EXPECT_NEAR((phi[k + 1] - phi[k - 1]) / 0.02, p[k], 1e-4 * (1 + std::abs(p[k])));
+  for (int k = 100; k < 1999; k += 97) EXPECT_NEAR((phi[k + 1] - phi[k - 1]) / 0.02, p[k], 1e-4 * (1 + std::abs(p[k])));
 }
 
 TEST(AircraftModel, ReproducesIndependentReferenceRun) {

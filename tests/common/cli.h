@@ -35,8 +35,7 @@ class TempDir {
  public:
   TempDir() {
     std::random_device rd;
-    path_ = std::filesystem::temp_directory_path() /
-            ("cybercue-test-" + std::to_string(rd()) + std::to_string(rd()));
+    path_ = std::filesystem::temp_directory_path() / ("cybercue-test-" + std::to_string(rd()) + std::to_string(rd()));
     std::filesystem::create_directories(path_);
   }
   ~TempDir() { std::filesystem::remove_all(path_); }
@@ -49,9 +48,7 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-inline void WriteFile(const std::string& path, const std::string& text) {
-  std::ofstream(path) << text;
-}
+inline void WriteFile(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 inline std::string ReadFile(const std::string& path) {
   std::ifstream in(path);

@@ -61,8 +61,9 @@ TEST(CueCliTest, WritesTheApiResultInTheDocumentedColumnOrder) {
   cueing::CueOptions opt;
   opt.washout_label = Config("washout/classical.yaml");
   opt.platform_label = config::DefaultPlatformFile();
-  const auto res = cueing::Cue(cueing::ReadMotionCsv(d / "m.csv"), config::LoadChainSpec(Config("washout/classical.yaml")),
-                               config::LoadPlatformConfig(config::DefaultPlatformFile()), opt);
+  const auto res =
+      cueing::Cue(cueing::ReadMotionCsv(d / "m.csv"), config::LoadChainSpec(Config("washout/classical.yaml")),
+                  config::LoadPlatformConfig(config::DefaultPlatformFile()), opt);
   EXPECT_TRUE(csv == cueing::CueCsvText(res));
   const std::string js = ReadFile(d / "out/cue.json");
   for (const char* key : {"\"rms_difference\"", "\"correlation\"", "\"perceived_rms_difference\"",
@@ -75,7 +76,8 @@ TEST(CueCliTest, WritesTheApiResultInTheDocumentedColumnOrder) {
 TEST(CueCliTest, HoldRateAndConventionFlagsAreUsed) {
   TempDir d;
   WriteFile(d / "m.csv", MotionText(120, ""));
-  const auto r = RunCybercue(Args(d / "m.csv", d / "out", "--specific-force total --hold zoh --rate 100 --no-actuator"));
+  const auto r =
+      RunCybercue(Args(d / "m.csv", d / "out", "--specific-force total --hold zoh --rate 100 --no-actuator"));
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const std::string js = ReadFile(d / "out/cue.json");
   for (const char* key : {"\"hold\": \"zoh\"", "\"rate_hz\": 100", "\"file_rate_hz\": 120", "\"actuator\": false"})
@@ -135,8 +137,10 @@ std::string AppendCell(const std::string& text, int from, const std::string& hea
   std::istringstream in(text);
   std::string out, l;
   for (int i = 1; std::getline(in, l); ++i) {
-    if (i == from) l += "," + header;
-    else if (i > from) l += "," + v;
+    if (i == from)
+      l += "," + header;
+    else if (i > from)
+      l += "," + v;
     out += l + "\n";
   }
   return out;
@@ -146,9 +150,10 @@ std::string GravityMessage() {
   double mean = 0.0;
   for (int k = 0; k < 100; ++k) mean += -kGravity + 0.4 * std::sin(k / 100.0);
   char buf[200];
-  std::snprintf(buf, sizeof buf,
-                "m.csv: fz looks like it includes gravity (mean %.2f m/s^2 over the first 1 s): pass --specific-force total",
-                mean / 100.0);
+  std::snprintf(
+      buf, sizeof buf,
+      "m.csv: fz looks like it includes gravity (mean %.2f m/s^2 over the first 1 s): pass --specific-force total",
+      mean / 100.0);
   return buf;
 }
 
@@ -170,7 +175,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"ConflictingConvention", kGood, "--specific-force incremental",
                 "m.csv:2: the file declares specific_force: total, the option says incremental"},
         BadCase{"GravityUnderIncremental", MotionText(100, "# specific_force: incremental\n"), "", GravityMessage()},
-        BadCase{"UnknownFlagValue", kGood, "--specific-force both", "--specific-force: 'both' is not total or incremental"},
+        BadCase{"UnknownFlagValue", kGood, "--specific-force both",
+                "--specific-force: 'both' is not total or incremental"},
         BadCase{"UnknownHold", kGood, "--hold cubic", "--hold: 'cubic' is not linear or zoh"},
         BadCase{"ZeroRate", kGood, "--rate 0", "--rate: must be a finite rate > 0 (Hz)"},
         BadCase{"TooShort", "# specific_force: total\nt,fx,fy,fz,p,q,r\n0,0,0,-9.8,0,0,0\n", "",

@@ -120,9 +120,12 @@ std::vector<double> Respond(const signal::TransferFunction& tf, const std::funct
     y[k] = ref.Output(u(tk));
     const double u0 = u(tk), u1 = u(tk + kDt);
     std::function<double(double)> seg;
-    if (!held) seg = [&](double tau) { return u(tk + tau); };
-    else if (hold == washout::Hold::kLinear) seg = [&](double tau) { return u0 + (u1 - u0) * tau / kDt; };
-    else seg = [&](double) { return u0; };
+    if (!held)
+      seg = [&](double tau) { return u(tk + tau); };
+    else if (hold == washout::Hold::kLinear)
+      seg = [&](double tau) { return u0 + (u1 - u0) * tau / kDt; };
+    else
+      seg = [&](double) { return u0; };
     for (int j = 0; j < kSub; ++j) {
       const double off = j * kDt / kSub;
       ref.Advance([&](double tau) { return seg(off + tau); }, kDt / kSub);
@@ -196,7 +199,8 @@ std::string ClosedFormName(const ::testing::TestParamInfo<Param>& info) {
          washout::HoldName(std::get<2>(info.param));
 }
 INSTANTIATE_TEST_SUITE_P(Channels, ClosedFormTest,
-                         ::testing::Combine(::testing::Range(0, 6), ::testing::Values(Sig::kStep, Sig::kRamp, Sig::kSine),
+                         ::testing::Combine(::testing::Range(0, 6),
+                                            ::testing::Values(Sig::kStep, Sig::kRamp, Sig::kSine),
                                             ::testing::Values(washout::Hold::kLinear, washout::Hold::kZoh)),
                          ClosedFormName);
 
@@ -282,7 +286,8 @@ MotionSeries ResampleLinear(const MotionSeries& a, double rate) {
     const double s = static_cast<double>(k) / rate / dt_in;
     const auto j = std::min(static_cast<size_t>(std::floor(s + 1e-9)), a.t.size() - 2);
     const double f = std::max(0.0, s - static_cast<double>(j));
-    for (int c = 0; c < 6; ++c) dst[c]->push_back(f < 1e-9 ? (*src[c])[j] : (*src[c])[j] + f * ((*src[c])[j + 1] - (*src[c])[j]));
+    for (int c = 0; c < 6; ++c)
+      dst[c]->push_back(f < 1e-9 ? (*src[c])[j] : (*src[c])[j] + f * ((*src[c])[j + 1] - (*src[c])[j]));
   }
   return b;
 }
@@ -292,9 +297,9 @@ MotionSeries ResampleLinear(const MotionSeries& a, double rate) {
 // kRatePose. Both runs are exact for their piecewise-linear inputs, which
 // differ by at most |u''| (dt_120^2 + dt_100^2)/8 (6e-5 m/s^2 here), so the
 // pose differs by about that through the channels' integral of |h|.
-constexpr double kRatePoseM = 2e-5;     // m
-constexpr double kRatePoseDeg = 5e-4;   // deg
-constexpr double kRateCue = 1e-3;       // m/s^2 and deg/s, the simulator side from 1 s on (measured 2.6e-4)
+constexpr double kRatePoseM = 2e-5;    // m
+constexpr double kRatePoseDeg = 5e-4;  // deg
+constexpr double kRateCue = 1e-3;      // m/s^2 and deg/s, the simulator side from 1 s on (measured 2.6e-4)
 TEST(RateTest, OneTwentyHertzAndItsHundredHertzResamplingAgree) {
   const auto a = Smooth(120.0, 60.0);
   const auto b = ResampleLinear(a, 100.0);
@@ -405,7 +410,7 @@ TEST(MetricsTest, RmsAndCorrelationFromTheColumns) {
   double used = 0.0;
   for (double l : l1)
     used = std::max(used, l >= res.neutral_legs[0] ? (l - res.neutral_legs[0]) / (res.leg_max - res.neutral_legs[0])
-                                                    : (res.neutral_legs[0] - l) / (res.neutral_legs[0] - res.leg_min));
+                                                   : (res.neutral_legs[0] - l) / (res.neutral_legs[0] - res.leg_min));
   EXPECT_DOUBLE_EQ(res.stroke_used[0], used);
   EXPECT_GT(used, 0.0);
 }

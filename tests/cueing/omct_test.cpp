@@ -32,8 +32,8 @@ static void PrintTo(const Condition& c, std::ostream* os) { *os << c.name; }
 namespace cybercue::cueing {
 namespace {
 
-constexpr double kDbTol = 0.1;      // dB, the required bound
-constexpr double kPhaseTol = 0.5;   // deg, the required bound
+constexpr double kDbTol = 0.1;     // dB, the required bound
+constexpr double kPhaseTol = 0.5;  // deg, the required bound
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
 std::string Cfg(const std::string& rel) { return std::string(CYBERCUE_CONFIG_DIR) + "/" + rel; }
@@ -46,7 +46,7 @@ struct ChainCase {
   const char* name;
   const char* washout;  // file under config/, or a condition name
   bool actuator;
-  int min_compared;     // points with a non-zero analytic response (not vacuous)
+  int min_compared;  // points with a non-zero analytic response (not vacuous)
 };
 void PrintTo(const ChainCase& c, std::ostream* os) { *os << c.name; }
 
@@ -130,8 +130,8 @@ TEST_P(SchroederPointTest, RollAtOneRadPerSecondIsTheSchroederPoint) {
   const auto chain = washout::Eq1ChainSpec(cond);
   const double wn = 2 * std::numbers::pi * cfg.motion_model.bandwidth_hz;
   const Complex s(0, 1.0);
-  const Complex act = wn * wn * std::exp(-s * cfg.motion_model.delay_s) /
-                      (s * s + 2 * cfg.motion_model.damping * wn * s + wn * wn);
+  const Complex act =
+      wn * wn * std::exp(-s * cfg.motion_model.delay_s) / (s * s + 2 * cfg.motion_model.damping * wn * s + wn * wn);
   const Complex point = std::polar(pt.gain, pt.phase_deg / kDeg);
   for (bool actuator : {false, true}) {
     const auto run = RunSine(chain, cfg, actuator, Channel::kP, 0.0872665, 1.0, 30.0, 5.0);
@@ -212,14 +212,15 @@ TEST(OmctCliTest, RollAtOneRadPerSecondEqualsCybercueCriterion) {
   // `cybercue criterion --json` against `cybercue omct` with a one-point
   // roll test, per seed condition, with and without the actuator model.
   TempDir d;
-  WriteFile(d / "roll1.yaml", "frequencies: [1.0]\ntests:\n  - {name: roll, input: p, output: p_sim, amplitude: 0.0872665}\n");
+  WriteFile(d / "roll1.yaml",
+            "frequencies: [1.0]\ntests:\n  - {name: roll, input: p, output: p_sim, amplitude: 0.0872665}\n");
   const auto crit = RunCybercue("criterion --json");
   ASSERT_EQ(crit.exit_code, 0) << crit.out;
   const auto cfg = Simona();
   const double wn = 2 * std::numbers::pi * cfg.motion_model.bandwidth_hz;
   const Complex s(0, 1.0);
-  const Complex act = wn * wn * std::exp(-s * cfg.motion_model.delay_s) /
-                      (s * s + 2 * cfg.motion_model.damping * wn * s + wn * wn);
+  const Complex act =
+      wn * wn * std::exp(-s * cfg.motion_model.delay_s) / (s * s + 2 * cfg.motion_model.damping * wn * s + wn * wn);
   for (const char* name : {"k0.5-w0.5", "k1-w0.5", "one-to-one"}) {
     const size_t at = crit.out.find(std::string("\"name\": \"") + name + "\"");
     ASSERT_NE(at, std::string::npos) << name;
@@ -247,13 +248,14 @@ TEST(OmctCliTest, ConditionFilesEqualConditionNames) {
   // config/washout/eq1-<condition>.yaml and the condition name give the same CSV.
   TempDir d;
   WriteFile(d / "roll.yaml",
-            "frequencies: [0.5, 1.0, 4.0]\ntests:\n  - {name: roll, input: p, output: p_sim, cross: [f_y_sim], amplitude: 0.0872665}\n");
+            "frequencies: [0.5, 1.0, 4.0]\ntests:\n  - {name: roll, input: p, output: p_sim, cross: [f_y_sim], "
+            "amplitude: 0.0872665}\n");
   for (const char* name : {"no-motion", "k0.5-w0.5", "k1-w0.5", "one-to-one"}) {
     const std::string a = d / (std::string(name) + "-file"), b = d / (std::string(name) + "-name");
     const auto ra = RunCybercue("omct --washout " + Cfg("washout/eq1-" + std::string(name) + ".yaml") + " --tests " +
                                 (d / "roll.yaml") + " --no-plots --out " + a);
-    const auto rb = RunCybercue(std::string("omct --washout ") + name + " --tests " + (d / "roll.yaml") +
-                                " --no-plots --out " + b);
+    const auto rb =
+        RunCybercue(std::string("omct --washout ") + name + " --tests " + (d / "roll.yaml") + " --no-plots --out " + b);
     ASSERT_EQ(ra.exit_code, 0) << ra.out;
     ASSERT_EQ(rb.exit_code, 0) << rb.out;
     EXPECT_EQ(ReadFile(a + "/omct.csv"), ReadFile(b + "/omct.csv")) << name;
@@ -284,19 +286,25 @@ TEST_P(OmctBadInputTest, OneLineNamingFileAndKeyNothingWritten) {
 INSTANTIATE_TEST_SUITE_P(
     Files, OmctBadInputTest,
     ::testing::Values(
-        BadFile{"unknown_input", "frequencies: [1.0]\ntests:\n  - {name: a, input: pdot, output: p_sim, amplitude: 0.1}\n",
+        BadFile{"unknown_input",
+                "frequencies: [1.0]\ntests:\n  - {name: a, input: pdot, output: p_sim, amplitude: 0.1}\n",
                 "tests[0].input"},
-        BadFile{"unknown_output", "frequencies: [1.0]\ntests:\n  - {name: a, input: p, output: p_simm, amplitude: 0.1}\n",
+        BadFile{"unknown_output",
+                "frequencies: [1.0]\ntests:\n  - {name: a, input: p, output: p_simm, amplitude: 0.1}\n",
                 "tests[0].output"},
-        BadFile{"unknown_cross", "frequencies: [1.0]\ntests:\n  - {name: a, input: p, output: p_sim, cross: [x], amplitude: 0.1}\n",
+        BadFile{"unknown_cross",
+                "frequencies: [1.0]\ntests:\n  - {name: a, input: p, output: p_sim, cross: [x], amplitude: 0.1}\n",
                 "tests[0].cross"},
-        BadFile{"zero_frequency", "frequencies: [1.0, 0.0]\ntests:\n  - {name: a, input: p, output: p_sim, amplitude: 0.1}\n",
+        BadFile{"zero_frequency",
+                "frequencies: [1.0, 0.0]\ntests:\n  - {name: a, input: p, output: p_sim, amplitude: 0.1}\n",
                 "frequencies"},
-        BadFile{"negative_frequency", "frequencies: [-1.0]\ntests:\n  - {name: a, input: p, output: p_sim, amplitude: 0.1}\n",
-                "frequencies"},
-        BadFile{"infinite_amplitude", "frequencies: [1.0]\ntests:\n  - {name: a, input: p, output: p_sim, amplitude: .inf}\n",
+        BadFile{"negative_frequency",
+                "frequencies: [-1.0]\ntests:\n  - {name: a, input: p, output: p_sim, amplitude: 0.1}\n", "frequencies"},
+        BadFile{"infinite_amplitude",
+                "frequencies: [1.0]\ntests:\n  - {name: a, input: p, output: p_sim, amplitude: .inf}\n",
                 "tests[0].amplitude"},
-        BadFile{"nan_amplitude", "frequencies: [1.0]\ntests:\n  - {name: a, input: p, output: p_sim, amplitude: .nan}\n",
+        BadFile{"nan_amplitude",
+                "frequencies: [1.0]\ntests:\n  - {name: a, input: p, output: p_sim, amplitude: .nan}\n",
                 "tests[0].amplitude"}),
     [](const auto& info) { return std::string(info.param.name); });
 

@@ -39,7 +39,8 @@ C Organ(const PerceptionModel& m, int axis, double w) {
 }
 
 int Axis(const std::string& name) {
-  static const char* n[] = {"fx", "fy", "fz", "p", "q", "r", "f_x_sim", "f_y_sim", "f_z_sim", "p_sim", "q_sim", "r_sim"};
+  static const char* n[] = {"fx",      "fy",      "fz",      "p",     "q",     "r",
+                            "f_x_sim", "f_y_sim", "f_z_sim", "p_sim", "q_sim", "r_sim"};
   for (int i = 0; i < 12; ++i)
     if (name == n[i]) return i % 6;
   return -1;
@@ -94,8 +95,8 @@ TEST(OmctPerceptionTest, PerceivedErrorIsItsDefinition) {
     noticeable += c[8] == "1";
     ++rows;
   }
-  EXPECT_GT(noticeable, 0);      // the classical chain's low-frequency losses are noticeable...
-  EXPECT_LT(noticeable, rows);   // ...and not everywhere
+  EXPECT_GT(noticeable, 0);     // the classical chain's low-frequency losses are noticeable...
+  EXPECT_LT(noticeable, rows);  // ...and not everywhere
   EXPECT_NE(ReadFile(d / "perc/omct.json").find("\"perceived_error\""), std::string::npos);
   EXPECT_EQ(ReadFile(d / "plain/omct.json").find("perceived"), std::string::npos);
 }

@@ -25,7 +25,7 @@ constexpr double kDt = 0.001;
 // A sine through a first-order-hold filter: the gain error of the samples'
 // linear interpolant, about (w dt)^2/12, is below 1e-5 up to 10 rad/s at
 // dt = 1 ms; the fit is exact for whole cycles.
-constexpr double kGainTol = 2e-4;   // relative
+constexpr double kGainTol = 2e-4;  // relative
 constexpr double kPhaseTolDeg = 0.05;
 
 std::string Config(const std::string& rel) { return std::string(CYBERCUE_CONFIG_DIR) + "/" + rel; }
@@ -141,15 +141,23 @@ INSTANTIATE_TEST_SUITE_P(
     Cases, PerceptionBadFileTest,
     ::testing::Values(
         BadFile{"UnknownModel", "name: x\ncanals: {model: steinhausen, tau_l: 1}\n" + kOto + kThr, "steinhausen"},
-        BadFile{"NegativeTau", "name: x\ncanals: {model: telban_cardullo, tau_l: -5.73, tau_a: 80, tau_s: 0.005}\n" + kOto + kThr,
+        BadFile{"NegativeTau",
+                "name: x\ncanals: {model: telban_cardullo, tau_l: -5.73, tau_a: 80, tau_s: 0.005}\n" + kOto + kThr,
                 "tau_l"},
-        BadFile{"UnknownKey", "name: x\ncanals: {model: telban_cardullo, tau_l: 5.73, tau_a: 80, tau_s: 0.005, k: 2}\n" + kOto + kThr,
+        BadFile{"UnknownKey",
+                "name: x\ncanals: {model: telban_cardullo, tau_l: 5.73, tau_a: 80, tau_s: 0.005, k: 2}\n" + kOto + kThr,
                 "k"},
-        BadFile{"MissingKey", "name: x\ncanals: {model: telban_cardullo, tau_l: 5.73, tau_a: 80}\n" + kOto + kThr, "tau_s"},
-        BadFile{"HosmanOtolith", "name: x\ncanals: {model: telban_cardullo, tau_l: 5.73, tau_a: 80, tau_s: 0.005}\n"
-                "otoliths: {model: hosman, tau_n: 1, tau_1: 2, tau_2: 3}\n" + kThr, "otolith model"},
-        BadFile{"ThresholdCount", "name: x\ncanals: {model: telban_cardullo, tau_l: 5.73, tau_a: 80, tau_s: 0.005}\n" + kOto +
-                "thresholds: {rotation_deg_s: [2, 2], translation_m_s2: [0.06, 0.06, 0.15]}\n", "rotation_deg_s"}),
+        BadFile{"MissingKey", "name: x\ncanals: {model: telban_cardullo, tau_l: 5.73, tau_a: 80}\n" + kOto + kThr,
+                "tau_s"},
+        BadFile{"HosmanOtolith",
+                "name: x\ncanals: {model: telban_cardullo, tau_l: 5.73, tau_a: 80, tau_s: 0.005}\n"
+                "otoliths: {model: hosman, tau_n: 1, tau_1: 2, tau_2: 3}\n" +
+                    kThr,
+                "otolith model"},
+        BadFile{"ThresholdCount",
+                "name: x\ncanals: {model: telban_cardullo, tau_l: 5.73, tau_a: 80, tau_s: 0.005}\n" + kOto +
+                    "thresholds: {rotation_deg_s: [2, 2], translation_m_s2: [0.06, 0.06, 0.15]}\n",
+                "rotation_deg_s"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace

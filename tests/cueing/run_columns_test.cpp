@@ -24,8 +24,8 @@ std::vector<task::RunRow> Rows() {
   for (size_t k = 0; k < rows.size(); ++k) {
     rows[k].k = static_cast<int64_t>(k);
     rows[k].t = static_cast<double>(k) * kDt;
-    rows[k].pose[4] = 0.1;                              // static pitch, rad
-    rows[k].pose[3] = 0.002 * static_cast<double>(k);   // roll at 0.2 rad/s
+    rows[k].pose[4] = 0.1;                             // static pitch, rad
+    rows[k].pose[3] = 0.002 * static_cast<double>(k);  // roll at 0.2 rad/s
   }
   return rows;
 }
@@ -36,7 +36,8 @@ TEST(RunColumnsTest, AppendedAfterUnchangedStandardColumns) {
   io::WriteRunCsv(d / "plain.csv", rows);
   const auto extra = SimulatorCueColumns(rows, Eigen::Vector3d::Zero(), kDt);
   io::WriteRunCsv(d / "cue.csv", rows, &extra);
-  std::istringstream plain(cybercue::testing::ReadFile(d / "plain.csv")), cue(cybercue::testing::ReadFile(d / "cue.csv"));
+  std::istringstream plain(cybercue::testing::ReadFile(d / "plain.csv")),
+      cue(cybercue::testing::ReadFile(d / "cue.csv"));
   std::string a, b;
   int lines = 0;
   while (std::getline(plain, a) && std::getline(cue, b)) {

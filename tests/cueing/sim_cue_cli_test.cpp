@@ -25,9 +25,7 @@ using testing::RunCybercue;
 
 constexpr double kTol = 1e-9;  // m/s^2 and deg/s: round-trip decimals, one formula
 
-std::string Tmp(const std::string& name) {
-  return "/tmp/cybercue_simcue_" + std::to_string(::getpid()) + "_" + name;
-}
+std::string Tmp(const std::string& name) { return "/tmp/cybercue_simcue_" + std::to_string(::getpid()) + "_" + name; }
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> out;

@@ -47,14 +47,15 @@ TEST_P(StaticTiltTest, PitchGivesGSinTheta) {
 
 TEST_P(StaticTiltTest, RollGivesMinusGSinPhi) {
   const double phi = GetParam();
-  const auto c = CueFromPoses(MakePose(0, 0, 0, phi, 0, 0), MakePose(0, 0, 0, phi, 0, 0),
-                              MakePose(0, 0, 0, phi, 0, 0), kOrigin, kDt);
+  const auto c = CueFromPoses(MakePose(0, 0, 0, phi, 0, 0), MakePose(0, 0, 0, phi, 0, 0), MakePose(0, 0, 0, phi, 0, 0),
+                              kOrigin, kDt);
   EXPECT_NEAR(c.fy, -kGravity * std::sin(phi), kExact);
   EXPECT_NEAR(c.fx, 0.0, kExact);
 }
 
-INSTANTIATE_TEST_SUITE_P(Angles, StaticTiltTest, ::testing::Values(-0.4, -0.1, 0.0, 0.05, 0.3),
-                         [](const auto& info) { return "mrad" + std::to_string(static_cast<int>(std::lround(info.param * 1000 + 1000))); });
+INSTANTIATE_TEST_SUITE_P(Angles, StaticTiltTest, ::testing::Values(-0.4, -0.1, 0.0, 0.05, 0.3), [](const auto& info) {
+  return "mrad" + std::to_string(static_cast<int>(std::lround(info.param * 1000 + 1000)));
+});
 
 class SurgeSineTest : public ::testing::TestWithParam<double> {};
 
@@ -137,7 +138,8 @@ TEST(SimulatorCueTest, StreamingEqualsTrajectoryWithOneTickLatency) {
   std::vector<Pose> poses;
   for (int k = 0; k < 100; ++k) {
     const double t = k * kDt;
-    poses.push_back(MakePose(0.1 * std::sin(t), 0.05 * std::cos(2 * t), 0.02 * t, 0.1 * std::sin(3 * t), 0.05, 0.2 * t));
+    poses.push_back(
+        MakePose(0.1 * std::sin(t), 0.05 * std::cos(2 * t), 0.02 * t, 0.1 * std::sin(3 * t), 0.05, 0.2 * t));
   }
   const Eigen::Vector3d r(0.5, 0.1, -1.1);
   const auto traj = CueTrajectory(poses, r, kDt);

@@ -70,7 +70,9 @@ std::string SmallSpec() {
          "  - {path: 'roll-eq1.blocks[0].omega', min: 0.05, max: 4.0, log: true}\n"
          "motion:\n"
          "  closed_loop:\n    - {condition: one-to-one, runs: 1, seed: 3}\n"
-         "  aircraft: [" + Cfg("tune/bank-to-bank.csv") + "]\n"
+         "  aircraft: [" +
+         Cfg("tune/bank-to-bank.csv") +
+         "]\n"
          "search: {global_evals: 40, local_evals: 15, pareto_points: 3, pareto_min_stroke: 0.3}\n"
          "check: {repetitions: 2}\n";
 }
@@ -96,8 +98,8 @@ testing::CommandResult* TuneCli::result_ = nullptr;
 
 TEST_F(TuneCli, WritesEveryOutput) {
   ASSERT_EQ(result_->exit_code, 0) << result_->out;
-  for (const char* f : {"washout.yaml", "pareto.csv", "tune.json", "report.md", "experiment/plan.yaml",
-                        "experiment/config.yaml"})
+  for (const char* f :
+       {"washout.yaml", "pareto.csv", "tune.json", "report.md", "experiment/plan.yaml", "experiment/config.yaml"})
     EXPECT_TRUE(fs::is_regular_file(Out(f))) << f;
   const auto csv = ReadTextCsv(Out("pareto.csv"));
   ASSERT_EQ(csv.size(), 4u);  // header + 3 budgets
@@ -124,9 +126,9 @@ TEST_F(TuneCli, WashoutIsAcceptedBySimulateAndOmct) {
   ASSERT_TRUE(AsEq1Condition(chain, &c));
   EXPECT_NE(testing::ReadFile(Out("experiment/plan.yaml")).find("conditions: [" + c.name + "]"), std::string::npos);
 
-  const auto sim = RunCybercue("simulate --condition " + c.name + " --platform " +
-                               Cfg("platform/simona-half-stroke.yaml") + " --washout " + Out("washout.yaml") +
-                               " --seed 3 --out " + Out("run.csv"));
+  const auto sim =
+      RunCybercue("simulate --condition " + c.name + " --platform " + Cfg("platform/simona-half-stroke.yaml") +
+                  " --washout " + Out("washout.yaml") + " --seed 3 --out " + Out("run.csv"));
   ASSERT_EQ(sim.exit_code, 0) << sim.out;
   const auto run = io::ReadRunCsv(Out("run.csv"));
   double limited = 0;
@@ -154,9 +156,9 @@ TEST_F(TuneCli, WashoutIsAcceptedBySimulateAndOmct) {
 // The behavioural check the report announces: the plan runs as written.
 TEST_F(TuneCli, TunedWashoutFliesInCybercueExperiment) {
   ASSERT_EQ(result_->exit_code, 0) << result_->out;
-  const auto r = RunCybercue("experiment --plan " + Out("experiment/plan.yaml") + " --config " +
-                             Out("experiment/config.yaml") + " --out " + Out("experiment/out") +
-                             " --no-figures --progress 0 --jobs 2");
+  const auto r =
+      RunCybercue("experiment --plan " + Out("experiment/plan.yaml") + " --config " + Out("experiment/config.yaml") +
+                  " --out " + Out("experiment/out") + " --no-figures --progress 0 --jobs 2");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto sum = ReadTextCsv(Out("experiment/out/summary.csv"));
   ASSERT_EQ(sum.size(), 2u);
@@ -177,8 +179,8 @@ TEST(TuneCliClassical, PlanFliesTheChainInCybercueExperiment) {
   for (int k = 0; k <= 500; ++k)
     csv += std::to_string(k * 0.01) + ",0.5,0,0," + std::to_string(0.1 * std::sin(k * 0.02)) + ",0,0\n";
   testing::WriteFile(t / "m.csv", csv);
-  testing::WriteFile(t / "spec.yaml", "platform: " + Cfg("platform/simona-half-stroke.yaml") + "\nchain: " +
-                                          Cfg("washout/classical.yaml") +
+  testing::WriteFile(t / "spec.yaml", "platform: " + Cfg("platform/simona-half-stroke.yaml") +
+                                          "\nchain: " + Cfg("washout/classical.yaml") +
                                           "\nparameters:\n  - {path: scale.p, min: 0.2, max: 1}\n"
                                           "motion: {aircraft: [m.csv]}\n"
                                           "search: {global_evals: 15, local_evals: 5, pareto_points: 2}\n");
@@ -214,8 +216,8 @@ TEST(TuneCliClassical, PlanFliesTheChainInCybercueExperiment) {
   }
   testing::WriteFile(t / "stick.csv", stick);
   const auto rp = RunCybercue("replay --condition one-to-one --platform " + Cfg("platform/simona-half-stroke.yaml") +
-                              " --washout " + (t / "out/washout.yaml") + " --stick " + (t / "stick.csv") +
-                              " --out " + (t / "replayed.csv"));
+                              " --washout " + (t / "out/washout.yaml") + " --stick " + (t / "stick.csv") + " --out " +
+                              (t / "replayed.csv"));
   ASSERT_EQ(rp.exit_code, 0) << rp.out;
   const io::CsvTable replayed = io::ReadCsv(t / "replayed.csv");
   ASSERT_EQ(replayed.rows(), flown.rows());

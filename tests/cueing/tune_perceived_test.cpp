@@ -24,8 +24,8 @@ namespace cybercue::cueing {
 namespace {
 
 using C = std::complex<double>;
-constexpr double kCostTol = 1e-12;      // relative: the same sum, written out here
-constexpr double kIdentityTol = 1e-4;   // relative: the near-identity model vs H = 1 (its 1e6 s time constants)
+constexpr double kCostTol = 1e-12;     // relative: the same sum, written out here
+constexpr double kIdentityTol = 1e-4;  // relative: the near-identity model vs H = 1 (its 1e6 s time constants)
 
 std::string Cfg(const std::string& rel) { return std::string(CYBERCUE_CONFIG_DIR) + "/" + rel; }
 
@@ -71,7 +71,8 @@ double CostHere(const TuneObjective& o, const washout::ChainSpec& chain, bool ra
       const int i = static_cast<int>(c);
       for (int out = 0; out < 6; ++out) {
         const C ho = raw ? C(1.0) : Organ(o.perception, out, w), hi = raw ? C(1.0) : Organ(o.perception, i, w);
-        const double e = std::abs(ho * g[static_cast<size_t>(out)] - (out == i ? hi : C(0.0))) / Threshold(o.perception, out);
+        const double e =
+            std::abs(ho * g[static_cast<size_t>(out)] - (out == i ? hi : C(0.0))) / Threshold(o.perception, out);
         f += e * e;
       }
     }
@@ -134,9 +135,13 @@ TEST(TunePerceived, CanalsRaiseTheTunedYawBreakFrequency) {
                        "platform: " + Cfg("platform/simona.yaml") + "\nchain: " + Cfg("washout/classical.yaml") +
                            "\nparameters:\n  - {path: scale.r, min: 0.1, max: 1.0}\n"
                            "  - {path: 'yaw.blocks[0].omega', min: 0.02, max: 4.0, log: true}\n"
-                           "motion: {aircraft: [" + (t / "yaw.csv") + "]}\n"
+                           "motion: {aircraft: [" +
+                           (t / "yaw.csv") +
+                           "]}\n"
                            "objective: {type: perceived, channels: [r], frequencies_rad_s: [0.1, 0.3, 1, 3], "
-                           "perception: " + files[m] + "}\n"
+                           "perception: " +
+                           files[m] +
+                           "}\n"
                            "search: {global_evals: 40, local_evals: 20, pareto_points: 1}\n");
     const auto spec = LoadTuneSpec(t / "spec.yaml");
     const auto res = RunTune(spec, BuildMotionSet(spec), 1);
@@ -145,8 +150,10 @@ TEST(TunePerceived, CanalsRaiseTheTunedYawBreakFrequency) {
     scale[m] = res.best.x[0];
     omega[m] = res.best.x[1];
   }
-  std::printf("yaw high-pass tuned on the raw error %.4g rad/s (scale.r %.4g), on the perceived error %.4g rad/s "
-              "(scale.r %.4g)\n", omega[0], scale[0], omega[1], scale[1]);
+  std::printf(
+      "yaw high-pass tuned on the raw error %.4g rad/s (scale.r %.4g), on the perceived error %.4g rad/s "
+      "(scale.r %.4g)\n",
+      omega[0], scale[0], omega[1], scale[1]);
   EXPECT_GT(omega[1], 2.0 * omega[0]) << "raw " << omega[0] << " rad/s, perceived " << omega[1] << " rad/s";
   EXPECT_GT(scale[1], scale[0]);
 }
@@ -159,16 +166,20 @@ TEST(TunePerceivedCli, ReportsThePerceivedErrorPerPoint) {
   constexpr double kMeanTol = 1e-12;  // relative: shortest round-trip decimals
   testing::TempDir t;
   std::string csv = "t,fx,fy,fz,p,q,r\n";
-  for (int k = 0; k <= 400; ++k) csv += std::to_string(0.01 * k) + ",0,0,0,0,0," + std::to_string(0.1 * std::sin(0.01 * k)) + "\n";
+  for (int k = 0; k <= 400; ++k)
+    csv += std::to_string(0.01 * k) + ",0,0,0,0,0," + std::to_string(0.1 * std::sin(0.01 * k)) + "\n";
   testing::WriteFile(t / "yaw.csv", csv);
   const std::string perception = Cfg("perception/telban-cardullo-2005.yaml");
   testing::WriteFile(t / "spec.yaml", "chain: " + Cfg("washout/classical.yaml") +
                                           "\nparameters:\n  - {path: scale.r, min: 0.1, max: 1.0}\n"
                                           "motion: {aircraft: [yaw.csv]}\n"
                                           "objective: {type: perceived, channels: [r, q], frequencies_rad_s: [0.3, 1], "
-                                          "perception: " + perception + "}\n"
+                                          "perception: " +
+                                          perception +
+                                          "}\n"
                                           "search: {global_evals: 10, local_evals: 5, pareto_points: 1}\n");
-  const auto r = testing::RunCybercue("tune --spec " + (t / "spec.yaml") + " --out " + (t / "out") + " --jobs 1 --no-plots");
+  const auto r =
+      testing::RunCybercue("tune --spec " + (t / "spec.yaml") + " --out " + (t / "out") + " --jobs 1 --no-plots");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const std::string json = testing::ReadFile(t / "out/tune.json");
   EXPECT_NE(json.find("\"objective\": \"perceived\""), std::string::npos) << json;
@@ -193,7 +204,8 @@ TEST(TunePerceivedCli, ReportsThePerceivedErrorPerPoint) {
   for (size_t i = 0; i < names.size(); ++i) {
     if (names[i] == "fidelity") fidelity = std::stod(values[i]);
     const std::string suffix = "_perceived_thresholds";
-    if (names[i].size() > suffix.size() && names[i].compare(names[i].size() - suffix.size(), suffix.size(), suffix) == 0) {
+    if (names[i].size() > suffix.size() &&
+        names[i].compare(names[i].size() - suffix.size(), suffix.size(), suffix) == 0) {
       const double d = std::stod(values[i]);
       sum += d * d;
       ++points;

@@ -58,10 +58,11 @@ TEST(TuneSpecSchema, EveryKeyOfTheShippedSpecsIsDeclared) {
 
 TEST(TuneSpecSchema, DeclaredDefaultsAreAppliedWhenTheMapsAreLeftOut) {
   cybercue::testing::TempDir t;
-  cybercue::testing::WriteFile(t / "s.yaml",
-                               "chain: " + kConfig + "/washout/classical.yaml\n"
-                               "parameters: [{path: 'roll.blocks[0].k', min: 0.1, max: 1.0}]\n"
-                               "motion: {aircraft: [" + kConfig + "/tune/bank-to-bank.csv]}\n");
+  cybercue::testing::WriteFile(t / "s.yaml", "chain: " + kConfig +
+                                                 "/washout/classical.yaml\n"
+                                                 "parameters: [{path: 'roll.blocks[0].k', min: 0.1, max: 1.0}]\n"
+                                                 "motion: {aircraft: [" +
+                                                 kConfig + "/tune/bank-to-bank.csv]}\n");
   const TuneSpec s = LoadTuneSpec(t / "s.yaml");
   for (const auto& f : TuneSpecSchema().Fields()) {
     if (f.key == "constraints.stroke_margin") EXPECT_EQ(std::stod(f.def), s.stroke_margin);

@@ -32,8 +32,8 @@ namespace cybercue::cueing {
 namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
-constexpr double kCostTol = 1e-12;   // closed-form cost vs LinearCueResponse
-constexpr double kRadTol = 1e-12;    // rad, a run CSV's degrees read back
+constexpr double kCostTol = 1e-12;  // closed-form cost vs LinearCueResponse
+constexpr double kRadTol = 1e-12;   // rad, a run CSV's degrees read back
 
 std::string Cfg(const std::string& rel) { return std::string(CYBERCUE_CONFIG_DIR) + "/" + rel; }
 
@@ -77,7 +77,8 @@ TEST_P(ChainRoundTrip, LoadChainSpecReadsBackTheSameChain) {
   testing::TempDir t;
   auto chain = config::LoadChainSpec(Cfg(GetParam()));
   // Values that need all 17 digits, and a limit on one input only.
-  if (chain.channels[0].blocks[0].type == washout::BlockSpec::Type::kHighPass) chain.channels[0].blocks[0].omega = 0.1 + 0.2;
+  if (chain.channels[0].blocks[0].type == washout::BlockSpec::Type::kHighPass)
+    chain.channels[0].blocks[0].omega = 0.1 + 0.2;
   chain.shaping.scale[3] = 1.0 / 3.0;
   chain.shaping.limit[1] = 2.0 / 7.0;
   const std::string file = t / "w.yaml";
@@ -102,8 +103,9 @@ TEST(TuneParameters, PathsReachTheirFields) {
   EXPECT_EQ(d.shaping.limit[0], 12.0);
   EXPECT_EQ(d.channels[7].blocks[2].rate, 0.2);
   EXPECT_EQ(d.channels[0].blocks[0].omega_b, 0.3);
-  for (size_t i = 0; i < p.size(); ++i) EXPECT_EQ(ParameterValue(d, p[i].path), (std::vector<double>{2.5, 0.7, 12.0, 0.2, 0.3})[i]);
-  EXPECT_EQ(ParameterValue(c, "roll.blocks[0].omega"), 1.0);  // the base is untouched
+  for (size_t i = 0; i < p.size(); ++i)
+    EXPECT_EQ(ParameterValue(d, p[i].path), (std::vector<double>{2.5, 0.7, 12.0, 0.2, 0.3})[i]);
+  EXPECT_EQ(ParameterValue(c, "roll.blocks[0].omega"), 1.0);            // the base is untouched
   EXPECT_THROW(ParameterValue(c, "roll.blocks[1].omega"), InputError);  // an integrator has no omega
   EXPECT_THROW(ParameterValue(c, "nope.blocks[0].k"), InputError);
   EXPECT_THROW(ParameterValue(c, "scale.phi"), InputError);
@@ -151,8 +153,8 @@ TEST_P(SchroederCost, EqualsTheClosedFormOfEq1) {
 }
 
 INSTANTIATE_TEST_SUITE_P(SeedAndOthers, SchroederCost,
-                         ::testing::Values(Eq1Case{1.0, 0.5}, Eq1Case{0.5, 0.5}, Eq1Case{0.3, 0.02},
-                                           Eq1Case{0.8, 2.0}, Eq1Case{1.0, 1e-6}));
+                         ::testing::Values(Eq1Case{1.0, 0.5}, Eq1Case{0.5, 0.5}, Eq1Case{0.3, 0.02}, Eq1Case{0.8, 2.0},
+                                           Eq1Case{1.0, 1e-6}));
 
 TEST(OmctCost, ZeroOnTheChainsOwnResponseAndGrowsAway) {
   const auto plat = config::LoadPlatformConfig(Cfg("platform/simona.yaml"));
@@ -189,12 +191,15 @@ TEST(TuneOmctObjective, RecoversTheParametersOfItsTarget) {
   }
   testing::WriteFile(t / "target.yaml", target);
   std::string csv = "t,fx,fy,fz,p,q,r\n";
-  for (int k = 0; k <= 300; ++k) csv += std::to_string(k * 0.01) + ",0,0,0," + std::to_string(0.05 * std::sin(k * 0.01)) + ",0,0\n";
+  for (int k = 0; k <= 300; ++k)
+    csv += std::to_string(k * 0.01) + ",0,0,0," + std::to_string(0.05 * std::sin(k * 0.01)) + ",0,0\n";
   testing::WriteFile(t / "m.csv", csv);
   testing::WriteFile(t / "spec.yaml", "chain: " + Cfg("washout/classical.yaml") +
                                           "\nparameters:\n  - {path: scale.p, min: 0.2, max: 1}\n"
                                           "  - {path: 'roll.blocks[0].omega', min: 0.1, max: 3, log: true}\n"
-                                          "motion: {aircraft: [" + (t / "m.csv") + "]}\n"
+                                          "motion: {aircraft: [" +
+                                          (t / "m.csv") +
+                                          "]}\n"
                                           "objective: {type: omct, target: target.yaml}\n"
                                           "search: {global_evals: 60, local_evals: 60, pareto_points: 1}\n");
   const auto spec = LoadTuneSpec(t / "spec.yaml");
@@ -214,8 +219,8 @@ TEST(TuneOmctObjective, RecoversTheParametersOfItsTarget) {
 TEST(TuneMotion, ClosedLoopRecordEqualsCybercueSimulate) {
   testing::TempDir t;
   const std::string spec_file = t / "spec.yaml";
-  testing::WriteFile(spec_file, "platform: " + Cfg("platform/simona-half-stroke.yaml") + "\nchain: " +
-                                    Cfg("washout/eq1-k1-w0.5.yaml") +
+  testing::WriteFile(spec_file, "platform: " + Cfg("platform/simona-half-stroke.yaml") +
+                                    "\nchain: " + Cfg("washout/eq1-k1-w0.5.yaml") +
                                     "\nparameters:\n  - {path: 'roll-eq1.blocks[0].k', min: 0.1, max: 1}\n"
                                     "motion:\n  closed_loop:\n    - {condition: k1-w0.5, runs: 2, seed: 7}\n");
   const auto spec = LoadTuneSpec(spec_file);
@@ -258,10 +263,12 @@ TEST(TuneMotion, AircraftFileIntegratesEulerRatesWhenNoAttitude) {
 TEST(TuneSearchTest, OneParameterOptimumMatchesBruteForceGrid) {
   testing::TempDir t;
   const std::string spec_file = t / "spec.yaml";
-  testing::WriteFile(spec_file, "platform: " + Cfg("platform/simona-half-stroke.yaml") + "\nchain: " +
-                                    Cfg("washout/eq1-k1-w0.5.yaml") +
+  testing::WriteFile(spec_file, "platform: " + Cfg("platform/simona-half-stroke.yaml") +
+                                    "\nchain: " + Cfg("washout/eq1-k1-w0.5.yaml") +
                                     "\nparameters:\n  - {path: 'roll-eq1.blocks[0].k', min: 0.05, max: 1}\n"
-                                    "motion:\n  aircraft: [" + Cfg("tune/bank-to-bank.csv") + "]\n"
+                                    "motion:\n  aircraft: [" +
+                                    Cfg("tune/bank-to-bank.csv") +
+                                    "]\n"
                                     "search: {global_evals: 40, local_evals: 30, pareto_points: 1}\n");
   const auto spec = LoadTuneSpec(spec_file);
   const auto recs = BuildMotionSet(spec);
@@ -414,7 +421,7 @@ struct BadSpec {
   std::string parameters;  // the parameters: block
   std::string motion;      // the motion: block
   std::string extra;
-  const char* key;         // expected in the message
+  const char* key;  // expected in the message
 };
 void PrintTo(const BadSpec& c, std::ostream* os) { *os << c.name; }
 class TuneBadSpec : public ::testing::TestWithParam<BadSpec> {};
@@ -423,8 +430,8 @@ TEST_P(TuneBadSpec, OneLineNamingFileAndKey) {
   const auto& c = GetParam();
   testing::TempDir t;
   const std::string f = t / "bad-spec.yaml";
-  testing::WriteFile(f, "chain: " + Cfg("washout/eq1-k1-w0.5.yaml") + "\nparameters:\n" + c.parameters +
-                            "motion:\n" + c.motion + c.extra);
+  testing::WriteFile(f, "chain: " + Cfg("washout/eq1-k1-w0.5.yaml") + "\nparameters:\n" + c.parameters + "motion:\n" +
+                            c.motion + c.extra);
   try {
     LoadTuneSpec(f);
     FAIL() << "no error";
@@ -442,7 +449,8 @@ const std::string kGoodMotion = "  aircraft: [" + std::string(CYBERCUE_CONFIG_DI
 INSTANTIATE_TEST_SUITE_P(
     Cases, TuneBadSpec,
     ::testing::Values(
-        BadSpec{"LoAboveHi", "  - {path: 'roll-eq1.blocks[0].k', min: 2, max: 1}\n", kGoodMotion, "", "parameters[0].min"},
+        BadSpec{"LoAboveHi", "  - {path: 'roll-eq1.blocks[0].k', min: 2, max: 1}\n", kGoodMotion, "",
+                "parameters[0].min"},
         BadSpec{"NotInChain", "  - {path: 'roll.blocks[0].omega', min: 0.1, max: 1}\n", kGoodMotion, "",
                 "parameters[0].path"},
         BadSpec{"FieldNotInBlock", "  - {path: 'roll-eq1.blocks[0].zeta', min: 0.1, max: 1}\n", kGoodMotion, "",

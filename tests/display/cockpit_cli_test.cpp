@@ -103,8 +103,7 @@ void ExpectStaleOnlyAfterARealSilence(const std::string& err, const std::string&
   const double gap_us = JsonNumber(timing, "state_gap_max_us");
   EXPECT_GT(gap_us, 0) << timing;  // states came at 100 Hz: the first waited at least a tick
   if (warnings == 0) return;
-  std::printf("note: %d stale warning(s); the longest silence of state in the run: %.1f ms\n", warnings,
-              gap_us * 1e-3);
+  std::printf("note: %d stale warning(s); the longest silence of state in the run: %.1f ms\n", warnings, gap_us * 1e-3);
   EXPECT_GT(gap_us, 200'000) << "a stale warning without a silence over 200 ms\n" << err;
   EXPECT_EQ(Count(err, "state no longer stale"), warnings) << err;
   const auto end = err.rfind("run ended");
@@ -125,13 +124,19 @@ TEST(CockpitCli, ShowsTheHostsStateAndANormalEnd) {
   }
   const int rc = RunInNetns(
       "export SDL_VIDEODRIVER=offscreen\n"
-      "$BIN cockpit --no-stick --lcm-url " + kUrl + " --duration 6 --width 800 --height 600 --timing-out " +
-          d / "t.json" + " --screenshot " + d / "end.bmp" + " 2> " + d / "cockpit.err & C=$!\n"
-      // It listens once it names its renderer.
-      "for i in $(seq 200); do grep -q renderer " + d / "cockpit.err" + " && break; sleep 0.05; done\n"
-      "$BIN host --condition k1-w0.5 --stick " + d / "stick.csv" + " --no-platform --duration 2 --lcm-url " + kUrl +
-          " --csv " + d / "run.csv" + " > /dev/null 2> " + d / "host.err || exit 10\n"
-      "wait $C\n",
+      "$BIN cockpit --no-stick --lcm-url " +
+          kUrl + " --duration 6 --width 800 --height 600 --timing-out " + d / "t.json" + " --screenshot " +
+          d / "end.bmp" + " 2> " +
+          d / "cockpit.err & C=$!\n"
+              // It listens once it names its renderer.
+              "for i in $(seq 200); do grep -q renderer " +
+          d / "cockpit.err" +
+          " && break; sleep 0.05; done\n"
+          "$BIN host --condition k1-w0.5 --stick " +
+          d / "stick.csv" + " --no-platform --duration 2 --lcm-url " + kUrl + " --csv " + d / "run.csv" +
+          " > /dev/null 2> " +
+          d / "host.err || exit 10\n"
+              "wait $C\n",
       d / "run.sh");
   const std::string err = Slurp(d / "cockpit.err");
   ASSERT_EQ(rc, 0) << err << Slurp(d / "host.err");
@@ -143,8 +148,8 @@ TEST(CockpitCli, ShowsTheHostsStateAndANormalEnd) {
   // ticks at 100 Hz (UDP on loopback; allow a few lost).
   const std::string j = Slurp(d / "t.json");
   ExpectStaleOnlyAfterARealSilence(err, j);
-  for (const char* key : {"\"state_to_present_us\"", "\"frame_period_us\"", "\"missed_vsyncs\"",
-                          "\"render_cpu_us\"", "\"refresh_hz\"", "\"p50\"", "\"p99\"", "\"max\""})
+  for (const char* key : {"\"state_to_present_us\"", "\"frame_period_us\"", "\"missed_vsyncs\"", "\"render_cpu_us\"",
+                          "\"refresh_hz\"", "\"p50\"", "\"p99\"", "\"max\""})
     EXPECT_TRUE(Has(j, key)) << key << "\n" << j;
   const double received = JsonNumber(j, "states_received");
   EXPECT_GE(received, 190);
@@ -180,15 +185,23 @@ TEST(CockpitCli, LiveFrameShowsTheHostsState) {
   }
   const int rc = RunInNetns(
       "export SDL_VIDEODRIVER=offscreen\n"
-      "$BIN cockpit --no-stick --lcm-url " + kUrl + " --duration 20 --width 800 --height 600 --timing-out " +
-          d / "t.json" + " --screenshot " + d / "live.bmp" + " 2> " + d / "cockpit.err & C=$!\n"
-      "for i in $(seq 200); do grep -q renderer " + d / "cockpit.err" + " && break; sleep 0.05; done\n"
-      "$BIN host --condition k1-w0.5 --stick " + d / "stick.csv" + " --no-platform --duration 4 --lcm-url " + kUrl +
-          " --csv " + d / "run.csv" + " > /dev/null 2> " + d / "host.err & H=$!\n"
-      "for i in $(seq 200); do grep -q 'run started' " + d / "cockpit.err" + " && break; sleep 0.05; done\n"
-      "sleep 1.5\n"
-      "kill -TERM $C; wait $C || exit 11\n"
-      "wait $H || exit 10\n",
+      "$BIN cockpit --no-stick --lcm-url " +
+          kUrl + " --duration 20 --width 800 --height 600 --timing-out " + d / "t.json" + " --screenshot " +
+          d / "live.bmp" + " 2> " +
+          d / "cockpit.err & C=$!\n"
+              "for i in $(seq 200); do grep -q renderer " +
+          d / "cockpit.err" +
+          " && break; sleep 0.05; done\n"
+          "$BIN host --condition k1-w0.5 --stick " +
+          d / "stick.csv" + " --no-platform --duration 4 --lcm-url " + kUrl + " --csv " + d / "run.csv" +
+          " > /dev/null 2> " +
+          d / "host.err & H=$!\n"
+              "for i in $(seq 200); do grep -q 'run started' " +
+          d / "cockpit.err" +
+          " && break; sleep 0.05; done\n"
+          "sleep 1.5\n"
+          "kill -TERM $C; wait $C || exit 11\n"
+          "wait $H || exit 10\n",
       d / "run.sh");
   const std::string err = Slurp(d / "cockpit.err");
   ASSERT_EQ(rc, 0) << err << Slurp(d / "host.err");
@@ -214,16 +227,22 @@ TEST(CockpitCli, StaleWarningWhenTheHostDies) {
   ScratchDir d("cockpit_stale");
   const int rc = RunInNetns(
       "export SDL_VIDEODRIVER=offscreen\n"
-      "$BIN cockpit --no-stick --lcm-url " + kUrl + " --duration 6 --width 800 --height 600 --screenshot " +
-          d / "end.bmp" + " 2> " + d / "cockpit.err & C=$!\n"
-      // It listens once it names its renderer.
-      "for i in $(seq 200); do grep -q renderer " + d / "cockpit.err" + " && break; sleep 0.05; done\n"
-      "$BIN host --condition k1-w0.5 --stick pilot --no-platform --duration 30 --lcm-url " + kUrl +
-          " > /dev/null 2> " + d / "host.err & H=$!\n"
-      "for i in $(seq 200); do grep -q 'run started' " + d / "cockpit.err" + " && break; sleep 0.05; done\n"
-      "sleep 0.5\n"
-      "kill -9 $H; wait $H 2>/dev/null\n"
-      "wait $C\n",
+      "$BIN cockpit --no-stick --lcm-url " +
+          kUrl + " --duration 6 --width 800 --height 600 --screenshot " + d / "end.bmp" + " 2> " +
+          d / "cockpit.err & C=$!\n"
+              // It listens once it names its renderer.
+              "for i in $(seq 200); do grep -q renderer " +
+          d / "cockpit.err" +
+          " && break; sleep 0.05; done\n"
+          "$BIN host --condition k1-w0.5 --stick pilot --no-platform --duration 30 --lcm-url " +
+          kUrl + " > /dev/null 2> " +
+          d / "host.err & H=$!\n"
+              "for i in $(seq 200); do grep -q 'run started' " +
+          d / "cockpit.err" +
+          " && break; sleep 0.05; done\n"
+          "sleep 0.5\n"
+          "kill -9 $H; wait $H 2>/dev/null\n"
+          "wait $C\n",
       d / "run.sh");
   const std::string err = Slurp(d / "cockpit.err");
   ASSERT_EQ(rc, 0) << err;
@@ -245,14 +264,20 @@ TEST(CockpitCli, HostFaultIsShown) {
   ScratchDir d("cockpit_fault");
   const int rc = RunInNetns(
       "export SDL_VIDEODRIVER=offscreen\n"
-      "$BIN cockpit --no-stick --lcm-url " + kUrl + " --duration 5 --width 800 --height 600 --screenshot " +
-          d / "end.bmp" + " --timing-out " + d / "t.json" + " 2> " + d / "cockpit.err & C=$!\n"
-      "for i in $(seq 200); do grep -q renderer " + d / "cockpit.err" + " && break; sleep 0.05; done\n"
-      "$BIN host --condition k1-w0.5 --stick lcm --no-platform --duration 20 --stick-loss park --stick-loss-s 0.3 "
-      "--lcm-url " + kUrl + " > /dev/null 2> " + d / "host.err\n"
-      "HRC=$?\n"
-      "wait $C || exit 20\n"
-      "exit $HRC\n",
+      "$BIN cockpit --no-stick --lcm-url " +
+          kUrl + " --duration 5 --width 800 --height 600 --screenshot " + d / "end.bmp" + " --timing-out " +
+          d / "t.json" + " 2> " +
+          d / "cockpit.err & C=$!\n"
+              "for i in $(seq 200); do grep -q renderer " +
+          d / "cockpit.err" +
+          " && break; sleep 0.05; done\n"
+          "$BIN host --condition k1-w0.5 --stick lcm --no-platform --duration 20 --stick-loss park --stick-loss-s 0.3 "
+          "--lcm-url " +
+          kUrl + " > /dev/null 2> " +
+          d / "host.err\n"
+              "HRC=$?\n"
+              "wait $C || exit 20\n"
+              "exit $HRC\n",
       d / "run.sh");
   const std::string err = Slurp(d / "cockpit.err");
   EXPECT_EQ(rc, 3) << "the host's fault exit code\n" << Slurp(d / "host.err");
@@ -270,13 +295,18 @@ TEST(CockpitCli, HostFaultIsShown) {
 TEST(CockpitCli, SignalsEndCleanly) {
   for (const char* sig : {"TERM", "INT"}) {
     ScratchDir d(std::string("cockpit_sig") + sig);
-    const int rc = RunLocal("SDL_VIDEODRIVER=offscreen $BIN cockpit --no-stick --lcm-url memq:// --width 320 "
-                            "--height 240 --timing-out " + d / "t.json" + " --screenshot " + d / "s.bmp" +
-                            " 2> " + d / "err & C=$!\n"
-                            // The handlers are in place once it names its renderer.
-                            "for i in $(seq 200); do grep -q renderer " + d / "err" + " && break; sleep 0.05; done\n"
-                            "sleep 0.3; kill -" + sig + " $C; wait $C\n",
-                            d / "run.sh");
+    const int rc = RunLocal(
+        "SDL_VIDEODRIVER=offscreen $BIN cockpit --no-stick --lcm-url memq:// --width 320 "
+        "--height 240 --timing-out " +
+            d / "t.json" + " --screenshot " + d / "s.bmp" + " 2> " +
+            d / "err & C=$!\n"
+                // The handlers are in place once it names its renderer.
+                "for i in $(seq 200); do grep -q renderer " +
+            d / "err" +
+            " && break; sleep 0.05; done\n"
+            "sleep 0.3; kill -" +
+            sig + " $C; wait $C\n",
+        d / "run.sh");
     EXPECT_EQ(rc, 0) << sig << ": " << Slurp(d / "err");
     EXPECT_TRUE(Has(Slurp(d / "t.json"), "\"frame_period_us\"")) << sig;
     EXPECT_EQ(Picture(d / "s.bmp").w, 320) << sig;
@@ -287,9 +317,11 @@ TEST(CockpitCli, SignalsEndCleanly) {
 // the driver, no timing file.
 TEST(CockpitCli, DisplayThatCannotBeOpened) {
   ScratchDir d("cockpit_bad_display");
-  const int rc = RunLocal("SDL_VIDEODRIVER=nonexistent $BIN cockpit --no-stick --lcm-url memq:// --duration 1 "
-                          "--timing-out " + d / "t.json" + " --screenshot " + d / "s.bmp" + " 2> " + d / "err",
-                          d / "run.sh");
+  const int rc = RunLocal(
+      "SDL_VIDEODRIVER=nonexistent $BIN cockpit --no-stick --lcm-url memq:// --duration 1 "
+      "--timing-out " +
+          d / "t.json" + " --screenshot " + d / "s.bmp" + " 2> " + d / "err",
+      d / "run.sh");
   EXPECT_EQ(rc, 1);
   const std::string err = Slurp(d / "err");
   EXPECT_EQ(Lines(err), 1) << err;
@@ -302,9 +334,11 @@ TEST(CockpitCli, DisplayThatCannotBeOpened) {
 // --display N beyond what SDL sees (the offscreen driver has one).
 TEST(CockpitCli, DisplayIndexOutOfRange) {
   ScratchDir d("cockpit_bad_index");
-  const int rc = RunLocal("SDL_VIDEODRIVER=offscreen $BIN cockpit --no-stick --lcm-url memq:// --duration 1 "
-                          "--display 7 --timing-out " + d / "t.json" + " 2> " + d / "err",
-                          d / "run.sh");
+  const int rc = RunLocal(
+      "SDL_VIDEODRIVER=offscreen $BIN cockpit --no-stick --lcm-url memq:// --duration 1 "
+      "--display 7 --timing-out " +
+          d / "t.json" + " 2> " + d / "err",
+      d / "run.sh");
   EXPECT_EQ(rc, 1);
   const std::string err = Slurp(d / "err");
   EXPECT_EQ(Lines(err), 1) << err;
@@ -317,11 +351,9 @@ TEST(CockpitCli, DisplayIndexOutOfRange) {
 // none): one line saying what SDL does see, nothing written.
 TEST(CockpitCli, NoJoystick) {
   ScratchDir d("cockpit_no_stick");
-  {
-    std::ofstream(d / "stick.yaml") << "device: \"Thrustmaster\"\ngain: 10\n";
-  }
+  { std::ofstream(d / "stick.yaml") << "device: \"Thrustmaster\"\ngain: 10\n"; }
   const int rc = RunLocal("SDL_VIDEODRIVER=offscreen $BIN cockpit --stick-profile " + d / "stick.yaml" +
-                          " --lcm-url memq:// --duration 1 --timing-out " + d / "t.json" + " 2> " + d / "err",
+                              " --lcm-url memq:// --duration 1 --timing-out " + d / "t.json" + " 2> " + d / "err",
                           d / "run.sh");
   EXPECT_EQ(rc, 1);
   const std::string err = Slurp(d / "err");
@@ -337,12 +369,12 @@ TEST(CockpitCli, BadFlags) {
   struct Case {
     std::string args, expect;
   };
-  for (const Case& c : {Case{"--lcm-url memq:// --duration 1", "--stick-profile"},
-                        Case{"--no-stick --lcm-url memq:// --duration -2", "--duration"},
-                        Case{"--no-stick --lcm-url memq:// --frames 0", "--frames"},
-                        Case{"--no-stick --lcm-url memq:// --out x.yaml", "--out"},
-                        Case{"--no-stick --lcm-url memq:// --duration 1 --timing-out /nonexistent-dir/t.json",
-                             "--timing-out"}}) {
+  for (const Case& c :
+       {Case{"--lcm-url memq:// --duration 1", "--stick-profile"},
+        Case{"--no-stick --lcm-url memq:// --duration -2", "--duration"},
+        Case{"--no-stick --lcm-url memq:// --frames 0", "--frames"},
+        Case{"--no-stick --lcm-url memq:// --out x.yaml", "--out"},
+        Case{"--no-stick --lcm-url memq:// --duration 1 --timing-out /nonexistent-dir/t.json", "--timing-out"}}) {
     const int rc = RunLocal("SDL_VIDEODRIVER=offscreen $BIN cockpit " + c.args + " 2> " + d / "err", d / "run.sh");
     EXPECT_EQ(rc, 1) << c.args;
     const std::string err = Slurp(d / "err");

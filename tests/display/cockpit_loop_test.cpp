@@ -74,10 +74,10 @@ TEST_F(CockpitLoopTest, AStateIsCountedOnceAndTheJsonSaysSo) {
   EXPECT_EQ(s.state_to_present.count(), 1);
   const LinkSnapshot last = link.Read(rt::MonotonicNs());
   const std::string j = CockpitTimingJson(s, *win_, last, "\"extra\": 1");
-  for (const char* key : {"frames", "duration_s", "refresh_hz", "refresh_known", "renderer", "video_driver",
-                          "vsync_reported", "paced", "states_received", "states_shown", "stale_episodes",
-                          "last_frame_state_seq", "state_gap_max_us", "state_to_present_us", "frame_period_us",
-                          "missed_vsyncs", "render_cpu_us", "extra"})
+  for (const char* key :
+       {"frames", "duration_s", "refresh_hz", "refresh_known", "renderer", "video_driver", "vsync_reported", "paced",
+        "states_received", "states_shown", "stale_episodes", "last_frame_state_seq", "state_gap_max_us",
+        "state_to_present_us", "frame_period_us", "missed_vsyncs", "render_cpu_us", "extra"})
     EXPECT_NE(j.find("\"" + std::string(key) + "\":"), std::string::npos) << key;
   EXPECT_NE(j.find("\"frames\": 5,"), std::string::npos) << j;
   EXPECT_NE(j.find("\"states_shown\": 1,"), std::string::npos) << j;

@@ -57,8 +57,8 @@ TEST(CockpitSession, CountdownFrameMatchesTheModel) {
   ScratchDir d("cockpit_session");
   const std::string cmd = std::string("SDL_VIDEODRIVER=offscreen ") + CYBERCUE_BIN +
                           " cockpit --no-stick --software --lcm-url '" + kUrl + "' --duration 3 --width " +
-                          std::to_string(kW) + " --height " + std::to_string(kH) + " --screenshot " +
-                          d / "end.bmp" + " 2> " + d / "err";
+                          std::to_string(kW) + " --height " + std::to_string(kH) + " --screenshot " + d / "end.bmp" +
+                          " 2> " + d / "err";
   std::atomic<bool> done{false};
   int rc = -1;
   std::thread child([&] {
@@ -78,8 +78,9 @@ TEST(CockpitSession, CountdownFrameMatchesTheModel) {
   {
     transport::LcmBus bus(kUrl);
     while (!done) {
-      m.utime = std::chrono::duration_cast<std::chrono::microseconds>(
-                    std::chrono::system_clock::now().time_since_epoch()).count();
+      m.utime =
+          std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+              .count();
       ++m.seq;
       bus.Publish(m);
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -119,7 +120,8 @@ TEST(CockpitSession, CountdownFrameMatchesTheModel) {
   for (size_t i = 0; i < got.size(); ++i) changed += got[i] != without[i];
   EXPECT_GT(changed, 1000u);
   size_t countdown = 0;
-  const uint32_t c = (uint32_t{colour::kCountdown.r} << 16) | (uint32_t{colour::kCountdown.g} << 8) | colour::kCountdown.b;
+  const uint32_t c =
+      (uint32_t{colour::kCountdown.r} << 16) | (uint32_t{colour::kCountdown.g} << 8) | colour::kCountdown.b;
   for (uint32_t p : got) countdown += p == c;
   EXPECT_GT(countdown, 500u);  // the big "3" and "GET READY"
 }
@@ -133,8 +135,8 @@ TEST(CockpitSession, EngageRampHoldsGetReady) {
   ScratchDir d("cockpit_engage");
   const std::string cmd = std::string("SDL_VIDEODRIVER=offscreen ") + CYBERCUE_BIN +
                           " cockpit --no-stick --software --lcm-url '" + kUrl + "' --duration 3 --width " +
-                          std::to_string(kW) + " --height " + std::to_string(kH) + " --screenshot " +
-                          d / "end.bmp" + " 2> " + d / "err";
+                          std::to_string(kW) + " --height " + std::to_string(kH) + " --screenshot " + d / "end.bmp" +
+                          " 2> " + d / "err";
   std::atomic<bool> done{false};
   int rc = -1;
   std::thread child([&] {

@@ -139,7 +139,9 @@ class Feed {
     m.text = text;
     return m;
   }
-  void Session(int32_t phase, const char* text, double countdown = 0) { link.OnSession(Msg(phase, text, countdown), now); }
+  void Session(int32_t phase, const char* text, double countdown = 0) {
+    link.OnSession(Msg(phase, text, countdown), now);
+  }
   void Setpoints(int32_t status, int32_t fault = 0) {
     transport::SetpointsMsg m;
     m.status = status;

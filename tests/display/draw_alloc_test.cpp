@@ -19,9 +19,18 @@
 
 namespace {
 std::atomic<long> g_new{0}, g_sdl{0};
-void* CountMalloc(size_t n) { ++g_sdl; return std::malloc(n); }
-void* CountCalloc(size_t n, size_t s) { ++g_sdl; return std::calloc(n, s); }
-void* CountRealloc(void* p, size_t n) { ++g_sdl; return std::realloc(p, n); }
+void* CountMalloc(size_t n) {
+  ++g_sdl;
+  return std::malloc(n);
+}
+void* CountCalloc(size_t n, size_t s) {
+  ++g_sdl;
+  return std::calloc(n, s);
+}
+void* CountRealloc(void* p, size_t n) {
+  ++g_sdl;
+  return std::realloc(p, n);
+}
 void CountFree(void* p) { std::free(p); }
 }  // namespace
 

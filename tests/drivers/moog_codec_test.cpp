@@ -55,9 +55,8 @@ TEST(MoogCodec, FeedbackBytesDecodeFaultIoStateAndPose) {
       0x00, 0x00, 0x82, 0x02,  // fault: ESTOP | CMD_RANGE_ERR | ENVELOPE
       0x12, 0x34, 0x56, 0x78,  // discrete IO
       0x00, 0x00, 0x00, 0x29,  // state word: DOF mode (0x20) | FAULT_2 (9)
-      0x3F, 0x00, 0x00, 0x00, 0xBE, 0x80, 0x00, 0x00, 0x3F, 0x80, 0x00, 0x00,
-      0x40, 0x00, 0x00, 0x00, 0xBF, 0x80, 0x00, 0x00, 0x3E, 0x00, 0x00, 0x00,
-      0x00, 0x00, 0x00, 0x00,  // spare
+      0x3F, 0x00, 0x00, 0x00, 0xBE, 0x80, 0x00, 0x00, 0x3F, 0x80, 0x00, 0x00, 0x40, 0x00,
+      0x00, 0x00, 0xBF, 0x80, 0x00, 0x00, 0x3E, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,  // spare
   };
   FeedbackPacket f;
   ASSERT_TRUE(DecodeFeedback(fb, 40, f));
@@ -85,16 +84,14 @@ TEST_P(MoogWords, HaveTheInterfacesNumbers) {
   EXPECT_EQ(static_cast<uint32_t>(GetParam().c), GetParam().value);
   EXPECT_STREQ(CommandName(GetParam().value), GetParam().name);
 }
-INSTANTIATE_TEST_SUITE_P(All, MoogWords,
-                         ::testing::Values(WordCase{Command::kDisable, 220, "DISABLE"},
-                                           WordCase{Command::kPark, 210, "PARK"},
-                                           WordCase{Command::kEngage, 180, "ENGAGE"},
-                                           WordCase{Command::kStart, 175, "START"},
-                                           WordCase{Command::kDofMode, 170, "DOF_MODE"},
-                                           WordCase{Command::kReset, 160, "RESET"},
-                                           WordCase{Command::kInhibit, 150, "INHIBIT"},
-                                           WordCase{Command::kNewPosition, 130, "NEW_POSITION"}),
-                         [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(
+    All, MoogWords,
+    ::testing::Values(WordCase{Command::kDisable, 220, "DISABLE"}, WordCase{Command::kPark, 210, "PARK"},
+                      WordCase{Command::kEngage, 180, "ENGAGE"}, WordCase{Command::kStart, 175, "START"},
+                      WordCase{Command::kDofMode, 170, "DOF_MODE"}, WordCase{Command::kReset, 160, "RESET"},
+                      WordCase{Command::kInhibit, 150, "INHIBIT"},
+                      WordCase{Command::kNewPosition, 130, "NEW_POSITION"}),
+    [](const auto& info) { return std::string(info.param.name); });
 
 TEST(MoogCodec, StatesAreTheLowNibble) {
   const std::pair<uint32_t, const char*> states[] = {

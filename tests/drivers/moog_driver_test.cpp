@@ -225,7 +225,8 @@ INSTANTIATE_TEST_SUITE_P(All, MoogDriverFaultFeedback,
                          ::testing::Values(std::pair<uint32_t, uint32_t>{8, 0}, std::pair<uint32_t, uint32_t>{10, 0},
                                            std::pair<uint32_t, uint32_t>{2, moog::kFaultWatchdog}),
                          [](const auto& info) {
-                           return "state" + std::to_string(info.param.first) + "_fault" + std::to_string(info.param.second);
+                           return "state" + std::to_string(info.param.first) + "_fault" +
+                                  std::to_string(info.param.second);
                          });
 
 TEST(MoogDriver, SilentFeedbackFaultsAfterTheConfiguredTime) {

@@ -32,8 +32,8 @@ namespace {
 
 using moog::Command;
 constexpr double kDt = 0.01;
-constexpr double kTolF32 = 1e-6;     // f32 on the wire (|values| < 1)
-constexpr double kTolStep = 1e-6;    // f32 rounding of two consecutive values
+constexpr double kTolF32 = 1e-6;   // f32 on the wire (|values| < 1)
+constexpr double kTolStep = 1e-6;  // f32 rounding of two consecutive values
 constexpr uint16_t kPort = 10991;
 
 platform::PoseLimits MoogLimits() {
@@ -192,8 +192,8 @@ TEST_F(MoogLinkTest, EngageRunParkAgainstTheEmulatorKeepsEveryCommandInside) {
       EXPECT_LE(q[a], lim.hi[a] + kTolF32);
     }
     if (prev) {
-      const washout::Pose p = moog::PoseFromDof({prev->dof[0], prev->dof[1], prev->dof[2], prev->dof[3],
-                                                 prev->dof[4], prev->dof[5]}, moog::Heave::kE16);
+      const washout::Pose p = moog::PoseFromDof(
+          {prev->dof[0], prev->dof[1], prev->dof[2], prev->dof[3], prev->dof[4], prev->dof[5]}, moog::Heave::kE16);
       for (int a = 0; a < 6; ++a) EXPECT_LE(std::abs(q[a] - p[a]), lim.vmax[a] / 60.0 + kTolStep) << a;
     }
     prev = &r;
@@ -239,8 +239,8 @@ TEST_F(MoogLinkTest, APortThatCannotBindIsAOneLineError) {
   ASSERT_GT(emu, 0);
   ::usleep(300'000);
   const std::string log = dir / "second.csv";
-  const auto r = testing::RunCybercue("platform-emulator --kind moog6dof2000e --port " + std::to_string(kPort) +
-                                      " --log " + log);
+  const auto r =
+      testing::RunCybercue("platform-emulator --kind moog6dof2000e --port " + std::to_string(kPort) + " --log " + log);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.out.find("cannot bind UDP port"), std::string::npos) << r.out;
   EXPECT_EQ(testing::CountLines(r.out), 1) << r.out;
@@ -293,10 +293,10 @@ TEST_F(MoogLinkTest, UdpRigOutputSendsOneTemplateFramePerDatagram) {
 }
 
 TEST_F(MoogLinkTest, EmulatorBadInputIsOneLine) {
-  for (const std::string& args : std::vector<std::string>{"--kind stewart --port 10992",
-                                 "--kind moog6dof2000e --port 10992 --platform " + std::string(CYBERCUE_CONFIG_DIR) +
-                                     "/platform/simona.yaml",
-                                 "--kind moog6dof2000e --port 10992 --heave e12"}) {
+  for (const std::string& args : std::vector<std::string>{
+           "--kind stewart --port 10992",
+           "--kind moog6dof2000e --port 10992 --platform " + std::string(CYBERCUE_CONFIG_DIR) + "/platform/simona.yaml",
+           "--kind moog6dof2000e --port 10992 --heave e12"}) {
     const auto r = testing::RunCybercue("platform-emulator " + args);
     EXPECT_EQ(r.exit_code, 1) << args;
     EXPECT_EQ(testing::CountLines(r.out), 1) << r.out;

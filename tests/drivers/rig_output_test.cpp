@@ -208,13 +208,17 @@ TEST_P(RigBadTemplate, IsAOneLineErrorNamingFileLineAndKey) {
 INSTANTIATE_TEST_SUITE_P(
     All, RigBadTemplate,
     ::testing::Values(
-        BadTemplate{"bits_over_bytes", "name: x\nframe:\n  - {field: leg1, bits: 12, bytes: 1}\n", "12 bits do not fit in 1 byte"},
-        BadTemplate{"codes_over_bits", "name: x\nframe:\n  - {field: roll, bits: 10, codes: [0, 2047]}\n", "does not fit in 10 bits"},
-        BadTemplate{"const_over_bits", "name: x\nframe:\n  - {field: const, bits: 8, value: 256}\n", "does not fit in 8 bits"},
+        BadTemplate{"bits_over_bytes", "name: x\nframe:\n  - {field: leg1, bits: 12, bytes: 1}\n",
+                    "12 bits do not fit in 1 byte"},
+        BadTemplate{"codes_over_bits", "name: x\nframe:\n  - {field: roll, bits: 10, codes: [0, 2047]}\n",
+                    "does not fit in 10 bits"},
+        BadTemplate{"const_over_bits", "name: x\nframe:\n  - {field: const, bits: 8, value: 256}\n",
+                    "does not fit in 8 bits"},
         BadTemplate{"bad_byte", "name: x\nframe:\n  - bytes: [0x1FF]\n", "is not a byte"},
         BadTemplate{"unknown_source", "name: x\nframe:\n  - {field: leg7, bits: 8}\n", "unknown source 'leg7'"},
         BadTemplate{"unknown_key", "name: x\nframe:\n  - {field: leg1, bits: 8, scale: 2}\n", "scale"},
-        BadTemplate{"checksum_range", "name: x\nframe:\n  - bytes: [1]\n  - {checksum: xor8, from: 0, to: 5}\n", "checksum range"}),
+        BadTemplate{"checksum_range", "name: x\nframe:\n  - bytes: [1]\n  - {checksum: xor8, from: 0, to: 5}\n",
+                    "checksum range"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(PlatformUrl, BadUrlsAreOneLineErrors) {
@@ -243,9 +247,8 @@ TEST(PlatformUrl, BadUrlsAreOneLineErrors) {
 
 TEST(RigOutputErrors, AMissingDeviceAndANonTtyAreOneLine) {
   const auto plat = Moog();
-  const std::string e1 = ErrorOf([&] {
-    RigOutput o(ParsePlatformUrl("serial:///nonexistent/tty?format=rigs/smc3.yaml"), plat, 0.01);
-  });
+  const std::string e1 =
+      ErrorOf([&] { RigOutput o(ParsePlatformUrl("serial:///nonexistent/tty?format=rigs/smc3.yaml"), plat, 0.01); });
   EXPECT_NE(e1.find("serial:///nonexistent/tty: cannot open"), std::string::npos) << e1;
   const std::string e2 =
       ErrorOf([&] { RigOutput o(ParsePlatformUrl("serial:///dev/null?format=rigs/smc3.yaml"), plat, 0.01); });

@@ -33,8 +33,7 @@ std::string MaskSeconds(const std::string& json) {
 
 bool SameRuns(const std::string& a, const std::string& b) {
   const auto x = io::ReadRunCsv(a), y = io::ReadRunCsv(b);
-  return x.t == y.t && x.ft == y.ft && x.fd == y.fd && x.phi == y.phi && x.e == y.e && x.phi_w == y.phi_w &&
-         x.u == y.u;
+  return x.t == y.t && x.ft == y.ft && x.fd == y.fd && x.phi == y.phi && x.e == y.e && x.phi_w == y.phi_w && x.u == y.u;
 }
 
 class ExchangeCli : public ::testing::Test {
@@ -165,17 +164,17 @@ TEST_F(ExchangeCli, ExportOfMappedDataKeepsTheirNames) {
   for (const char* c : {"t", "ft", "fd", "phi", "e", "phi_w", "u"})
     yaml += std::string("  ") + c + ": runs/s1/k1-w0.5/run{run}/" + c + "\n";
   testing::WriteFile(d / "back.yaml", yaml + "runs: [1, 2, 3]\noutput: \"b{run}\"\n");
-  const auto back = RunCybercue("import --mapping " + d / "back.yaml" + " " + d / "lab.h5" + " --out " + d.path().string());
+  const auto back =
+      RunCybercue("import --mapping " + d / "back.yaml" + " " + d / "lab.h5" + " --out " + d.path().string());
   ASSERT_EQ(back.exit_code, 0) << back.out;
   for (int k = 1; k <= 3; ++k) EXPECT_TRUE(SameRuns(d / ("b" + std::to_string(k) + ".csv"), Csv(k))) << k;
 }
 
 TEST_F(ExchangeCli, BadExportIsOneLineAndWritesNothing) {
   TempDir d;
-  for (const std::string args : {"export --out " + d / "x.mat " + d / "missing.csv",
-                                 "export --out " + d / "x.txt " + Csv(1),
-                                 "export --format matlab --out " + d / "x.mat " + Csv(1),
-                                 "export --out " + d / "x.mat " + F("v5.mat")}) {
+  for (const std::string args :
+       {"export --out " + d / "x.mat " + d / "missing.csv", "export --out " + d / "x.txt " + Csv(1),
+        "export --format matlab --out " + d / "x.mat " + Csv(1), "export --out " + d / "x.mat " + F("v5.mat")}) {
     const auto r = RunCybercue(args);
     EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.out;
     EXPECT_EQ(testing::CountLines(r.out), 1) << r.out;

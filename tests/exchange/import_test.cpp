@@ -45,8 +45,8 @@ class ImportFiles : public ::testing::Test {
                                               static_cast<uint64_t>(k), true);
       ident::test::WriteRun(Csv(k), r);
     }
-    std::string cmd = "/usr/bin/python3 " + std::string(CYBERCUE_CONFIG_DIR) +
-                      "/../tests/exchange/make_mat_files.py " + Dir();
+    std::string cmd =
+        "/usr/bin/python3 " + std::string(CYBERCUE_CONFIG_DIR) + "/../tests/exchange/make_mat_files.py " + Dir();
     for (int k = 1; k <= kRuns; ++k) cmd += " " + Csv(k);
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   }
@@ -222,8 +222,7 @@ TEST_F(ImportFiles, BadDataNamesFileAndKey) {
       {"columns: {t: runs/run1/t, u: runs/run1/missing}\n", "plain.h5", "columns.u", "not found"},
       {"columns: {t: t, u: label}\n", "v5.mat", "columns.u", "not a numeric"},
       {"columns: {t: t, u: u}\n", "v5.mat", "columns.u", "runs_along"},
-      {"columns: {t: \"runs({run}).t\", u: \"runs({run}).u\"}\nruns: [1, 4]\n", "struct5.mat", "columns.t",
-       "beyond"},
+      {"columns: {t: \"runs({run}).t\", u: \"runs({run}).u\"}\nruns: [1, 4]\n", "struct5.mat", "columns.t", "beyond"},
       {"columns: {t: t_1, u: \"u_1(2)\"}\n", "v73.mat", "columns.u", "not a struct or cell"},
   };
   for (const auto& c : cases) {

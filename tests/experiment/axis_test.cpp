@@ -76,10 +76,10 @@ TEST(TaskAxis, YawReportAndFiguresNeverSayRoll) {
 TEST(TaskAxis, UnknownAxisIsOneLine) {
   TempDir t;
   WriteFile(t / "bad.yaml", std::regex_replace(YawConfig(), std::regex("axis: yaw"), "axis: heave"));
-  const auto r = RunCybercue("simulate --condition no-motion --config " + (t / "bad.yaml") + " --out " + (t / "run.csv"));
+  const auto r =
+      RunCybercue("simulate --condition no-motion --config " + (t / "bad.yaml") + " --out " + (t / "run.csv"));
   EXPECT_EQ(r.exit_code, 1) << r.out;
-  EXPECT_NE(r.out.find("bad.yaml:1: key 'axis': expected roll, pitch or yaw, got 'heave'"), std::string::npos)
-      << r.out;
+  EXPECT_NE(r.out.find("bad.yaml:1: key 'axis': expected roll, pitch or yaw, got 'heave'"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(t / "run.csv"));
 }
 

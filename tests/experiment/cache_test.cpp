@@ -63,8 +63,14 @@ std::vector<Mutation> OptionMutations() {
       {"window_start_explicit", [](ident::Options& o) { o.window_start_explicit = true; }},
       {"min_window_seconds", [](ident::Options& o) { o.min_window_seconds = 81.92; }},
       {"min_vaf", [](ident::Options& o) { o.min_vaf = 60.0; }},
-      {"target_omega", [](ident::Options& o) { o.target_omega = {0.46, 0.997}; }},
-      {"disturbance_omega", [](ident::Options& o) { o.disturbance_omega = {0.383, 0.844}; }},
+      {"target_omega",
+       [](ident::Options& o) {
+         o.target_omega = {0.46, 0.997};
+       }},
+      {"disturbance_omega",
+       [](ident::Options& o) {
+         o.disturbance_omega = {0.383, 0.844};
+       }},
       {"structure",
        [](ident::Options& o) {
          o.structure = config::LoadModelFile(std::string(CYBERCUE_CONFIG_DIR) + "/models/lead-lag.yaml");
@@ -247,12 +253,15 @@ TEST(Marker, RoundTripAndStrictErrors) {
   EXPECT_EQ(back->runs, 2);
   EXPECT_EQ(back->true_vaf_single_run, 55.5);
   for (size_t i = 0; i < s.values.size(); ++i)
-    if (i == 3) EXPECT_TRUE(std::isnan(back->values[i]));
-    else EXPECT_EQ(back->values[i], s.values[i]) << i;
+    if (i == 3)
+      EXPECT_TRUE(std::isnan(back->values[i]));
+    else
+      EXPECT_EQ(back->values[i], s.values[i]) << i;
   // Stale: another hash, another format, not YAML, missing.
   EXPECT_FALSE(LoadFinishedUnit(m, 0x1235).has_value());
   const std::string text = ReadFile(m);
-  WriteFile(m, std::string(text).replace(text.find(kUnitFormat), std::string(kUnitFormat).size(), "cybercue-experiment-unit 3"));
+  WriteFile(m, std::string(text).replace(text.find(kUnitFormat), std::string(kUnitFormat).size(),
+                                         "cybercue-experiment-unit 3"));
   EXPECT_FALSE(LoadFinishedUnit(m, 0x1234).has_value());
   WriteFile(m, "{garbage");
   EXPECT_FALSE(LoadFinishedUnit(m, 0x1234).has_value());

@@ -47,12 +47,12 @@ using testing::TempDir;
 using testing::WriteFile;
 using C = std::complex<double>;
 
-constexpr double kDt = 0.01;                  // s, the shipped config's sample period
-constexpr size_t kWindow = 8192;              // samples of the measurement window
-constexpr double kElementTolRel = 1e-4;       // RMS residual of the element's difference equation, relative
-constexpr double kCrossoverTolRel = 0.15;     // identified crossover vs the analytic one (two runs per unit)
-constexpr double kCrossoverAlikeRel = 0.35;   // single vs double integrator crossover
-constexpr double kDisplayTolRel = 0.05;       // identified K_v ratio vs the display gain
+constexpr double kDt = 0.01;                 // s, the shipped config's sample period
+constexpr size_t kWindow = 8192;             // samples of the measurement window
+constexpr double kElementTolRel = 1e-4;      // RMS residual of the element's difference equation, relative
+constexpr double kCrossoverTolRel = 0.15;    // identified crossover vs the analytic one (two runs per unit)
+constexpr double kCrossoverAlikeRel = 0.35;  // single vs double integrator crossover
+constexpr double kDisplayTolRel = 0.05;      // identified K_v ratio vs the display gain
 
 std::string PlanFile() { return std::string(CYBERCUE_CONFIG_DIR) + "/experiments/controlled-elements.yaml"; }
 
@@ -86,7 +86,8 @@ pilot::PilotParams PilotOf(const YAML::Node& n) {
 
 TEST(PlanConditions, ControlledElementsByMotion) {
   TempDir t;
-  const auto e = RunCybercue("experiment --plan " + PlanFile() + " --out " + (t / "out") + " --no-figures --progress 0");
+  const auto e =
+      RunCybercue("experiment --plan " + PlanFile() + " --out " + (t / "out") + " --no-figures --progress 0");
   ASSERT_EQ(e.exit_code, 0) << e.out;
   const YAML::Node plan = YAML::LoadFile(PlanFile());
   const YAML::Node crit = YAML::LoadFile(t / "out/criterion.json");
@@ -159,8 +160,7 @@ TEST(PlanConditions, ControlledElementsByMotion) {
   }
   // Crossover model: the integrators' crossovers are alike.
   for (const char* m : {"", "-motion"})
-    EXPECT_NEAR(crossover[std::string("double") + m] / crossover[std::string("single") + m], 1.0,
-                kCrossoverAlikeRel);
+    EXPECT_NEAR(crossover[std::string("double") + m] / crossover[std::string("single") + m], 1.0, kCrossoverAlikeRel);
   // The report lists the conditions with their elements.
   const std::string report = ReadFile(t / "out/report.md");
   EXPECT_NE(report.find("| double-motion | 1 | 0.5 | 4 / s^2 |"), std::string::npos) << report;
@@ -184,14 +184,14 @@ TEST(PlanConditions, DisplayGainAndForcing) {
             "      disturbance: {n: [6, 13, 27, 41, 53, 73, 103, 139, 194, 229], amplitude_deg: [0.698, 0.489, "
             "0.220, 0.119, 0.080, 0.049, 0.031, 0.023, 0.018, 0.016], phase_rad: [1.288, 6.089, 5.507, 1.734, "
             "2.019, 0.441, 5.175, 3.415, 1.066, 3.479]}\n"
-            "subjects:\n  S1:\n    d1: " + pilot + "\n    d2: " + pilot + "\n    d3: " + pilot + "\n");
-  const auto e = RunCybercue("experiment --plan " + (t / "plan.yaml") + " --out " + (t / "out") +
-                             " --no-figures --progress 0");
+            "subjects:\n  S1:\n    d1: " +
+                pilot + "\n    d2: " + pilot + "\n    d3: " + pilot + "\n");
+  const auto e =
+      RunCybercue("experiment --plan " + (t / "plan.yaml") + " --out " + (t / "out") + " --no-figures --progress 0");
   ASSERT_EQ(e.exit_code, 0) << e.out;
   const YAML::Node a = YAML::LoadFile(t / "out/units/S1/d1/ident.json");
   const YAML::Node b = YAML::LoadFile(t / "out/units/S1/d2/ident.json");
-  EXPECT_NEAR(b["parameters"]["K_v"].as<double>() / a["parameters"]["K_v"].as<double>(), 2.0,
-              2.0 * kDisplayTolRel);
+  EXPECT_NEAR(b["parameters"]["K_v"].as<double>() / a["parameters"]["K_v"].as<double>(), 2.0, 2.0 * kDisplayTolRel);
   // The condition's forcing was flown (the describing functions refuse runs
   // flown with another table) and analysed: frf.csv's target rows are at its
   // target lines, n = 5, 11, ... of 2 pi/81.92 s.

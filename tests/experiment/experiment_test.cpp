@@ -43,8 +43,8 @@ fs::path SharedOut() { return fs::path(CYBERCUE_BIN).parent_path().parent_path()
 const fs::path& ShippedRun() {
   static const fs::path out = [] {
     const fs::path o = SharedOut() / "seed-roll";
-    const auto r = RunCybercue("experiment --plan " + kPlan + " --out " + o.string() +
-                               " --jobs 2 --no-figures --progress 1");
+    const auto r =
+        RunCybercue("experiment --plan " + kPlan + " --out " + o.string() + " --jobs 2 --no-figures --progress 1");
     EXPECT_EQ(r.exit_code, 0) << r.out;
     return o;
   }();
@@ -55,8 +55,8 @@ const fs::path& ShippedRun() {
 const fs::path& LowRemnantRun() {
   static const fs::path out = [] {
     const fs::path o = SharedOut() / "seed-roll-low-remnant";
-    const auto r = RunCybercue("experiment --plan " + kLowPlan + " --out " + o.string() +
-                               " --jobs 2 --no-figures --progress 0");
+    const auto r =
+        RunCybercue("experiment --plan " + kLowPlan + " --out " + o.string() + " --jobs 2 --no-figures --progress 0");
     EXPECT_EQ(r.exit_code, 0) << r.out;
     return o;
   }();
@@ -109,8 +109,8 @@ TEST(ShippedPlan, OutputsAndIntermediateFiles) {
     EXPECT_GT(r.values[7], 75.0) << "VAF of the 5-run average, " << r.subject << "/" << r.condition;
     EXPECT_LT(r.values[7], 85.0) << "VAF of the 5-run average, " << r.subject << "/" << r.condition;
     const fs::path u = out / "units" / r.subject / r.condition;
-    for (const char* f : {"pilot.yaml", "rep1.csv", "rep5.csv", "average.csv", "ident.json", "frf.csv",
-                          "model_bode.csv", "unit.json"})
+    for (const char* f :
+         {"pilot.yaml", "rep1.csv", "rep5.csv", "average.csv", "ident.json", "frf.csv", "model_bode.csv", "unit.json"})
       EXPECT_TRUE(fs::exists(u / f)) << (u / f);
   }
   EXPECT_TRUE(fs::exists(out / "stats.json"));
@@ -196,7 +196,8 @@ TEST(ShippedPlan, EstimatesWithinThreeStandardErrors) {
         const double se = id["std_errors"][p].as<double>();
         const double err = id["parameters"][p].as<double>() - truth[p].as<double>();
         ++total;
-        if (std::fabs(err) < kSigmas * se) ++within;
+        if (std::fabs(err) < kSigmas * se)
+          ++within;
         else
           std::printf("outside 3 SE: %s %s error %g = %.2f SE\n", c.path().string().c_str(), p, err, err / se);
       }
@@ -250,9 +251,8 @@ TEST(ShippedPlan, RecordedRunsGiveTheSameSummary) {
       int r = 1;
       for (const auto& seed : u["remnant_seeds"]) {
         const auto res = RunCybercue("simulate --condition " + c.path().filename().string() + " --pilot " +
-                                     (c.path() / "pilot.yaml").string() + " --seed " +
-                                     seed.as<std::string>() + " --out " +
-                                     (dir / ("run" + std::to_string(r++) + ".csv")).string());
+                                     (c.path() / "pilot.yaml").string() + " --seed " + seed.as<std::string>() +
+                                     " --out " + (dir / ("run" + std::to_string(r++) + ".csv")).string());
         ASSERT_EQ(res.exit_code, 0) << res.out;
       }
     }
@@ -282,8 +282,9 @@ std::string SmallPlan(double kv_s2) {
       ", T_L: 0.2, tau_v: 0.28, K_m: 2.0, tau_m: 0.18, omega_nm: 10.0, zeta_nm: 0.25, "
       "remnant: {K_n: 0.005, T_n: 0.2}}\n";
   return "conditions: [no-motion, one-to-one]\nrepetitions: 2\nseed: 7\nsubjects:\n"
-         "  A:\n    no-motion: {K_v: 1.4" + tail + "    one-to-one: {K_v: 1.8" + tail +
-         "  B:\n    no-motion: {K_v: 1.5" + tail + "    one-to-one: {K_v: " + s2 + tail;
+         "  A:\n    no-motion: {K_v: 1.4" +
+         tail + "    one-to-one: {K_v: 1.8" + tail + "  B:\n    no-motion: {K_v: 1.5" + tail +
+         "    one-to-one: {K_v: " + s2 + tail;
 }
 
 TEST(Batch, ResumeDetectsStaleUnitsAndForceRedoes) {
@@ -339,8 +340,7 @@ TEST_F(RecordedUnitChecks, MixedWashoutsRefused) {
   const auto r = Experiment();
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_NE(r.out.find("a.csv (K 1, omega 0 rad/s) and "), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("b.csv (K 1, omega 0.5 rad/s) were flown with different washouts"), std::string::npos)
-      << r.out;
+  EXPECT_NE(r.out.find("b.csv (K 1, omega 0.5 rad/s) were flown with different washouts"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(t_ / "out/units/S1/one-to-one/ident.json"));
 }
 
@@ -353,8 +353,7 @@ TEST_F(RecordedUnitChecks, TruncatedRunRefused) {
   WriteFile(Unit() + "/b.csv", full.substr(0, pos));
   const auto r = Experiment();
   EXPECT_EQ(r.exit_code, 1) << r.out;
-  EXPECT_NE(r.out.find("b.csv: 2000 samples, fewer than the 9000 of the experiment config's run"),
-            std::string::npos)
+  EXPECT_NE(r.out.find("b.csv: 2000 samples, fewer than the 9000 of the experiment config's run"), std::string::npos)
       << r.out;
 }
 

@@ -82,7 +82,8 @@ std::string LagLeadPlan(const std::string& subject_format, const std::string& mo
   std::snprintf(subject, sizeof subject, subject_format.c_str(), model.c_str());
   return "repetitions: 2\nseed: 3\nconditions:\n"
          "  - {name: gain, washout: no-motion, controlled_element: {num: [1], den: [0.01, 1]}}\n"
-         "subjects:\n  S1:\n    gain: " + std::string(subject) + "\n";
+         "subjects:\n  S1:\n    gain: " +
+         std::string(subject) + "\n";
 }
 
 TEST(ModelParams, PlanSubjectOfAModelFileIsFlownByItsStructure) {
@@ -110,8 +111,8 @@ TEST(ModelParams, PlanSubjectOfAModelFileRefusesBadInput) {
   const std::string model = std::string(CYBERCUE_CONFIG_DIR) + "/models/lead-lag.yaml";
   auto expect = [&](const std::string& subject, const std::string& path, const std::string& needle) {
     WriteFile(t / "plan.yaml", LagLeadPlan(subject, path));
-    const auto e = RunCybercue("experiment --plan " + (t / "plan.yaml") + " --out " + (t / "out") +
-                               " --no-figures --progress 0");
+    const auto e =
+        RunCybercue("experiment --plan " + (t / "plan.yaml") + " --out " + (t / "out") + " --no-figures --progress 0");
     EXPECT_EQ(e.exit_code, 1) << e.out;
     EXPECT_NE(e.out.find(needle), std::string::npos) << e.out;
     EXPECT_EQ(std::count(e.out.begin(), e.out.end(), '\n'), 1) << e.out;
@@ -121,7 +122,8 @@ TEST(ModelParams, PlanSubjectOfAModelFileRefusesBadInput) {
   expect(s, model + ".missing", "key 'subjects.S1.gain.model': no such pilot-model file");
   expect(std::string(s).replace(s.find("T_I: 2.5, "), 10, ""), model, "subjects.S1.gain.T_I");
   expect(std::string(s).replace(s.find("T_I: 2.5"), 8, "T_I: 2.5, T_X: 1"), model, "subjects.S1.gain.T_X");
-  expect(std::string(s).replace(s.find("T_I: 2.5"), 8, "T_I: -1"), model, "key 'subjects.S1.gain.T_I': value -1 is outside");
+  expect(std::string(s).replace(s.find("T_I: 2.5"), 8, "T_I: -1"), model,
+         "key 'subjects.S1.gain.T_I': value -1 is outside");
 }
 
 TEST(ModelParams, BuiltInModelsAddNoColumn) {

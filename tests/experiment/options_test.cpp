@@ -31,8 +31,8 @@ TEST(IdentifierOptions, ExperimentUnitEqualsIdentify) {
   const std::string dir = t / "runs/S1/k1-w0.5";
   fs::create_directories(dir);
   for (int r = 1; r <= 2; ++r) {
-    const auto sim = RunCybercue("simulate --condition k1-w0.5 --seed " + std::to_string(r) + " --out " + dir +
-                                 "/rep" + std::to_string(r) + ".csv");
+    const auto sim = RunCybercue("simulate --condition k1-w0.5 --seed " + std::to_string(r) + " --out " + dir + "/rep" +
+                                 std::to_string(r) + ".csv");
     ASSERT_EQ(sim.exit_code, 0) << sim.out;
   }
   WriteFile(t / "plan.yaml", "conditions: [k1-w0.5]\ndata: runs\n");
@@ -43,8 +43,8 @@ TEST(IdentifierOptions, ExperimentUnitEqualsIdentify) {
   const std::string unit = t / "out/units/S1/k1-w0.5";
   const YAML::Node marker = YAML::LoadFile(unit + "/unit.json");
   const std::string seed = marker["identify_seed"].as<std::string>();
-  const auto id = RunCybercue("identify " + opts + " --seed " + seed + " --out " + (t / "identify.json") + " " +
-                              dir + "/rep1.csv " + dir + "/rep2.csv");
+  const auto id = RunCybercue("identify " + opts + " --seed " + seed + " --out " + (t / "identify.json") + " " + dir +
+                              "/rep1.csv " + dir + "/rep2.csv");
   ASSERT_EQ(id.exit_code, 0) << id.out;
   const std::string a = ReadFile(unit + "/ident.json"), b = ReadFile(t / "identify.json");
   EXPECT_EQ(WithoutSeconds(a), WithoutSeconds(b));
@@ -64,8 +64,8 @@ TEST(IdentifierOptions, ExperimentUnitEqualsIdentify) {
 TEST(IdentifierOptions, BadValueIsOneLine) {
   TempDir t;
   WriteFile(t / "plan.yaml", "conditions: [k1-w0.5]\ndata: runs\n");
-  const auto r = RunCybercue("experiment --plan " + (t / "plan.yaml") + " --out " + (t / "out") +
-                             " --initial-state sometimes");
+  const auto r =
+      RunCybercue("experiment --plan " + (t / "plan.yaml") + " --out " + (t / "out") + " --initial-state sometimes");
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_NE(r.out.find("--initial-state: expected auto, rest or estimate"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(t / "out"));

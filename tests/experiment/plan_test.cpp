@@ -41,9 +41,9 @@ void ExpectPlanError(const std::string& plan_text, const std::string& what,
 }
 
 TEST(ExperimentPlan, UnknownCondition) {
-  ExpectPlanError("conditions: [no-motion, k2-fast]\nrepetitions: 1\nsubjects:\n" +
-                      Subject("S1", {"no-motion", "k2-fast"}),
-                  "plan.yaml:1: key 'conditions': unknown condition 'k2-fast'");
+  ExpectPlanError(
+      "conditions: [no-motion, k2-fast]\nrepetitions: 1\nsubjects:\n" + Subject("S1", {"no-motion", "k2-fast"}),
+      "plan.yaml:1: key 'conditions': unknown condition 'k2-fast'");
 }
 
 TEST(ExperimentPlan, SubjectMissingACondition) {
@@ -53,33 +53,32 @@ TEST(ExperimentPlan, SubjectMissingACondition) {
 }
 
 TEST(ExperimentPlan, SubjectWithAConditionNotInThePlan) {
-  ExpectPlanError("conditions: [no-motion]\nrepetitions: 1\nsubjects:\n" +
-                      Subject("S1", {"no-motion", "one-to-one"}),
+  ExpectPlanError("conditions: [no-motion]\nrepetitions: 1\nsubjects:\n" + Subject("S1", {"no-motion", "one-to-one"}),
                   "key 'subjects.S1.one-to-one': condition 'one-to-one' is not in conditions");
 }
 
 TEST(ExperimentPlan, UnknownKeys) {
-  ExpectPlanError("conditions: [no-motion]\nrepetitions: 1\nrepetiton: 3\nsubjects:\n" +
-                      Subject("S1", {"no-motion"}),
+  ExpectPlanError("conditions: [no-motion]\nrepetitions: 1\nrepetiton: 3\nsubjects:\n" + Subject("S1", {"no-motion"}),
                   "plan.yaml:3: key 'repetiton': unknown key");
-  ExpectPlanError("conditions: [no-motion]\nrepetitions: 1\nsubjects:\n  S1:\n    no-motion: "
-                  "{K_v: 1.8, T_L: 0.2, tau_v: 0.28, K_m: 2.0, tau_m: 0.18, omega_nm: 10.0, "
-                  "zeta_nm: 0.25, gain: 3, remnant: {K_n: 0.005, T_n: 0.2}}\n",
-                  "key 'subjects.S1.no-motion.gain': unknown key");
+  ExpectPlanError(
+      "conditions: [no-motion]\nrepetitions: 1\nsubjects:\n  S1:\n    no-motion: "
+      "{K_v: 1.8, T_L: 0.2, tau_v: 0.28, K_m: 2.0, tau_m: 0.18, omega_nm: 10.0, "
+      "zeta_nm: 0.25, gain: 3, remnant: {K_n: 0.005, T_n: 0.2}}\n",
+      "key 'subjects.S1.no-motion.gain': unknown key");
 }
 
 TEST(ExperimentPlan, BadPilotValueNamesTheLine) {
-  ExpectPlanError("conditions: [no-motion]\nrepetitions: 1\nsubjects:\n  S1:\n    no-motion: "
-                  "{K_v: -1.8, T_L: 0.2, tau_v: 0.28, K_m: 2.0, tau_m: 0.18, omega_nm: 10.0, "
-                  "zeta_nm: 0.25, remnant: {K_n: 0.005, T_n: 0.2}}\n",
-                  "plan.yaml:5:");
+  ExpectPlanError(
+      "conditions: [no-motion]\nrepetitions: 1\nsubjects:\n  S1:\n    no-motion: "
+      "{K_v: -1.8, T_L: 0.2, tau_v: 0.28, K_m: 2.0, tau_m: 0.18, omega_nm: 10.0, "
+      "zeta_nm: 0.25, remnant: {K_n: 0.005, T_n: 0.2}}\n",
+      "plan.yaml:5:");
 }
 
 TEST(ExperimentPlan, RepetitionsAndExclusiveSources) {
   ExpectPlanError("conditions: [no-motion]\nrepetitions: 0\nsubjects:\n" + Subject("S1", {"no-motion"}),
                   "key 'repetitions'");
-  ExpectPlanError("conditions: [no-motion]\nrepetitions: 1\ndata: runs\nsubjects:\n" +
-                      Subject("S1", {"no-motion"}),
+  ExpectPlanError("conditions: [no-motion]\nrepetitions: 1\ndata: runs\nsubjects:\n" + Subject("S1", {"no-motion"}),
                   "exactly one of 'subjects' (simulated) and 'data' (recorded)");
 }
 
@@ -162,10 +161,11 @@ TEST(ExperimentPlan, ConditionMapErrors) {
   ExpectPlanError(plan("{name: c, washout: no-motion, display: {gain: 0}}"), "key 'conditions[0].display.gain'");
   ExpectPlanError(plan("{name: c, washout: no-motion, display: {mode: pursuit}}"),
                   "key 'conditions[0].display.mode': unknown key");
-  ExpectPlanError(plan("{name: c, washout: no-motion, forcing: {target: {n: [6], amplitude_deg: [1], phase_rad: [0]}}}"),
-                  "key 'conditions[0].forcing.disturbance': missing required key");
-  ExpectPlanError("repetitions: 1\nconditions:\n  - {name: c, washout: no-motion}\n  - c\nsubjects:\n" +
-                      Subject("S1", {"c"}),
-                  "key 'conditions': condition 'c' listed twice");
+  ExpectPlanError(
+      plan("{name: c, washout: no-motion, forcing: {target: {n: [6], amplitude_deg: [1], phase_rad: [0]}}}"),
+      "key 'conditions[0].forcing.disturbance': missing required key");
+  ExpectPlanError(
+      "repetitions: 1\nconditions:\n  - {name: c, washout: no-motion}\n  - c\nsubjects:\n" + Subject("S1", {"c"}),
+      "key 'conditions': condition 'c' listed twice");
   ExpectPlanError(plan("[no-motion]"), "key 'conditions': element 0 is neither a condition name nor a map");
 }

@@ -26,7 +26,7 @@ using testing::RunCybercue;
 using testing::TempDir;
 using testing::WriteFile;
 
-constexpr double kSineAmpDeg = 1.0;   // the sine "pilot": u = 1 deg sin(0.5 t)
+constexpr double kSineAmpDeg = 1.0;  // the sine "pilot": u = 1 deg sin(0.5 t)
 constexpr double kSineRadPerS = 0.5;
 
 class Quality : public ::testing::Test {

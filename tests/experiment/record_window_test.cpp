@@ -94,8 +94,8 @@ TEST(RecordWindow, WindowOnlyRunsGiveTheFullRunsEstimates) {
   for (const char* p : {"K_v", "T_L", "tau_v", "K_m", "tau_m", "omega_nm", "zeta_nm"}) {
     const double a = full["parameters"][p].as<double>(), b = win["parameters"][p].as<double>();
     const double se = win["std_errors"][p].as<double>();
-    EXPECT_LE(std::abs(b - a), kTolSe * se) << p << ": full runs " << a << ", window only " << b << " (SE " << se
-                                            << ")";
+    EXPECT_LE(std::abs(b - a), kTolSe * se)
+        << p << ": full runs " << a << ", window only " << b << " (SE " << se << ")";
   }
 }
 
@@ -108,8 +108,8 @@ TEST(RecordWindow, RunShorterThanTheWindowIsRefused) {
   ASSERT_EQ(RunCybercue("simulate --condition no-motion --out " + full).exit_code, 0);
   CutToWindow(full, t / "data/S1/no-motion/rep1.csv", 5000);
   WriteFile(t / "plan.yaml", "conditions: [no-motion]\ndata: data\n");
-  const auto e = RunCybercue("experiment --plan " + (t / "plan.yaml") + " --out " + (t / "out") +
-                             " --no-figures --progress 0");
+  const auto e =
+      RunCybercue("experiment --plan " + (t / "plan.yaml") + " --out " + (t / "out") + " --no-figures --progress 0");
   EXPECT_EQ(e.exit_code, 1) << e.out;
   EXPECT_NE(e.out.find("5000 samples, fewer than the 9000"), std::string::npos) << e.out;
 }

@@ -123,9 +123,9 @@ TEST_F(SessionData, ProtocolsConfigIsTakenFromTheManifest) {
 
 TEST_F(SessionData, ConfigOfOtherBytesIsRefused) {
   WriteFile(t_ / "other.yaml", LabConfig() + "# one byte more: another file\n");
-  ExpectRefused(Experiment("--config " + (t_ / "other.yaml")),
-                {"--config " + (t_ / "other.yaml"), "differs from the config the session was flown with",
-                 "session.json"});
+  ExpectRefused(
+      Experiment("--config " + (t_ / "other.yaml")),
+      {"--config " + (t_ / "other.yaml"), "differs from the config the session was flown with", "session.json"});
   // The session's own config edited since: refused as well.
   WriteFile(*src_ / "lab.yaml.bak", ReadFile(*src_ / "lab.yaml"));
   WriteFile(*src_ / "lab.yaml", ReadFile(*src_ / "lab.yaml") + "# edited\n");
@@ -137,10 +137,9 @@ TEST_F(SessionData, ConfigOfOtherBytesIsRefused) {
 TEST_F(SessionData, DeletedRepetitionIsNamed) {
   fs::remove(t_ / "data/S1/lab-motion/rep2.csv");
   fs::remove(t_ / "data/S1/lab-motion/rep2.lcm");
-  ExpectRefused(Experiment(), {"S1/session.json: the run files do not match",
-                               "missing " + (t_ / "data/S1/lab-motion/rep2.csv") +
-                                   " (measurement run 2 of lab-motion)",
-                               "rep2.lcm"});
+  ExpectRefused(Experiment(),
+                {"S1/session.json: the run files do not match",
+                 "missing " + (t_ / "data/S1/lab-motion/rep2.csv") + " (measurement run 2 of lab-motion)", "rep2.lcm"});
 }
 
 TEST_F(SessionData, ExtraRunFileIsNamed) {
@@ -155,8 +154,8 @@ TEST_F(SessionData, IncompleteSessionNeedsAllowIncomplete) {
   ASSERT_TRUE(m.complete);
   m.complete = false;
   session::WriteManifest(mf, m);
-  ExpectRefused(Experiment(), {mf + ": the session is not complete (2 measurement run(s) recorded)",
-                               "--allow-incomplete"});
+  ExpectRefused(Experiment(),
+                {mf + ": the session is not complete (2 measurement run(s) recorded)", "--allow-incomplete"});
   const auto r = Experiment("--allow-incomplete");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   EXPECT_NE(ReadFile(t_ / "results/report.md").find("S1: session not complete"), std::string::npos);

@@ -36,17 +36,15 @@ TEST(StudentT, QuantilesMatchTables) {
   struct Row {
     double p, df, t;
   };
-  const Row rows[] = {{0.975, 1, 12.7062}, {0.975, 2, 4.3027},  {0.975, 3, 3.1824},
-                      {0.975, 4, 2.7764},  {0.975, 5, 2.5706},  {0.975, 10, 2.2281},
-                      {0.975, 30, 2.0423}, {0.995, 5, 4.0321},  {0.95, 5, 2.0150},
-                      {0.95, 30, 1.6973},  {0.975, 100, 1.9840}};
+  const Row rows[] = {{0.975, 1, 12.7062}, {0.975, 2, 4.3027},  {0.975, 3, 3.1824},  {0.975, 4, 2.7764},
+                      {0.975, 5, 2.5706},  {0.975, 10, 2.2281}, {0.975, 30, 2.0423}, {0.995, 5, 4.0321},
+                      {0.95, 5, 2.0150},   {0.95, 30, 1.6973},  {0.975, 100, 1.9840}};
   for (const auto& r : rows) EXPECT_NEAR(StudentTQuantile(r.p, r.df), r.t, 5e-5) << r.p << " " << r.df;
   EXPECT_NEAR(StudentTQuantile(0.025, 5), -2.5706, 5e-5);
   EXPECT_EQ(StudentTQuantile(0.5, 7), 0.0);
   // Inverse of the cdf to rounding.
   for (double df : {1.0, 2.5, 5.0, 40.0})
-    for (double p : {0.6, 0.9, 0.999})
-      EXPECT_NEAR(StudentTCdf(StudentTQuantile(p, df), df), p, 1e-12);
+    for (double p : {0.6, 0.9, 0.999}) EXPECT_NEAR(StudentTCdf(StudentTQuantile(p, df), df), p, 1e-12);
 }
 
 TEST(FDistribution, CriticalValuesMatchTables) {
@@ -81,9 +79,8 @@ TEST(RepeatedMeasuresAnova, FieldBushtuckerExample) {
   // Field, "Discovering Statistics Using SPSS" (3rd ed., 2009), section 13.4:
   // 8 celebrities x 4 animals, time to retch (s). Hand-worked there:
   // SS_M = 83.13, SS_R = 153.38, F(3, 21) = 3.79, p = .026 (sphericity assumed).
-  const std::vector<std::vector<double>> y = {{8, 7, 1, 6}, {9, 5, 2, 5}, {6, 2, 3, 8},
-                                              {5, 3, 1, 9}, {8, 4, 5, 8}, {7, 5, 6, 7},
-                                              {10, 2, 7, 2}, {12, 6, 8, 1}};
+  const std::vector<std::vector<double>> y = {{8, 7, 1, 6}, {9, 5, 2, 5}, {6, 2, 3, 8},  {5, 3, 1, 9},
+                                              {8, 4, 5, 8}, {7, 5, 6, 7}, {10, 2, 7, 2}, {12, 6, 8, 1}};
   const Anova a = RepeatedMeasuresAnova(y);
   EXPECT_EQ(a.subjects, 8);
   EXPECT_EQ(a.conditions, 4);

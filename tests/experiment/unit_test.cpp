@@ -74,7 +74,8 @@ TEST(Unit, AnalysisOfTheWrittenRunsIsTheBatchsSummary) {
   const UnitSummary s = RunUnit(f.setup, u, f.t / "unit", nullptr, &files, &seeds);
   ASSERT_EQ(files, (std::vector<std::string>{"rep1.csv", "rep2.csv"}));
   EXPECT_EQ(seeds, (std::vector<uint64_t>{RunSeed(5, "A", "k1-w0.5", 1), RunSeed(5, "A", "k1-w0.5", 2)}));
-  for (const char* name : {"pilot.yaml", "rep1.csv", "rep2.csv", "average.csv", "ident.json", "frf.csv", "model_bode.csv"})
+  for (const char* name :
+       {"pilot.yaml", "rep1.csv", "rep2.csv", "average.csv", "ident.json", "frf.csv", "model_bode.csv"})
     EXPECT_TRUE(fs::exists(f.t / ("unit/" + std::string(name)))) << name;
   std::vector<io::RunData> runs;
   for (const auto& n : files) runs.push_back(io::ReadRunCsv(f.t / ("unit/" + n)));
@@ -141,8 +142,8 @@ TEST(Batch, ProgressAndTheAfterSummaryHookAreTheCallers) {
 TEST(Batch, IdentifierSeesTheUnitsRunCount) {
   constexpr double kTolRel = 1e-12;  // printed at round-trip precision
   TempDir t;
-  WriteFile(t / "plan.yaml", std::string(kPlan).replace(std::string(kPlan).find("repetitions: 2"), 14,
-                                                         "repetitions: 3"));
+  WriteFile(t / "plan.yaml",
+            std::string(kPlan).replace(std::string(kPlan).find("repetitions: 2"), 14, "repetitions: 3"));
   ExperimentOptions o;
   o.plan_file = t / "plan.yaml";
   o.out_dir = t / "out";

@@ -38,8 +38,8 @@ TEST(Schroeder, MatchesFrequencyResponseOfWashout) {
 TEST(Schroeder, SeedConditionsFallInFig6Regions) {
   const auto cfg = config::LoadTaskConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
   const auto crit = config::LoadSchroederCriterion(cfg.criterion_file);
-  std::map<std::string, std::string> expect{{"one-to-one", "high"}, {"k1-w0.5", "high"},
-                                            {"k0.5-w0.5", "medium"}, {"no-motion", "low"}};
+  std::map<std::string, std::string> expect{
+      {"one-to-one", "high"}, {"k1-w0.5", "high"}, {"k0.5-w0.5", "medium"}, {"no-motion", "low"}};
   ASSERT_EQ(cfg.conditions.size(), 4u);
   for (const auto& c : cfg.conditions) EXPECT_EQ(Evaluate(crit, c).region, expect[c.name]) << c.name;
 }

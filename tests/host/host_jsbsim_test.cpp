@@ -23,9 +23,9 @@
 namespace cybercue::testing {
 namespace {
 
-constexpr double kTolF32 = 2.4e-7;     // relative: two float32 roundings
-constexpr double kTolRateAbs = 1e-7;   // rad/s: float32 angles and Euler rates -> body rates
-constexpr double kTolPoseDeg = 1e-5;   // deg, m: the pose from float32 inputs against double ones
+constexpr double kTolF32 = 2.4e-7;    // relative: two float32 roundings
+constexpr double kTolRateAbs = 1e-7;  // rad/s: float32 angles and Euler rates -> body rates
+constexpr double kTolPoseDeg = 1e-5;  // deg, m: the pose from float32 inputs against double ones
 
 std::vector<std::vector<double>> ReadNumbers(const std::string& path, std::vector<std::string>* names) {
   std::ifstream f(path);
@@ -63,8 +63,9 @@ TEST(HostJsbsim, DecodedMotionEqualsJsbsimsAndOfflineCueEqualsLive) {
   // 127.0.0.1: a second address on the private loopback lets it resolve
   // 127.0.0.1 (traffic stays on lo).
   const std::string script =
-      "ip addr add 10.255.0.1/32 dev lo\n$BIN host --motion fgnetfdm://127.0.0.1:45123 --duration 6 --lcm-url memq:// --csv " + dir / "host.csv" +
-      " > " + dir / "host.json" + " 2> " + dir / "host.err &\nH=$!\n" +
+      "ip addr add 10.255.0.1/32 dev lo\n$BIN host --motion fgnetfdm://127.0.0.1:45123 --duration 6 --lcm-url memq:// "
+      "--csv " +
+      dir / "host.csv" + " > " + dir / "host.json" + " 2> " + dir / "host.err &\nH=$!\n" +
       "for i in $(seq 1 200); do grep -q ':B043 ' /proc/net/udp && break; sleep 0.05; done\n" + py + " " + data +
       "jsbsim_fgnetfdm.py 45123 13 " + dir / "jsb.csv" + " > " + dir / "jsb.log" + " 2>&1\nwait $H\n";
   ASSERT_EQ(RunInNetns(script, dir / "run.sh"), 0) << Slurp(dir / "host.err") << Slurp(dir / "jsb.log");
@@ -118,8 +119,8 @@ TEST(HostJsbsim, DecodedMotionEqualsJsbsimsAndOfflineCueEqualsLive) {
       f << "\n";
     }
   }
-  ASSERT_EQ(RunLocal("$BIN cue --motion " + dir / "flight.csv" + " --washout classical --no-actuator --no-figures --out " +
-                         dir / "cue" + " > /dev/null",
+  ASSERT_EQ(RunLocal("$BIN cue --motion " + dir / "flight.csv" +
+                         " --washout classical --no-actuator --no-figures --out " + dir / "cue" + " > /dev/null",
                      dir / "cue.sh"),
             0);
   std::vector<std::string> cn;
@@ -128,7 +129,8 @@ TEST(HostJsbsim, DecodedMotionEqualsJsbsimsAndOfflineCueEqualsLive) {
   double worst = 0.0;
   for (const char* col : {"x", "y", "z", "roll", "pitch", "yaw"})
     for (size_t k = 0; k < h.size(); ++k)
-      worst = std::max(worst, std::abs(h[k][static_cast<size_t>(Col(hn, col))] - c[k][static_cast<size_t>(Col(cn, col))]));
+      worst =
+          std::max(worst, std::abs(h[k][static_cast<size_t>(Col(hn, col))] - c[k][static_cast<size_t>(Col(cn, col))]));
   EXPECT_LT(worst, kTolPoseDeg);
   std::printf("jsbsim: %zu run ticks, frames %zu..%zu, pose live vs offline max |diff| %.3g (m, deg)\n", h.size(),
               used.front(), used.back(), worst);

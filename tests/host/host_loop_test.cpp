@@ -97,8 +97,7 @@ int Violations(const RunSetup& s, const std::vector<transport::SetpointsMsg>& sp
   for (const auto& m : sp) {
     for (int i = 0; i < 6; ++i) {
       const double l = m.length[i];
-      if (!std::isfinite(l) || l < g.leg_min - kLegTol || l > g.leg_max + kLegTol ||
-          std::abs(l - prev[i]) > step)
+      if (!std::isfinite(l) || l < g.leg_min - kLegTol || l > g.leg_max + kLegTol || std::abs(l - prev[i]) > step)
         ++bad;
       prev[i] = l;
     }
@@ -199,11 +198,21 @@ void DoInject(void* c, HostState, int64_t, int64_t run_k, task::RunRow& row, Inj
   if (x->set_stop && run_k == x->stop_at) x->set_stop->store(SIGTERM);
   if (run_k != x->at) return;
   switch (x->what) {
-    case Inject::kNan: row.phi = std::numeric_limits<double>::quiet_NaN(); break;
-    case Inject::kLegRange: row.legs[2] = 99.0; break;
-    case Inject::kLegSpeed: row.legs[4] += 0.05; break;  // 5 cm in one tick: 5 m/s
-    case Inject::kGate: f.gate_hold = true; break;
-    case Inject::kKinematics: f.kinematics = true; break;
+    case Inject::kNan:
+      row.phi = std::numeric_limits<double>::quiet_NaN();
+      break;
+    case Inject::kLegRange:
+      row.legs[2] = 99.0;
+      break;
+    case Inject::kLegSpeed:
+      row.legs[4] += 0.05;
+      break;  // 5 cm in one tick: 5 m/s
+    case Inject::kGate:
+      f.gate_hold = true;
+      break;
+    case Inject::kKinematics:
+      f.kinematics = true;
+      break;
   }
 }
 
@@ -255,14 +264,13 @@ TEST_P(FaultTest, SafeParkFromTheLastGoodSetpoint) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Faults, FaultTest,
-    ::testing::Values(FaultCase{"nan", Inject::kNan, FaultCode::kTaskNonFinite, false},
-                      FaultCase{"leg_range", Inject::kLegRange, FaultCode::kSetpointRange, false},
-                      FaultCase{"leg_speed", Inject::kLegSpeed, FaultCode::kSetpointRange, false},
-                      FaultCase{"gate", Inject::kGate, FaultCode::kLimiterGate, true},
-                      FaultCase{"kinematics", Inject::kKinematics, FaultCode::kKinematics, true}),
-    [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Faults, FaultTest,
+                         ::testing::Values(FaultCase{"nan", Inject::kNan, FaultCode::kTaskNonFinite, false},
+                                           FaultCase{"leg_range", Inject::kLegRange, FaultCode::kSetpointRange, false},
+                                           FaultCase{"leg_speed", Inject::kLegSpeed, FaultCode::kSetpointRange, false},
+                                           FaultCase{"gate", Inject::kGate, FaultCode::kLimiterGate, true},
+                                           FaultCase{"kinematics", Inject::kKinematics, FaultCode::kKinematics, true}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 // An MPC chain whose solver cannot converge (one iteration, a tolerance no
 // iteration meets) falls back to its shifted plan on every tick with input;
@@ -372,8 +380,7 @@ struct ParkFaultCtx {
   std::atomic<int>* stop;
   int parking_ticks = 0;
 };
-void FaultWhileParking(void* c, HostState state, int64_t, int64_t run_k, task::RunRow&,
-                       InjectedFaults& f) noexcept {
+void FaultWhileParking(void* c, HostState state, int64_t, int64_t run_k, task::RunRow&, InjectedFaults& f) noexcept {
   auto* x = static_cast<ParkFaultCtx*>(c);
   if (run_k == 80) x->stop->store(SIGTERM);
   if (state == HostState::kParking && ++x->parking_ticks == 30) f.gate_hold = true;
@@ -394,8 +401,7 @@ TEST(HostLoop, FaultDuringSignalParkStillParks) {
 
 // The safe path itself failing: a corrupted ramp setpoint is never published;
 // the last good one is held and the fault latched.
-void CorruptRamp(void* c, HostState state, int64_t, int64_t run_k, task::RunRow& row,
-                 InjectedFaults&) noexcept {
+void CorruptRamp(void* c, HostState state, int64_t, int64_t run_k, task::RunRow& row, InjectedFaults&) noexcept {
   auto* stop = static_cast<std::atomic<int>*>(c);
   if (run_k == 40) stop->store(SIGTERM);
   if (state == HostState::kParking) row.legs[0] = std::numeric_limits<double>::infinity();
@@ -516,8 +522,7 @@ TEST(HostLoop, FastClockWaitsForASlowWriter) {
     if (first) {
       first = false;
       const auto guard = std::chrono::steady_clock::now() + std::chrono::seconds(30);  // hang guard
-      while (w.run_k.load(std::memory_order_relaxed) < kSlowWriterUntilTick &&
-             std::chrono::steady_clock::now() < guard)
+      while (w.run_k.load(std::memory_order_relaxed) < kSlowWriterUntilTick && std::chrono::steady_clock::now() < guard)
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
       std::this_thread::sleep_for(std::chrono::milliseconds(500));
     }
@@ -719,8 +724,7 @@ struct RandomCtx {
   std::atomic<int>* stop = nullptr;
   bool ramp_corrupted = false;  // a park ramp's own setpoint was corrupted
 };
-void RandomFaults(void* c, HostState state, int64_t, int64_t, task::RunRow& row,
-                  InjectedFaults& f) noexcept {
+void RandomFaults(void* c, HostState state, int64_t, int64_t, task::RunRow& row, InjectedFaults& f) noexcept {
   auto* x = static_cast<RandomCtx*>(c);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   if (u01(x->rng) >= x->p_fault) return;
@@ -728,14 +732,30 @@ void RandomFaults(void* c, HostState state, int64_t, int64_t, task::RunRow& row,
   if ((state == HostState::kParking || state == HostState::kFault) && ((kind >= 1 && kind <= 3) || kind == 7))
     x->ramp_corrupted = true;
   switch (kind) {
-    case 0: row.phi = std::numeric_limits<double>::quiet_NaN(); break;
-    case 1: row.legs[x->rng() % 6] += (u01(x->rng) - 0.5) * 0.2; break;
-    case 2: row.legs[x->rng() % 6] = u01(x->rng) * 3.0; break;
-    case 3: row.pose[x->rng() % 6] = std::numeric_limits<double>::infinity(); break;
-    case 4: f.gate_hold = true; break;
-    case 5: f.kinematics = true; break;
-    case 6: x->stop->store(SIGTERM); break;
-    case 7: row.legs[x->rng() % 6] += 1e-6; break;  // small, maybe legal
+    case 0:
+      row.phi = std::numeric_limits<double>::quiet_NaN();
+      break;
+    case 1:
+      row.legs[x->rng() % 6] += (u01(x->rng) - 0.5) * 0.2;
+      break;
+    case 2:
+      row.legs[x->rng() % 6] = u01(x->rng) * 3.0;
+      break;
+    case 3:
+      row.pose[x->rng() % 6] = std::numeric_limits<double>::infinity();
+      break;
+    case 4:
+      f.gate_hold = true;
+      break;
+    case 5:
+      f.kinematics = true;
+      break;
+    case 6:
+      x->stop->store(SIGTERM);
+      break;
+    case 7:
+      row.legs[x->rng() % 6] += 1e-6;
+      break;  // small, maybe legal
   }
 }
 TEST(HostLoop, RandomFaultSequencesNeverPublishAnIllegalSetpoint) {
@@ -773,13 +793,15 @@ TEST(HostLoop, RandomFaultSequencesNeverPublishAnIllegalSetpoint) {
                      cap.sp[j].fault, cap.sp[j].length[0], cap.sp[j].length[1], cap.sp[j].length[2],
                      cap.sp[j].length[3], cap.sp[j].length[4], cap.sp[j].length[5]);
     if (!ctx.ramp_corrupted) {
-      ASSERT_TRUE(last & st::kParked) << "run " << i << " " << FaultName(r.fault) << " " << StateName(r.final_state) << " status " << last << " tick " << r.fault_tick << " n " << cap.sp.size();
+      ASSERT_TRUE(last & st::kParked) << "run " << i << " " << FaultName(r.fault) << " " << StateName(r.final_state)
+                                      << " status " << last << " tick " << r.fault_tick << " n " << cap.sp.size();
       ASSERT_TRUE(Settled(s, cap.sp.back())) << "run " << i << " " << FaultName(r.fault);
     } else {
       ASSERT_TRUE((last & st::kParked) || (last & st::kFaulted)) << "run " << i;
     }
     if (r.fault != FaultCode::kNone)
-      ASSERT_TRUE(last & st::kFaulted) << "run " << i << " " << FaultName(r.fault) << " " << StateName(r.final_state) << " status " << last << " tick " << r.fault_tick;
+      ASSERT_TRUE(last & st::kFaulted) << "run " << i << " " << FaultName(r.fault) << " " << StateName(r.final_state)
+                                       << " status " << last << " tick " << r.fault_tick;
     sequences += static_cast<int64_t>(cap.sp.size());
   }
   EXPECT_GT(sequences, runs * 250);  // setpoints checked: every run engaged and parked

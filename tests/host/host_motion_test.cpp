@@ -88,9 +88,10 @@ TEST(HostMotion, CueOnTheCsvReproducesTheSetpointsThroughAStaleFade) {
   const std::string script =
       "set -e\n$BIN host --motion fgnetfdm://127.0.0.1:45123 --washout " + chain +
       " --no-platform --duration 2.5 --motion-fade-s 0.2 "
-      "--lcm-url memq:// --csv " + dir / "host.csv" + " > " + dir / "host.json" + " 2> " + dir / "host.err &\nH=$!\n" +
-      WaitBound() + "python3 " + Sender() + " 45123 3.5 1.0 1.6\nwait $H\n$BIN cue --motion " + dir / "host.csv" +
-      " --washout " + chain + " --specific-force total --no-actuator --no-figures --out " + dir / "cue" + " > /dev/null\n";
+      "--lcm-url memq:// --csv " +
+      dir / "host.csv" + " > " + dir / "host.json" + " 2> " + dir / "host.err &\nH=$!\n" + WaitBound() + "python3 " +
+      Sender() + " 45123 3.5 1.0 1.6\nwait $H\n$BIN cue --motion " + dir / "host.csv" + " --washout " + chain +
+      " --specific-force total --no-actuator --no-figures --out " + dir / "cue" + " > /dev/null\n";
   ASSERT_EQ(RunInNetns(script, dir / "run.sh"), 0) << Slurp(dir / "host.err");
   const Csv h = ReadCsv(dir / "host.csv"), c = ReadCsv(dir / "cue" + "/cue.csv");
   ASSERT_EQ(h.names, c.names);
@@ -121,10 +122,10 @@ TEST(HostMotion, CueOnTheCsvReproducesTheSetpointsThroughAStaleFade) {
 // setpoint (a failure is a fault, exit 3), and the legs stayed in stroke.
 TEST(HostMotion, PlatformOnFliesAndParks) {
   ScratchDir dir("host_motion_platform");
-  const std::string script =
-      "$BIN host --motion fgnetfdm://127.0.0.1:45123 --duration 2 --lcm-url memq:// --csv " + dir / "host.csv" +
-      " > " + dir / "host.json" + " 2> " + dir / "host.err &\nH=$!\n" + WaitBound() + "python3 " + Sender() +
-      " 45123 12 &\nS=$!\nwait $H; rc=$?\nkill $S 2>/dev/null\nexit $rc\n";
+  const std::string script = "$BIN host --motion fgnetfdm://127.0.0.1:45123 --duration 2 --lcm-url memq:// --csv " +
+                             dir / "host.csv" + " > " + dir / "host.json" + " 2> " + dir / "host.err &\nH=$!\n" +
+                             WaitBound() + "python3 " + Sender() +
+                             " 45123 12 &\nS=$!\nwait $H; rc=$?\nkill $S 2>/dev/null\nexit $rc\n";
   ASSERT_EQ(RunInNetns(script, dir / "run.sh"), 0) << Slurp(dir / "host.err");
   const Csv h = ReadCsv(dir / "host.csv");
   ASSERT_EQ(h.rows.size(), 200u);
@@ -139,8 +140,9 @@ TEST(HostMotion, LostStreamFaultsMotionLost) {
   ScratchDir dir("host_motion_lost");
   const std::string script =
       "$BIN host --motion fgnetfdm://127.0.0.1:45123 --no-platform --duration 20 --motion-fade-s 0.2 "
-      "--motion-loss-s 0.5 --lcm-url memq:// > " + dir / "host.json" + " 2> " + dir / "host.err &\nH=$!\n" +
-      WaitBound() + "python3 " + Sender() + " 45123 1.0\nwait $H\n";
+      "--motion-loss-s 0.5 --lcm-url memq:// > " +
+      dir / "host.json" + " 2> " + dir / "host.err &\nH=$!\n" + WaitBound() + "python3 " + Sender() +
+      " 45123 1.0\nwait $H\n";
   EXPECT_EQ(RunInNetns(script, dir / "run.sh"), 3) << Slurp(dir / "host.err");
   EXPECT_NE(Slurp(dir / "host.err").find("FAULT 12 (motion_lost)"), std::string::npos) << Slurp(dir / "host.err");
 }
@@ -161,9 +163,9 @@ TEST(HostMotion, PortInUseIsOneLine) {
   ScratchDir dir("host_motion_bind");
   const std::string script =
       "python3 -c 'import socket,time; s=socket.socket(socket.AF_INET,socket.SOCK_DGRAM); "
-      "s.bind((\"127.0.0.1\",45123)); time.sleep(5)' &\nP=$!\n" + WaitBound() +
-      "$BIN host --motion fgnetfdm://127.0.0.1:45123 --duration 1 --lcm-url memq:// 2> " + dir / "host.err" +
-      "\nrc=$?\nkill $P\nexit $rc\n";
+      "s.bind((\"127.0.0.1\",45123)); time.sleep(5)' &\nP=$!\n" +
+      WaitBound() + "$BIN host --motion fgnetfdm://127.0.0.1:45123 --duration 1 --lcm-url memq:// 2> " +
+      dir / "host.err" + "\nrc=$?\nkill $P\nexit $rc\n";
   EXPECT_EQ(RunInNetns(script, dir / "run.sh"), 1);
   const std::string err = Slurp(dir / "host.err");
   EXPECT_NE(err.find("--motion fgnetfdm://127.0.0.1:45123: cannot bind 127.0.0.1:45123: Address already in use"),
@@ -191,8 +193,8 @@ TEST(HostMotion, DdsSourceFliesTheWrittenSamples) {
   constexpr int64_t kNonFinite = 10, kOutOfRange = 20, kOutOfOrder = 30;
   const std::string script =
       "$BIN host --motion dds --dds-domain 47 --dds-loopback --no-platform --duration 1.5 "
-      "--motion-timeout-ms 2000 --lcm-url memq:// --log " + dir / "host.lcm" + " --csv " + dir / "host.csv" + " > " + dir / "host.json" + " 2> " +
-      dir / "host.err\n";
+      "--motion-timeout-ms 2000 --lcm-url memq:// --log " +
+      dir / "host.lcm" + " --csv " + dir / "host.csv" + " > " + dir / "host.json" + " 2> " + dir / "host.err\n";
   std::atomic<int> rc{-100};
   std::thread host([&] { rc = RunLocal(script, dir / "run.sh"); });
   {

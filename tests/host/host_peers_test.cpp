@@ -33,8 +33,12 @@ bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 void ExpectSameState(const StateMsg& a, const StateMsg& b, const std::string& where) {
   EXPECT_EQ(a.utime, b.utime) << where;
   EXPECT_EQ(a.seq, b.seq) << where;
-  for (auto [x, y, name] : {std::tuple{a.t, b.t, "t"}, {a.ft, b.ft, "ft"}, {a.fd, b.fd, "fd"},
-                            {a.phi, b.phi, "phi"}, {a.e, b.e, "e"}, {a.phi_w, b.phi_w, "phi_w"},
+  for (auto [x, y, name] : {std::tuple{a.t, b.t, "t"},
+                            {a.ft, b.ft, "ft"},
+                            {a.fd, b.fd, "fd"},
+                            {a.phi, b.phi, "phi"},
+                            {a.e, b.e, "e"},
+                            {a.phi_w, b.phi_w, "phi_w"},
                             {a.u, b.u, "u"}})
     EXPECT_TRUE(SameBits(x, y)) << where << " " << name << ": " << x << " vs " << y;
 }
@@ -69,7 +73,8 @@ TEST(HostPeers, FastDdsReaderMatchesLogAndCsv) {
         std::lock_guard<std::mutex> l(got.mu);
         got.state.push_back(m);
         got.state_rx_ns.push_back(
-            std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count());
+            std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+                .count());
       },
       [&](const SetpointsMsg& m) {
         std::lock_guard<std::mutex> l(got.mu);
@@ -77,8 +82,8 @@ TEST(HostPeers, FastDdsReaderMatchesLogAndCsv) {
       });
   const int rc = RunLocal("$BIN host --condition k1-w0.5 --stick " + kRef +
                               " --duration 1 --lcm-url memq:// --dds --dds-loopback --dds-domain 43 "
-                              "--dds-wait-readers 1 --log " + d / "host.lcm" + " --csv " + d / "host.csv" +
-                              " > /dev/null 2> " + d / "stderr",
+                              "--dds-wait-readers 1 --log " +
+                              d / "host.lcm" + " --csv " + d / "host.csv" + " > /dev/null 2> " + d / "stderr",
                           d / "run.sh");
   ASSERT_EQ(rc, 0) << Slurp(d / "stderr");
   EXPECT_EQ(Slurp(d / "stderr").find("--dds-wait-readers"), std::string::npos) << Slurp(d / "stderr");
@@ -97,7 +102,8 @@ TEST(HostPeers, FastDdsReaderMatchesLogAndCsv) {
   // Count: every message of the run, nothing lost, nothing extra.
   ASSERT_EQ(got.state.size(), log.state.size());
   ASSERT_EQ(got.setpoints.size(), log.setpoints.size());
-  for (size_t k = 0; k < got.state.size(); ++k) ExpectSameState(got.state[k], log.state[k], "state " + std::to_string(k));
+  for (size_t k = 0; k < got.state.size(); ++k)
+    ExpectSameState(got.state[k], log.state[k], "state " + std::to_string(k));
   for (size_t k = 0; k < got.setpoints.size(); ++k)
     ExpectSameSetpoints(got.setpoints[k], log.setpoints[k], "setpoints " + std::to_string(k));
   EXPECT_TRUE(got.setpoints.front().status & st::kEngaging);
@@ -182,22 +188,29 @@ TEST(HostPeers, CycloneDdsPeerReadsTopics) {
   const std::string py = PeerPython();
   ASSERT_FALSE(py.empty());
   ScratchDir d("host_cyclone");
-  const int rc = RunInNetns(
-      py + " " + ScriptsDir() + "/dds_peer_check.py --domain 44 --out " + d / "peer.csv" +
-      " --timeout 30 --ready " + d / "ready" + " > " + d / "peer.out" + " 2>&1 & P=$!\n"
-      // The peer's participant first: the host's initial announcements then
-      // reach it at once (a Cyclone reader that joins later discovers Fast
-      // DDS only at its next periodic announcement, and volatile samples
-      // written before that are gone).
-      "for i in $(seq 300); do [ -e " + d / "ready" + " ] && break; sleep 0.1; done\n"
-      "$BIN host --condition k1-w0.5 --stick " + kRef + " --duration 1 --no-platform --lcm-url memq:// "
-      "--dds --dds-loopback --dds-domain 44 --dds-wait-readers 1 --log " + d / "host.lcm" +
-      " > /dev/null 2> " + d / "stderr"
-      "; HRC=$?\n"
-      "wait $P; PRC=$?\n"
-      "echo $PRC > " + d / "peer.rc" + "\n"
-      "exit $HRC\n",
-      d / "run.sh");
+  const int rc = RunInNetns(py + " " + ScriptsDir() + "/dds_peer_check.py --domain 44 --out " + d / "peer.csv" +
+                                " --timeout 30 --ready " + d / "ready" + " > " + d / "peer.out" +
+                                " 2>&1 & P=$!\n"
+                                // The peer's participant first: the host's initial announcements then
+                                // reach it at once (a Cyclone reader that joins later discovers Fast
+                                // DDS only at its next periodic announcement, and volatile samples
+                                // written before that are gone).
+                                "for i in $(seq 300); do [ -e " +
+                                d / "ready" +
+                                " ] && break; sleep 0.1; done\n"
+                                "$BIN host --condition k1-w0.5 --stick " +
+                                kRef +
+                                " --duration 1 --no-platform --lcm-url memq:// "
+                                "--dds --dds-loopback --dds-domain 44 --dds-wait-readers 1 --log " +
+                                d / "host.lcm" + " > /dev/null 2> " +
+                                d / "stderr"
+                                    "; HRC=$?\n"
+                                    "wait $P; PRC=$?\n"
+                                    "echo $PRC > " +
+                                d / "peer.rc" +
+                                "\n"
+                                "exit $HRC\n",
+                            d / "run.sh");
   ASSERT_EQ(rc, 0) << Slurp(d / "stderr");
   EXPECT_EQ(Slurp(d / "stderr").find("--dds-wait-readers"), std::string::npos) << Slurp(d / "stderr");
   ASSERT_EQ(Slurp(d / "peer.rc"), "0\n") << Slurp(d / "peer.out");
@@ -206,7 +219,8 @@ TEST(HostPeers, CycloneDdsPeerReadsTopics) {
   ASSERT_EQ(log.state.size(), 100u);
   ASSERT_EQ(peer.state.size(), log.state.size()) << Slurp(d / "peer.out");
   ASSERT_EQ(peer.setpoints.size(), log.setpoints.size()) << Slurp(d / "peer.out");
-  for (size_t k = 0; k < peer.state.size(); ++k) ExpectSameState(peer.state[k], log.state[k], "state " + std::to_string(k));
+  for (size_t k = 0; k < peer.state.size(); ++k)
+    ExpectSameState(peer.state[k], log.state[k], "state " + std::to_string(k));
   for (size_t k = 0; k < peer.setpoints.size(); ++k)
     ExpectSameSetpoints(peer.setpoints[k], log.setpoints[k], "setpoints " + std::to_string(k));
   EXPECT_TRUE(peer.setpoints.back().status & st::kParked);
@@ -219,11 +233,14 @@ TEST(HostPeers, LcmLogplayerPlaysTheLog) {
   ScratchDir d("host_logplayer");
   const int rc = RunInNetns(
       "set -e\n"
-      "$BIN host --condition k1-w0.5 --stick " + kRef + " --duration 1 --no-platform --lcm-url memq:// "
-      "--log " + d / "host.lcm" + " > /dev/null 2> " + d / "stderr\n" +
-      StartLcmLogger(d / "capture.lcm") +
-      "lcm-logplayer -s 4 " + d / "host.lcm" + "\n"
-      "sleep 1; kill -INT $L; wait $L || true\n",
+      "$BIN host --condition k1-w0.5 --stick " +
+          kRef +
+          " --duration 1 --no-platform --lcm-url memq:// "
+          "--log " +
+          d / "host.lcm" + " > /dev/null 2> " + d / "stderr\n" + StartLcmLogger(d / "capture.lcm") +
+          "lcm-logplayer -s 4 " + d / "host.lcm" +
+          "\n"
+          "sleep 1; kill -INT $L; wait $L || true\n",
       d / "run.sh");
   ASSERT_EQ(rc, 0) << Slurp(d / "stderr");
   const auto own = DecodeLog(d / "host.lcm");
@@ -251,29 +268,32 @@ TEST(HostPeers, LcmPythonEventLogReadsTheLog) {
   ScratchDir d("host_eventlog");
   const int rc = RunLocal(
       "set -e\n"
-      "$BIN host --condition k1-w0.5 --stick " + kRef + " --duration 1 --no-platform --lcm-url memq:// "
-      "--log " + d / "host.lcm" + " > /dev/null 2> " + d / "stderr\n" +
-      py + " - " + d / "host.lcm" + " > " + d / "py.out" + " <<'EOF'\n"
-      "import struct, sys, collections, lcm\n"
-      "n = collections.Counter(); seqs = []\n"
-      "for ev in lcm.EventLog(sys.argv[1], 'r'):\n"
-      "    n[ev.channel] += 1\n"
-      "    if ev.channel == 'CYBERCUE_STATE':\n"
-      "        # fingerprint (8 bytes), then int64 utime, int64 seq, big-endian\n"
-      "        utime, seq = struct.unpack('>qq', ev.data[8:24])\n"
-      "        assert ev.timestamp == utime, (ev.timestamp, utime)\n"
-      "        seqs.append(seq)\n"
-      "assert seqs == list(range(len(seqs))), seqs\n"
-      "for ch in sorted(n): print(ch, n[ch])\n"
-      "EOF\n",
+      "$BIN host --condition k1-w0.5 --stick " +
+          kRef +
+          " --duration 1 --no-platform --lcm-url memq:// "
+          "--log " +
+          d / "host.lcm" + " > /dev/null 2> " + d / "stderr\n" + py + " - " + d / "host.lcm" + " > " + d / "py.out" +
+          " <<'EOF'\n"
+          "import struct, sys, collections, lcm\n"
+          "n = collections.Counter(); seqs = []\n"
+          "for ev in lcm.EventLog(sys.argv[1], 'r'):\n"
+          "    n[ev.channel] += 1\n"
+          "    if ev.channel == 'CYBERCUE_STATE':\n"
+          "        # fingerprint (8 bytes), then int64 utime, int64 seq, big-endian\n"
+          "        utime, seq = struct.unpack('>qq', ev.data[8:24])\n"
+          "        assert ev.timestamp == utime, (ev.timestamp, utime)\n"
+          "        seqs.append(seq)\n"
+          "assert seqs == list(range(len(seqs))), seqs\n"
+          "for ch in sorted(n): print(ch, n[ch])\n"
+          "EOF\n",
       d / "run.sh");
   ASSERT_EQ(rc, 0) << Slurp(d / "stderr") << Slurp(d / "py.out");
   const auto own = DecodeLog(d / "host.lcm");
   std::string want = "CYBERCUE_SETPOINTS " + std::to_string(own.setpoints.size()) + "\nCYBERCUE_STATE " +
                      std::to_string(own.state.size()) + "\n";
-  if (!own.timing.empty()) want = "CYBERCUE_SETPOINTS " + std::to_string(own.setpoints.size()) + "\nCYBERCUE_STATE " +
-                                  std::to_string(own.state.size()) + "\nCYBERCUE_TIMING " +
-                                  std::to_string(own.timing.size()) + "\n";
+  if (!own.timing.empty())
+    want = "CYBERCUE_SETPOINTS " + std::to_string(own.setpoints.size()) + "\nCYBERCUE_STATE " +
+           std::to_string(own.state.size()) + "\nCYBERCUE_TIMING " + std::to_string(own.timing.size()) + "\n";
   EXPECT_EQ(Slurp(d / "py.out"), want);
 }
 

@@ -126,8 +126,8 @@ class HostPlatform : public ::testing::Test {
   // (its CSV, LCM log, JSON and stderr in the scratch dir), stops the emulator.
   CommandResult Run(const std::vector<std::string>& emu_args, const std::string& host_args,
                     const std::string& tag = "") {
-    std::vector<std::string> a = {"platform-emulator", "--kind", "moog6dof2000e", "--port", std::to_string(kPort),
-                                  "--log", dir / (tag + "emu.csv")};
+    std::vector<std::string> a = {"platform-emulator",   "--kind", "moog6dof2000e",        "--port",
+                                  std::to_string(kPort), "--log",  dir / (tag + "emu.csv")};
     if (std::find(emu_args.begin(), emu_args.end(), "--engage-time") == emu_args.end())
       a.insert(a.end(), {"--engage-time", "0.5"});  // a fast engage keeps each run a few seconds
     a.insert(a.end(), emu_args.begin(), emu_args.end());
@@ -135,9 +135,9 @@ class HostPlatform : public ::testing::Test {
     EXPECT_GT(emu, 0);
     for (int i = 0; i < 100 && !std::filesystem::exists(dir / (tag + "emu.csv")); ++i) ::usleep(10'000);
     ::usleep(100'000);  // the log is opened just before the bind
-    const CommandResult r = RunCybercue(
-        "host --condition k1-w0.5 --stick pilot --seed 3 --lcm-url memq:// --csv " + dir / (tag + "run.csv") +
-        " --log " + dir / (tag + "host.lcm") + " --timing-out " + dir / (tag + "t.json") + " " + host_args);
+    const CommandResult r = RunCybercue("host --condition k1-w0.5 --stick pilot --seed 3 --lcm-url memq:// --csv " +
+                                        dir / (tag + "run.csv") + " --log " + dir / (tag + "host.lcm") +
+                                        " --timing-out " + dir / (tag + "t.json") + " " + host_args);
     EXPECT_EQ(StopAndWait(emu), 0);
     return r;
   }
@@ -194,8 +194,9 @@ TEST_F(HostPlatform, EngageRunParkAgainstTheEmulator) {
   // holds neutral until ENGAGED. A rig on udp:// beside it.
   UdpCapture rig(10998);
   ASSERT_TRUE(rig.ok());
-  const auto r = Run({"--engage-time", "3"}, "--duration 1.5 --platform-out " + Url("e16") +
-                                                 " --platform-out 'udp://127.0.0.1:10998?format=rigs/esp32-rotary-stewart.yaml'");
+  const auto r =
+      Run({"--engage-time", "3"}, "--duration 1.5 --platform-out " + Url("e16") +
+                                      " --platform-out 'udp://127.0.0.1:10998?format=rigs/esp32-rotary-stewart.yaml'");
   const auto frames = rig.Stop();
   ASSERT_EQ(r.exit_code, 0) << r.out;
 
@@ -267,8 +268,8 @@ TEST_F(HostPlatform, EngageRunParkAgainstTheEmulator) {
   // CSV: the standard columns first, then the base's.
   const std::string csv = Slurp(dir / "run.csv");
   const std::string header = csv.substr(0, csv.find('\n'));
-  EXPECT_EQ(header, std::string(kRunCsvHeader) +
-                        ",base_state,base_fault,base_x,base_y,base_z,base_roll,base_pitch,base_yaw");
+  EXPECT_EQ(header,
+            std::string(kRunCsvHeader) + ",base_state,base_fault,base_x,base_y,base_z,base_roll,base_pitch,base_yaw");
   const auto t = io::ReadCsv(dir / "run.csv");
   ASSERT_EQ(t.rows(), 150u);
   const auto& bs = t.Column("base_state");
@@ -446,11 +447,12 @@ TEST_F(HostPlatform, OperatorEmergencyDisableIsSentAndLatched) {
                            "--engage-time", "0.5", "--log", dir / "emu.csv"});
   ASSERT_GT(emu, 0);
   ::usleep(300'000);
-  const int rc = RunLocal("$BIN host --condition k1-w0.5 --stick pilot --duration 5 --lcm-url memq:// --platform " +
-                              fast + " --platform-out " + Url("e16") + " --log " + dir / "host.lcm" + " 2> " +
-                              dir / "host.err" + " > /dev/null & H=$!\n"
-                              "sleep 2.5\nkill -USR2 $H\nwait $H",
-                          dir / "run.sh");
+  const int rc =
+      RunLocal("$BIN host --condition k1-w0.5 --stick pilot --duration 5 --lcm-url memq:// --platform " + fast +
+                   " --platform-out " + Url("e16") + " --log " + dir / "host.lcm" + " 2> " + dir / "host.err" +
+                   " > /dev/null & H=$!\n"
+                   "sleep 2.5\nkill -USR2 $H\nwait $H",
+               dir / "run.sh");
   EXPECT_EQ(StopAndWait(emu), 0);
   const std::string err = Slurp(dir / "host.err");
   EXPECT_EQ(rc, kFaultExit) << err;
@@ -475,12 +477,15 @@ TEST_F(HostPlatform, LiveMotionFliesTheBaseAndKeepsItsColumns) {
   ASSERT_GT(emu, 0);
   ::usleep(300'000);
   const std::string sender = std::string(CYBERCUE_CONFIG_DIR) + "/../tests/host/data/send_fgnetfdm.py";
-  const int rc = RunLocal("$BIN host --motion fgnetfdm://127.0.0.1:45123 --duration 1 --lcm-url memq:// --platform " +
-                              fast + " --platform-out " + Url("e16") + " --csv " + dir / "run.csv" + " 2> " +
-                              dir / "host.err > /dev/null & H=$!\n"
-                              "for i in $(seq 1 200); do grep -q ':B043 ' /proc/net/udp && break; sleep 0.05; done\n"
-                              "python3 " + sender + " 45123 8 & S=$!\nwait $H; rc=$?\nkill $S 2>/dev/null\nexit $rc",
-                          dir / "run.sh");
+  const int rc =
+      RunLocal("$BIN host --motion fgnetfdm://127.0.0.1:45123 --duration 1 --lcm-url memq:// --platform " + fast +
+                   " --platform-out " + Url("e16") + " --csv " + dir / "run.csv" + " 2> " +
+                   dir /
+                       "host.err > /dev/null & H=$!\n"
+                       "for i in $(seq 1 200); do grep -q ':B043 ' /proc/net/udp && break; sleep 0.05; done\n"
+                       "python3 " +
+                   sender + " 45123 8 & S=$!\nwait $H; rc=$?\nkill $S 2>/dev/null\nexit $rc",
+               dir / "run.sh");
   EXPECT_EQ(StopAndWait(emu), 0);
   ASSERT_EQ(rc, 0) << Slurp(dir / "host.err");
   const auto t = io::ReadCsv(dir / "run.csv");
@@ -499,8 +504,8 @@ TEST_F(HostPlatform, LiveMotionFliesTheBaseAndKeepsItsColumns) {
 TEST_F(HostPlatform, SlowEngageIsPlatformEngageTimeout) {
   const std::vector<std::string> slow = {"--engage-time", "3"};
   // The host's ramp ends at 1.2 s; it holds neutral until the abort at 2 s.
-  const auto r = Run(slow, "--duration 1 --platform " + fast + " --platform-engage-timeout-s 2 --platform-out " +
-                               Url("e16"));
+  const auto r =
+      Run(slow, "--duration 1 --platform " + fast + " --platform-engage-timeout-s 2 --platform-out " + Url("e16"));
   EXPECT_EQ(r.exit_code, kFaultExit) << r.out;
   EXPECT_NE(r.out.find("FAULT 15 (platform_engage_timeout)"), std::string::npos) << r.out;
   for (const auto& e : ReadEmuLog(dir / "emu.csv")) EXPECT_NE(e.word, W(moog::Command::kNewPosition)) << e.t;
@@ -513,9 +518,11 @@ TEST_F(HostPlatform, SlowEngageIsPlatformEngageTimeout) {
 // run flies the same physical pose; only the wire's heave differs, by the
 // E11 offset of 0.2286 m.
 TEST_F(HostPlatform, HeaveE11AndE16FlyTheSamePose) {
-  const auto r16 = Run({"--heave", "e16"}, "--duration 0.5 --platform " + fast + " --platform-out " + Url("e16"), "e16_");
+  const auto r16 =
+      Run({"--heave", "e16"}, "--duration 0.5 --platform " + fast + " --platform-out " + Url("e16"), "e16_");
   ASSERT_EQ(r16.exit_code, 0) << r16.out;
-  const auto r11 = Run({"--heave", "e11"}, "--duration 0.5 --platform " + fast + " --platform-out " + Url("e11"), "e11_");
+  const auto r11 =
+      Run({"--heave", "e11"}, "--duration 0.5 --platform " + fast + " --platform-out " + Url("e11"), "e11_");
   ASSERT_EQ(r11.exit_code, 0) << r11.out;
   // The host's setpoints (seeded pilot) are the same in both; the bases'
   // reported poses in cybercue's frame follow them alike.
@@ -618,8 +625,8 @@ TEST_F(HostPlatform, TickWithAMoogOutputAllocatesAndLocksNothing) {
   ::usleep(100'000);
   const host::RunSetup s = host::ResolveRun("", "k1-w0.5", fast, "");
   auto pilot = host::MakePilot(s, "", 1, true);
-  host::PlatformOutputs outs({"moog6dof2000e://127.0.0.1:" + std::to_string(kPort) + "?heave=e16"},
-                             s.motion.platform, s.cfg.task.dt, {});
+  host::PlatformOutputs outs({"moog6dof2000e://127.0.0.1:" + std::to_string(kPort) + "?heave=e16"}, s.motion.platform,
+                             s.cfg.task.dt, {});
   outs.ReserveRows(100);
   host::HostParams p;
   p.run_ticks = 100;

@@ -39,12 +39,18 @@ std::vector<std::string> Split(const std::string& line) {
 // replay's first rows byte for byte (shortest round-trip doubles, so bitwise).
 TEST(Host, EqualsReplayBitwise) {
   ScratchDir d("host_replay");
-  const int rc = RunLocal("set -e\n"
-                          "$BIN replay --condition k1-w0.5 --stick " + kRef + " --out " + d / "replay.csv" + "\n"
-                          "$BIN host --condition k1-w0.5 --stick " + kRef + " --duration 2 --lcm-url memq:// "
-                          "--csv " + d / "host.csv" + " --log " + d / "host.lcm" + " --timing-out " + d / "t.json" +
-                          " > " + d / "stdout" + " 2> " + d / "stderr",
-                          d / "run.sh");
+  const int rc = RunLocal(
+      "set -e\n"
+      "$BIN replay --condition k1-w0.5 --stick " +
+          kRef + " --out " + d / "replay.csv" +
+          "\n"
+          "$BIN host --condition k1-w0.5 --stick " +
+          kRef +
+          " --duration 2 --lcm-url memq:// "
+          "--csv " +
+          d / "host.csv" + " --log " + d / "host.lcm" + " --timing-out " + d / "t.json" + " > " + d / "stdout" +
+          " 2> " + d / "stderr",
+      d / "run.sh");
   ASSERT_EQ(rc, 0) << Slurp(d / "stderr");
   const auto host = Lines(Slurp(d / "host.csv"));
   const auto replay = Lines(Slurp(d / "replay.csv"));
@@ -74,8 +80,8 @@ TEST(Host, EqualsReplayBitwise) {
   EXPECT_TRUE(log.setpoints.back().status & st::kParked);
   const std::string j = Slurp(d / "t.json");
   EXPECT_NE(j.find("\"ticks\": " + std::to_string(log.setpoints.size())), std::string::npos) << j;
-  for (const char* key : {"\"overruns\"", "\"wake_latency_us\": {\"p50\"", "\"p99\"",
-                          "\"max\"", "\"step_time_us\": {\"p50\""})
+  for (const char* key :
+       {"\"overruns\"", "\"wake_latency_us\": {\"p50\"", "\"p99\"", "\"max\"", "\"step_time_us\": {\"p50\""})
     EXPECT_NE(j.find(key), std::string::npos) << key << " in " << j;
   EXPECT_EQ(Slurp(d / "stdout"), j);
 }
@@ -87,19 +93,21 @@ TEST(Host, LiveStickOverLcm) {
   ScratchDir d("host_live");
   // Stick: 5 deg sine at 0.5 Hz for 2 s (201 samples), NaN from 1.5 s on (51
   // samples), then silence.
-  const int rc = RunInNetns(
-      StartLcmLogger(d / "capture.lcm") +
-      // --no-platform: no engage ramp, so the run starts at once and the stick
-      // timing below lines up (the ramps are covered by EqualsReplayBitwise).
-      "$BIN host --condition k1-w0.5 --stick lcm --no-platform --duration 4 --log " + d / "host.lcm" +
-      " --csv " + d / "host.csv" + " --timing-out " + d / "t.json" + " > " + d / "stdout" + " 2> " +
-      d / "stderr" + " & H=$!\n"
-      "sleep 0.5\n"
-      "$BIN stick --sine-amp 5 --sine-freq 0.5 --duration 2 --nan-after 1.5 2> " + d / "stick.err" + "\n"
-      "wait $H; HRC=$?\n"
-      "sleep 0.2; kill -INT $L; wait $L\n"
-      "exit $HRC\n",
-      d / "run.sh");
+  const int rc = RunInNetns(StartLcmLogger(d / "capture.lcm") +
+                                // --no-platform: no engage ramp, so the run starts at once and the stick
+                                // timing below lines up (the ramps are covered by EqualsReplayBitwise).
+                                "$BIN host --condition k1-w0.5 --stick lcm --no-platform --duration 4 --log " +
+                                d / "host.lcm" + " --csv " + d / "host.csv" + " --timing-out " + d / "t.json" + " > " +
+                                d / "stdout" + " 2> " + d / "stderr" +
+                                " & H=$!\n"
+                                "sleep 0.5\n"
+                                "$BIN stick --sine-amp 5 --sine-freq 0.5 --duration 2 --nan-after 1.5 2> " +
+                                d / "stick.err" +
+                                "\n"
+                                "wait $H; HRC=$?\n"
+                                "sleep 0.2; kill -INT $L; wait $L\n"
+                                "exit $HRC\n",
+                            d / "run.sh");
   ASSERT_EQ(rc, 0) << Slurp(d / "stderr");
   const auto cap = DecodeLog(d / "capture.lcm");
   const auto own = DecodeLog(d / "host.lcm");
@@ -110,7 +118,7 @@ TEST(Host, LiveStickOverLcm) {
   for (size_t k = 0; k < cap.state.size(); ++k) ASSERT_EQ(cap.state[k].seq, static_cast<int64_t>(k));
   const double span_s = (cap.state.back().utime - cap.state.front().utime) * 1e-6;
   EXPECT_GT(span_s, 3.9);
-  EXPECT_LT(span_s, 5.0);  // sanity only
+  EXPECT_LT(span_s, 5.0);            // sanity only
   EXPECT_GE(cap.timing.size(), 3u);  // CYBERCUE_TIMING at 1 Hz
   // The host's own log holds the same state messages, plus the stick it got.
   ASSERT_EQ(own.state.size(), 400u);
@@ -145,7 +153,7 @@ TEST(Host, LiveStickOverLcm) {
   }
   EXPECT_GT(live_ticks, 120);
   EXPECT_GT(rejected_ticks, 0);
-  EXPECT_GT(stale_ticks, 100);   // at the start (no stick yet) and after it stopped
+  EXPECT_GT(stale_ticks, 100);  // at the start (no stick yet) and after it stopped
   EXPECT_TRUE(saw_fade_to_zero);
   EXPECT_EQ(cap.state.back().u, 0.0);
   // CSV rows match the published state.
@@ -184,8 +192,9 @@ TEST(Host, LiveStickOverLcm) {
   ASSERT_NE(steps, std::string::npos) << j;
   ASSERT_NE(lat, std::string::npos) << j;
   EXPECT_LT(steps, lat);
-  for (const char* key : {"\"stick_wait_us\"", "\"stick_processing_us\"", "\"stick_to_setpoint_over_bound\"",
-                          "\"stick_to_setpoint_bound_us\": 11000", "\"setpoint_publish_us\"", "\"sender_to_setpoint_us\""})
+  for (const char* key :
+       {"\"stick_wait_us\"", "\"stick_processing_us\"", "\"stick_to_setpoint_over_bound\"",
+        "\"stick_to_setpoint_bound_us\": 11000", "\"setpoint_publish_us\"", "\"sender_to_setpoint_us\""})
     EXPECT_NE(j.find(key), std::string::npos) << key << " in " << j;
   const double used = cybercue::testing::JsonNumber(j, "count", lat);
   EXPECT_GT(used, 100) << j;  // most valid samples; each counted once, on the first tick that reads it
@@ -197,15 +206,17 @@ TEST(Host, LiveStickOverLcm) {
 // with 128 + SIGTERM (a signal's code, distinct from a fault's and bad input's).
 TEST(Host, SigtermParksAndFlushes) {
   ScratchDir d("host_sigterm");
-  const int rc = RunLocal(
-      "$BIN host --condition k1-w0.5 --stick lcm --lcm-url memq:// --duration 60 --log " + d / "h.lcm" +
-      " --csv " + d / "h.csv" + " --timing-out " + d / "t.json" + " > " + d / "stdout" + " 2> " +
-      d / "stderr" + " & H=$!\n"
-      "sleep 4.5\n"  // the shipped platform's engage ramp takes ~3 s
-      "T0=$(date +%s%N); kill -TERM $H; wait $H; RC=$?; T1=$(date +%s%N)\n"
-      "echo $(( (T1 - T0) / 1000000 )) > " + d / "ms" + "\n"
-      "exit $RC\n",
-      d / "run.sh");
+  const int rc = RunLocal("$BIN host --condition k1-w0.5 --stick lcm --lcm-url memq:// --duration 60 --log " +
+                              d / "h.lcm" + " --csv " + d / "h.csv" + " --timing-out " + d / "t.json" + " > " +
+                              d / "stdout" + " 2> " + d / "stderr" +
+                              " & H=$!\n"
+                              "sleep 4.5\n"  // the shipped platform's engage ramp takes ~3 s
+                              "T0=$(date +%s%N); kill -TERM $H; wait $H; RC=$?; T1=$(date +%s%N)\n"
+                              "echo $(( (T1 - T0) / 1000000 )) > " +
+                              d / "ms" +
+                              "\n"
+                              "exit $RC\n",
+                          d / "run.sh");
   ASSERT_EQ(rc, 128 + SIGTERM) << Slurp(d / "stderr");
   EXPECT_LT(std::stoi(Slurp(d / "ms")), 5000);
   const auto log = DecodeLog(d / "h.lcm");
@@ -222,16 +233,18 @@ TEST(Host, SigtermParksAndFlushes) {
 // kill -9: the log is readable up to its last flush (every 20 ms).
 TEST(Host, Kill9LeavesAReadableLog) {
   ScratchDir d("host_kill9");
-  const int rc = RunLocal(
-      "$BIN host --condition k1-w0.5 --stick " + kRef + " --lcm-url memq:// --duration 60 --log " +
-      d / "h.lcm" + " 2> /dev/null & H=$!\n"
-      "sleep 4.5\n"  // past the ~3 s engage ramp
-      // Wall-clock stamps (us) just before and just after kill -9, by bash
-      // builtins: no process start between them and the signal.
-      "a=$EPOCHREALTIME; kill -9 $H; b=$EPOCHREALTIME\n"
-      "echo ${a//[.,]/} ${b//[.,]/} > " + d / "killed_us" + "; wait $H\n"
-      "exit 0\n",
-      d / "run.sh");
+  const int rc = RunLocal("$BIN host --condition k1-w0.5 --stick " + kRef + " --lcm-url memq:// --duration 60 --log " +
+                              d / "h.lcm" +
+                              " 2> /dev/null & H=$!\n"
+                              "sleep 4.5\n"  // past the ~3 s engage ramp
+                              // Wall-clock stamps (us) just before and just after kill -9, by bash
+                              // builtins: no process start between them and the signal.
+                              "a=$EPOCHREALTIME; kill -9 $H; b=$EPOCHREALTIME\n"
+                              "echo ${a//[.,]/} ${b//[.,]/} > " +
+                              d / "killed_us" +
+                              "; wait $H\n"
+                              "exit 0\n",
+                          d / "run.sh");
   ASSERT_EQ(rc, 0);
   const auto log = DecodeLog(d / "h.lcm");
   ASSERT_GT(log.state.size(), 50u);
@@ -247,8 +260,7 @@ TEST(Host, Kill9LeavesAReadableLog) {
   std::printf("lost before kill -9: %.1f ms\n", lost_us * 1e-3);
   EXPECT_LT(lost_us, 100'000);
   // No gaps in the log.
-  for (size_t k = 0; k < log.state.size(); ++k)
-    ASSERT_EQ(log.state[k].seq, log.state[0].seq + static_cast<int64_t>(k));
+  for (size_t k = 0; k < log.state.size(); ++k) ASSERT_EQ(log.state[k].seq, log.state[0].seq + static_cast<int64_t>(k));
 }
 
 // Security over LCM: a run locks onto the first stick publisher. A
@@ -259,17 +271,19 @@ TEST(Host, RogueLcmStickIsRejectedAndFaultsWhenItPersists) {
   ScratchDir d("host_rogue");
   for (const bool persist : {false, true}) {
     const std::string tag = persist ? "persist" : "burst";
-    const int rc = RunInNetns(
-        "$BIN host --condition k1-w0.5 --stick lcm --no-platform --duration 4 --csv " + d / (tag + ".csv") +
-        " --timing-out " + d / (tag + ".json") + " > /dev/null 2> " + d / (tag + ".err") + " & H=$!\n"
-        "sleep 0.3\n"
-        "$BIN stick --sine-amp 5 --sine-freq 0.5 --duration 4.5 2> /dev/null & S=$!\n"
-        "sleep 1.0\n"
-        "$BIN stick --publisher-id 666 --sine-amp 20 --sine-freq 2 --duration " +
-        std::string(persist ? "2.0" : "0.2") + " 2> /dev/null\n"
-        "wait $H; HRC=$?; wait $S\n"
-        "exit $HRC\n",
-        d / "run.sh");
+    const int rc =
+        RunInNetns("$BIN host --condition k1-w0.5 --stick lcm --no-platform --duration 4 --csv " + d / (tag + ".csv") +
+                       " --timing-out " + d / (tag + ".json") + " > /dev/null 2> " + d / (tag + ".err") +
+                       " & H=$!\n"
+                       "sleep 0.3\n"
+                       "$BIN stick --sine-amp 5 --sine-freq 0.5 --duration 4.5 2> /dev/null & S=$!\n"
+                       "sleep 1.0\n"
+                       "$BIN stick --publisher-id 666 --sine-amp 20 --sine-freq 2 --duration " +
+                       std::string(persist ? "2.0" : "0.2") +
+                       " 2> /dev/null\n"
+                       "wait $H; HRC=$?; wait $S\n"
+                       "exit $HRC\n",
+                   d / "run.sh");
     const std::string err = Slurp(d / (tag + ".err"));
     const std::string json = Slurp(d / (tag + ".json"));
     EXPECT_EQ(rc, persist ? 3 : 0) << tag << ": " << err;
@@ -313,8 +327,8 @@ TEST(Host, DivergingRunFaultsWithItsExitCode) {
   std::ofstream(d / "unstable.yaml") << cfg;
   const int rc = RunLocal("$BIN host --config " + d / "unstable.yaml" +
                               " --condition one-to-one --stick pilot --remnant off --lcm-url memq:// --log " +
-                              d / "h.lcm" + " --csv " + d / "h.csv" + " --timing-out " + d / "t.json" +
-                              " > " + d / "stdout" + " 2> " + d / "stderr",
+                              d / "h.lcm" + " --csv " + d / "h.csv" + " --timing-out " + d / "t.json" + " > " +
+                              d / "stdout" + " 2> " + d / "stderr",
                           d / "run.sh");
   EXPECT_EQ(rc, 3) << Slurp(d / "stderr");
   const std::string err = Slurp(d / "stderr");
@@ -338,11 +352,12 @@ TEST(Host, DivergingRunFaultsWithItsExitCode) {
 TEST(Host, LostStickFaultsOrHoldsZero) {
   ScratchDir d("host_stick_lost");
   for (const std::string mode : {"park", "hold_zero"}) {
-    const int rc = RunLocal("$BIN host --condition k1-w0.5 --stick lcm --lcm-url memq:// --no-platform "
-                            "--duration 2 --stick-fade-s 0.1 --stick-loss-s 0.3 --stick-loss " + mode +
-                                " --csv " + d / (mode + ".csv") + " --log " + d / (mode + ".lcm") +
-                                " --timing-out " + d / (mode + ".json") + " > /dev/null 2> " + d / (mode + ".err"),
-                            d / "run.sh");
+    const int rc = RunLocal(
+        "$BIN host --condition k1-w0.5 --stick lcm --lcm-url memq:// --no-platform "
+        "--duration 2 --stick-fade-s 0.1 --stick-loss-s 0.3 --stick-loss " +
+            mode + " --csv " + d / (mode + ".csv") + " --log " + d / (mode + ".lcm") + " --timing-out " +
+            d / (mode + ".json") + " > /dev/null 2> " + d / (mode + ".err"),
+        d / "run.sh");
     const auto log = DecodeLog(d / (mode + ".lcm"));
     const auto rows = Lines(Slurp(d / (mode + ".csv")));
     ASSERT_FALSE(log.setpoints.empty()) << mode;
@@ -382,8 +397,8 @@ TEST(Host, BadInputFailsCleanly) {
     std::string args = c.args;
     if (args.find("--lcm-url") == std::string::npos) args += " --lcm-url memq://";
     if (args.find("--duration") == std::string::npos) args += " --duration 1";
-    const int rc = RunLocal("$BIN host --condition k1-w0.5 " + args + " --csv " +
-                                d / "out.csv" + " --timing-out " + d / "t.json" + " 2> " + d / "err",
+    const int rc = RunLocal("$BIN host --condition k1-w0.5 " + args + " --csv " + d / "out.csv" + " --timing-out " +
+                                d / "t.json" + " 2> " + d / "err",
                             d / "run.sh");
     EXPECT_EQ(rc, 1) << c.args;
     const std::string err = Slurp(d / "err");
@@ -404,11 +419,15 @@ namespace {
 // `cybercue simulate` row for row.
 TEST(Host, PilotEqualsSimulate) {
   ScratchDir d("host_pilot");
-  const int rc = RunLocal("set -e\n"
-                          "$BIN simulate --condition k1-w0.5 --seed 7 --out " + d / "sim.csv" + "\n"
-                          "$BIN host --condition k1-w0.5 --stick pilot --seed 7 --duration 1 --lcm-url memq:// "
-                          "--csv " + d / "host.csv" + " > /dev/null 2> " + d / "stderr",
-                          d / "run.sh");
+  const int rc = RunLocal(
+      "set -e\n"
+      "$BIN simulate --condition k1-w0.5 --seed 7 --out " +
+          d / "sim.csv" +
+          "\n"
+          "$BIN host --condition k1-w0.5 --stick pilot --seed 7 --duration 1 --lcm-url memq:// "
+          "--csv " +
+          d / "host.csv" + " > /dev/null 2> " + d / "stderr",
+      d / "run.sh");
   ASSERT_EQ(rc, 0) << Slurp(d / "stderr");
   const auto host = Lines(Slurp(d / "host.csv"));
   const auto sim = Lines(Slurp(d / "sim.csv"));

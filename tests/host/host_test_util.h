@@ -30,8 +30,7 @@ inline std::string Slurp(const std::string& path) {
 class ScratchDir {
  public:
   explicit ScratchDir(const std::string& name) {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("cybercue_" + name + "_" + std::to_string(getpid()));
+    dir_ = std::filesystem::temp_directory_path() / ("cybercue_" + name + "_" + std::to_string(getpid()));
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }
@@ -84,8 +83,9 @@ inline bool EnterPrivateNetns() {
     std::ofstream("/proc/self/uid_map") << "0 " << uid << " 1";
     std::ofstream("/proc/self/gid_map") << "0 " << gid << " 1";
   }
-  const int rc = std::system("ip link set lo up && ip link set lo multicast on && "
-                             "ip route add 224.0.0.0/4 dev lo");
+  const int rc = std::system(
+      "ip link set lo up && ip link set lo multicast on && "
+      "ip route add 224.0.0.0/4 dev lo");
   if (rc != 0) ADD_FAILURE() << "cannot set up loopback in the private network namespace";
   return rc == 0;
 }
@@ -119,8 +119,8 @@ inline std::string StartLcmLogger(const std::string& file, const std::string& op
   // loaded machine then lost a burst of session messages from its socket
   // buffer (3 in a row, once in a clean-clone CI run).
   return "$(chrt -f 10 true 2>/dev/null && echo chrt -f 10) lcm-logger -q " + options + (options.empty() ? "" : " ") +
-         file + " & L=$!\n" +
-         "for i in $(seq 200); do [ -e " + file + " ] && break; sleep 0.05; done\nsleep " + margin_s + "\n";
+         file + " & L=$!\n" + "for i in $(seq 200); do [ -e " + file + " ] && break; sleep 0.05; done\nsleep " +
+         margin_s + "\n";
 }
 
 // Runs `script` with bash, no namespace (for runs that use memq:// and so
@@ -140,7 +140,7 @@ struct Decoded {
   std::vector<transport::SetpointsMsg> setpoints;
   std::vector<transport::TimingMsg> timing;
   std::vector<transport::PlatformFeedbackMsg> platform;  // host --platform-out moog6dof2000e://
-  std::vector<int64_t> stick_t, state_t, setpoints_t;  // log timestamps
+  std::vector<int64_t> stick_t, state_t, setpoints_t;    // log timestamps
   std::vector<transport::LogEvent> raw;
 };
 
@@ -172,7 +172,7 @@ inline Decoded DecodeLog(const std::string& path) {
       transport::PlatformFeedbackMsg m;
       EXPECT_TRUE(transport::Decode(e.data.data(), n, m));
       d.platform.push_back(m);
-    } else if (e.channel != "LCM_SELF_TEST" &&                 // lcm-logger's udpm self test
+    } else if (e.channel != "LCM_SELF_TEST" &&               // lcm-logger's udpm self test
                e.channel != transport::kStickInfoChannel) {  // the stick publisher's provenance
       ADD_FAILURE() << "unexpected channel " << e.channel;
     }

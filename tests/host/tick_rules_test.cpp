@@ -28,8 +28,8 @@ namespace {
 using rt_counters::t_allocs;
 using rt_counters::t_locks;
 
-constexpr int kWarmup = 100;   // ticks before counting
-constexpr int kTicks = 9000;   // counted ticks
+constexpr int kWarmup = 100;  // ticks before counting
+constexpr int kTicks = 9000;  // counted ticks
 
 // The counters must see what they count on this thread (else no test here
 // could fail): one new, one std::mutex lock, one allocation inside a vector.

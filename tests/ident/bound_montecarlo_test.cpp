@@ -55,8 +55,7 @@ pilot::PilotParams Pilot(double K_v, double T_L, double tau_v, double K_m, doubl
 }
 
 std::vector<Case> Cases() {
-  const signal::TransferFunction gain{{1.0}, {0.01, 1.0}}, single{{2.0}, {1.0, 0.0}},
-      dbl{{4.0}, {1.0, 0.0, 0.0}};
+  const signal::TransferFunction gain{{1.0}, {0.01, 1.0}}, single{{2.0}, {1.0, 0.0}}, dbl{{4.0}, {1.0, 0.0, 0.0}};
   return {
       {"aircraft/no-motion", {}, "no-motion", test::TruePilot("no-motion")},
       {"aircraft/k1-w0.5", {}, "k1-w0.5", test::TruePilot("k1-w0.5")},
@@ -69,8 +68,8 @@ std::vector<Case> Cases() {
   };
 }
 
-std::vector<task::RunRow> Fly(const config::TaskConfig& cfg, const Case& c, const pilot::PilotParams& p,
-                              uint64_t seed, bool remnant) {
+std::vector<task::RunRow> Fly(const config::TaskConfig& cfg, const Case& c, const pilot::PilotParams& p, uint64_t seed,
+                              bool remnant) {
   task::TaskParams tp = cfg.task;
   if (!c.element.num.empty()) tp.aircraft_tf = c.element;
   task::RollTrackingTask task(tp, config::ResolveCondition(cfg, c.condition), config::DefaultMotionSetup());
@@ -146,10 +145,11 @@ TEST_P(BoundMonteCarlo, NoBoundErrors) {
     }
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("shard %d: %d identifications: %d NLopt bound errors, %d other failures; flagged: at_bound %d, "
-              "near_bound %d, nonfinite_se %d, low_vaf %d; unit root %d (output error chosen %d); %.1f s\n",
-              GetParam(), kPerShard, bound_errors, failures, at_bound, near_bound, nonfinite, low_vaf, unit_root,
-              output_error, seconds);
+  std::printf(
+      "shard %d: %d identifications: %d NLopt bound errors, %d other failures; flagged: at_bound %d, "
+      "near_bound %d, nonfinite_se %d, low_vaf %d; unit root %d (output error chosen %d); %.1f s\n",
+      GetParam(), kPerShard, bound_errors, failures, at_bound, near_bound, nonfinite, low_vaf, unit_root, output_error,
+      seconds);
   RecordProperty("bound_errors", bound_errors);
   RecordProperty("at_bound", at_bound);
   EXPECT_EQ(bound_errors, 0) << first_failure;

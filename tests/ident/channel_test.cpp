@@ -35,8 +35,13 @@ std::vector<double> Sine(double w, double dt, size_t n) {
 
 pilot::PilotParams Pilot() {
   pilot::PilotParams p;
-  p.K_v = 1.8; p.T_L = 0.2; p.tau_v = 0.283; p.K_m = 2.0; p.tau_m = 0.1847;
-  p.omega_nm = 10.0; p.zeta_nm = 0.25;
+  p.K_v = 1.8;
+  p.T_L = 0.2;
+  p.tau_v = 0.283;
+  p.K_m = 2.0;
+  p.tau_m = 0.1847;
+  p.omega_nm = 10.0;
+  p.zeta_nm = 0.25;
   return p;
 }
 
@@ -60,8 +65,7 @@ TEST(Channel, VisualChannelAcrossForcingBand) {
   const auto p = Pilot();
   for (double w : {0.46, 2.071, 7.9, 14.88, 17.564}) {
     const auto x = Sine(w, dt, 9000);
-    const double err = SteadyStateError(SimulateChannel(pilot::VisualTf(p), p.tau_v, dt, x),
-                                        pilot::Hpv(p, w), w, dt);
+    const double err = SteadyStateError(SimulateChannel(pilot::VisualTf(p), p.tau_v, dt, x), pilot::Hpv(p, w), w, dt);
     EXPECT_LT(err, 1e-4) << "omega " << w;
   }
 }

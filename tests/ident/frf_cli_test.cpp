@@ -35,8 +35,8 @@ std::string ShippedConfig() { return std::string(CYBERCUE_CONFIG_DIR) + "/roll-t
 
 // The seed's Table 1, target and disturbance n, sorted, in rad/s.
 std::vector<double> Table1(double changed_target_n = 6) {
-  std::vector<double> n = {changed_target_n, 13, 27, 41, 53, 73, 103, 139, 194, 229,
-                           5, 11, 23, 37, 51, 71, 101, 137, 171, 226};
+  std::vector<double> n = {
+      changed_target_n, 13, 27, 41, 53, 73, 103, 139, 194, 229, 5, 11, 23, 37, 51, 71, 101, 137, 171, 226};
   std::vector<double> w;
   for (double k : n) w.push_back(k * 2.0 * std::numbers::pi / 81.92);
   std::sort(w.begin(), w.end());
@@ -154,8 +154,9 @@ TEST_F(FrfCliRuns, ConfigForcingTableIsHonoured) {
   yaml.replace(yaml.find(from), from.size(), "n:             [7, 13,");
   testing::WriteFile(d / "config/other.yaml", yaml);
   const std::string cfg = d / "config/other.yaml";
-  ASSERT_EQ(RunCybercue("simulate --config " + cfg + " --condition k1-w0.5 --remnant off --out " + d / "run.csv")
-                .exit_code, 0);
+  ASSERT_EQ(
+      RunCybercue("simulate --config " + cfg + " --condition k1-w0.5 --remnant off --out " + d / "run.csv").exit_code,
+      0);
   const auto ok = RunCybercue("frf " + d / "run.csv" + " --config " + cfg + " --out " + d / "out.csv");
   ASSERT_EQ(ok.exit_code, 0) << ok.out;
   ExpectRowsAt(d / "out.csv", Table1(7));

@@ -89,8 +89,7 @@ INSTANTIATE_TEST_SUITE_P(Clock, FrfWindowOnly, ::testing::Values(0.0, 8.08));
 TEST(FrfWindow, MultimodalWindowOnlyRunAgainstTheTruePilot) {
   const auto cfg = test::Config();
   const auto p = test::TruePilot("one-to-one");
-  const RunSignals w =
-      LastWindow(test::SimulateRun(cfg, "one-to-one", p, 0.001, 10, 1, false), 0.0);
+  const RunSignals w = LastWindow(test::SimulateRun(cfg, "one-to-one", p, 0.001, 10, 1, false), 0.0);
   const auto pts = TaskFrf({w}, cfg.task, std::nullopt);
   ASSERT_EQ(pts.size(), 20u);
   int good_v = 0, good_m = 0;
@@ -104,8 +103,7 @@ TEST(FrfWindow, MultimodalWindowOnlyRunAgainstTheTruePilot) {
   EXPECT_GE(good_m, 14);
 }
 
-std::string RefusalOf(const std::vector<RunSignals>& runs, std::optional<double> start,
-                      const task::TaskParams& task) {
+std::string RefusalOf(const std::vector<RunSignals>& runs, std::optional<double> start, const task::TaskParams& task) {
   try {
     TaskFrf(runs, task, start);
   } catch (const InputError& e) {

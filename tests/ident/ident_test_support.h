@@ -21,9 +21,8 @@ inline config::TaskConfig Config() {
 }
 
 // One run at sample period dt_sim, decimated to every `decimate`-th sample.
-inline RunSignals SimulateRun(const config::TaskConfig& cfg, const std::string& condition,
-                              const pilot::PilotParams& p, double dt_sim, int decimate,
-                              uint64_t seed, bool remnant) {
+inline RunSignals SimulateRun(const config::TaskConfig& cfg, const std::string& condition, const pilot::PilotParams& p,
+                              double dt_sim, int decimate, uint64_t seed, bool remnant) {
   task::TaskParams tp = cfg.task;
   tp.dt = dt_sim;
   task::RollTrackingTask task(tp, config::ResolveCondition(cfg, condition), config::DefaultMotionSetup());
@@ -62,11 +61,17 @@ inline pilot::PilotParams TruePilot(const std::string& condition) {
   p.zeta_nm = 0.25;
   p.remnant.T_n = 0.2;
   if (condition == "no-motion") {
-    p.K_v = 1.40; p.T_L = 0.50; p.K_m = 0.0;
+    p.K_v = 1.40;
+    p.T_L = 0.50;
+    p.K_m = 0.0;
   } else if (condition == "k0.5-w0.5") {
-    p.K_v = 1.60; p.T_L = 0.35; p.K_m = 2.0;
+    p.K_v = 1.60;
+    p.T_L = 0.35;
+    p.K_m = 2.0;
   } else {  // k1-w0.5 and one-to-one
-    p.K_v = 1.80; p.T_L = 0.22; p.K_m = 2.0;
+    p.K_v = 1.80;
+    p.T_L = 0.22;
+    p.K_m = 2.0;
   }
   return p;
 }

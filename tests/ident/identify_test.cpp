@@ -55,15 +55,15 @@ TEST_P(NoiseFree, RecoversEveryParameter) {
   EXPECT_TRUE(r.at_bound.empty());
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Conditions, NoiseFree,
-    ::testing::Combine(::testing::ValuesIn(kConditions), ::testing::Values(1, 10)),
-    [](const auto& info) {
-      std::string n = std::get<0>(info.param) + (std::get<1>(info.param) == 1 ? "_100Hz" : "_1kHz");
-      for (char& c : n)
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-      return n;
-    });
+INSTANTIATE_TEST_SUITE_P(Conditions, NoiseFree,
+                         ::testing::Combine(::testing::ValuesIn(kConditions), ::testing::Values(1, 10)),
+                         [](const auto& info) {
+                           std::string n =
+                               std::get<0>(info.param) + (std::get<1>(info.param) == 1 ? "_100Hz" : "_1kHz");
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
 
 // ---- Remnant: ~80 % VAF per run, five runs averaged per condition ----------
 struct RemnantCase {
@@ -123,9 +123,9 @@ TEST_P(Remnant, GainsWithin10PercentDelaysWithin10ms) {
   }
   const auto& q = c.averaged_oe.params;
   RecordProperty("single_run_vaf", std::to_string(c.single.vaf.total));
-  RecordProperty("vaf_total_visual_motion_unclipped",
-                 std::to_string(c.averaged.vaf.total) + " " + std::to_string(c.averaged.vaf_unclipped.visual) +
-                     " " + std::to_string(c.averaged.vaf_unclipped.motion));
+  RecordProperty("vaf_total_visual_motion_unclipped", std::to_string(c.averaged.vaf.total) + " " +
+                                                          std::to_string(c.averaged.vaf_unclipped.visual) + " " +
+                                                          std::to_string(c.averaged.vaf_unclipped.motion));
   RecordProperty("K_v_error_pct", std::to_string(100 * (p.K_v / c.truth.K_v - 1)));
   RecordProperty("T_L_error_pct", std::to_string(100 * (p.T_L / c.truth.T_L - 1)));
   RecordProperty("tau_v_error_ms", std::to_string(1e3 * (p.tau_v - c.truth.tau_v)));
@@ -150,8 +150,7 @@ TEST_P(Remnant, StdErrorsAccountForColouredResiduals) {
       continue;
     }
     EXPECT_GT(c.averaged_oe.std_errors[i], 2.0 * c.averaged_oe.std_errors_white[i]) << kParamNames[i];
-    EXPECT_NEAR(c.averaged.std_errors[i], c.averaged.std_errors_white[i],
-                0.1 * c.averaged.std_errors_white[i])
+    EXPECT_NEAR(c.averaged.std_errors[i], c.averaged.std_errors_white[i], 0.1 * c.averaged.std_errors_white[i])
         << kParamNames[i];
   }
   ASSERT_EQ(c.averaged.noise_ar.size(), 1u);
@@ -159,13 +158,12 @@ TEST_P(Remnant, StdErrorsAccountForColouredResiduals) {
   EXPECT_NEAR(c.averaged.noise_ar[0], std::exp(-0.01 / c.truth.remnant.T_n), 0.03);
 }
 
-INSTANTIATE_TEST_SUITE_P(Conditions, Remnant, ::testing::ValuesIn(kConditions),
-                         [](const auto& info) {
-                           std::string n = info.param;
-                           for (char& ch : n)
-                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Conditions, Remnant, ::testing::ValuesIn(kConditions), [](const auto& info) {
+  std::string n = info.param;
+  for (char& ch : n)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return n;
+});
 
 // The seed's Fig. 7: K_v rises and T_L falls from no motion to (0.5, 0.5) to
 // unity-gain motion; (1, 0.5) and (1, 0) are indistinguishable; the visual
@@ -181,9 +179,7 @@ TEST(RemnantTrends, Fig7OrderingReproduced) {
   EXPECT_GT(nm.params.T_L, half.params.T_L);
   EXPECT_GT(half.params.T_L, hp.params.T_L);
   EXPECT_GT(half.params.T_L, one.params.T_L);
-  auto close = [](double a, double sa, double b, double sb) {
-    return std::abs(a - b) < 3.0 * std::hypot(sa, sb);
-  };
+  auto close = [](double a, double sa, double b, double sb) { return std::abs(a - b) < 3.0 * std::hypot(sa, sb); };
   EXPECT_TRUE(close(hp.params.K_v, hp.std_errors[kKv], one.params.K_v, one.std_errors[kKv]));
   EXPECT_TRUE(close(hp.params.T_L, hp.std_errors[kTL], one.params.T_L, one.std_errors[kTL]));
   EXPECT_GT(nm.vaf.visual, half.vaf.visual);
@@ -214,8 +210,7 @@ class Cli : public ::testing::Test {
     test::WriteRun(Path("otherforcing.csv"), s);
     // A run of another washout (same forcing functions), a run
     // truncated at 20 s, and one of 85 s (a window of 81.92 s from 3.08 s).
-    test::WriteRun(Path("k1w05.csv"),
-                   test::SimulateRun(Cfg(), "k1-w0.5", p, 0.01, 1, 1, false));
+    test::WriteRun(Path("k1w05.csv"), test::SimulateRun(Cfg(), "k1-w0.5", p, 0.01, 1, 1, false));
     s = run;
     for (auto* v : {&s.t, &s.ft, &s.fd, &s.e, &s.phi_w, &s.u}) v->resize(2000);
     test::WriteRun(Path("run20s.csv"), s);
@@ -292,13 +287,11 @@ TEST_F(Cli, ShortRunWithExplicitWholePeriodWindowAccepted) {
 // Runs of (1, 0.5) and one-to-one share the forcing functions; they must not
 // be averaged.
 TEST_F(Cli, MixedWashoutsRefused) {
-  ExpectError(Path("k1w05.csv") + " " + Path("good.csv"),
-              "k1w05.csv (K 1, omega 0.5 rad/s) and " + Path("good.csv") + " (K 1, omega 0 rad/s) were flown "
-              "with different washouts");
+  ExpectError(Path("k1w05.csv") + " " + Path("good.csv"), "k1w05.csv (K 1, omega 0.5 rad/s) and " + Path("good.csv") +
+                                                              " (K 1, omega 0 rad/s) were flown "
+                                                              "with different washouts");
 }
-TEST_F(Cli, DifferentLengths) {
-  ExpectError(Path("good.csv") + " " + Path("shorter.csv"), "different lengths");
-}
+TEST_F(Cli, DifferentLengths) { ExpectError(Path("good.csv") + " " + Path("shorter.csv"), "different lengths"); }
 TEST_F(Cli, DifferentForcing) {
   ExpectError(Path("good.csv") + " " + Path("otherforcing.csv"), "different forcing functions");
 }
@@ -347,7 +340,8 @@ TEST_F(Cli, SimulateFliesAStructureResult) {
   std::string out, err;
   const std::string model = std::string(CYBERCUE_CONFIG_DIR) + "/models/lead-lag.yaml";
   const std::string first = Path("ll-first.json"), sim = Path("ll-sim.csv"), back = Path("ll-back.json");
-  ASSERT_EQ(Run("identify --noise-ar 0 --model " + model + " --out " + first + " " + Path("good.csv"), &out, &err), 0) << err;
+  ASSERT_EQ(Run("identify --noise-ar 0 --model " + model + " --out " + first + " " + Path("good.csv"), &out, &err), 0)
+      << err;
   ASSERT_EQ(Run("simulate --condition one-to-one --pilot " + first + " --out " + sim, &out, &err), 0) << err;
   ASSERT_EQ(Run("identify --noise-ar 0 --model " + model + " --out " + back + " " + sim, &out, &err), 0) << err;
   const ResultFile a = LoadResultFile(first), b = LoadResultFile(back);
@@ -364,11 +358,10 @@ TEST_F(Cli, BadModelFile) {
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   text.replace(text.find("equalisation: lag-lead"), 22, "equalisation: lag");
   std::ofstream(bad) << text;
-  ExpectError("--model " + bad + " " + Path("good.csv"), "bad-model.yaml:13: key 'channels[0].equalisation': unknown value 'lag'");
+  ExpectError("--model " + bad + " " + Path("good.csv"),
+              "bad-model.yaml:13: key 'channels[0].equalisation': unknown value 'lag'");
 }
-TEST_F(Cli, UnknownInitialState) {
-  ExpectError("--initial-state mid-flight " + Path("good.csv"), "--initial-state");
-}
+TEST_F(Cli, UnknownInitialState) { ExpectError("--initial-state mid-flight " + Path("good.csv"), "--initial-state"); }
 TEST_F(Cli, MinVafOutOfRange) { ExpectError("--min-vaf 120 " + Path("good.csv"), "--min-vaf"); }
 
 // --min-vaf sets the quality flags' VAF threshold: the noise-free fit's
@@ -381,15 +374,14 @@ TEST_F(Cli, MinVafSetsTheLowVafThreshold) {
   EXPECT_EQ(j["quality"]["min_vaf"].as<double>(), 100.0);
   EXPECT_EQ(j["quality"]["low_vaf"].as<bool>(), j["vaf"]["total"].as<double>() < 100.0);
   EXPECT_EQ(j["quality"]["flagged"].as<bool>(), j["quality"]["low_vaf"].as<bool>());
-  EXPECT_NE(out.find(j["quality"]["low_vaf"].as<bool>() ? "QUALITY FLAGGED" : "quality: no flags"),
-            std::string::npos) << out;
+  EXPECT_NE(out.find(j["quality"]["low_vaf"].as<bool>() ? "QUALITY FLAGGED" : "quality: no flags"), std::string::npos)
+      << out;
 }
 
 TEST_F(Cli, WritesResultJsonWithTheIssueKeys) {
   std::string out, err;
   const std::string json = Path("result.json"), frf = Path("frf.csv");
-  ASSERT_EQ(Run("identify --seed 3 --out " + json + " --frf " + frf + " " + Path("good.csv") + " " +
-                    Path("good2.csv"),
+  ASSERT_EQ(Run("identify --seed 3 --out " + json + " --frf " + frf + " " + Path("good.csv") + " " + Path("good2.csv"),
                 &out, &err),
             0)
       << err;
@@ -397,10 +389,11 @@ TEST_F(Cli, WritesResultJsonWithTheIssueKeys) {
   const YAML::Node j = YAML::LoadFile(json);
   std::set<std::string> keys;
   for (const auto& kv : j) keys.insert(kv.first.as<std::string>());
-  EXPECT_EQ(keys, (std::set<std::string>{"model", "parameters", "std_errors", "vaf", "residual_variance",
-                                         "log_likelihood", "aic", "bic", "at_bound", "evaluations",
-                                         "seconds", "runs", "samples", "initial_state", "window",
-                                         "washout", "remnant", "record_start", "noise_model", "quality"}));
+  EXPECT_EQ(keys,
+            (std::set<std::string>{"model",          "parameters", "std_errors",   "vaf",           "residual_variance",
+                                   "log_likelihood", "aic",        "bic",          "at_bound",      "evaluations",
+                                   "seconds",        "runs",       "samples",      "initial_state", "window",
+                                   "washout",        "remnant",    "record_start", "noise_model",   "quality"}));
   // The window's length and the washout fitted to the runs.
   EXPECT_NEAR(j["window"]["seconds"].as<double>(), 81.92, 1e-9);
   EXPECT_NEAR(j["window"]["start"].as<double>(), 8.08, 1e-9);
@@ -424,8 +417,7 @@ TEST_F(Cli, WritesResultJsonWithTheIssueKeys) {
   std::set<std::string> pkeys;
   for (const auto& kv : j["parameters"]) pkeys.insert(kv.first.as<std::string>());
   EXPECT_EQ(pkeys, (std::set<std::string>{"K_v", "T_L", "tau_v", "K_m", "tau_m", "omega_nm", "zeta_nm"}));
-  for (const char* k : {"total", "visual", "motion", "visual_partial", "motion_partial"})
-    EXPECT_TRUE(j["vaf"][k]) << k;
+  for (const char* k : {"total", "visual", "motion", "visual_partial", "motion_partial"}) EXPECT_TRUE(j["vaf"][k]) << k;
   EXPECT_NEAR(j["parameters"]["K_v"].as<double>(), 1.80, 0.009);
   EXPECT_EQ(j["at_bound"].size(), 0u);
   // The quality flags (noise-free runs: none).

@@ -107,9 +107,11 @@ INSTANTIATE_TEST_SUITE_P(
     Cases, BadModelFile,
     ::testing::Values(
         BadCase{"UnknownTopKey", "name: test\n", "name: test\nchanels: []\n", "m.yaml:2: key 'chanels': unknown key"},
-        BadCase{"UnknownParamKey", "start: 1.0}", "start: 1.0, step: 1}", "m.yaml:12: key 'channels[0].lag.step': unknown key"},
+        BadCase{"UnknownParamKey", "start: 1.0}", "start: 1.0, step: 1}",
+                "m.yaml:12: key 'channels[0].lag.step': unknown key"},
         BadCase{"StartOutsideBounds", "start: 1.0}", "start: 11.0}", "m.yaml:12: key 'channels[0].lag.start'"},
-        BadCase{"LoNotBelowHi", "lo: 0.01, hi: 10.0", "lo: 10.0, hi: 10.0", "m.yaml:12: key 'channels[0].lag.hi': must be greater"},
+        BadCase{"LoNotBelowHi", "lo: 0.01, hi: 10.0", "lo: 10.0, hi: 10.0",
+                "m.yaml:12: key 'channels[0].lag.hi': must be greater"},
         BadCase{"LagNotPositive", "lo: 0.01, hi: 10.0", "lo: 0.0, hi: 10.0", "key 'channels[0].lag.lo'"},
         BadCase{"NegativeDelay", "lo: 0.05, hi: 0.6", "lo: -0.05, hi: 0.6", "key 'channels[0].delay.lo'"},
         BadCase{"UnknownEqualisation", "equalisation: lag-lead", "equalisation: lead-lag",
@@ -119,17 +121,20 @@ INSTANTIATE_TEST_SUITE_P(
                 "m.yaml:12: key 'channels[0].lag': not used by equalisation lead"},
         BadCase{"MissingLag", "    lag: {name: T_I, lo: 0.01, hi: 10.0, start: 1.0}\n", "",
                 "key 'channels[0].lag': missing required key"},
-        BadCase{"DuplicateName", "name: T_I,", "name: T_L,", "key 'channels[0].lag.name': parameter name 'T_L' is used twice"},
+        BadCase{"DuplicateName", "name: T_I,", "name: T_L,",
+                "key 'channels[0].lag.name': parameter name 'T_L' is used twice"},
         BadCase{"VestibularOnError", "vestibular: none", "vestibular: canals", "key 'channels[0].vestibular'"},
         BadCase{"Improper", "equalisation: gain\n    vestibular: canals", "equalisation: lead\n    vestibular: none",
                 "key 'channels[1].lead': missing required key"},
         BadCase{"ImproperDoubleLead", "input: acceleration\n    equalisation: gain\n    vestibular: canals\n",
                 "input: acceleration\n    equalisation: double-lead\n    vestibular: none\n"
-                "    lead: {name: T_m1, lo: 0.0, hi: 1.0, start: 0.1}\n    lead2: {name: T_m2, lo: 0.0, hi: 1.0, start: 0.1}\n",
+                "    lead: {name: T_m1, lo: 0.0, hi: 1.0, start: 0.1}\n    lead2: {name: T_m2, lo: 0.0, hi: 1.0, "
+                "start: 0.1}\n",
                 "key 'channels[1].equalisation': double-lead on input acceleration with vestibular none is improper"},
         BadCase{"NegativeMotionGain", "name: K_m, lo: 0.0", "name: K_m, lo: -1.0",
                 "key 'channels[1].gain': lo must be >= 0 for a motion channel"},
-        BadCase{"SecondErrorChannel", "input: acceleration", "input: error", "key 'channels[1].input': a second channel"},
+        BadCase{"SecondErrorChannel", "input: acceleration", "input: error",
+                "key 'channels[1].input': a second channel"},
         BadCase{"NotANumber", "hi: 30.0", "hi: fast", "m.yaml:3: key 'neuromuscular.omega.hi': expected a number"}),
     [](const auto& info) { return std::string(info.param.name); });
 

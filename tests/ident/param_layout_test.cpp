@@ -29,7 +29,7 @@ pilot::PilotParams Distinct() {
 
 // Field by name, written independently of the layout.
 std::map<std::string, double> ByName(const pilot::PilotParams& p) {
-  return {{"K_v", p.K_v},     {"T_L", p.T_L},          {"tau_v", p.tau_v},    {"K_m", p.K_m},
+  return {{"K_v", p.K_v},     {"T_L", p.T_L},           {"tau_v", p.tau_v},    {"K_m", p.K_m},
           {"tau_m", p.tau_m}, {"omega_nm", p.omega_nm}, {"zeta_nm", p.zeta_nm}};
 }
 

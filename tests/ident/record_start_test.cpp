@@ -17,8 +17,8 @@
 namespace cybercue::ident {
 namespace {
 
-constexpr double kSeTol = 3.0;       // estimates within 3 standard errors of the truth
-constexpr double kWindow = 81.92;    // s, the measurement window
+constexpr double kSeTol = 3.0;        // estimates within 3 standard errors of the truth
+constexpr double kWindow = 81.92;     // s, the measurement window
 constexpr double kCutVsFullSe = 1.5;  // cut vs whole-run estimate, in the cut's standard errors
 
 // The last n samples of a run, time restarted at 0 (a lab's window-only file).
@@ -97,8 +97,7 @@ TEST_P(MidFlight, CutWindowIsDetectedAndRecovered) {
   EXPECT_TRUE(ref.record_start.at_rest);
   const auto a = ToArray(r.params), b = ToArray(ref.params);
   const ParamLayout lay(r.model == ModelKind::kMultimodal);
-  for (int p : lay.free())
-    EXPECT_LE(std::abs(a[p] - b[p]), kCutVsFullSe * r.std_errors[p]) << kParamNames[p];
+  for (int p : lay.free()) EXPECT_LE(std::abs(a[p] - b[p]), kCutVsFullSe * r.std_errors[p]) << kParamNames[p];
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, MidFlight,

@@ -16,11 +16,11 @@
 namespace cybercue::ident {
 namespace {
 
-constexpr double kDt = 0.01;           // s
-constexpr size_t kWindow = 8192;       // samples
-constexpr double kSigmas = 3.0;        // estimates within 3 reported standard errors
-constexpr int kReplications = 40;      // Monte Carlo of the standard errors
-constexpr double kSeRatioTol = 0.3;    // observed spread / reported SE within 1 +- 0.3 (40 replications)
+constexpr double kDt = 0.01;         // s
+constexpr size_t kWindow = 8192;     // samples
+constexpr double kSigmas = 3.0;      // estimates within 3 reported standard errors
+constexpr int kReplications = 40;    // Monte Carlo of the standard errors
+constexpr double kSeRatioTol = 0.3;  // observed spread / reported SE within 1 +- 0.3 (40 replications)
 // Closed-loop share of var(u): relative. The remnant also drives e through
 // the loop, so the fitted model explains a little of it (measured: 1.6 of
 // 50.9 points at one-to-one, 3 % relative); the residual's share is that much low.
@@ -132,9 +132,10 @@ TEST_P(ClosedLoop, MatchesTheInjectedRemnant) {
   EXPECT_NEAR(res.remnant.K_n_single_run, p.remnant.K_n,
               kSigmas * res.remnant.se_K_n * std::sqrt(static_cast<double>(c.runs)));
   EXPECT_NEAR(res.remnant.share_of_var_u, true_share, kShareRelTol * true_share);
-  std::printf("%s, %d run(s): K_n %.5f +- %.5f (true %.5f), T_n %.4f +- %.4f s (true %.2f), share %.2f %% (true %.2f %%)\n",
-              c.condition.c_str(), c.runs, res.remnant.K_n, res.remnant.se_K_n, true_kn, res.remnant.T_n,
-              res.remnant.se_T_n, p.remnant.T_n, res.remnant.share_of_var_u, true_share);
+  std::printf(
+      "%s, %d run(s): K_n %.5f +- %.5f (true %.5f), T_n %.4f +- %.4f s (true %.2f), share %.2f %% (true %.2f %%)\n",
+      c.condition.c_str(), c.runs, res.remnant.K_n, res.remnant.se_K_n, true_kn, res.remnant.T_n, res.remnant.se_T_n,
+      p.remnant.T_n, res.remnant.share_of_var_u, true_share);
 }
 
 INSTANTIATE_TEST_SUITE_P(Conditions, ClosedLoop,

@@ -21,9 +21,8 @@ TEST(SeedRobustness, SameOptimumIn19Of20Seeds) {
     best = std::min(best, rs.back().residual_variance);
   }
   int same = 0;
-  const auto ref = std::min_element(rs.begin(), rs.end(), [](const Result& a, const Result& b) {
-    return a.residual_variance < b.residual_variance;
-  });
+  const auto ref = std::min_element(
+      rs.begin(), rs.end(), [](const Result& a, const Result& b) { return a.residual_variance < b.residual_variance; });
   for (const auto& r : rs) {
     bool ok = r.residual_variance <= best * (1.0 + 1e-6);
     const auto x = test::ParamArray(r.params), y = test::ParamArray(ref->params);

@@ -21,9 +21,12 @@ namespace cybercue::ident {
 // ident:: type's PrintTo.
 static std::string MethodName(GlobalMethod m) {
   switch (m) {
-    case GlobalMethod::kMlslLds: return "mlsl_lds";
-    case GlobalMethod::kMlsl: return "mlsl";
-    case GlobalMethod::kCrs2: return "crs2";
+    case GlobalMethod::kMlslLds:
+      return "mlsl_lds";
+    case GlobalMethod::kMlsl:
+      return "mlsl";
+    case GlobalMethod::kCrs2:
+      return "crs2";
   }
   return "unknown";
 }
@@ -299,26 +302,24 @@ TEST_P(PolishOutsideStart, AtAMinimumBeyondTheBoundStaysOnIt) {
   EXPECT_NEAR(x[0], kHi, kPolishTol);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Starts, PolishOutsideStart,
-    ::testing::Values(OutsideStart{"OneUlpAboveHi", std::nextafter(1.5, 2.0)},
-                      OutsideStart{"OneUlpBelowLo", std::nextafter(0.02, 0.0)},
-                      OutsideStart{"FarAboveHi", 40.0}, OutsideStart{"FarBelowLo", -7.0}),
-    [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Starts, PolishOutsideStart,
+                         ::testing::Values(OutsideStart{"OneUlpAboveHi", std::nextafter(1.5, 2.0)},
+                                           OutsideStart{"OneUlpBelowLo", std::nextafter(0.02, 0.0)},
+                                           OutsideStart{"FarAboveHi", 40.0}, OutsideStart{"FarBelowLo", -7.0}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 // The identifier's local search from a user start outside the bounds (no
 // global stage): every start it passes on is clamped, and the result is the
 // one from the clamped start.
 TEST(IdentifyOutsideStart, LocalSearchFromAStartOutsideTheBoundsRuns) {
   const auto cfg = test::Config();
-  const Data d =
-      PrepareData({test::SimulateRun(cfg, "k1-w0.5", test::TruePilot("k1-w0.5"), 0.01, 1, 3, false)}, {});
+  const Data d = PrepareData({test::SimulateRun(cfg, "k1-w0.5", test::TruePilot("k1-w0.5"), 0.01, 1, 3, false)}, {});
   Options o;
   o.global_search = false;
   pilot::PilotParams start = test::TruePilot("k1-w0.5");
   start.zeta_nm = std::nextafter(o.bounds.hi[kZetaNm], 10.0);  // a rounding error above
-  start.omega_nm = o.bounds.lo[kOmegaNm] - 3.0;                 // a lot below
-  start.tau_v = 2.0;                                            // a lot above
+  start.omega_nm = o.bounds.lo[kOmegaNm] - 3.0;                // a lot below
+  start.tau_v = 2.0;                                           // a lot above
   o.initial = start;
   Result r;
   EXPECT_NO_THROW(r = Identify(d, o));

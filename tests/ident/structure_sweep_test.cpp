@@ -78,7 +78,8 @@ TEST(StructureSweep, LeadOnDoubleIntegratorOverSeeds) {
         test::FlyElement(m, ValuesFromSeed(m, p), 0.016, test::Element::kDoubleIntegrator, 1.0, seed);
     const Result r = Identify({run}, test::WholeRecord(m));
     for (const ParamRow& row : ParamRows(r)) {
-      const auto i = static_cast<size_t>(std::find(kParamNames.begin(), kParamNames.end(), row.name) - kParamNames.begin());
+      const auto i =
+          static_cast<size_t>(std::find(kParamNames.begin(), kParamNames.end(), row.name) - kParamNames.begin());
       t.Add(row.value, truth[i], row.std_error, "seed " + std::to_string(seed) + " " + row.name);
     }
     EXPECT_FALSE(r.quality.flagged()) << seed << ": " << r.quality.Reasons().front();

@@ -19,9 +19,9 @@
 namespace cybercue::ident {
 namespace {
 
-constexpr double kSeTol = 3.0;            // estimates within 3 standard errors of the truth
+constexpr double kSeTol = 3.0;             // estimates within 3 standard errors of the truth
 constexpr double kSecondMethodTol = 2e-3;  // general vs seed evaluator, relative (optimiser tolerances)
-constexpr double kLagLeadVafGain = 2.0;   // VAF points the lag-lead model gains over lead-only, at least
+constexpr double kLagLeadVafGain = 2.0;    // VAF points the lag-lead model gains over lead-only, at least
 
 // The lag-lead pilot of the gain-element tests: a lag T_I = 2.5 s (the
 // pilot integrates around crossover, ~2 rad/s with K_c = 1).
@@ -77,7 +77,8 @@ TEST(Structure, LeadOnDoubleIntegratorRecoveredMidFlight) {
   EXPECT_GT(r.vaf_unclipped.total, 60.0);
   const auto t = ToArray(truth);
   for (const ParamRow& row : ParamRows(r)) {
-    const double want = t[static_cast<size_t>(std::find(kParamNames.begin(), kParamNames.end(), row.name) - kParamNames.begin())];
+    const double want =
+        t[static_cast<size_t>(std::find(kParamNames.begin(), kParamNames.end(), row.name) - kParamNames.begin())];
     ASSERT_TRUE(std::isfinite(row.std_error)) << row.name;
     EXPECT_LE(std::abs(row.value - want), kSeTol * row.std_error) << row.name << " " << row.value << " vs " << want;
   }
@@ -108,8 +109,8 @@ TEST_P(MotionOnRate, RecoveredMidFlight) {
   set("tau_m", 0.15);
   set("omega_nm", 11.0);
   set("zeta_nm", 0.3);
-  const RunSignals run = test::FlyElement(m, truth, kRateMotionRemnant, test::Element::kDoubleIntegrator, 1.0,
-                                          45, 90.0, 8192, /*motion=*/true, GetParam());
+  const RunSignals run = test::FlyElement(m, truth, kRateMotionRemnant, test::Element::kDoubleIntegrator, 1.0, 45, 90.0,
+                                          8192, /*motion=*/true, GetParam());
   const Result r = Identify({run}, test::WholeRecord(m));
   EXPECT_FALSE(r.record_start.at_rest);
   EXPECT_TRUE(r.notes.empty());  // the motion channel is kept: phi_w is not 0
@@ -187,7 +188,8 @@ TEST(Structure, GeneralEvaluatorAgreesWithTheSeeds) {
   const auto va = ToArray(a.params);
   for (int i = 0; i < kNumParams; ++i) {
     const size_t j = static_cast<size_t>(s.model.Find(kParamNames[static_cast<size_t>(i)]));
-    EXPECT_NEAR(s.values[j], va[static_cast<size_t>(i)], kSecondMethodTol * std::max(1.0, std::abs(va[static_cast<size_t>(i)])))
+    EXPECT_NEAR(s.values[j], va[static_cast<size_t>(i)],
+                kSecondMethodTol * std::max(1.0, std::abs(va[static_cast<size_t>(i)])))
         << kParamNames[static_cast<size_t>(i)];
     EXPECT_NEAR(s.std_errors[j], a.std_errors[static_cast<size_t>(i)], 0.05 * a.std_errors[static_cast<size_t>(i)])
         << kParamNames[static_cast<size_t>(i)];

@@ -26,9 +26,9 @@ inline pilot::ModelStructure ShippedModel(const std::string& file) {
   return config::LoadModelFile(std::string(CYBERCUE_CONFIG_DIR) + "/models/" + file);
 }
 
-inline RunSignals FlyElement(const pilot::ModelStructure& m, const std::vector<double>& v, double K_n,
-                             Element element, double K_c, uint64_t seed, double seconds = 90.0,
-                             size_t window = 8192, bool motion = false, double T_n = 0.2) {
+inline RunSignals FlyElement(const pilot::ModelStructure& m, const std::vector<double>& v, double K_n, Element element,
+                             double K_c, uint64_t seed, double seconds = 90.0, size_t window = 8192,
+                             bool motion = false, double T_n = 0.2) {
   const auto cfg = Config();
   const double dt = 0.01;
   const size_t n = static_cast<size_t>(std::lround(seconds / dt));

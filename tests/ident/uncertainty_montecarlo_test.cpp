@@ -25,8 +25,7 @@ TEST(UncertaintyMonteCarlo, SpreadVersusStdErrors) {
       std::array<double, kNumParams> se{}, sew{};
       for (int rep = 0; rep < R; ++rep) {
         std::vector<RunSignals> v;
-        for (int i = 0; i < 5; ++i)
-          v.push_back(test::SimulateRun(cfg, c, p, 0.01, 1, 1000 + 10 * rep + i, true));
+        for (int i = 0; i < 5; ++i) v.push_back(test::SimulateRun(cfg, c, p, 0.01, 1, 1000 + 10 * rep + i, true));
         Options o;
         o.global_search = false;
         o.initial = p;
@@ -45,8 +44,8 @@ TEST(UncertaintyMonteCarlo, SpreadVersusStdErrors) {
         for (auto& e : est) m += e[i] / R;
         for (auto& e : est) s2 += (e[i] - m) * (e[i] - m) / (R - 1);
         const double sd = std::sqrt(s2);
-        std::printf("  %-8s true %8.4f bias %+8.4f  sd %8.4g  se %8.4g  se(white CRB) %8.4g\n",
-                    kParamNames[i], t[i], m - t[i], sd, se[i], sew[i]);
+        std::printf("  %-8s true %8.4f bias %+8.4f  sd %8.4g  se %8.4g  se(white CRB) %8.4g\n", kParamNames[i], t[i],
+                    m - t[i], sd, se[i], sew[i]);
         if (arq == 1 && sd > 0.0) {
           // With R = 10 the spread itself is only known to about +-25 %: the
           // coloured-noise standard errors must agree with it within a factor

@@ -13,9 +13,9 @@
 namespace cybercue::ident {
 namespace {
 
-constexpr double kExact = 1e-9;   // %, identities that hold to rounding
-constexpr size_t kN = 8192;       // one base period at 100 Hz
-constexpr double kDt = 0.01;      // s
+constexpr double kExact = 1e-9;  // %, identities that hold to rounding
+constexpr size_t kN = 8192;      // one base period at 100 Hz
+constexpr double kDt = 0.01;     // s
 
 // A sine at harmonic n of the 81.92 s base period: sines of different
 // harmonics are exactly orthogonal over the window (uncorrelated).

@@ -21,11 +21,11 @@
 namespace cybercue::ident {
 namespace {
 
-constexpr double kDt = 0.01;              // s
-constexpr size_t kSamples = 9000;         // 90 s
-constexpr double kAnalyticTol = 2e-4;     // trapezoidal integral, O((w dt)^2)
-constexpr double kSimulatedTol = 1e-3;    // the task's discretised washout
-constexpr double kPeriodTol = 1e-9;       // s
+constexpr double kDt = 0.01;            // s
+constexpr size_t kSamples = 9000;       // 90 s
+constexpr double kAnalyticTol = 2e-4;   // trapezoidal integral, O((w dt)^2)
+constexpr double kSimulatedTol = 1e-3;  // the task's discretised washout
+constexpr double kPeriodTol = 1e-9;     // s
 
 struct Case {
   double K, omega;
@@ -70,8 +70,8 @@ TEST_P(Analytic, RecoversKAndOmega) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Eq1, Analytic,
-                         ::testing::Values(Case{1.0, 0.0}, Case{1.0, 0.5}, Case{0.5, 0.5},
-                                           Case{0.7, 0.3}, Case{2.0, 1.5}, Case{0.2, 3.0}),
+                         ::testing::Values(Case{1.0, 0.0}, Case{1.0, 0.5}, Case{0.5, 0.5}, Case{0.7, 0.3},
+                                           Case{2.0, 1.5}, Case{0.2, 3.0}),
                          [](const auto& i) {  // k0_7_w0_3: K 0.7, omega 0.3 rad/s
                            std::ostringstream o;
                            o << "k" << i.param.K << "_w" << i.param.omega;
@@ -130,8 +130,7 @@ INSTANTIATE_TEST_SUITE_P(Conditions, Simulated,
 
 // The seed's four conditions are told apart; a small (1 %) perturbation is not.
 TEST(WashoutFit, ToleranceSeparatesTheSeedConditions) {
-  const std::vector<WashoutEstimate> seed = {
-      {0.0, std::nan(""), 0}, {0.5, 0.5, 0}, {1.0, 0.5, 0}, {1.0, 0.0, 0}};
+  const std::vector<WashoutEstimate> seed = {{0.0, std::nan(""), 0}, {0.5, 0.5, 0}, {1.0, 0.5, 0}, {1.0, 0.0, 0}};
   for (size_t i = 0; i < seed.size(); ++i)
     for (size_t j = 0; j < seed.size(); ++j) EXPECT_EQ(SameWashout(seed[i], seed[j]), i == j) << i << " " << j;
   EXPECT_TRUE(SameWashout({1.0, 0.5, 0}, {1.01, 0.505, 0}));

@@ -46,8 +46,7 @@ TEST_P(BadConfigTest, FailsCleanly) {
   std::filesystem::copy(std::string(CYBERCUE_CONFIG_DIR) + "/criteria", dir / "criteria",
                         std::filesystem::copy_options::recursive);
   const std::string out = dir / "run.csv";
-  const auto r = RunCybercue("replay --config " + cfg + " --condition k1-w0.5 --stick " + kRef +
-                             " --out " + out);
+  const auto r = RunCybercue("replay --config " + cfg + " --condition k1-w0.5 --stick " + kRef + " --out " + out);
   EXPECT_NE(r.exit_code, 0);
   EXPECT_EQ(testing::CountLines(r.out), 1) << r.out;
   EXPECT_TRUE(std::regex_search(r.out, std::regex(c.expect))) << r.out;
@@ -61,13 +60,15 @@ INSTANTIATE_TEST_SUITE_P(
     Cases, BadConfigTest,
     ::testing::Values(
         ConfigCase{"unknown_top", "stick_gain: 1.0", "stick_gian: 1.0", "key 'stick_gian': unknown key"},
-        ConfigCase{"unknown_nested", "    rtol: 1.0e-8", "    rtoll: 1.0e-8", "key 'aircraft.integrator.rtoll': unknown key"},
+        ConfigCase{"unknown_nested", "    rtol: 1.0e-8", "    rtoll: 1.0e-8",
+                   "key 'aircraft.integrator.rtoll': unknown key"},
         ConfigCase{"missing", "  num: [4.627, 9.429826]\n", "", "key 'aircraft.num': missing required key"},
         ConfigCase{"wrong_type", "stick_gain: 1.0", "stick_gain: one", "key 'stick_gain': expected a number"},
         ConfigCase{"non_finite", "stick_gain: 1.0", "stick_gain: .nan", "key 'stick_gain': value is NaN"},
         ConfigCase{"inf", "duration_s: 90 ", "duration_s: .inf ", "key 'duration_s': value must be finite"},
         ConfigCase{"improper", "den: [1, 4.646, 7.937, 0]", "den: [2]", "improper transfer function"},
-        ConfigCase{"list_length", "amplitude_deg: [0.698, 0.489,", "amplitude_deg: [0.489,", "expected 10 numbers, got 9"},
+        ConfigCase{"list_length", "amplitude_deg: [0.698, 0.489,", "amplitude_deg: [0.489,",
+                   "expected 10 numbers, got 9"},
         ConfigCase{"integrator", "method: arkode", "method: euler", "unknown integrator 'euler'"},
         ConfigCase{"range", "sample_rate_hz: 100", "sample_rate_hz: -5", "key 'sample_rate_hz': value -5 is outside"},
         ConfigCase{"yaml_syntax", "forcing:", "forcing: [", "YAML parse error"}),
@@ -124,17 +125,15 @@ TEST_P(BadStickTest, FailsCleanly) {
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, BadStickTest,
-    ::testing::Values(
-        StickCase{"short", -1, "", "too short: 8999 rows, need 9000"},
-        StickCase{"no_t", -1, "", "missing column 't'"},
-        StickCase{"rate", -1, "", "wrong sample rate"},
-        StickCase{"empty", -1, "", "file is empty"},
-        StickCase{"nan", 4000, "40.000000,nan", "stick.csv:4002: column 'u': value is NaN"},
-        StickCase{"inf", 17, "0.170000,inf", "stick.csv:19: column 'u': value is infinite"},
-        StickCase{"non_monotonic", 300, "2.980000,0.1", "stick.csv:302: time is not increasing"},
-        StickCase{"missing_time", 10, ",0.1", "stick.csv:12: column 't': not a number"},
-        StickCase{"missing_cell", 10, "0.100000", "stick.csv:12: expected 2 values, got 1"},
-        StickCase{"text", 5, "0.050000,abc", "stick.csv:7: column 'u': not a number: 'abc'"}),
+    ::testing::Values(StickCase{"short", -1, "", "too short: 8999 rows, need 9000"},
+                      StickCase{"no_t", -1, "", "missing column 't'"}, StickCase{"rate", -1, "", "wrong sample rate"},
+                      StickCase{"empty", -1, "", "file is empty"},
+                      StickCase{"nan", 4000, "40.000000,nan", "stick.csv:4002: column 'u': value is NaN"},
+                      StickCase{"inf", 17, "0.170000,inf", "stick.csv:19: column 'u': value is infinite"},
+                      StickCase{"non_monotonic", 300, "2.980000,0.1", "stick.csv:302: time is not increasing"},
+                      StickCase{"missing_time", 10, ",0.1", "stick.csv:12: column 't': not a number"},
+                      StickCase{"missing_cell", 10, "0.100000", "stick.csv:12: expected 2 values, got 1"},
+                      StickCase{"text", 5, "0.050000,abc", "stick.csv:7: column 'u': not a number: 'abc'"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(BadInput, UnknownConditionListsTheConfiguredOnes) {

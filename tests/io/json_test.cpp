@@ -58,8 +58,8 @@ TEST_P(JsonNumberRoundTrip, ReadsBackExactly) {
 
 INSTANTIATE_TEST_SUITE_P(Values, JsonNumberRoundTrip,
                          ::testing::Values(0.0, 1.0, -2.5, 0.1, 1.0 / 3.0, 6.02214076e23, 5e-324,
-                                           std::numeric_limits<double>::max(),
-                                           std::numeric_limits<double>::min(), -1.2345678901234567e-89));
+                                           std::numeric_limits<double>::max(), std::numeric_limits<double>::min(),
+                                           -1.2345678901234567e-89));
 
 TEST(JsonNumber, NonFiniteIsNull) {
   EXPECT_EQ(JsonNumber(std::numeric_limits<double>::quiet_NaN()), "null");

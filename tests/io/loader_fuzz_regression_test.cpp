@@ -58,13 +58,10 @@ const std::map<std::string, Loader>& Loaders() {
       {"identifier_json", {"pilots", ".json", [](auto& f, auto&) { config::LoadPilotFile(f); }}},
       {"platform", {"platform", ".yaml", [](auto& f, auto&) { config::LoadPlatformConfig(f); }}},
       {"washout_chain", {"washout", ".yaml", [](auto& f, auto&) { config::LoadChainSpec(f); }}},
-      {"criterion",
-       {"criteria", ".yaml", [](auto& f, auto&) { config::LoadSchroederCriterion(f); }}},
+      {"criterion", {"criteria", ".yaml", [](auto& f, auto&) { config::LoadSchroederCriterion(f); }}},
       {"plan",
        {"experiments", ".yaml",
-        [](auto& f, auto& c) {
-          experiment::LoadPlan(f, config::LoadTaskConfig(c + "/roll-tracking.yaml"));
-        }}},
+        [](auto& f, auto& c) { experiment::LoadPlan(f, config::LoadTaskConfig(c + "/roll-tracking.yaml")); }}},
       {"protocol", {"protocols", ".yaml", [](auto& f, auto&) { session::LoadProtocol(f, {}); }}},
       {"stick_profile", {"sticks", ".yaml", [](auto& f, auto&) { stick::LoadStickProfile(f); }}},
       {"omct", {"omct", ".yaml", [](auto& f, auto&) { cueing::LoadOmctDefinition(f); }}},
@@ -78,11 +75,9 @@ const std::map<std::string, Loader>& Loaders() {
           cueing::TuneObjective o;
           cueing::LoadOmctTarget(f, &o);
         }}},
-      {"aircraft_motion",
-       {"tune", ".csv", [](auto& f, auto&) { cueing::ReadAircraftMotionCsv(f, 0.01); }}},
+      {"aircraft_motion", {"tune", ".csv", [](auto& f, auto&) { cueing::ReadAircraftMotionCsv(f, 0.01); }}},
       {"result_file", {"pilots", ".json", [](auto& f, auto&) { ident::LoadResultFile(f); }}},
-      {"session_manifest",
-       {"sessions", ".json", [](auto& f, auto&) { session::ReadManifest(f); }}},
+      {"session_manifest", {"sessions", ".json", [](auto& f, auto&) { session::ReadManifest(f); }}},
   };
   return m;
 }
@@ -107,8 +102,7 @@ const std::map<std::string, std::string> kExpected = {
     {"pilot/list-as-key.yaml", "top level: keys must be plain strings, not lists or maps"},
     {"pilot/map-as-key-nested.yaml", "'remnant': keys must be plain strings, not lists or maps"},
     // A region without `polygon` used to escape as YAML::InvalidNode.
-    {"criterion/region-without-polygon.yaml",
-     "key 'regions[1].polygon': needs at least 3 [gain, phase_deg] vertices"},
+    {"criterion/region-without-polygon.yaml", "key 'regions[1].polygon': needs at least 3 [gain, phase_deg] vertices"},
 };
 
 std::vector<std::string> RegressionFiles() {
@@ -117,8 +111,7 @@ std::vector<std::string> RegressionFiles() {
   for (const auto& d : fs::directory_iterator(kRegressions))
     if (d.is_directory())
       for (const auto& f : fs::directory_iterator(d.path()))
-        if (f.is_regular_file())
-          out.push_back(d.path().filename().string() + "/" + f.path().filename().string());
+        if (f.is_regular_file()) out.push_back(d.path().filename().string() + "/" + f.path().filename().string());
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -137,41 +130,36 @@ TEST_P(LoaderFuzzRegression, LoadsOrThrowsOneLineInputError) {
   const fs::path config = scratch.path() / "config";
   fs::copy(CYBERCUE_CONFIG_DIR, config, fs::copy_options::recursive);
   fs::create_directories(config / loader.subdir);  // sessions/ is not in config/
-  const std::string input =
-      (config / loader.subdir / ("fuzz-input" + loader.ext)).lexically_normal().string();
+  const std::string input = (config / loader.subdir / ("fuzz-input" + loader.ext)).lexically_normal().string();
   fs::copy_file(kRegressions / rel, input);
 
   const auto expected = kExpected.find(rel);
   try {
     loader.load(input, config.string());
-    EXPECT_EQ(expected, kExpected.end()) << rel << " loaded; expected an InputError with '"
-                                         << expected->second << "'";
+    EXPECT_EQ(expected, kExpected.end()) << rel << " loaded; expected an InputError with '" << expected->second << "'";
   } catch (const InputError& e) {
     const std::string m = e.what();
     EXPECT_EQ(m.find('\n'), std::string::npos) << "not one line: " << m;
     EXPECT_EQ(m.find('\r'), std::string::npos) << "not one line: " << m;
     EXPECT_NE(m.find("fuzz-input"), std::string::npos) << "does not name the file: " << m;
     if (expected != kExpected.end())
-      EXPECT_NE(m.find(expected->second), std::string::npos)
-          << "message: " << m << "\nexpected: " << expected->second;
+      EXPECT_NE(m.find(expected->second), std::string::npos) << "message: " << m << "\nexpected: " << expected->second;
   } catch (const std::exception& e) {
     ADD_FAILURE() << rel << ": escaped as a non-InputError exception: " << e.what();
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Inputs, LoaderFuzzRegression, ::testing::ValuesIn(RegressionFiles()),
-                         [](const auto& info) {
-                           std::string n = info.param;
-                           for (char& c : n)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Inputs, LoaderFuzzRegression, ::testing::ValuesIn(RegressionFiles()), [](const auto& info) {
+  std::string n = info.param;
+  for (char& c : n)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return n;
+});
 
 TEST(LoaderFuzzRegression, EveryExpectedInputIsCommitted) {
   const auto files = RegressionFiles();
   for (const auto& [rel, fragment] : kExpected)
-    EXPECT_NE(std::find(files.begin(), files.end(), rel), files.end())
-        << "fuzz/regressions/" << rel << " is missing";
+    EXPECT_NE(std::find(files.begin(), files.end(), rel), files.end()) << "fuzz/regressions/" << rel << " is missing";
 }
 
 }  // namespace

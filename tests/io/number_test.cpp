@@ -119,17 +119,17 @@ TEST_P(PrintfFormats, EqualPrintf) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Number, PrintfFormats,
-    ::testing::Values(PrintfCase{"%g", General(6)}, PrintfCase{"%.4g", General(4)}, PrintfCase{"%.9g", General(9)},
-                      PrintfCase{"%.10g", General(10)}, PrintfCase{"%.0f", Fixed(0)}, PrintfCase{"%.2f", Fixed(2)},
-                      PrintfCase{"%.3f", Fixed(3)}),
-    [](const auto& info) {
-      std::string n = info.param.printf_format + 1;  // "%.10g" -> "_10g"
-      for (char& c : n)
-        if (c == '.') c = '_';
-      return "pct" + n;
-    });
+INSTANTIATE_TEST_SUITE_P(Number, PrintfFormats,
+                         ::testing::Values(PrintfCase{"%g", General(6)}, PrintfCase{"%.4g", General(4)},
+                                           PrintfCase{"%.9g", General(9)}, PrintfCase{"%.10g", General(10)},
+                                           PrintfCase{"%.0f", Fixed(0)}, PrintfCase{"%.2f", Fixed(2)},
+                                           PrintfCase{"%.3f", Fixed(3)}),
+                         [](const auto& info) {
+                           std::string n = info.param.printf_format + 1;  // "%.10g" -> "_10g"
+                           for (char& c : n)
+                             if (c == '.') c = '_';
+                           return "pct" + n;
+                         });
 
 TEST(FormatNumber, FixedOfALargeValueIsWhole) {
   // %.3f of 1e300 is 305 characters: longer than the formatter's stack buffer.

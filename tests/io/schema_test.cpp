@@ -21,12 +21,15 @@ struct Toy {
 
 Schema<Toy> ToySchema() {
   Schema<Toy> s;
-  s.Number<double>("run_s", [](Toy& t) -> double& { return t.run_s; }, "s", 5.0, Range{0.0, 10.0, true, false},
-                   "run length");
-  s.Integer<int>("runs", [](Toy& t) -> int& { return t.runs; }, {}, Range::Closed(1, 9), "runs");
-  s.Bool("blind", [](Toy& t) -> bool& { return t.blind; }, false, "blind");
+  s.Number<double>(
+      "run_s", [](Toy& t) -> double& { return t.run_s; }, "s", 5.0, Range{0.0, 10.0, true, false}, "run length");
+  s.Integer<int>(
+      "runs", [](Toy& t) -> int& { return t.runs; }, {}, Range::Closed(1, 9), "runs");
+  s.Bool(
+      "blind", [](Toy& t) -> bool& { return t.blind; }, false, "blind");
   s.Declared({"name", "string", "", "required", "", "read by the loader"});
-  s.Number<double>("sub.inner", [](Toy& t) -> double& { return t.inner; }, "m", {}, Range::NonNegative(), "nested");
+  s.Number<double>(
+      "sub.inner", [](Toy& t) -> double& { return t.inner; }, "m", {}, Range::NonNegative(), "nested");
   return s;
 }
 

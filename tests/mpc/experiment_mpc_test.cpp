@@ -19,8 +19,8 @@ namespace {
 const std::string kConfig = CYBERCUE_CONFIG_DIR;
 
 TEST(MpcExperiment, ConditionFliesTheMpcChainAndIsIdentified) {
-  constexpr double kMinWashoutDeg = 0.5;   // deg: RMS of phi - phi_w under the MPC (1.45 measured)
-  constexpr double kOneToOneDeg = 1e-9;    // deg: one-to-one gives phi_w = phi
+  constexpr double kMinWashoutDeg = 0.5;  // deg: RMS of phi - phi_w under the MPC (1.45 measured)
+  constexpr double kOneToOneDeg = 1e-9;   // deg: one-to-one gives phi_w = phi
   RegisterMpcChainType();
   testing::TempDir tmp;
   // The one-to-one pilot of the seed plan's S1 (config/experiments/seed-roll.yaml)
@@ -37,9 +37,14 @@ TEST(MpcExperiment, ConditionFliesTheMpcChainAndIsIdentified) {
                      "seed: 1\n"
                      "subjects:\n"
                      "  S1:\n"
-                     "    one-to-one: " + pilot + "\n"
-                     "    mpc: " + pilot + "\n"
-                     "washouts: {mpc: " + kConfig + "/washout/mpc.yaml}\n");
+                     "    one-to-one: " +
+                         pilot +
+                         "\n"
+                         "    mpc: " +
+                         pilot +
+                         "\n"
+                         "washouts: {mpc: " +
+                         kConfig + "/washout/mpc.yaml}\n");
   experiment::ExperimentOptions o;
   o.plan_file = tmp / "plan.yaml";
   o.out_dir = tmp / "out";

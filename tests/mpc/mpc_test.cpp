@@ -65,8 +65,9 @@ TEST(MpcQp, MatchesUnconstrainedClosedForm) {
     p.Step(m);
     ASSERT_EQ(p.counters().fallbacks, 0u) << k;
     const Eigen::VectorXd got = p.last_solution().head(kInputs);
-    EXPECT_LE((got - want).norm(), kTol * std::max(1.0, want.norm())) << "tick " << k << "\n" << got.transpose()
-                                                                         << "\n" << want.transpose();
+    EXPECT_LE((got - want).norm(), kTol * std::max(1.0, want.norm())) << "tick " << k << "\n"
+                                                                      << got.transpose() << "\n"
+                                                                      << want.transpose();
   }
   // And the surge step is cued (positive surge or pitch tilt).
   EXPECT_GT(p.perceived_sim()(0), 0.0);
@@ -96,7 +97,8 @@ TEST(MpcConstraints, HoldEveryTickOnViolentInputs) {
     const washout::Pose q = p.Step(m);
     const washout::Pose v = p.velocity();
     for (int i = 0; i < 6; ++i) {
-      ASSERT_LE(std::abs(q(i)), s.position[static_cast<size_t>(i)] + kTolPos) << "tick " << k << " dof " << i << " fallbacks " << p.counters().fallbacks;
+      ASSERT_LE(std::abs(q(i)), s.position[static_cast<size_t>(i)] + kTolPos)
+          << "tick " << k << " dof " << i << " fallbacks " << p.counters().fallbacks;
       ASSERT_LE(std::abs(v(i)), s.velocity[static_cast<size_t>(i)] + kTolPos) << "tick " << k << " dof " << i;
     }
     platform::Legs legs;
@@ -113,7 +115,7 @@ TEST(MpcConstraints, HoldEveryTickOnViolentInputs) {
   // can track: solves fall back or are solved as the closest feasible
   // problem (docs/cueing-mpc.md gives the counts); the limits hold anyway.
   EXPECT_GT(c.solves_ok, c.fallbacks) << "fallbacks " << c.fallbacks << " infeasible " << c.infeasible_solves << " ok "
-                            << c.solves_ok << " max iter " << c.max_iterations;
+                                      << c.solves_ok << " max iter " << c.max_iterations;
 }
 
 // The tick allocates nothing and takes no lock.
@@ -211,8 +213,8 @@ TEST(MpcTiltRate, NeverExceedsTheLimitOnViolentInputs) {
     p.Step(m);
     const Eigen::Vector2d w = p.tilt_rate();
     ASSERT_LE(w.cwiseAbs().maxCoeff(), s.tilt_rate + kTolRate)
-        << "tick " << k << " tilt rate " << w.transpose() << " fallbacks " << p.counters().fallbacks
-        << " infeasible " << p.counters().infeasible_solves;
+        << "tick " << k << " tilt rate " << w.transpose() << " fallbacks " << p.counters().fallbacks << " infeasible "
+        << p.counters().infeasible_solves;
     peak = peak.cwiseMax(w.cwiseAbs());
   }
   // The limit binds on both tilt DOFs (else the check above proves nothing).
@@ -227,7 +229,7 @@ TEST(MpcFallback, FaultLatchesAtExactlyFaultTicksConsecutive) {
   washout::ChainSpec c = config::LoadChainSpec(kConfig + "/washout/mpc.yaml");
   MpcSpec s = static_cast<const MpcFactory&>(*c.stage).spec();
   EXPECT_EQ(s.fault_ticks, 50);  // the shipped file's solver.fault_ticks
-  s.max_iter = 1;      // a nonzero input cannot converge in one iteration
+  s.max_iter = 1;                // a nonzero input cannot converge in one iteration
   s.eps_abs = 1e-14;
   s.fault_ticks = 7;
   c.stage = std::make_shared<MpcFactory>(s);
@@ -267,8 +269,8 @@ TEST(MpcFallback, FaultLatchesAtExactlyFaultTicksConsecutive) {
 // oracle's plan moves before the step (within one horizon of it, never
 // earlier); held and decay see nothing until it arrives.
 TEST(MpcOracle, PlanMovesBeforeAStepOnlyWithTheOracle) {
-  constexpr double kZero = 1e-9;    // m, rad: "not moving"
-  constexpr double kMoved = 1e-4;   // m, rad: clearly moving
+  constexpr double kZero = 1e-9;   // m, rad: "not moving"
+  constexpr double kMoved = 1e-4;  // m, rad: clearly moving
   constexpr int kStep = 200, kTicks = 260;
   Eigen::Matrix<double, 6, Eigen::Dynamic> rec = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, kTicks);
   for (int k = kStep; k < kTicks; ++k) rec(0, k) = 1.5;  // fx step, m/s^2
@@ -369,8 +371,7 @@ INSTANTIATE_TEST_SUITE_P(
                     BadCase{"long_horizon", "steps: 10", "steps: 400", "steps"},
                     BadCase{"negative_weight", "p: 10.0", "p: -10.0", "p"},
                     BadCase{"infeasible_neutral", "leg_margin: 0.12", "leg_margin: 0.7", "leg_margin"},
-                    BadCase{"no_perception", "perception: ../perception/telban-cardullo-2005.yaml", "",
-                            "perception"},
+                    BadCase{"no_perception", "perception: ../perception/telban-cardullo-2005.yaml", "", "perception"},
                     BadCase{"unknown_key", "solver:", "solverx:", "solverx"},
                     BadCase{"tilt_rate_above_threshold", "tilt_angle: 0.3", "tilt_angle: 0.3\n  tilt_rate: 0.05",
                             "tilt_rate"},

@@ -66,11 +66,11 @@ TEST(MpcOracleCue, PerceivedErrorLowerThanHeldOnARecording) {
   const std::string oracle_file = WriteChain("oracle", "{mode: oracle, file: " + rec + "}");
   const auto oracle = cueing::Cue(motion, config::LoadChainSpec(oracle_file), plat, opt);
   const double eh = held.axes[0].perceived_rms_difference, eo = oracle.axes[0].perceived_rms_difference;
-  std::printf("fx perceived RMS error: held %.4f, oracle %.4f m/s^2 (%.1f %% lower); q held %.4f, oracle %.4f rad/s;"
-              " limited %lld / %lld\n",
-              eh, eo, 100.0 * (1.0 - eo / eh), held.axes[4].perceived_rms_difference,
-              oracle.axes[4].perceived_rms_difference, static_cast<long long>(held.limited_ticks),
-              static_cast<long long>(oracle.limited_ticks));
+  std::printf(
+      "fx perceived RMS error: held %.4f, oracle %.4f m/s^2 (%.1f %% lower); q held %.4f, oracle %.4f rad/s;"
+      " limited %lld / %lld\n",
+      eh, eo, 100.0 * (1.0 - eo / eh), held.axes[4].perceived_rms_difference, oracle.axes[4].perceived_rms_difference,
+      static_cast<long long>(held.limited_ticks), static_cast<long long>(oracle.limited_ticks));
   EXPECT_LT(eo, (1.0 - kMinGain) * eh);
   // Combined over the axes, as a fraction of each axis's threshold.
   double ch = 0.0, co = 0.0;

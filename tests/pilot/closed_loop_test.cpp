@@ -29,13 +29,11 @@ namespace {
 // of the pilot and washout channels (~ (w dt)^2/12: 3e-4 at 6 rad/s, 2.6e-3 at
 // 17.6 rad/s) and aliasing of the held stick through Hc (< 1e-4).
 constexpr double kLineRelTol = 5e-3;
-constexpr double kRmsRatioMax = 0.75;   // RMS e / RMS(ft + fd)
-constexpr double kGrowthMax = 1.5;      // RMS e (last 20 s) / RMS e (20-40 s)
+constexpr double kRmsRatioMax = 0.75;  // RMS e / RMS(ft + fd)
+constexpr double kGrowthMax = 1.5;     // RMS e (last 20 s) / RMS e (20-40 s)
 constexpr double kVafLo = 0.70, kVafHi = 0.90;
 
-config::TaskConfig Config() {
-  return config::LoadTaskConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
-}
+config::TaskConfig Config() { return config::LoadTaskConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml"); }
 
 std::complex<double> Dft(const std::vector<double>& x, size_t start, size_t n, double w, double dt) {
   std::complex<double> s = 0;
@@ -72,8 +70,8 @@ struct Signals {
   std::vector<double> ft, fd, e, u, n;
 };
 
-Signals Fly(const config::TaskConfig& cfg, const washout::Condition& cond, const PilotParams& p,
-            bool remnant, uint64_t seed = 1) {
+Signals Fly(const config::TaskConfig& cfg, const washout::Condition& cond, const PilotParams& p, bool remnant,
+            uint64_t seed = 1) {
   task::RollTrackingTask task(cfg.task, cond, config::DefaultMotionSetup());
   SimulatedPilot pilot(p, cfg.task.dt, seed, remnant);
   Recording rec(&pilot);
@@ -145,8 +143,7 @@ TEST_P(PilotClosedLoop, TracksStablyWithPlausibleRemnant) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllConditions, PilotClosedLoop,
-                         ::testing::Values("no-motion", "k0.5-w0.5", "k1-w0.5", "one-to-one"),
-                         [](const auto& info) {
+                         ::testing::Values("no-motion", "k0.5-w0.5", "k1-w0.5", "one-to-one"), [](const auto& info) {
                            std::string s = info.param;
                            for (char& c : s)
                              if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';

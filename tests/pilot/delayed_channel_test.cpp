@@ -15,8 +15,8 @@ namespace cybercue::pilot {
 namespace {
 
 constexpr double kDt = 0.01;
-constexpr double kDelayTol = 1e-3;      // s: the required "exact to 1 ms or better"
-constexpr double kDelayTolTight = 1e-4; // s: what cubic interpolation actually achieves here
+constexpr double kDelayTol = 1e-3;       // s: the required "exact to 1 ms or better"
+constexpr double kDelayTolTight = 1e-4;  // s: what cubic interpolation actually achieves here
 // Gain: H(s) is discretised for an input linear between samples (FOH), and
 // the linear interpolant of a sine has gain sinc^2(w dt/2) ~ 1 - (w dt)^2/12
 // (8.3e-4 at 10 rad/s, 2.6e-3 at 17.56 rad/s, the highest Table 1 line).
@@ -89,8 +89,7 @@ TEST_P(DelayedChannel, SteadyStateSineMatchesAnalytic) {
   const double phase_err = WrapPi(f.phase - (std::arg(h) - cs.w * cs.tau));
   const double delay_err = -phase_err / cs.w;  // s, positive = too late
   EXPECT_LT(std::abs(delay_err), kDelayTol) << cs.name << " delay error " << delay_err << " s";
-  if (cs.w <= 10.0)
-    EXPECT_LT(std::abs(delay_err), kDelayTolTight) << cs.name << " delay error " << delay_err << " s";
+  if (cs.w <= 10.0) EXPECT_LT(std::abs(delay_err), kDelayTolTight) << cs.name << " delay error " << delay_err << " s";
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -98,8 +97,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Case{"visual_0283_w05", 0.283, 0.5, false}, Case{"visual_0283_w2", 0.283, 2.0, false},
                       Case{"visual_0283_w6", 0.283, 6.0, false}, Case{"visual_0283_w10", 0.283, 10.0, false},
                       Case{"visual_0283_w17", 0.283, 17.56, false},  // highest Table 1 frequency
-                      Case{"visual_0280_w3", 0.280, 3.0, false},   // whole number of ticks
-                      Case{"visual_0005_w3", 0.005, 3.0, false},   // sub-tick (quadratic branch)
+                      Case{"visual_0280_w3", 0.280, 3.0, false},     // whole number of ticks
+                      Case{"visual_0005_w3", 0.005, 3.0, false},     // sub-tick (quadratic branch)
                       Case{"motion_0183_w1", 0.183, 1.0, true}, Case{"motion_0183_w5", 0.183, 5.0, true},
                       Case{"motion_0177_w10", 0.177, 10.0, true}),
     [](const auto& info) { return std::string(info.param.name); });

@@ -126,8 +126,7 @@ TEST_P(PilotShippedLoop, CrossoverInRangeAndStable) {
   const PilotParams p = config::LoadPilotFile(config::DefaultPilotFile(cfg, cond));
   LoopOptions o;
   if (GetParam().hold) o.hold_dt = cfg.task.dt;
-  const LoopFigures f =
-      AnalyzeLoop(p, signal::Scale(cfg.task.aircraft_tf, cfg.task.stick_gain), cond, o);
+  const LoopFigures f = AnalyzeLoop(p, signal::Scale(cfg.task.aircraft_tf, cfg.task.stick_gain), cond, o);
   EXPECT_TRUE(f.stable);
   for (const auto& [name, m] : {std::pair{"disturbance", &f.disturbance}, std::pair{"target", &f.target}}) {
     EXPECT_GE(m->crossover, kCrossoverLo) << name;
@@ -135,23 +134,22 @@ TEST_P(PilotShippedLoop, CrossoverInRangeAndStable) {
     EXPECT_GE(m->phase_margin_deg, kMinPhaseMarginDeg) << name;
     EXPECT_GE(m->gain_margin_db, kMinGainMarginDb) << name;
     EXPECT_EQ(m->crossings.size(), 1u) << name;
-    std::printf("%-11s %-11s hold=%d  wc %.3f rad/s  PM %.1f deg  GM %.1f dB\n", GetParam().condition,
-                name, GetParam().hold, m->crossover, m->phase_margin_deg, m->gain_margin_db);
+    std::printf("%-11s %-11s hold=%d  wc %.3f rad/s  PM %.1f deg  GM %.1f dB\n", GetParam().condition, name,
+                GetParam().hold, m->crossover, m->phase_margin_deg, m->gain_margin_db);
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    AllConditions, PilotShippedLoop,
-    ::testing::Values(ShippedCase{"no-motion", false}, ShippedCase{"k0.5-w0.5", false},
-                      ShippedCase{"k1-w0.5", false}, ShippedCase{"one-to-one", false},
-                      ShippedCase{"no-motion", true}, ShippedCase{"k0.5-w0.5", true},
-                      ShippedCase{"k1-w0.5", true}, ShippedCase{"one-to-one", true}),
-    [](const auto& info) {
-      std::string n = info.param.condition;
-      for (char& ch : n)
-        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-      return n + (info.param.hold ? "_hold" : "");
-    });
+INSTANTIATE_TEST_SUITE_P(AllConditions, PilotShippedLoop,
+                         ::testing::Values(ShippedCase{"no-motion", false}, ShippedCase{"k0.5-w0.5", false},
+                                           ShippedCase{"k1-w0.5", false}, ShippedCase{"one-to-one", false},
+                                           ShippedCase{"no-motion", true}, ShippedCase{"k0.5-w0.5", true},
+                                           ShippedCase{"k1-w0.5", true}, ShippedCase{"one-to-one", true}),
+                         [](const auto& info) {
+                           std::string n = info.param.condition;
+                           for (char& ch : n)
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return n + (info.param.hold ? "_hold" : "");
+                         });
 
 }  // namespace
 }  // namespace cybercue::pilot

@@ -65,15 +65,12 @@ TEST(PilotFile, UnknownRemnantKey) {
 
 TEST(PilotFile, MissingKey) { ExpectError(Replace(kGood, "tau_m: 0.18\n", ""), {"'tau_m'", "missing"}); }
 
-TEST(PilotFile, MissingRemnantKey) {
-  ExpectError(Replace(kGood, "  K_n: 0.01\n", ""), {"'remnant.K_n'", "missing"});
-}
+TEST(PilotFile, MissingRemnantKey) { ExpectError(Replace(kGood, "  K_n: 0.01\n", ""), {"'remnant.K_n'", "missing"}); }
 
 TEST(PilotFile, WrongType) {
   ExpectError(Replace(kGood, "K_v: 1.8", "K_v: fast"), {"pilot.yaml:1", "'K_v'", "expected a number"});
   ExpectError(Replace(kGood, "K_v: 1.8", "K_v: [1, 2]"), {"'K_v'", "expected a number"});
-  ExpectError(Replace(kGood, "remnant:\n  K_n: 0.01\n  T_n: 0.2\n", "remnant: 3\n"),
-              {"'remnant'", "mapping"});
+  ExpectError(Replace(kGood, "remnant:\n  K_n: 0.01\n  T_n: 0.2\n", "remnant: 3\n"), {"'remnant'", "mapping"});
 }
 
 TEST(PilotFile, NonFinite) {

@@ -22,8 +22,7 @@ struct Result {
 };
 
 fs::path TempDir() {
-  const fs::path d = fs::temp_directory_path() /
-                     ("cybercue_pilot_cli_" + std::to_string(::getpid()));
+  const fs::path d = fs::temp_directory_path() / ("cybercue_pilot_cli_" + std::to_string(::getpid()));
   fs::create_directories(d);
   return d;
 }
@@ -86,7 +85,9 @@ TEST(PilotSimulateCli, DefaultPilotDependsOnCondition) {
   const fs::path d = TempDir();
   ASSERT_EQ(RunCli("simulate --condition no-motion --remnant off --out " + (d / "nm_default.csv").string()).status, 0);
   ASSERT_EQ(RunCli("simulate --condition no-motion --remnant off --pilot " + std::string(CYBERCUE_CONFIG_DIR) +
-                "/pilots/no-motion.yaml --out " + (d / "nm_explicit.csv").string()).status, 0);
+                   "/pilots/no-motion.yaml --out " + (d / "nm_explicit.csv").string())
+                .status,
+            0);
   EXPECT_EQ(Slurp(d / "nm_default.csv"), Slurp(d / "nm_explicit.csv"));
 }
 
@@ -117,8 +118,8 @@ TEST(PilotSimulateCli, BadPilotOneLineErrorNoFile) {
   }
   const fs::path out = d / "never.csv";
   fs::remove(out);
-  const Result r = RunCli("simulate --condition k1-w0.5 --pilot " + (d / "bad.yaml").string() +
-                       " --out " + out.string());
+  const Result r =
+      RunCli("simulate --condition k1-w0.5 --pilot " + (d / "bad.yaml").string() + " --out " + out.string());
   EXPECT_NE(r.status, 0);
   EXPECT_FALSE(fs::exists(out));
   EXPECT_NE(r.err.find("bad.yaml:3"), std::string::npos) << r.err;
@@ -137,8 +138,8 @@ TEST(PilotSimulateCli, BadConditionAndRemnantValue) {
 
 TEST(PilotLoopCli, PrintsBothLoops) {
   const fs::path out = TempDir() / "loop.json";
-  ASSERT_EQ(std::system((std::string(CYBERCUE_BIN) + " loop --condition one-to-one --json > " +
-                         out.string()).c_str()), 0);
+  ASSERT_EQ(std::system((std::string(CYBERCUE_BIN) + " loop --condition one-to-one --json > " + out.string()).c_str()),
+            0);
   const std::string j = Slurp(out);
   EXPECT_NE(j.find("\"disturbance\": {\"crossover_rad_s\": "), std::string::npos) << j;
   EXPECT_NE(j.find("\"target\": {\"crossover_rad_s\": "), std::string::npos) << j;

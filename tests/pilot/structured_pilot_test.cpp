@@ -17,12 +17,10 @@
 namespace cybercue::pilot {
 namespace {
 
-constexpr double kResponseTol = 1e-12;   // relative, rational function evaluation
+constexpr double kResponseTol = 1e-12;    // relative, rational function evaluation
 constexpr double kSteadyStateTol = 2e-3;  // relative, first-order hold at 100 Hz, 1 rad/s
 
-ModelStructure Load(const char* f) {
-  return config::LoadModelFile(std::string(CYBERCUE_CONFIG_DIR) + "/models/" + f);
-}
+ModelStructure Load(const char* f) { return config::LoadModelFile(std::string(CYBERCUE_CONFIG_DIR) + "/models/" + f); }
 
 std::vector<double> Values(const ModelStructure& m, const PilotParams& p) {
   std::vector<double> v = m.Starts();

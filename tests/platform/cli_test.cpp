@@ -81,7 +81,8 @@ TEST(CliTest, FkInvertsIk) {
 }
 
 TEST(CliTest, BatchIkWritesAllRows) {
-  const std::string in = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "-poses.csv", out = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "-legs.csv";
+  const std::string in = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "-poses.csv",
+                    out = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "-legs.csv";
   std::ofstream(in) << "x,y,z,roll,pitch,yaw\n0,0,0,0,0,0\n0.1,0,0,0,0,10\n0,0.05,-0.1,3,2,1\n";
   std::filesystem::remove(out);
   const CliRun r = Cli("ik --poses " + in + " --out " + out);
@@ -97,13 +98,14 @@ TEST(CliTest, BatchIkWritesAllRows) {
 }
 
 TEST(CliTest, BadInputIsOneLineNonZeroAndNoFile) {
-  const std::string in = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "-bad-poses.csv", out = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "-bad-legs.csv";
+  const std::string in = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "-bad-poses.csv",
+                    out = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "-bad-legs.csv";
   std::ofstream(in) << "x,y,z,roll,pitch\n0,0,0,0,0\n";
   std::filesystem::remove(out);
   for (const std::string& args :
        {"ik --poses " + in + " --out " + out, std::string("ik --pose 1,2,3"), std::string("ik --pose 0,0,0,0,0,nan"),
-        std::string("fk --lengths 2.8,2.8,2.8,2.8,2.8,9"), std::string("ik --platform /no/such.yaml --pose 0,0,0,0,0,0"),
-        std::string("fk --lengths 2.8,2.8")}) {
+        std::string("fk --lengths 2.8,2.8,2.8,2.8,2.8,9"),
+        std::string("ik --platform /no/such.yaml --pose 0,0,0,0,0,0"), std::string("fk --lengths 2.8,2.8")}) {
     const CliRun r = Cli(args);
     EXPECT_NE(r.rc, 0) << args;
     EXPECT_EQ(r.out, "") << args;

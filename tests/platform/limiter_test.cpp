@@ -26,8 +26,7 @@ struct Violations {
   int length = 0, speed = 0, rigid = 0;
 };
 
-void Check(const StewartPlatform& sp, const Legs& legs, const Legs& prev, const Pose& pose,
-           Violations* v) {
+void Check(const StewartPlatform& sp, const Legs& legs, const Legs& prev, const Pose& pose, Violations* v) {
   const auto& g = sp.geometry();
   for (int i = 0; i < 6; ++i) {
     if (!(legs[i] >= g.leg_min && legs[i] <= g.leg_max)) ++v->length;
@@ -51,8 +50,7 @@ TEST(LimiterPropertyTest, RandomPosesNeverLeaveTheEnvelope) {
   for (int k = 0; k < kTicks; ++k) {
     if (left-- <= 0) {
       // Random poses far beyond the workspace, jumps, and the odd NaN/inf.
-      req << 3 * u(rng), 3 * u(rng), 3 * u(rng), 90 * kDeg * u(rng), 90 * kDeg * u(rng),
-          180 * kDeg * u(rng);
+      req << 3 * u(rng), 3 * u(rng), 3 * u(rng), 90 * kDeg * u(rng), 90 * kDeg * u(rng), 180 * kDeg * u(rng);
       if (k % 997 == 0) req[k % 6] = NAN;
       if (k % 1499 == 0) req[(k + 1) % 6] = INFINITY;
       left = hold(rng);
@@ -72,8 +70,7 @@ TEST(LimiterPropertyTest, RandomPosesNeverLeaveTheEnvelope) {
 
 TEST(LimiterPropertyTest, ViolentAircraftThroughClassicalWashout) {
   const auto cfg = Simona();
-  MotionSystem ms(config::LoadChainSpec(std::string(CYBERCUE_CONFIG_DIR) + "/washout/classical.yaml"),
-                  cfg, kDt);
+  MotionSystem ms(config::LoadChainSpec(std::string(CYBERCUE_CONFIG_DIR) + "/washout/classical.yaml"), cfg, kDt);
   std::mt19937 rng(777);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::uniform_int_distribution<int> hold(1, 300);

@@ -32,7 +32,8 @@ TEST_P(MotionSystemEq1Test, PhiWEqualsSpineAndLegsFollowIk) {
   const auto c = GetParam();
   const auto cfg = config::LoadTaskConfig(config::DefaultTaskFile());
   task::RollTrackingTask task(cfg.task, c, config::DefaultMotionSetup());
-  MotionSystem ms = MotionSystem::ForCondition(c, config::LoadPlatformConfig(config::DefaultPlatformFile()), cfg.task.dt);
+  MotionSystem ms =
+      MotionSystem::ForCondition(c, config::LoadPlatformConfig(config::DefaultPlatformFile()), cfg.task.dt);
   int mismatches = 0, limited = 0;
   for (int k = 0; k < 3000; ++k) {
     const auto& obs = task.observation();
@@ -52,8 +53,8 @@ TEST_P(MotionSystemEq1Test, PhiWEqualsSpineAndLegsFollowIk) {
   EXPECT_EQ(limited, 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(SeedConditions, MotionSystemEq1Test,
-                         ::testing::ValuesIn(washout::SeedConditions()), [](const auto& info) {
+INSTANTIATE_TEST_SUITE_P(SeedConditions, MotionSystemEq1Test, ::testing::ValuesIn(washout::SeedConditions()),
+                         [](const auto& info) {
                            std::string n = info.param.name;
                            for (char& ch : n)
                              if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';

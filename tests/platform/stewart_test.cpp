@@ -21,9 +21,9 @@ namespace cybercue::platform {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kIkTol = 1e-12;     // m, two formulations of the same geometry
-constexpr double kFdTol = 1e-6;      // central differences with h = 1e-6
-constexpr double kPoseTol = 1e-8;    // m / rad, FK pose recovery
+constexpr double kIkTol = 1e-12;   // m, two formulations of the same geometry
+constexpr double kFdTol = 1e-6;    // central differences with h = 1e-6
+constexpr double kPoseTol = 1e-8;  // m / rad, FK pose recovery
 
 std::string Simona() { return std::string(CYBERCUE_CONFIG_DIR) + "/platform/simona.yaml"; }
 
@@ -33,8 +33,7 @@ class StewartTest : public ::testing::Test {
   Pose RandomPose(std::mt19937& rng, double scale = 1.0) {
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     Pose q;
-    q << 0.3 * u(rng), 0.3 * u(rng), 0.2 * u(rng), 15 * kDeg * u(rng), 15 * kDeg * u(rng),
-        15 * kDeg * u(rng);
+    q << 0.3 * u(rng), 0.3 * u(rng), 0.2 * u(rng), 15 * kDeg * u(rng), 15 * kDeg * u(rng), 15 * kDeg * u(rng);
     return scale * q;
   }
   PlatformConfig cfg_;
@@ -52,14 +51,13 @@ TEST_F(StewartTest, IkMatchesAngleAxisFormulation) {
   const auto& g = sp_.geometry();
   for (int n = 0; n < 1000; ++n) {
     const Pose q = RandomPose(rng);
-    const Eigen::Matrix3d R = (Eigen::AngleAxisd(q[5], Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(q[4], Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(q[3], Eigen::Vector3d::UnitX()))
-                                  .toRotationMatrix();
+    const Eigen::Matrix3d R =
+        (Eigen::AngleAxisd(q[5], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(q[4], Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(q[3], Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
     const Legs l = sp_.InverseKinematics(q);
     for (int i = 0; i < 6; ++i) {
-      const Eigen::Vector3d top =
-          Eigen::Vector3d(0, 0, -g.neutral_height) + q.head<3>() + R * g.platform_joints[i];
+      const Eigen::Vector3d top = Eigen::Vector3d(0, 0, -g.neutral_height) + q.head<3>() + R * g.platform_joints[i];
       EXPECT_NEAR(l[i], (top - g.base_joints[i]).norm(), kIkTol);
     }
   }
@@ -114,8 +112,7 @@ TEST_F(StewartTest, FkRoundTripFromNearbyAndFromNeutral) {
       const FkResult r = sp_.ForwardKinematics(l, g);
       ASSERT_TRUE(r.ok()) << FkStatusName(r.status);
       EXPECT_LT(r.residual, StewartPlatform::kFkTolerance);
-      EXPECT_LT((sp_.InverseKinematics(r.pose) - l).cwiseAbs().maxCoeff(),
-                StewartPlatform::kFkTolerance);
+      EXPECT_LT((sp_.InverseKinematics(r.pose) - l).cwiseAbs().maxCoeff(), StewartPlatform::kFkTolerance);
       EXPECT_LT((r.pose - q).cwiseAbs().maxCoeff(), kPoseTol);
     }
   }
@@ -185,13 +182,13 @@ TEST(GeometryErrorsTest, JointsNotSix) {
 }
 
 TEST(GeometryErrorsTest, MinNotBelowMax) {
-  ExpectError(ErrorFor(Replace(SimonaText(), "{min: 2.225, max: 3.375}", "{min: 3.4, max: 3.375}")),
-              "leg_length", "min must be < max");
+  ExpectError(ErrorFor(Replace(SimonaText(), "{min: 2.225, max: 3.375}", "{min: 3.4, max: 3.375}")), "leg_length",
+              "min must be < max");
 }
 
 TEST(GeometryErrorsTest, NeutralOutsideLegRange) {
-  ExpectError(ErrorFor(Replace(SimonaText(), "neutral_height: 2.49", "neutral_height: 3.6")),
-              "neutral_height", "outside the leg range");
+  ExpectError(ErrorFor(Replace(SimonaText(), "neutral_height: 2.49", "neutral_height: 3.6")), "neutral_height",
+              "outside the leg range");
 }
 
 TEST(GeometryErrorsTest, DegenerateLayout) {
@@ -214,8 +211,7 @@ TEST(GeometryErrorsTest, CoincidentJointsAndCentroid) {
 
 TEST(GeometryErrorsTest, UnknownKeyAndBadSpeed) {
   ExpectError(ErrorFor(SimonaText() + "leg_sped_max: 2\n"), "leg_sped_max", "unknown key");
-  ExpectError(ErrorFor(Replace(SimonaText(), "leg_speed_max: 1.0", "leg_speed_max: 0")),
-              "leg_speed_max", "outside");
+  ExpectError(ErrorFor(Replace(SimonaText(), "leg_speed_max: 1.0", "leg_speed_max: 0")), "leg_speed_max", "outside");
   ExpectError(ErrorFor(Replace(SimonaText(), "knee: 0.8", "knee: 1.5")), "limiter.knee", "outside");
 }
 

@@ -24,8 +24,10 @@ TEST(RtLoop, RunsOnAbsoluteDeadlines) {
   const int64_t t0 = MonotonicNs();
   loop.Run(
       [&](const TickInfo& ti) noexcept {
-        if (ti.k == 0) first = ti.deadline_ns;
-        else if (ti.deadline_ns - prev_deadline != loop.period_ns() && !ti.prev_overrun) spaced = false;
+        if (ti.k == 0)
+          first = ti.deadline_ns;
+        else if (ti.deadline_ns - prev_deadline != loop.period_ns() && !ti.prev_overrun)
+          spaced = false;
         if (ti.wake_ns < ti.deadline_ns) early = true;
         prev_deadline = last = ti.deadline_ns;
         return true;

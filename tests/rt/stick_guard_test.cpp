@@ -93,8 +93,10 @@ TEST(StickGuard, NanOnlyStreamGoesStale) {
   for (int64_t t = 10 * kMs; t <= 200 * kMs; t += 10 * kMs) {
     f.Send(std::numeric_limits<double>::quiet_NaN(), t);
     const double u = g.Update(f.s, true, t);
-    if (t <= 100 * kMs) EXPECT_EQ(u, 0.2);
-    else EXPECT_EQ(u, 0.0);  // fade_time 0: straight to 0
+    if (t <= 100 * kMs)
+      EXPECT_EQ(u, 0.2);
+    else
+      EXPECT_EQ(u, 0.0);  // fade_time 0: straight to 0
   }
   EXPECT_TRUE(g.stale());
 }

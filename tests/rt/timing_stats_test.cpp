@@ -22,10 +22,10 @@ TEST(Histogram, PercentilesAtBucketResolution) {
 
 TEST(Histogram, CoarseRanges) {
   Histogram h;
-  h.Record(5'432'000);   // 5.432 ms -> 10 us bucket [5430, 5440)
+  h.Record(5'432'000);                            // 5.432 ms -> 10 us bucket [5430, 5440)
   EXPECT_DOUBLE_EQ(h.PercentileUs(0.5), 5432.0);  // capped by max
-  h.Record(50'000'000);  // 50 ms
-  h.Record(20'000'000'000LL);  // 20 s: the last bucket
+  h.Record(50'000'000);                           // 50 ms
+  h.Record(20'000'000'000LL);                     // 20 s: the last bucket
   EXPECT_DOUBLE_EQ(h.max_us(), 20e6);
   EXPECT_GT(h.PercentileUs(1.0), 1e6);
 }
@@ -41,13 +41,9 @@ TEST(TimingJson, HasExactlyTheIssueKeys) {
   const std::string j = TimingJson(sum);
   EXPECT_NE(j.find("\"ticks\": 2"), std::string::npos) << j;
   EXPECT_NE(j.find("\"overruns\": 1"), std::string::npos) << j;
-  EXPECT_NE(j.find("\"wake_latency_us\": {\"p50\": 11.000, \"p99\": 30.000, \"max\": 30.000}"),
-            std::string::npos)
-      << j;
+  EXPECT_NE(j.find("\"wake_latency_us\": {\"p50\": 11.000, \"p99\": 30.000, \"max\": 30.000}"), std::string::npos) << j;
   // 2 us lies in the bucket [2, 3): percentiles report its upper edge.
-  EXPECT_NE(j.find("\"step_time_us\": {\"p50\": 3.000, \"p99\": 4.000, \"max\": 4.000}"),
-            std::string::npos)
-      << j;
+  EXPECT_NE(j.find("\"step_time_us\": {\"p50\": 3.000, \"p99\": 4.000, \"max\": 4.000}"), std::string::npos) << j;
 }
 
 }  // namespace

@@ -16,8 +16,8 @@ TEST(Asymptote, SpreadIsRangeOverMeanOfTheLastScores) {
   EXPECT_NEAR(SpreadPct({2.0, 1.0, 1.1, 0.9}, 3), 20.0, kTol);
   // The early 2.0 is outside the window; with 4 it is inside: range 1.1, mean 1.25.
   EXPECT_NEAR(SpreadPct({2.0, 1.0, 1.1, 0.9}, 4), 1.1 / 1.25 * 100.0, kTol);
-  EXPECT_TRUE(std::isnan(SpreadPct({1.0, 1.0}, 3)));   // not enough scores
-  EXPECT_TRUE(std::isnan(SpreadPct({0.0, 0.0}, 2)));   // mean zero: undefined
+  EXPECT_TRUE(std::isnan(SpreadPct({1.0, 1.0}, 3)));  // not enough scores
+  EXPECT_TRUE(std::isnan(SpreadPct({0.0, 0.0}, 2)));  // mean zero: undefined
 }
 
 TEST(Asymptote, RuleIsStrictlyBelowTheThreshold) {

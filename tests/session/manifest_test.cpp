@@ -203,7 +203,7 @@ TEST(SubjectIndex, NextFreeIndexAndOwnRecordedIndex) {
   EXPECT_EQ(DefaultSubjectIndex(d, "A"), 2);
   EXPECT_EQ(DefaultSubjectIndex(d, "C"), 1);  // an existing subject keeps its own
   std::filesystem::remove_all(t / "B");
-  EXPECT_EQ(DefaultSubjectIndex(d, "A"), 0);  // a freed index is reused first
+  EXPECT_EQ(DefaultSubjectIndex(d, "A"), 0);     // a freed index is reused first
   std::filesystem::create_directories(t / "D");  // a folder without manifest takes none
   EXPECT_EQ(DefaultSubjectIndex(d, "A"), 0);
 }

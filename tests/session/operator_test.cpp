@@ -103,9 +103,9 @@ TEST(SessionOperator, AbortQuitAndStickFault) {
             "measurement_runs: 1\nrun_length_s: 90\nbreak_s: 0\ncountdown_s: 0\nscore_s: 0\n"
             "stick_profile: stick.yaml\n");
   const std::string manifest = t / "data/S1/session.json";
-  const std::vector<std::string> args = {"session", "--protocol", t / "p.yaml", "--subject", "S1", "--data",
-                                         t / "data", "--no-platform", "--lcm-url", "memq://",
-                                         "--rt-priority", "0", "--no-mlock"};
+  const std::vector<std::string> args = {"session",       "--protocol", t / "p.yaml",    "--subject", "S1",
+                                         "--data",        t / "data",   "--no-platform", "--lcm-url", "memq://",
+                                         "--rt-priority", "0",          "--no-mlock"};
   const std::string log = t / "session.log";
 
   // Enter starts the run; `a` while it flies aborts it; `q` quits.

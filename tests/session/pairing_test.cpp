@@ -27,8 +27,8 @@ TEST(Pairing, PairedCsvAndLcmCountOnceFromTheCsv) {
   const std::string d = t / "runs/S1/no-motion";
   std::filesystem::create_directories(d + "/training");
   std::filesystem::create_directories(d + "/aborted");
-  for (const char* f : {"rep1.csv", "rep1.lcm", "rep2.csv", "rep2.lcm", "training/run1.csv",
-                        "training/run1.lcm", "aborted/rep3-a1.lcm", "rep3.lcm.part"})
+  for (const char* f : {"rep1.csv", "rep1.lcm", "rep2.csv", "rep2.lcm", "training/run1.csv", "training/run1.lcm",
+                        "aborted/rep3-a1.lcm", "rep3.lcm.part"})
     WriteFile(d + "/" + f, "x");
   const auto plan = Load(t);
   ASSERT_EQ(plan.units.size(), 1u);

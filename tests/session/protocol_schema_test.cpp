@@ -20,7 +20,8 @@ using cybercue::testing::TempDir;
 using cybercue::testing::WriteFile;
 
 const std::string kDoc = std::string(CYBERCUE_CONFIG_DIR) + "/../docs/session.md";
-constexpr const char* kBegin = "<!-- protocol keys: generated from session::ProtocolSchema(); checked by protocol_schema_test -->\n";
+constexpr const char* kBegin =
+    "<!-- protocol keys: generated from session::ProtocolSchema(); checked by protocol_schema_test -->\n";
 constexpr const char* kEnd = "<!-- end of protocol keys -->";
 
 TEST(ProtocolSchema, DocsTableIsTheSchemas) {

@@ -45,11 +45,11 @@ std::string ConfigWith(const std::string& duration, const std::string& window) {
 
 // A valid protocol; each case replaces one line.
 std::string Valid() {
-  return "conditions: [no-motion, one-to-one]\n"                               // line 1
+  return "conditions: [no-motion, one-to-one]\n"                                        // line 1
          "training: {min_runs: 2, max_runs: 3, asymptote: {last: 2, change_pct: 5}}\n"  // 2
-         "measurement_runs: 2\n"                                                // 3
-         "run_length_s: 90\n"                                                   // 4
-         "break_s: 20\n";                                                       // 5
+         "measurement_runs: 2\n"                                                        // 3
+         "run_length_s: 90\n"                                                           // 4
+         "break_s: 20\n";                                                               // 5
 }
 
 std::string Replace(std::string s, const std::string& from, const std::string& to) {
@@ -128,8 +128,8 @@ TEST_P(RunLength, AnalysableExactlyForWholeForcingPeriods) {
 
 INSTANTIATE_TEST_SUITE_P(Session, RunLength,
                          ::testing::Values(std::pair{90.0, true}, std::pair{171.92, true}, std::pair{253.84, true},
-                                           std::pair{100.0, false}, std::pair{130.96, false},
-                                           std::pair{85.0, false}, std::pair{89.99, false}));
+                                           std::pair{100.0, false}, std::pair{130.96, false}, std::pair{85.0, false},
+                                           std::pair{89.99, false}));
 
 TEST(Protocol, DefaultsAndPairConditions) {
   TempDir t;
@@ -181,8 +181,7 @@ INSTANTIATE_TEST_SUITE_P(
     Session, BadInput,
     ::testing::Values(
         Bad{"UnknownKey", Valid() + "brake_s: 3\n", kPilotFlags, "p.yaml:6: key 'brake_s': unknown key"},
-        Bad{"UnknownNestedKey",
-            Replace(Valid(), "change_pct: 5}", "change_pct: 5, window: 3}"), kPilotFlags,
+        Bad{"UnknownNestedKey", Replace(Valid(), "change_pct: 5}", "change_pct: 5, window: 3}"), kPilotFlags,
             "key 'training.asymptote.window'"},
         Bad{"UnknownCondition", Replace(Valid(), "one-to-one]", "one-to-two]"), kPilotFlags,
             "p.yaml:1: key 'conditions': unknown condition 'one-to-two'"},
@@ -202,12 +201,10 @@ INSTANTIATE_TEST_SUITE_P(
             "key 'training.min_runs': min_runs 4 is above max_runs 3"},
         Bad{"AsymptoteLongerThanTraining", Replace(Valid(), "last: 2", "last: 4"), kPilotFlags,
             "key 'training.asymptote.last': last 4 is above training.max_runs 3"},
-        Bad{"StickProfileMissingWithAHuman", Valid(), "--no-platform",
-            "key 'stick_profile': missing"},
+        Bad{"StickProfileMissingWithAHuman", Valid(), "--no-platform", "key 'stick_profile': missing"},
         Bad{"StickProfileFileMissing", Valid() + "stick_profile: nope.yaml\n", "--no-platform",
             "key 'stick_profile': no such file"},
-        Bad{"StickProfileBadValue", Valid() + "stick_profile: s.yaml\n", "--no-platform",
-            "s.yaml:1: key 'gain'"},
+        Bad{"StickProfileBadValue", Valid() + "stick_profile: s.yaml\n", "--no-platform", "s.yaml:1: key 'gain'"},
         Bad{"RunShorterThanTheWindow", Replace(Valid(), "run_length_s: 90", "run_length_s: 30"), kPilotFlags,
             "p.yaml:4: key 'run_length_s': 30 s is shorter than the measurement window (81.92 s"},
         // Runs `experiment` could not identify fail here, before anyone flies

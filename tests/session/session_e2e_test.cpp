@@ -141,8 +141,8 @@ struct Fixture {
   TempDir t;
   std::string protocol, data, manifest;
   std::vector<std::string> Args() const {
-    return {"session", "--protocol", protocol, "--subject", "S1", "--data", data, "--pilot", kPilot,
-            "--no-platform", "--fast-clock", "--lcm-url", "memq://", "--rt-priority", "0", "--no-mlock"};
+    return {"session", "--protocol",    protocol,       "--subject", "S1",      "--data",        data, "--pilot",
+            kPilot,    "--no-platform", "--fast-clock", "--lcm-url", "memq://", "--rt-priority", "0",  "--no-mlock"};
   }
   std::string CommandLine() const {
     std::string s;
@@ -232,9 +232,8 @@ TEST(SessionEndToEnd, KilledResumedAndIdentified) {
             Key(killed.condition, killed.kind, killed.index));
   bool termed_seen = false;
   for (const auto& a : m.aborted) {
-    std::printf("aborted: %s %s %d: %s (%s), %lld ticks, %zu file(s)\n", a.run.condition.c_str(),
-                a.run.kind.c_str(), a.run.index, a.reason.c_str(), a.detail.c_str(),
-                static_cast<long long>(a.ticks), a.run.files.size());
+    std::printf("aborted: %s %s %d: %s (%s), %lld ticks, %zu file(s)\n", a.run.condition.c_str(), a.run.kind.c_str(),
+                a.run.index, a.reason.c_str(), a.detail.c_str(), static_cast<long long>(a.ticks), a.run.files.size());
     EXPECT_EQ(a.reason, "interrupted");
     for (const auto& file : a.run.files) {
       EXPECT_EQ(file.rfind(a.run.condition + "/aborted/", 0), 0u) << file;
@@ -250,9 +249,9 @@ TEST(SessionEndToEnd, KilledResumedAndIdentified) {
   // SIGTERM arrives while the run is frozen mid-flight; it is recorded by the
   // process itself (the only way out of the frozen state that is not an
   // abort is a run whose last tick had already passed, which then counts).
-  const bool termed_completed_first = std::any_of(
-      frozen2->runs.begin(), frozen2->runs.end(),
-      [&](const RunRecord& x) { return Key(x.condition, x.kind, x.index) == Key(termed.condition, termed.kind, termed.index); });
+  const bool termed_completed_first = std::any_of(frozen2->runs.begin(), frozen2->runs.end(), [&](const RunRecord& x) {
+    return Key(x.condition, x.kind, x.index) == Key(termed.condition, termed.kind, termed.index);
+  });
   EXPECT_FALSE(termed_completed_first);
   if (!termed_seen) std::printf("note: the SIGTERM landed after the frozen run's last tick; it completed\n");
 
@@ -264,8 +263,7 @@ TEST(SessionEndToEnd, KilledResumedAndIdentified) {
     std::set<std::string> want_top = {"rep1.csv", "rep1.lcm", "rep2.csv", "rep2.lcm", "training"};
     if (fs::exists(sdir / c / "aborted")) want_top.insert("aborted");
     EXPECT_EQ(FilesIn(sdir / c), want_top) << c;
-    EXPECT_EQ(FilesIn(sdir / c / "training"),
-              (std::set<std::string>{"run1.csv", "run1.lcm", "run2.csv", "run2.lcm"}))
+    EXPECT_EQ(FilesIn(sdir / c / "training"), (std::set<std::string>{"run1.csv", "run1.lcm", "run2.csv", "run2.lcm"}))
         << c;
   }
   EXPECT_TRUE(fs::exists(sdir / killed.condition / "aborted"));
@@ -333,9 +331,8 @@ TEST(SessionEndToEnd, KilledResumedAndIdentified) {
   const auto header = SplitCsvLine(line);
   // Pilot file config/pilots/motion.yaml, and the relative tolerance.
   const std::map<std::string, std::pair<double, double>> truth = {
-      {"K_v", {1.8, 0.10}},      {"T_L", {0.2, 0.24}},     {"tau_v", {0.28, 0.07}},
-      {"K_m", {2.0, 0.14}},      {"tau_m", {0.18, 0.12}},  {"omega_nm", {10.0, 0.06}},
-      {"zeta_nm", {0.25, 0.32}}};
+      {"K_v", {1.8, 0.10}},    {"T_L", {0.2, 0.24}},       {"tau_v", {0.28, 0.07}},  {"K_m", {2.0, 0.14}},
+      {"tau_m", {0.18, 0.12}}, {"omega_nm", {10.0, 0.06}}, {"zeta_nm", {0.25, 0.32}}};
   int units = 0;
   while (std::getline(ss, line)) {
     const auto cells = SplitCsvLine(line);
@@ -368,11 +365,12 @@ TEST_P(TrainingResume, AsymptoteSeesThePreviousScores) {
   f.protocol = f.t / "protocol.yaml";
   f.data = f.t / "data";
   f.manifest = f.t / "data/S1/session.json";
-  WriteFile(f.protocol, "conditions: [one-to-one]\n"
-                        "training: {min_runs: 2, max_runs: 4, asymptote: {last: 2, change_pct: " +
-                            std::to_string(change_pct) +
-                            "}}\n"
-                            "measurement_runs: 1\nrun_length_s: 90\nbreak_s: 0\n");
+  WriteFile(f.protocol,
+            "conditions: [one-to-one]\n"
+            "training: {min_runs: 2, max_runs: 4, asymptote: {last: 2, change_pct: " +
+                std::to_string(change_pct) +
+                "}}\n"
+                "measurement_runs: 1\nrun_length_s: 90\nbreak_s: 0\n");
   const std::string log = f.t / "session.log";
   const pid_t pid = Spawn(f.Args(), log);
   ASSERT_GT(pid, 0);
@@ -399,8 +397,7 @@ TEST_P(TrainingResume, AsymptoteSeesThePreviousScores) {
   EXPECT_EQ(m.training[0].max_runs_without_asymptote, want_training == 4);
 }
 
-INSTANTIATE_TEST_SUITE_P(Rules, TrainingResume,
-                         ::testing::Values(std::pair{300.0, 2}, std::pair{0.001, 4}));
+INSTANTIATE_TEST_SUITE_P(Rules, TrainingResume, ::testing::Values(std::pair{300.0, 2}, std::pair{0.001, 4}));
 
 // The shipped rehearsal (config/protocols/rehearsal-roll.yaml): a dry run of
 // the whole protocol, then its data through `cybercue experiment` with the
@@ -422,8 +419,7 @@ TEST(SessionRehearsal, ShippedRehearsalIsFlownAndIdentified) {
   int measurement = 0;
   for (const auto& run : m.runs) measurement += run.kind == kMeasurement;
   EXPECT_EQ(measurement, 8);  // 4 conditions x 2
-  WriteFile(f.t / "plan.yaml",
-            "conditions: [no-motion, k0.5-w0.5, k1-w0.5, one-to-one]\nrepetitions: 2\ndata: data\n");
+  WriteFile(f.t / "plan.yaml", "conditions: [no-motion, k0.5-w0.5, k1-w0.5, one-to-one]\nrepetitions: 2\ndata: data\n");
   const auto e = RunCybercue("experiment --plan " + (f.t / "plan.yaml") + " --config " + CYBERCUE_CONFIG_DIR +
                              "/rehearsal-roll.yaml --out " + (f.t / "exp") + " --no-figures --progress 0");
   ASSERT_EQ(e.exit_code, 0) << e.out;
@@ -433,9 +429,8 @@ TEST(SessionRehearsal, ShippedRehearsalIsFlownAndIdentified) {
   const auto header = SplitCsvLine(line);
   // config/pilots/motion.yaml, and the relative tolerance.
   const std::map<std::string, std::pair<double, double>> truth = {
-      {"K_v", {1.8, 0.26}},      {"T_L", {0.2, 0.67}},     {"tau_v", {0.28, 0.20}},
-      {"K_m", {2.0, 0.62}},      {"tau_m", {0.18, 0.35}},  {"omega_nm", {10.0, 0.15}},
-      {"zeta_nm", {0.25, 0.77}}};
+      {"K_v", {1.8, 0.26}},    {"T_L", {0.2, 0.67}},       {"tau_v", {0.28, 0.20}},  {"K_m", {2.0, 0.62}},
+      {"tau_m", {0.18, 0.35}}, {"omega_nm", {10.0, 0.15}}, {"zeta_nm", {0.25, 0.77}}};
   int units = 0;
   while (std::getline(ss, line)) {
     const auto cells = SplitCsvLine(line);

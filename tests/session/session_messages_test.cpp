@@ -38,8 +38,8 @@ struct Step {
   }
 };
 std::ostream& operator<<(std::ostream& os, const Step& s) {
-  return os << "{phase " << s.phase << ", kind " << s.kind << ", run " << s.run << "/" << s.runs << ", "
-            << s.condition << ", '" << s.text << "'}";
+  return os << "{phase " << s.phase << ", kind " << s.kind << ", run " << s.run << "/" << s.runs << ", " << s.condition
+            << ", '" << s.text << "'}";
 }
 
 // Script text for the operator's keys: waits (up to 20 s) until the session
@@ -68,27 +68,36 @@ TEST(SessionMessages, PilotStationSeesEveryRunAndTheOperatorWait) {
       // first countdown once: wait until the logger has opened its file (it
       // is then running), plus a 1 s margin, also on a loaded machine (a 1 s
       // sleep without the wait for the file once missed it).
-      cybercue::testing::StartLcmLogger(t / "cap.lcm", "-c CYBERCUE_SESSION", "1") +
-      "$BIN session --protocol " + (t / "p.yaml") + " --subject S1 --pilot " + kPilot + " --fast-clock" + common +
-      " </dev/null >" + (t / "pilot.out") + " 2>&1; echo $? >" + (t / "pilot.rc") + "\n"
+      cybercue::testing::StartLcmLogger(t / "cap.lcm", "-c CYBERCUE_SESSION", "1") + "$BIN session --protocol " +
+      (t / "p.yaml") + " --subject S1 --pilot " + kPilot + " --fast-clock" + common + " </dev/null >" +
+      (t / "pilot.out") + " 2>&1; echo $? >" + (t / "pilot.rc") +
+      "\n"
       // The same dry run, blind (in a folder of its own: the subjects below
       // keep their Latin-square rows).
-      "$BIN session --protocol " + (t / "b.yaml") + " --subject B1 --pilot " + kPilot + " --fast-clock --data " + (t / "blind") + rest +
-      " </dev/null >" + (t / "blind.out") + " 2>&1; echo $? >" + (t / "blind.rc") + "\n"
-      "(" + AfterPrompt(t / "human.out") + "sleep 1.5; echo q) | $BIN session --protocol " + (t / "h.yaml") +
-      " --subject H1" + common + " >" + (t / "human.out") + " 2>&1; echo $? >" + (t / "human.rc") + "\n"
+      "$BIN session --protocol " +
+      (t / "b.yaml") + " --subject B1 --pilot " + kPilot + " --fast-clock --data " + (t / "blind") + rest +
+      " </dev/null >" + (t / "blind.out") + " 2>&1; echo $? >" + (t / "blind.rc") +
+      "\n"
+      "(" +
+      AfterPrompt(t / "human.out") + "sleep 1.5; echo q) | $BIN session --protocol " + (t / "h.yaml") +
+      " --subject H1" + common + " >" + (t / "human.out") + " 2>&1; echo $? >" + (t / "human.rc") +
+      "\n"
       // A human with a stick on the bus (cybercue stick standing in for the
       // cockpit): Enter starts at once, `a` aborts mid-run, q quits.
-      "$BIN stick --sine-amp 2 --sine-freq 0.5 --duration 30 --lcm-url " + url + " >/dev/null 2>&1 &\nS=$!\n"
+      "$BIN stick --sine-amp 2 --sine-freq 0.5 --duration 30 --lcm-url " +
+      url +
+      " >/dev/null 2>&1 &\nS=$!\n"
       // Without --allow-synthetic-stick every Enter is refused; q quits.
-      "(" + AfterPrompt(t / "human3.out") + "sleep 1; echo; sleep 1; echo; sleep 1; echo q) | $BIN session --protocol " +
+      "(" +
+      AfterPrompt(t / "human3.out") + "sleep 1; echo; sleep 1; echo; sleep 1; echo q) | $BIN session --protocol " +
       (t / "h.yaml") + " --subject H3" + common + " >" + (t / "human3.out") + " 2>&1; echo $? >" + (t / "human3.rc") +
       "\n"
       // With it, the rehearsal flies.
-      "(" + AfterPrompt(t / "human2.out") + "sleep 1; echo; sleep 2; echo a; sleep 0.5; echo q) | $BIN session --protocol " +
-      (t / "h.yaml") +
-      " --subject H2 --allow-synthetic-stick" + common + " >" + (t / "human2.out") + " 2>&1; echo $? >" +
-      (t / "human2.rc") + "\n"
+      "(" +
+      AfterPrompt(t / "human2.out") + "sleep 1; echo; sleep 2; echo a; sleep 0.5; echo q) | $BIN session --protocol " +
+      (t / "h.yaml") + " --subject H2 --allow-synthetic-stick" + common + " >" + (t / "human2.out") +
+      " 2>&1; echo $? >" + (t / "human2.rc") +
+      "\n"
       "kill $S; wait $S\n"
       "sleep 0.5\nkill -INT $L\nwait $L\ntrue\n";
   ASSERT_EQ(cybercue::testing::RunInNetns(script, t / "run.sh"), 0);
@@ -173,7 +182,7 @@ TEST(SessionMessages, PilotStationSeesEveryRunAndTheOperatorWait) {
     }
   }
   EXPECT_EQ(got, want);
-  EXPECT_EQ(got_scores, scores);  // the manifest's scores, bit for bit
+  EXPECT_EQ(got_scores, scores);                 // the manifest's scores, bit for bit
   EXPECT_TRUE(std::isnan(pilot.front().score));  // no score before the first run
 
   // Human: the second subject in DIR gets Latin-square row 1, waits for the

@@ -184,8 +184,10 @@ Flight Fly(const fs::path& dir, const std::string& subject, bool expect_run,
       return m && m->in_progress;
     })) << ReadFile(f.log);
     std::this_thread::sleep_for(std::chrono::seconds(1));
-    if (during_run) during_run();
-    else c.Key("a\n");
+    if (during_run)
+      during_run();
+    else
+      c.Key("a\n");
     EXPECT_TRUE(WaitUntil([&] {
       const auto m = TryRead(manifest);
       return m && !m->aborted.empty();
@@ -246,8 +248,9 @@ TEST(SessionProvenance, CockpitDeviceRecordedMismatchSaidUnidentifiedRefused) {
     const Flight f = Fly(dir, "P2", true);
     EXPECT_EQ(f.rc, 0) << ReadFile(f.log);
     const std::string log = ReadFile(f.log);
-    const size_t warn = log.find("warning: the cockpit's stick profile /lab/other-stick.yaml (fnv1a64:00000000000000ff) "
-                                 "is not the protocol's stick_profile ");
+    const size_t warn = log.find(
+        "warning: the cockpit's stick profile /lab/other-stick.yaml (fnv1a64:00000000000000ff) "
+        "is not the protocol's stick_profile ");
     EXPECT_NE(warn, std::string::npos) << log;
     EXPECT_LT(warn, log.find(": running (")) << log;  // before the run
     ASSERT_EQ(f.manifest.aborted.size(), 1u) << log;
@@ -287,10 +290,11 @@ TEST(SessionProvenance, CockpitDeviceRecordedMismatchSaidUnidentifiedRefused) {
     sub("motion: pilots/", "motion: " + cd + "/pilots/");
     WriteFile(dir / "short.yaml", cfg);
     WriteFile(dir / "q.yaml", ReadFile(dir / "p.yaml") + "config: short.yaml\n");
-    WriteFile(dir / "q.yaml", std::regex_replace(ReadFile(dir / "q.yaml"), std::regex("run_length_s: 90"),
-                                                 "run_length_s: 12"));
+    WriteFile(dir / "q.yaml",
+              std::regex_replace(ReadFile(dir / "q.yaml"), std::regex("run_length_s: 90"), "run_length_s: 12"));
     FakeCockpit cockpit((dir / "stick.yaml").string(), hash, true);
-    const Flight f = Fly(dir, "P4", true, [&] { cockpit.TurnSynthetic(); }, "q.yaml");
+    const Flight f = Fly(
+        dir, "P4", true, [&] { cockpit.TurnSynthetic(); }, "q.yaml");
     EXPECT_EQ(f.rc, 0) << ReadFile(f.log);
     EXPECT_TRUE(f.manifest.runs.empty()) << ReadFile(f.log);
     ASSERT_EQ(f.manifest.aborted.size(), 1u) << ReadFile(f.log);

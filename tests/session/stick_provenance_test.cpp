@@ -75,8 +75,7 @@ TEST(StickProvenance, CockpitInfoNamesTheDeviceAndHashesTheProfile) {
     });
     reader.Start();
     Collect got;
-    StickInfoBeacon beacon([&, hash = ProfileHash(file)] { return CockpitStickInfo(reader, hash); },
-                           std::ref(got));
+    StickInfoBeacon beacon([&, hash = ProfileHash(file)] { return CockpitStickInfo(reader, hash); }, std::ref(got));
     transport::StickInfoMsg m;
     ASSERT_TRUE(got.WaitFor([](const auto& x) { return x.flags & transport::stick_info_flags::kConnected; }, &m));
     EXPECT_EQ(m.source, transport::stick_source::kDevice);

@@ -23,8 +23,7 @@ TEST(TransferFunction, RealizationReproducesFrequencyResponse) {
     const std::complex<double> s(0, w);
     const Eigen::MatrixXcd M = s * Eigen::MatrixXcd::Identity(3, 3) - ss.A.cast<std::complex<double>>();
     const std::complex<double> h_ss =
-        (ss.C.cast<std::complex<double>>() * M.inverse() * ss.B.cast<std::complex<double>>())(0, 0) +
-        ss.D(0, 0);
+        (ss.C.cast<std::complex<double>>() * M.inverse() * ss.B.cast<std::complex<double>>())(0, 0) + ss.D(0, 0);
     // Analytic value of the factored form.
     const std::complex<double> h = 4.627 * (s + 2.038) / (s * (s * s + 4.646 * s + 7.937));
     EXPECT_NEAR(std::abs(h_ss - h) / std::abs(h), 0.0, kTol) << "w=" << w;
@@ -88,8 +87,7 @@ TEST_P(FractionalDelayTest, SineIsDelayedByTau) {
   EXPECT_LT(max_err, kSineTol) << "tau=" << tau;
 }
 
-INSTANTIATE_TEST_SUITE_P(Delays, FractionalDelayTest,
-                         ::testing::Values(0.0, 0.004, 0.01, 0.0137, 0.18, 0.283, 0.5));
+INSTANTIATE_TEST_SUITE_P(Delays, FractionalDelayTest, ::testing::Values(0.0, 0.004, 0.01, 0.0137, 0.18, 0.283, 0.5));
 
 TEST(DelayedLti, SteadyStateMatchesFrequencyResponseWithDelay) {
   const TransferFunction tf{{100.0}, {1.0, 5.0, 100.0}};  // neuromuscular-like

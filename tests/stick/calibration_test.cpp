@@ -137,9 +137,9 @@ TEST_F(Calibration, ScriptedSessionMapsTheEndsToPlusMinusGain) {
   EXPECT_EQ(q.invert, true);
   EXPECT_EQ(q.gain_deg, 12.0);
   EXPECT_EQ(q.deadband, 0.05);
-  EXPECT_NEAR(MapAxis(q, -30000), 12.0, kTol);   // full right -> +gain
-  EXPECT_NEAR(MapAxis(q, 28000), -12.0, kTol);   // full left  -> -gain
-  EXPECT_NEAR(MapAxis(q, -700), 0.0, kTol);      // rest -> 0
+  EXPECT_NEAR(MapAxis(q, -30000), 12.0, kTol);  // full right -> +gain
+  EXPECT_NEAR(MapAxis(q, 28000), -12.0, kTol);  // full left  -> -gain
+  EXPECT_NEAR(MapAxis(q, -700), 0.0, kTol);     // rest -> 0
   // The device is recorded by its exact GUID.
   char guid[33];
   SDL_JoystickGetGUIDString(SDL_JoystickGetGUID(j_), guid, sizeof guid);
@@ -170,7 +170,7 @@ TEST_F(Calibration, GivenAxisAndNonInvertedWiring) {
   EXPECT_EQ(p.centre, 50);
   EXPECT_NEAR(MapAxis(p, 20050), 10.0, kTol);  // default gain 10
   EXPECT_NEAR(MapAxis(p, -9950), -10.0, kTol);
-  EXPECT_NEAR(MapAxis(p, 5050), 2.5, kTol);    // a quarter of the way up: 5000 / 20000
+  EXPECT_NEAR(MapAxis(p, 5050), 2.5, kTol);  // a quarter of the way up: 5000 / 20000
 }
 
 TEST_F(Calibration, AStickThatDidNotMoveWritesNothing) {
@@ -226,8 +226,7 @@ TEST_F(Calibration, NoMatchingJoystickNamesWhatSdlSees) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     const std::string m = e.what();
-    EXPECT_EQ(m.rfind("calibration: no joystick matches 'Gamma'; SDL sees 1: 'calibration stick' (GUID ", 0), 0u)
-        << m;
+    EXPECT_EQ(m.rfind("calibration: no joystick matches 'Gamma'; SDL sees 1: 'calibration stick' (GUID ", 0), 0u) << m;
   }
 }
 

@@ -31,7 +31,7 @@ namespace {
 
 namespace st = transport::status;
 // u goes deg (stick) -> rad (host) -> deg (CSV): a few ulps.
-constexpr double kTol = 1e-9;  // deg
+constexpr double kTol = 1e-9;                          // deg
 constexpr auto kWaitGuard = std::chrono::seconds(20);  // hang guard, not a timing check
 
 SDL_Joystick* AttachStick() {
@@ -232,12 +232,12 @@ TEST(StickToHost, AxisSignalReachesTheRunCsvAndUnplugFadesAndRecovers) {
   for (int64_t k = k_invalid; k < k_valid_again && k_zero < 0; ++k)
     if (u[static_cast<size_t>(k)] == 0.0) k_zero = k;
   std::string lags;
-  for (size_t i = 0; i < levels.size(); ++i)
-    lags += " " + std::to_string(first_row[i + 1] - k_at_set[i]);
-  std::printf("rows: level lag after the set (ticks):%s; invalid from row %lld, u = 0 from row %lld, "
-              "replugged value from row %lld (set after row %lld)\n",
-              lags.c_str(), static_cast<long long>(k_invalid), static_cast<long long>(k_zero),
-              static_cast<long long>(k_valid_again), static_cast<long long>(k_at_set.back()));
+  for (size_t i = 0; i < levels.size(); ++i) lags += " " + std::to_string(first_row[i + 1] - k_at_set[i]);
+  std::printf(
+      "rows: level lag after the set (ticks):%s; invalid from row %lld, u = 0 from row %lld, "
+      "replugged value from row %lld (set after row %lld)\n",
+      lags.c_str(), static_cast<long long>(k_invalid), static_cast<long long>(k_zero),
+      static_cast<long long>(k_valid_again), static_cast<long long>(k_at_set.back()));
   EXPECT_TRUE(saw_stale);
   EXPECT_TRUE(saw_zero) << "the fade never reached 0 in " << (k_valid_again - k_invalid) << " rows";
   // No invalid bit before the unplug.

@@ -55,30 +55,30 @@ TEST_P(MapAxisTest, MatchesHandComputedValue) {
   EXPECT_NEAR(MapAxis(c.p, c.raw), c.u_deg, kTol) << c.name;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Cases, MapAxisTest,
-    ::testing::Values(
-        // gain: full range, ends and centre
-        MapCase{"full_max", kFull, 32767, 10.0}, MapCase{"full_min", kFull, -32768, -10.0},
-        MapCase{"full_centre", kFull, 0, 0.0},
-        // asymmetric calibration: d = (raw - c)/(max - c) above, (raw - c)/(c - min) below
-        MapCase{"asym_half_up", kAsym, 11000, 4.0},     // 10000/20000 = 0.5 -> 4
-        MapCase{"asym_half_down", kAsym, -4000, -4.0},  // -5000/10000 = -0.5 -> -4
-        MapCase{"asym_quarter_down", kAsym, -1500, -2.0},  // -2500/10000
-        MapCase{"asym_max", kAsym, 21000, 8.0}, MapCase{"asym_min", kAsym, -9000, -8.0},
-        MapCase{"asym_clamp_up", kAsym, 32767, 8.0}, MapCase{"asym_clamp_down", kAsym, -32768, -8.0},
-        MapCase{"asym_centre", kAsym, 1000, 0.0},
-        // deadband 0.2, rescaled: d' = (0.5 - 0.2)/0.8 = 0.375 -> 3
-        MapCase{"db_half_up", kAsymDb, 11000, 3.0}, MapCase{"db_half_down", kAsymDb, -4000, -3.0},
-        MapCase{"db_inside", kAsymDb, 3000, 0.0},     // d = 0.1
-        MapCase{"db_edge", kAsymDb, 5000, 0.0},       // d = 0.2 exactly: still inside
-        MapCase{"db_edge_down", kAsymDb, -1000, 0.0},  // d = -0.2
-        MapCase{"db_full", kAsymDb, 21000, 8.0},      // full deflection still reaches gain
-        MapCase{"db_quarter_out", kAsymDb, 13000, 4.0},  // d = 0.6 -> 0.4/0.8 = 0.5 -> 4
-        // inversion flips the sign
-        MapCase{"inv_half_up", kAsymInv, 11000, -4.0}, MapCase{"inv_half_down", kAsymInv, -4000, 4.0},
-        MapCase{"inv_db", kAsymDbInv, -4000, 3.0}, MapCase{"inv_max", kAsymDbInv, 21000, -8.0}),
-    [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Cases, MapAxisTest,
+                         ::testing::Values(
+                             // gain: full range, ends and centre
+                             MapCase{"full_max", kFull, 32767, 10.0}, MapCase{"full_min", kFull, -32768, -10.0},
+                             MapCase{"full_centre", kFull, 0, 0.0},
+                             // asymmetric calibration: d = (raw - c)/(max - c) above, (raw - c)/(c - min) below
+                             MapCase{"asym_half_up", kAsym, 11000, 4.0},        // 10000/20000 = 0.5 -> 4
+                             MapCase{"asym_half_down", kAsym, -4000, -4.0},     // -5000/10000 = -0.5 -> -4
+                             MapCase{"asym_quarter_down", kAsym, -1500, -2.0},  // -2500/10000
+                             MapCase{"asym_max", kAsym, 21000, 8.0}, MapCase{"asym_min", kAsym, -9000, -8.0},
+                             MapCase{"asym_clamp_up", kAsym, 32767, 8.0},
+                             MapCase{"asym_clamp_down", kAsym, -32768, -8.0}, MapCase{"asym_centre", kAsym, 1000, 0.0},
+                             // deadband 0.2, rescaled: d' = (0.5 - 0.2)/0.8 = 0.375 -> 3
+                             MapCase{"db_half_up", kAsymDb, 11000, 3.0}, MapCase{"db_half_down", kAsymDb, -4000, -3.0},
+                             MapCase{"db_inside", kAsymDb, 3000, 0.0},        // d = 0.1
+                             MapCase{"db_edge", kAsymDb, 5000, 0.0},          // d = 0.2 exactly: still inside
+                             MapCase{"db_edge_down", kAsymDb, -1000, 0.0},    // d = -0.2
+                             MapCase{"db_full", kAsymDb, 21000, 8.0},         // full deflection still reaches gain
+                             MapCase{"db_quarter_out", kAsymDb, 13000, 4.0},  // d = 0.6 -> 0.4/0.8 = 0.5 -> 4
+                             // inversion flips the sign
+                             MapCase{"inv_half_up", kAsymInv, 11000, -4.0},
+                             MapCase{"inv_half_down", kAsymInv, -4000, 4.0}, MapCase{"inv_db", kAsymDbInv, -4000, 3.0},
+                             MapCase{"inv_max", kAsymDbInv, 21000, -8.0}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 // Properties over every raw value SDL can report.
 TEST(MapAxis, MonotoneBoundedAndContinuousOverTheWholeRawRange) {
@@ -171,23 +171,22 @@ TEST_P(BadProfileTest, OneLineErrorNamingFileLineAndKey) {
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, BadProfileTest,
-    ::testing::Values(
-        BadCase{"unknown_key", "gain: 10\ngian_deg: 5\n", "gian_deg", 2, "unknown key"},
-        BadCase{"gain_zero", "axis: 0\ngain: 0\n", "gain", 2, "outside"},
-        BadCase{"gain_negative", "gain: -3\n", "gain", 1, "outside"},
-        BadCase{"gain_inf", "gain: .inf\n", "gain", 1, "finite"},
-        BadCase{"gain_missing", "axis: 1\n", "gain", 0, "missing"},
-        BadCase{"gain_text", "gain: lots\n", "gain", 1, "expected a number"},
-        BadCase{"min_eq_centre", "gain: 10\ncentre: 100\nmin: 100\n", "min", 3, "below centre"},
-        BadCase{"min_above_centre", "gain: 10\nmin: 5000\ncentre: 100\n", "min", 2, "below centre"},
-        BadCase{"max_le_centre", "gain: 10\ncentre: 100\nmax: -5\n", "max", 3, "above centre"},
-        BadCase{"deadband_one", "gain: 10\ndeadband: 1\n", "deadband", 2, "outside"},
-        BadCase{"deadband_negative", "gain: 10\ndeadband: -0.1\n", "deadband", 2, "outside"},
-        BadCase{"axis_negative", "gain: 10\naxis: -1\n", "axis", 2, "outside"},
-        BadCase{"axis_fraction", "gain: 10\naxis: 1.5\n", "axis", 2, "integer"},
-        BadCase{"invert_not_bool", "gain: 10\ninvert: maybe\n", "invert", 2, "true or false"},
-        BadCase{"centre_out_of_range", "gain: 10\ncentre: 40000\n", "centre", 2, "outside"},
-        BadCase{"device_not_string", "gain: 10\ndevice: [a, b]\n", "device", 2, "string"}),
+    ::testing::Values(BadCase{"unknown_key", "gain: 10\ngian_deg: 5\n", "gian_deg", 2, "unknown key"},
+                      BadCase{"gain_zero", "axis: 0\ngain: 0\n", "gain", 2, "outside"},
+                      BadCase{"gain_negative", "gain: -3\n", "gain", 1, "outside"},
+                      BadCase{"gain_inf", "gain: .inf\n", "gain", 1, "finite"},
+                      BadCase{"gain_missing", "axis: 1\n", "gain", 0, "missing"},
+                      BadCase{"gain_text", "gain: lots\n", "gain", 1, "expected a number"},
+                      BadCase{"min_eq_centre", "gain: 10\ncentre: 100\nmin: 100\n", "min", 3, "below centre"},
+                      BadCase{"min_above_centre", "gain: 10\nmin: 5000\ncentre: 100\n", "min", 2, "below centre"},
+                      BadCase{"max_le_centre", "gain: 10\ncentre: 100\nmax: -5\n", "max", 3, "above centre"},
+                      BadCase{"deadband_one", "gain: 10\ndeadband: 1\n", "deadband", 2, "outside"},
+                      BadCase{"deadband_negative", "gain: 10\ndeadband: -0.1\n", "deadband", 2, "outside"},
+                      BadCase{"axis_negative", "gain: 10\naxis: -1\n", "axis", 2, "outside"},
+                      BadCase{"axis_fraction", "gain: 10\naxis: 1.5\n", "axis", 2, "integer"},
+                      BadCase{"invert_not_bool", "gain: 10\ninvert: maybe\n", "invert", 2, "true or false"},
+                      BadCase{"centre_out_of_range", "gain: 10\ncentre: 40000\n", "centre", 2, "outside"},
+                      BadCase{"device_not_string", "gain: 10\ndevice: [a, b]\n", "device", 2, "string"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(LoadStickProfile, MissingFileNamesIt) {

@@ -139,13 +139,13 @@ TEST_F(SdlJoysticks, PublishesTheProfilesUForAKnownSequence) {
     double u;
   };
   const std::vector<Step> steps = {
-      {11000, -3.0},   // d 0.5 -> 0.375 -> -3
-      {-4000, 3.0},    // d -0.5
-      {32767, -8.0},   // beyond max: clamped
-      {-9000, 8.0},    // min
-      {2000, 0.0},     // d 0.05: inside the deadband
-      {13000, -4.0},   // d 0.6 -> 0.5
-      {21000, -8.0},   // max
+      {11000, -3.0},  // d 0.5 -> 0.375 -> -3
+      {-4000, 3.0},   // d -0.5
+      {32767, -8.0},  // beyond max: clamped
+      {-9000, 8.0},   // min
+      {2000, 0.0},    // d 0.05: inside the deadband
+      {13000, -4.0},  // d 0.6 -> 0.5
+      {21000, -8.0},  // max
   };
   // The virtual axis starts at raw 0: d = -0.1, inside the deadband -> 0.
   ASSERT_GE(sink.WaitFor(0, [](const auto& m) { return Valid(m) && m.u == 0.0; }), 0);
@@ -278,7 +278,8 @@ TEST_F(SdlJoysticks, UnplugGivesInvalidSamplesAndReplugRecovers) {
   const size_t before_replug = sink.size();
   SDL_Joystick* back = Attach("cybercue test stick", 2);
   SetAxis(back, 1, -4000);
-  const int recovered = sink.WaitFor(before_replug, [](const auto& m) { return Valid(m) && std::fabs(m.u - 3.0) < kTol; });
+  const int recovered =
+      sink.WaitFor(before_replug, [](const auto& m) { return Valid(m) && std::fabs(m.u - 3.0) < kTol; });
   ASSERT_GE(recovered, 0);
   reader.Stop();
   st = reader.status();

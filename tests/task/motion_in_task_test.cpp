@@ -18,9 +18,7 @@ namespace {
 
 constexpr double kLegTol = 1e-12;  // m, IK recomputed from the logged pose
 
-config::TaskConfig Config() {
-  return config::LoadTaskConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml");
-}
+config::TaskConfig Config() { return config::LoadTaskConfig(std::string(CYBERCUE_CONFIG_DIR) + "/roll-tracking.yaml"); }
 
 class MotionInTask : public ::testing::TestWithParam<const char*> {};
 

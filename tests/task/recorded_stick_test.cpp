@@ -50,8 +50,8 @@ TEST(RecordedStick, ReplayOfAPilotsRunIsBitIdentical) {
   const auto cfg = config::LoadTaskConfig(config::DefaultTaskFile());
   const auto cond = config::ResolveCondition(cfg, cfg.conditions.back().name);
   RollTrackingTask task(cfg.task, cond, config::DefaultMotionSetup());
-  pilot::SimulatedPilot pilot(config::LoadPilotFile(config::DefaultPilotFile(cfg, cond)), cfg.task.dt,
-                              7, /*remnant_on=*/true);
+  pilot::SimulatedPilot pilot(config::LoadPilotFile(config::DefaultPilotFile(cfg, cond)), cfg.task.dt, 7,
+                              /*remnant_on=*/true);
   const auto a = RunOffline(task, pilot, 2000);
   std::vector<double> logged;
   for (const auto& r : a) logged.push_back(r.u);
@@ -82,7 +82,8 @@ TEST_P(TaskResetTest, SecondRunOnTheSameTaskEqualsTheFirst) {
   const auto cond = config::ResolveCondition(cfg, cfg.conditions.back().name);
   RollTrackingTask task(cfg.task, cond, config::DefaultMotionSetup());
   std::vector<double> u(1500);
-  for (size_t k = 0; k < u.size(); ++k) u[k] = 0.02 * std::sin(0.011 * static_cast<double>(k) * static_cast<double>(k % 7));
+  for (size_t k = 0; k < u.size(); ++k)
+    u[k] = 0.02 * std::sin(0.011 * static_cast<double>(k) * static_cast<double>(k % 7));
   RecordedStick s1(u), s2(u);
   const auto a = RunOffline(task, s1, 1500);
   const auto b = RunOffline(task, s2, 1500);

@@ -25,8 +25,8 @@ TEST(Replay, ReproducesReferenceRun) {
   const std::vector<std::string> first7{"t", "ft", "fd", "phi", "e", "phi_w", "u"};
   for (size_t i = 0; i < first7.size(); ++i) EXPECT_EQ(run.header[i], first7[i]);
   // Then the platform columns.
-  const std::vector<std::string> platform{"x", "y", "z", "roll", "pitch", "yaw", "l1", "l2",
-                                          "l3", "l4", "l5", "l6", "limited"};
+  const std::vector<std::string> platform{"x",  "y",  "z",  "roll", "pitch", "yaw",    "l1",
+                                          "l2", "l3", "l4", "l5",   "l6",    "limited"};
   ASSERT_GE(run.header.size(), 20u);
   for (size_t i = 0; i < platform.size(); ++i) EXPECT_EQ(run.header[7 + i], platform[i]);
   // Tolerances from the vectors' README: phi and e to ~1e-6 deg; phi_w to the
@@ -36,8 +36,7 @@ TEST(Replay, ReproducesReferenceRun) {
   constexpr double kForcingTolDeg = 1e-9;  // reference rounded to 12 digits
   auto max_err = [&](const std::string& c) {
     double e = 0;
-    for (size_t k = 0; k < ref.rows(); ++k)
-      e = std::max(e, std::abs(run.Column(c)[k] - ref.Column(c)[k]));
+    for (size_t k = 0; k < ref.rows(); ++k) e = std::max(e, std::abs(run.Column(c)[k] - ref.Column(c)[k]));
     return e;
   };
   EXPECT_LT(max_err("ft"), kForcingTolDeg);
@@ -61,13 +60,17 @@ class ConditionTest : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ConditionTest, SpecialConditionsAreExact) {
   TempDir dir;
-  ASSERT_EQ(RunCybercue(std::string("replay --condition ") + GetParam() + " --stick " + kRef +
-                        " --out " + dir / "run.csv").exit_code, 0);
+  ASSERT_EQ(
+      RunCybercue(std::string("replay --condition ") + GetParam() + " --stick " + kRef + " --out " + dir / "run.csv")
+          .exit_code,
+      0);
   const auto run = io::ReadCsv(dir / "run.csv");
   for (size_t k = 0; k < run.rows(); ++k) {
     const double phi = run.Column("phi")[k], phi_w = run.Column("phi_w")[k];
-    if (std::string(GetParam()) == "no-motion") ASSERT_EQ(phi_w, 0.0);
-    else ASSERT_EQ(phi_w, phi);  // one-to-one and k1-w0: phi_w = phi exactly
+    if (std::string(GetParam()) == "no-motion")
+      ASSERT_EQ(phi_w, 0.0);
+    else
+      ASSERT_EQ(phi_w, phi);  // one-to-one and k1-w0: phi_w = phi exactly
   }
 }
 

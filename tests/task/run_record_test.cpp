@@ -46,8 +46,7 @@ std::vector<RunRow> ClosedLoopRows(long long ticks) {
   const auto cfg = config::LoadTaskConfig(config::DefaultTaskFile());
   const auto cond = config::ResolveCondition(cfg, "k1-w0.5");
   RollTrackingTask task(cfg.task, cond, config::DefaultMotionSetup());
-  pilot::SimulatedPilot pilot(config::LoadPilotFile(config::DefaultPilotFile(cfg, cond)), cfg.task.dt, 7,
-                              true);
+  pilot::SimulatedPilot pilot(config::LoadPilotFile(config::DefaultPilotFile(cfg, cond)), cfg.task.dt, 7, true);
   return RunOffline(task, pilot, ticks);
 }
 

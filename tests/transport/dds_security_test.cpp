@@ -51,9 +51,9 @@ using transport::DdsStickWriter;
 using transport::StickMsg;
 using Clock = std::chrono::steady_clock;
 
-constexpr double kMatchTimeoutS = 20.0;  // discovery + PKI-DH handshake, generous for a loaded machine
-constexpr double kAttackS = 3.0;         // how long each attacker publishes
-constexpr int kRateHz = 100;             // stick samples per second, as a cockpit sends
+constexpr double kMatchTimeoutS = 20.0;        // discovery + PKI-DH handshake, generous for a loaded machine
+constexpr double kAttackS = 3.0;               // how long each attacker publishes
+constexpr int kRateHz = 100;                   // stick samples per second, as a cockpit sends
 constexpr double kMinDeliveredFraction = 0.9;  // best effort on loopback: nearly all arrive
 
 // Enters the private network namespace once per process, before any thread
@@ -134,8 +134,8 @@ class Collector {
       }
       StickMsg back;
       if (!transport::Decode(data, size, back) || back.seq != m->seq || back.u != m->u ||
-          back.publisher_id != m->publisher_id || back.session_nonce != m->session_nonce ||
-          back.flags != m->flags || back.utime != m->utime)
+          back.publisher_id != m->publisher_id || back.session_nonce != m->session_nonce || back.flags != m->flags ||
+          back.utime != m->utime)
         ++bad_encoding_;
       if (m->seq < 0 && warmed_.count(m->publisher_id)) return;
       by_id_[m->publisher_id].push_back(*m);
@@ -324,8 +324,11 @@ TEST(DdsSecurity, UnauthenticatedParticipantNeverAccepted) {
   const auto sent = PublishAll({&cockpit, &intruder}, {kCockpit, kIntruder}, kAttackS);
   const int n = static_cast<int>(kAttackS * kRateHz);
   EXPECT_EQ(sent[1], n) << "the intruder's writes failed locally";
-  WaitFor([&] { return got.Count(kCockpit) >= static_cast<size_t>(n) && control.Count(kIntruder) >= static_cast<size_t>(n); },
-          2.0);
+  WaitFor(
+      [&] {
+        return got.Count(kCockpit) >= static_cast<size_t>(n) && control.Count(kIntruder) >= static_cast<size_t>(n);
+      },
+      2.0);
 
   EXPECT_EQ(got.Count(kIntruder), 0u) << "the secured reader accepted the unauthenticated writer:" << CountsText(got);
   EXPECT_EQ(reader.matched(), 1) << "only the cockpit may match the host's reader";
@@ -400,7 +403,7 @@ TEST(DdsSecurity, ForgedPermissionsNeverAccepted) {
   Collector got(reader);
   auto fo = Secure(kDomain, sec, "forger");
   fo.security.permissions_ca = sec + "/forger_ca_cert.pem";  // it trusts its own CA for documents,
-  fo.security.governance = sec + "/governance_forger.p7s";     // so the governance is signed by it too
+  fo.security.governance = sec + "/governance_forger.p7s";   // so the governance is signed by it too
   std::unique_ptr<DdsStickWriter> forger;
   ASSERT_NO_THROW(forger = std::make_unique<DdsStickWriter>(fo))
       << "the forger must get a writer locally, or this test shows nothing about the host's side";
@@ -496,7 +499,8 @@ TEST(DdsSecurity, StickSamplesAreEncryptedOnTheWire) {
     Collector got(reader);
     const std::string cmd = std::string(CYBERCUE_BIN) + " stick --dds --dds-security " + sec +
                             " --dds-loopback --dds-domain 65 --sine-amp 5 --sine-freq 0.5 --duration 4 "
-                            "--publisher-id " + std::to_string(kCockpit) + " 2> " + d / "stick.err";
+                            "--publisher-id " +
+                            std::to_string(kCockpit) + " 2> " + d / "stick.err";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << Slurp(d / "stick.err");
     EXPECT_GE(got.Count(kCockpit), kSamples) << "the cockpit's samples did not reach the host:" << CountsText(got);
     for (const auto& m : got.Of(kCockpit)) {
@@ -511,7 +515,8 @@ TEST(DdsSecurity, StickSamplesAreEncryptedOnTheWire) {
   LoopbackCapture control;
   const std::string lcm = std::string(CYBERCUE_BIN) +
                           " stick --lcm-url 'udpm://239.255.76.67:7667?ttl=1' --sine-amp 5 --sine-freq 0.5 "
-                          "--duration 1 --publisher-id " + std::to_string(kPlain) + " 2> " + d / "lcm.err";
+                          "--duration 1 --publisher-id " +
+                          std::to_string(kPlain) + " 2> " + d / "lcm.err";
   ASSERT_EQ(std::system(lcm.c_str()), 0) << Slurp(d / "lcm.err");
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   EXPECT_GE(static_cast<size_t>(control.Occurrences(kPlain, true)), kSamples)
@@ -553,7 +558,7 @@ constexpr double kMinOnTimeFraction = 0.9;    // of the checked rows: 10 % (~30 
 // The tick's utime is read before the slot, so a sample can be up to the
 // tick's own few us younger than it; more than this is a stall inside the tick.
 constexpr double kClockSkewS = 0.001;
-constexpr int kRunTicks = 400;            // host --duration 4 at 100 Hz
+constexpr int kRunTicks = 400;  // host --duration 4 at 100 Hz
 // The host ticks from its start; the cockpit's samples arrive once discovery
 // and the PKI-DH handshake are done (about 1 s, tick 97, measured here). Before the stick
 // loss would fault (0.1 + 0.5 + 2 s), and leaving 1.5 s of run to check.
@@ -570,8 +575,8 @@ std::string StickCmd(const std::string& sec, int domain, const std::string& extr
 }
 std::string HostCmd(const ScratchDir& d, const std::string& sec, int domain, const std::string& extra) {
   return "$BIN host --condition k1-w0.5 --stick dds --dds-security " + sec + " --dds-loopback --dds-domain " +
-         std::to_string(domain) + " --no-platform --duration 4 --lcm-url memq:// --csv " + d / "run.csv" +
-         " --log " + d / "run.lcm" + " " + extra + " > /dev/null 2> " + d / "host.err";
+         std::to_string(domain) + " --no-platform --duration 4 --lcm-url memq:// --csv " + d / "run.csv" + " --log " +
+         d / "run.lcm" + " " + extra + " > /dev/null 2> " + d / "host.err";
 }
 
 TEST(DdsSecurity, HostFollowsSecuredCockpitEndToEnd) {
@@ -587,7 +592,8 @@ TEST(DdsSecurity, HostFollowsSecuredCockpitEndToEnd) {
 
   const auto log = DecodeLog(d / "run.lcm");
   ASSERT_GE(log.stick.size(), static_cast<size_t>(kRunTicks) - kMaxTicksBeforeFirstSample)
-      << "the host logged too few stick samples\n" << Slurp(d / "host.err");
+      << "the host logged too few stick samples\n"
+      << Slurp(d / "host.err");
   for (size_t i = 0; i < log.stick.size(); ++i) {
     const auto& m = log.stick[i];
     EXPECT_EQ(m.publisher_id, kId) << i;
@@ -621,12 +627,15 @@ TEST(DdsSecurity, HostFollowsSecuredCockpitEndToEnd) {
     const StickMsg* older = nullptr;
     for (const auto& m : log.stick) {
       if (std::abs(m.u - u[k]) > kCsvTol) continue;
-      if (m.seq < prev_seq) older = &m;
-      else if (hit == nullptr || m.seq < hit->seq) hit = &m;
+      if (m.seq < prev_seq)
+        older = &m;
+      else if (hit == nullptr || m.seq < hit->seq)
+        hit = &m;
     }
     if (hit == nullptr) {
       ADD_FAILURE() << "row " << k << " u " << u[k]
-                    << (older != nullptr ? " is an older sample than the row before's" : " is no sample of the cockpit");
+                    << (older != nullptr ? " is an older sample than the row before's"
+                                         : " is no sample of the cockpit");
       continue;
     }
     prev_seq = hit->seq;
@@ -690,11 +699,11 @@ TEST(DdsSecurity, HostRefusesOtherLabsCockpitAndRogueEndToEnd) {
   const std::string other = d / "other_lab";
   ASSERT_TRUE(MakeSecurity(d, sec));
   ASSERT_TRUE(MakeSecurity(d, other));
-  const int rc = RunInNetns(
-      StickCmd(sec, 71, "--dds-identity rogue --duration 1 2> " + d / "rogue.err") + "\nR=$?\n" +
-          StickCmd(other, 71, "--duration 4 --publisher-id 777 2> " + d / "stick.err") + " &\nSP=$!\n" +
-          HostCmd(d, sec, 71, "--stick-loss-s 0.5") + "\nH=$?\nwait $SP\nS=$?\n" + "echo \"$R $H $S\" > " + d / "rc",
-      d / "run.sh");
+  const int rc = RunInNetns(StickCmd(sec, 71, "--dds-identity rogue --duration 1 2> " + d / "rogue.err") + "\nR=$?\n" +
+                                StickCmd(other, 71, "--duration 4 --publisher-id 777 2> " + d / "stick.err") +
+                                " &\nSP=$!\n" + HostCmd(d, sec, 71, "--stick-loss-s 0.5") + "\nH=$?\nwait $SP\nS=$?\n" +
+                                "echo \"$R $H $S\" > " + d / "rc",
+                            d / "run.sh");
   ASSERT_EQ(rc, 0);
   int rogue_rc = -1, host_rc = -1, stick_rc = -1;
   std::istringstream(Slurp(d / "rc")) >> rogue_rc >> host_rc >> stick_rc;
@@ -738,8 +747,9 @@ TEST(DdsSecurity, HostStateAndSetpointsOnlyToAuthenticatedReaders) {
       [&](const transport::SetpointsMsg&) { ++open_sp; });
   const std::string cmd = std::string(CYBERCUE_BIN) +
                           " host --condition k1-w0.5 --stick pilot --no-platform --duration 6 --lcm-url memq:// "
-                          "--dds --dds-loopback --dds-domain " + std::to_string(kDomain) + " --dds-security " + sec +
-                          " > " + d / "host.out" + " 2> " + d / "host.err";
+                          "--dds --dds-loopback --dds-domain " +
+                          std::to_string(kDomain) + " --dds-security " + sec + " > " + d / "host.out" + " 2> " +
+                          d / "host.err";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << Slurp(d / "host.err");
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   // 600 run ticks; the handshake takes ~1 s of them here, longer under a

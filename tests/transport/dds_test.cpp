@@ -72,8 +72,8 @@ TEST(Dds, LoopbackStateAndSetpoints) {
   DdsPublisher pub(o);
   const auto deadline = Clock::now() + std::chrono::seconds(10);
   ASSERT_TRUE(WaitForBothSides(pub, sub, deadline))
-      << "no DDS match on loopback within 10 s: writer side " << pub.matched_state() << "/"
-      << pub.matched_setpoints() << ", reader side " << sub.matched_state() << "/" << sub.matched_setpoints();
+      << "no DDS match on loopback within 10 s: writer side " << pub.matched_state() << "/" << pub.matched_setpoints()
+      << ", reader side " << sub.matched_state() << "/" << sub.matched_setpoints();
   for (int k = 0; k < 20; ++k) {
     SetpointsMsg p;
     p.seq = k;
@@ -162,8 +162,8 @@ TEST_P(DdsOutage, RepairsComeFromTheHistory) {
   std::lock_guard<std::mutex> l(got.mu);
   std::string seqs;
   for (const auto& m : got.states) seqs += std::to_string(m.seq) + " ";
-  const std::string what = "outage of " + std::to_string(outage) + " samples, history " +
-                           std::to_string(kHistory) + "; got seq " + seqs;
+  const std::string what =
+      "outage of " + std::to_string(outage) + " samples, history " + std::to_string(kHistory) + "; got seq " + seqs;
   ASSERT_GE(got.states.size(), static_cast<size_t>(total - max_lost)) << what;
   ASSERT_LE(got.states.size(), static_cast<size_t>(total - min_lost)) << what;
   // In order and without repeats: the first kBefore, then one unbroken run

@@ -13,9 +13,9 @@ namespace {
 TEST(HostLog, ReadsBackTheRunTheHostWroteAsCsv) {
   cybercue::testing::TempDir d;
   const std::string ref = std::string(CYBERCUE_VECTORS_DIR) + "/replay-k1-w0.5.csv";
-  const auto r = cybercue::testing::RunCybercue(
-      "host --condition k1-w0.5 --stick " + ref + " --duration 1 --no-platform --lcm-url memq:// --log " +
-      d / "run.lcm" + " --csv " + d / "run.csv" + " --rt-priority 0 --no-mlock");
+  const auto r = cybercue::testing::RunCybercue("host --condition k1-w0.5 --stick " + ref +
+                                                " --duration 1 --no-platform --lcm-url memq:// --log " + d / "run.lcm" +
+                                                " --csv " + d / "run.csv" + " --rt-priority 0 --no-mlock");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto log = ReadHostLog(d / "run.lcm");
   const auto csv = io::ReadRunCsv(d / "run.csv");

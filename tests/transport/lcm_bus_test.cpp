@@ -79,8 +79,8 @@ TEST(LcmBus, BadUrlIsAnInputError) {
 }
 
 TEST(LcmLog, WritesAndReadsBack) {
-  const std::string path = std::filesystem::temp_directory_path() /
-                           ("cybercue_log_test_" + std::to_string(getpid()) + ".lcm");
+  const std::string path =
+      std::filesystem::temp_directory_path() / ("cybercue_log_test_" + std::to_string(getpid()) + ".lcm");
   {
     LcmLogWriter w(path);
     uint8_t buf[kMaxEncoded];

@@ -52,9 +52,7 @@ template <typename T, size_t N>
 void Same(const T (&wire)[N], const T (&mirror)[N], const char* name) {
   for (size_t i = 0; i < N; ++i) EXPECT_EQ(wire[i], mirror[i]) << name << "[" << i << "]";
 }
-void Same(int32_t wire, uint32_t mirror, const char* name) {
-  EXPECT_EQ(static_cast<uint32_t>(wire), mirror) << name;
-}
+void Same(int32_t wire, uint32_t mirror, const char* name) { EXPECT_EQ(static_cast<uint32_t>(wire), mirror) << name; }
 #define SAME(field) Same(o.field, m.field, #field)
 void ExpectNamed(const StickMsg& m, const cybercue::stick_t& o) {
   SAME(utime), SAME(seq), SAME(u), SAME(publisher_id), SAME(session_nonce), SAME(flags);

@@ -44,8 +44,8 @@ struct FGNetFDM24 {
   uint32_t cur_time;
   int32_t warp;
   float visibility;
-  float elevator, elevator_trim_tab, left_flap, right_flap, left_aileron, right_aileron, rudder, nose_wheel,
-      speedbrake, spoilers;
+  float elevator, elevator_trim_tab, left_flap, right_flap, left_aileron, right_aileron, rudder, nose_wheel, speedbrake,
+      spoilers;
 };
 static_assert(sizeof(FGNetFDM24) == 408);
 
@@ -54,7 +54,8 @@ void PutBe(uint8_t* p, const void* v, size_t n) {
 }
 template <typename T>
 void Field(std::vector<uint8_t>& b, const FGNetFDM24& f, const T& member) {
-  const size_t off = static_cast<size_t>(reinterpret_cast<const uint8_t*>(&member) - reinterpret_cast<const uint8_t*>(&f));
+  const size_t off =
+      static_cast<size_t>(reinterpret_cast<const uint8_t*>(&member) - reinterpret_cast<const uint8_t*>(&f));
   PutBe(b.data() + off, &member, sizeof member);
 }
 
@@ -73,8 +74,8 @@ std::vector<uint8_t> FdmPacket(const Fdm& in) {
   std::vector<uint8_t> b(sizeof f, 0);
   Field(b, f, f.version);
   Field(b, f, f.altitude);
-  for (const float* m : {&f.phi, &f.theta, &f.psi, &f.phidot, &f.thetadot, &f.psidot, &f.vcas, &f.A_X_pilot,
-                         &f.A_Y_pilot, &f.A_Z_pilot})
+  for (const float* m :
+       {&f.phi, &f.theta, &f.psi, &f.phidot, &f.thetadot, &f.psidot, &f.vcas, &f.A_X_pilot, &f.A_Y_pilot, &f.A_Z_pilot})
     Field(b, f, *m);
   return b;
 }
@@ -191,8 +192,8 @@ TEST(XPlaneData, Version12AngularVelocitiesArePqrInDegreesPerSecond) {
     Record(*b, 17, {5.0f, -20.0f, 270.0f, 268.0f});
   }
   Record(b11, 16, {static_cast<float>(kQ), static_cast<float>(kP), static_cast<float>(kR)});
-  Record(b12, 16, {static_cast<float>(kP * kRadToDeg), static_cast<float>(kQ * kRadToDeg),
-                   static_cast<float>(kR * kRadToDeg)});
+  Record(b12, 16,
+         {static_cast<float>(kP * kRadToDeg), static_cast<float>(kQ * kRadToDeg), static_cast<float>(kR * kRadToDeg)});
   MotionSample s11, s12, wrong;
   ASSERT_EQ(DecodeXPlaneData(b11.data(), b11.size(), &s11, 11), PacketResult::kOk);
   ASSERT_EQ(DecodeXPlaneData(b12.data(), b12.size(), &s12, 12), PacketResult::kOk);
@@ -279,22 +280,21 @@ MotionSample S(double fz, double p, int64_t seq, double t) {
 }
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
-INSTANTIATE_TEST_SUITE_P(
-    All, SampleChecks,
-    ::testing::Values(CheckCase{"level", S(-9.8, 0, 11, 1.01), SampleCheck::kOk},
-                      CheckCase{"no seq, no time", S(-9.8, 0, -1, kNan), SampleCheck::kOk},
-                      CheckCase{"nan fz", S(kNan, 0, 11, 1.01), SampleCheck::kNonFinite},
-                      CheckCase{"inf p", S(-9.8, kInf, 11, 1.01), SampleCheck::kNonFinite},
-                      CheckCase{"31 g", S(-31 * 9.80665, 0, 11, 1.01), SampleCheck::kOutOfRange},
-                      CheckCase{"21 rad/s", S(-9.8, 21, 11, 1.01), SampleCheck::kOutOfRange},
-                      CheckCase{"old seq", S(-9.8, 0, 10, 1.01), SampleCheck::kOutOfOrder},
-                      CheckCase{"old time", S(-9.8, 0, 11, 1.0), SampleCheck::kOutOfOrder}),
-    [](const auto& info) {
-      std::string n = info.param.name;
-      for (char& c : n)
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-      return n;
-    });
+INSTANTIATE_TEST_SUITE_P(All, SampleChecks,
+                         ::testing::Values(CheckCase{"level", S(-9.8, 0, 11, 1.01), SampleCheck::kOk},
+                                           CheckCase{"no seq, no time", S(-9.8, 0, -1, kNan), SampleCheck::kOk},
+                                           CheckCase{"nan fz", S(kNan, 0, 11, 1.01), SampleCheck::kNonFinite},
+                                           CheckCase{"inf p", S(-9.8, kInf, 11, 1.01), SampleCheck::kNonFinite},
+                                           CheckCase{"31 g", S(-31 * 9.80665, 0, 11, 1.01), SampleCheck::kOutOfRange},
+                                           CheckCase{"21 rad/s", S(-9.8, 21, 11, 1.01), SampleCheck::kOutOfRange},
+                                           CheckCase{"old seq", S(-9.8, 0, 10, 1.01), SampleCheck::kOutOfOrder},
+                                           CheckCase{"old time", S(-9.8, 0, 11, 1.0), SampleCheck::kOutOfOrder}),
+                         [](const auto& info) {
+                           std::string n = info.param.name;
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
 
 TEST(MotionSource, BadSourcesAreOneLine) {
   for (const char* bad : {"fgnetfdm://127.0.0.1", "fgnetfdm://127.0.0.1:0", "fgnetfdm://127.0.0.1:99999",

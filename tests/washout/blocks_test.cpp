@@ -86,8 +86,7 @@ TEST(HighPassTest, FrequencyResponseMatchesAnalytic) {
     const auto analytic = s * s * s / ((s * s + 2.0 * zeta * w0 * s + w0 * w0) * (s + wb));
     HighPass hp({3, w0, zeta, wb, 1.0}, 0.001);
     const auto measured = MeasuredResponse(hp, w, 0.001);
-    EXPECT_NEAR(std::abs(measured - analytic), 0.0, kSineTol * std::abs(analytic) + 1e-6)
-        << "w=" << w;
+    EXPECT_NEAR(std::abs(measured - analytic), 0.0, kSineTol * std::abs(analytic) + 1e-6) << "w=" << w;
   }
 }
 
@@ -140,9 +139,12 @@ TEST(MagnitudeLimitTest, Clips) {
 }
 
 TEST(BlocksTest, ResetRestoresRest) {
-  std::vector<Block> blocks{Gain(2.0), HighPass({2, 1.0, 0.7, 0.0, 1.0}, kDt),
-                            LowPass({1, 1.0, 1.0, 1.0}, kDt), Integrator(kDt),
-                            RateLimit(0.1, kDt), MagnitudeLimit(0.3)};
+  std::vector<Block> blocks{Gain(2.0),
+                            HighPass({2, 1.0, 0.7, 0.0, 1.0}, kDt),
+                            LowPass({1, 1.0, 1.0, 1.0}, kDt),
+                            Integrator(kDt),
+                            RateLimit(0.1, kDt),
+                            MagnitudeLimit(0.3)};
   for (auto& b : blocks) {
     std::vector<double> first, second;
     for (int k = 0; k < 100; ++k) first.push_back(StepBlock(b, std::sin(0.1 * k)));

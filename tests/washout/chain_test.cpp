@@ -50,13 +50,12 @@ TEST_P(Eq1ChainTest, EqualsSpineWashoutBitForBit) {
   EXPECT_EQ(mismatches, 0) << "condition " << c.name;
 }
 
-INSTANTIATE_TEST_SUITE_P(SeedConditions, Eq1ChainTest, ::testing::ValuesIn(SeedConditions()),
-                         [](const auto& info) {
-                           std::string n = info.param.name;
-                           for (char& ch : n)
-                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(SeedConditions, Eq1ChainTest, ::testing::ValuesIn(SeedConditions()), [](const auto& info) {
+  std::string n = info.param.name;
+  for (char& ch : n)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return n;
+});
 
 TEST(Eq1ChainTest, MatchesExactlyIntegratedReferenceRun) {
   // phi_w in the reference was integrated exactly from continuous phi; FOH on
@@ -109,11 +108,11 @@ TEST(ChainYamlTest, ErrorsNameFileLineAndKey) {
   EXPECT_NE(e1.find("chain.yaml:6"), std::string::npos) << e1;
   EXPECT_NE(e1.find("omgea_b"), std::string::npos) << e1;
   EXPECT_NE(e1.find("unknown key"), std::string::npos) << e1;
-  const std::string e2 = LoadError(
-      "channels:\n  - name: r\n    input: rho\n    output: roll\n    blocks: [{type: gain, k: 1}]\n");
+  const std::string e2 =
+      LoadError("channels:\n  - name: r\n    input: rho\n    output: roll\n    blocks: [{type: gain, k: 1}]\n");
   EXPECT_NE(e2.find("channels[0].input"), std::string::npos) << e2;
-  const std::string e3 = LoadError(
-      "channels:\n  - name: r\n    input: p\n    output: roll\n    blocks: [{type: wobble}]\n");
+  const std::string e3 =
+      LoadError("channels:\n  - name: r\n    input: p\n    output: roll\n    blocks: [{type: wobble}]\n");
   EXPECT_NE(e3.find("unknown block type"), std::string::npos) << e3;
   const std::string e4 = LoadError(
       "channels:\n  - name: r\n    input: p\n    output: roll\n"
@@ -129,8 +128,7 @@ TEST(ChainYamlTest, ErrorsNameFileLineAndKey) {
 
 class ClassicalTest : public ::testing::Test {
  protected:
-  ClassicalTest()
-      : chain_(config::LoadChainSpec(std::string(CYBERCUE_CONFIG_DIR) + "/washout/classical.yaml"), kDt) {}
+  ClassicalTest() : chain_(config::LoadChainSpec(std::string(CYBERCUE_CONFIG_DIR) + "/washout/classical.yaml"), kDt) {}
   WashoutChain chain_;
 };
 

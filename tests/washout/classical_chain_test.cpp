@@ -131,10 +131,10 @@ TEST(FrameStageTest, BadShapingKeysAreOneLineErrorsNamingTheKey) {
     const char* key;
   };
   const std::string ch = "channels:\n  - {name: r, input: p_s, output: roll, blocks: [{type: gain, k: 1}]}\n";
-  for (const Bad& b : {Bad{"scale: {fw: 0.5}\n", "fw"}, Bad{"limit: {p: 0.0}\n", "limit.p"},
-                       Bad{"limit: {q: -1.0}\n", "limit.q"}, Bad{"scale: {r: .nan}\n", "scale.r"},
-                       Bad{"pilot_reference_point: {cabin: [0, 0]}\n", "cabin"},
-                       Bad{"pilot_reference_point: {seat: [0, 0, 0]}\n", "seat"}}) {
+  for (const Bad& b :
+       {Bad{"scale: {fw: 0.5}\n", "fw"}, Bad{"limit: {p: 0.0}\n", "limit.p"}, Bad{"limit: {q: -1.0}\n", "limit.q"},
+        Bad{"scale: {r: .nan}\n", "scale.r"}, Bad{"pilot_reference_point: {cabin: [0, 0]}\n", "cabin"},
+        Bad{"pilot_reference_point: {seat: [0, 0, 0]}\n", "seat"}}) {
     try {
       (void)FromYaml(b.text + ch);
       ADD_FAILURE() << "no error for " << b.text;
@@ -153,8 +153,7 @@ using cueing::Complex;
 // complex amplitude of every pose DOF relative to `input(t)`, by the OMCT's
 // least-squares sine fit (cueing::SineFit) over whole cycles.
 template <class Motion, class Input>
-std::array<Complex, 6> SteadyResponse(WashoutChain& chain, double omega, Motion motion, Input input,
-                                      bool* nonlinear) {
+std::array<Complex, 6> SteadyResponse(WashoutChain& chain, double omega, Motion motion, Input input, bool* nonlinear) {
   const double period = 2 * std::numbers::pi / omega;
   const auto first = static_cast<int>(std::llround(std::ceil(60.0 / period) * period / kDt));
   const auto count = static_cast<int>(std::llround(std::max(1.0, std::ceil(10.0 / period)) * period / kDt));

@@ -28,9 +28,7 @@ namespace cybercue::aircraft {
 
 // t_k = k / rate with rate = 1/dt: division by the (integral) rate gives the
 // correctly rounded decimal times (0.07, not 0.07000000000000001).
-inline double TickTime(int64_t k, double dt) noexcept {
-  return static_cast<double>(k) / (1.0 / dt);
-}
+inline double TickTime(int64_t k, double dt) noexcept { return static_cast<double>(k) / (1.0 / dt); }
 
 enum class IntegratorKind { kExact, kArkode, kCvode };
 IntegratorKind ParseIntegratorKind(const std::string& s);  // throws std::invalid_argument
@@ -44,17 +42,16 @@ struct IntegratorParams {
 };
 
 struct AircraftParams {
-  signal::TransferFunction tf;              // phi(s)/v(s), rad per input unit
-  double stick_gain = 1.0;                  // Ks
-  signal::Multisine input_disturbance;      // fd_u(t), aircraft input units
+  signal::TransferFunction tf;          // phi(s)/v(s), rad per input unit
+  double stick_gain = 1.0;              // Ks
+  signal::Multisine input_disturbance;  // fd_u(t), aircraft input units
   IntegratorParams integrator;
-  double dt = 0.01;                         // s
+  double dt = 0.01;  // s
 };
 
 // Pre-shapes a roll-equivalent multisine so that, through tf, it produces that
 // multisine in steady state: A_k/|H(jw_k)|, phi_k - arg H(jw_k).
-signal::Multisine PreshapeDisturbance(const signal::Multisine& roll_equivalent,
-                                      const signal::TransferFunction& tf);
+signal::Multisine PreshapeDisturbance(const signal::Multisine& roll_equivalent, const signal::TransferFunction& tf);
 
 class IntegratorBackend;  // exact, ARKODE or CVODE (aircraft_model.cpp)
 
@@ -89,7 +86,7 @@ class AircraftModel {
   AircraftParams params_;
   signal::StateSpace ss_;
   Eigen::RowVectorXd c_, ca_, ca2_;  // C, C A, C A^2 (dot products never allocate)
-  double cb_ = 0.0, cab_ = 0.0;  // C B, C A B
+  double cb_ = 0.0, cab_ = 0.0;      // C B, C A B
   std::unique_ptr<IntegratorBackend> integrator_;
   int64_t k_ = 0;
   double last_u_ = 0.0;

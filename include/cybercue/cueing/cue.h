@@ -55,12 +55,12 @@ bool ParseSpecificForce(const std::string& s, SpecificForce* out);
 
 // A motion time series as given (file or arrays), not yet checked.
 struct MotionSeries {
-  std::string source = "motion";               // file name, for messages
-  std::vector<double> t, fx, fy, fz, p, q, r;  // s, m/s^2, rad/s
-  std::vector<double> phi, theta, psi;         // rad; empty when not given
+  std::string source = "motion";                        // file name, for messages
+  std::vector<double> t, fx, fy, fz, p, q, r;           // s, m/s^2, rad/s
+  std::vector<double> phi, theta, psi;                  // rad; empty when not given
   SpecificForce declared = SpecificForce::kUndeclared;  // the header comment
-  int declared_line = 0;                       // its line (0: none)
-  std::vector<int> line_of_row;                // file line of each row (empty: arrays)
+  int declared_line = 0;                                // its line (0: none)
+  std::vector<int> line_of_row;                         // file line of each row (empty: arrays)
 };
 
 // Reads a motion CSV (format in the header comment). Throws InputError
@@ -76,8 +76,8 @@ struct CueOptions {
   // How the inputs vary between samples: the resampling to `rate_hz` and the
   // discretisation of every linear washout block (lti_filter.h).
   washout::Hold hold = washout::Hold::kLinear;
-  double rate_hz = 0.0;   // Hz, the chain's rate; 0 = the file's own rate
-  bool actuator = true;   // the platform's motion_model (even if the file leaves it off)
+  double rate_hz = 0.0;                       // Hz, the chain's rate; 0 = the file's own rate
+  bool actuator = true;                       // the platform's motion_model (even if the file leaves it off)
   std::optional<PerceptionModel> perception;  // default: DefaultPerceptionFile()
   std::string washout_label, platform_label;  // for cue.json (default: the sources)
 };
@@ -102,18 +102,19 @@ const std::vector<std::string>& CueColumnNames();
 // aircraft side is the motion at the pilot reference point, minus level 1 g
 // (f + w_dot x r + w x (w x r)); the simulator side the pilot's cue.
 struct AxisMetrics {
-  double rms_difference = 0.0;   // sqrt(mean((sim - aircraft)^2)), SI
-  double correlation = 0.0;      // Pearson; NaN when either side is constant
+  double rms_difference = 0.0;  // sqrt(mean((sim - aircraft)^2)), SI
+  double correlation = 0.0;     // Pearson; NaN when either side is constant
   double perceived_rms_difference = 0.0;
   double perceived_correlation = 0.0;
-  double threshold = 0.0;        // SI, the perception model's
+  double threshold = 0.0;                  // SI, the perception model's
   double perceived_above_threshold = 0.0;  // fraction of ticks |perceived difference| > threshold
 };
 
 struct CueResult {
   CueTable table;
-  std::array<AxisMetrics, 6> axes{};   // fx fy fz p q r
-  std::array<double, 6> stroke_used{};    // per leg, max over ticks of the used fraction of its stroke (LengthUsage per leg)
+  std::array<AxisMetrics, 6> axes{};  // fx fy fz p q r
+  std::array<double, 6>
+      stroke_used{};  // per leg, max over ticks of the used fraction of its stroke (LengthUsage per leg)
   std::array<double, 6> peak_leg_speed{};  // per leg, max |l_k - l_{k-1}|/dt of the setpoints, m/s
   int64_t ticks = 0, limited_ticks = 0, washout_limited_ticks = 0, fk_faults = 0;
   // settings used

@@ -30,8 +30,8 @@ using Response6 = std::array<Complex, 6>;
 // The aircraft channels an OMCT test drives and the simulator outputs it
 // measures (order fx, fy, fz, p, q, r for both).
 enum class Channel { kFx = 0, kFy, kFz, kP, kQ, kR };
-const char* ChannelName(Channel c);          // "fx" .. "r"
-const char* SimOutputName(int i);            // "f_x_sim" .. "r_sim"
+const char* ChannelName(Channel c);  // "fx" .. "r"
+const char* SimOutputName(int i);    // "f_x_sim" .. "r_sim"
 bool ParseChannel(const std::string& s, Channel* out);
 bool ParseSimOutput(const std::string& s, int* out);
 
@@ -42,7 +42,7 @@ Complex ActuatorResponse(const platform::MotionModelParams* model, double omega)
 Response6 LinearPoseResponse(const washout::ChainSpec& chain, Channel input, double omega);
 // Complex simulator-cue amplitudes (f_x_sim..r_sim) per unit input, with the
 // actuator model when `model` is not null.
-Response6 LinearCueResponse(const washout::ChainSpec& chain, const platform::MotionModelParams* model,
-                            Channel input, double omega);
+Response6 LinearCueResponse(const washout::ChainSpec& chain, const platform::MotionModelParams* model, Channel input,
+                            double omega);
 
 }  // namespace cybercue::cueing

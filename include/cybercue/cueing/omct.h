@@ -36,9 +36,9 @@ namespace cybercue::cueing {
 struct OmctTest {
   std::string name;
   Channel input = Channel::kP;
-  int output = 3;           // SimOutputName index
-  std::vector<int> cross;   // further outputs
-  double amplitude = 0.0;   // SI
+  int output = 3;          // SimOutputName index
+  std::vector<int> cross;  // further outputs
+  double amplitude = 0.0;  // SI
 };
 
 struct OmctDefinition {
@@ -57,8 +57,8 @@ std::string DefaultOmctFile();
 Complex SineFit(const std::vector<double>& t, const std::vector<double>& y, double omega);
 
 struct SineRun {
-  Response6 response{};       // output / input complex amplitude, per simulator output
-  bool limited = false;       // any of the reasons in the header comment
+  Response6 response{};  // output / input complex amplitude, per simulator output
+  bool limited = false;  // any of the reasons in the header comment
   int64_t platform_limited_ticks = 0, washout_limited_ticks = 0, fk_faults = 0;
   int64_t ticks = 0;
 };
@@ -66,9 +66,8 @@ struct SineRun {
 // One sine of `input` with `amplitude` at `omega`. With `actuator`, the
 // platform's motion_model parameters are used whether or not its file enables
 // the model; without, the platform is driven by the setpoints.
-SineRun RunSine(const washout::ChainSpec& chain, const platform::PlatformConfig& platform, bool actuator,
-                Channel input, double amplitude, double omega, double settle_s, double window_s,
-                double dt = 0.01);
+SineRun RunSine(const washout::ChainSpec& chain, const platform::PlatformConfig& platform, bool actuator, Channel input,
+                double amplitude, double omega, double settle_s, double window_s, double dt = 0.01);
 
 struct OmctPoint {
   std::string test;

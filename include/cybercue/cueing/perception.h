@@ -36,9 +36,9 @@
 namespace cybercue::cueing {
 
 struct OrganModel {
-  std::string model;           // hosman | telban_cardullo
-  double gain = 1.0;           // hosman: s; telban_cardullo canals: unused
-  double k = 1.0;              // otoliths: -
+  std::string model;                             // hosman | telban_cardullo
+  double gain = 1.0;                             // hosman: s; telban_cardullo canals: unused
+  double k = 1.0;                                // otoliths: -
   double tau_n = 0.0, tau_1 = 0.0, tau_2 = 0.0;  // hosman, s
   double tau_l = 0.0, tau_a = 0.0, tau_s = 0.0;  // telban_cardullo, s
 };
@@ -65,8 +65,8 @@ std::string DefaultPerceptionFile();
 // 1 g, p q r rad/s), sampled at dt with the stated hold, from rest.
 // Returns 6 columns in the same order and units.
 std::array<std::vector<double>, 6> Perceive(const PerceptionModel& m,
-                                           const std::array<const std::vector<double>*, 6>& in, double dt,
-                                           washout::Hold hold);
+                                            const std::array<const std::vector<double>*, 6>& in, double dt,
+                                            washout::Hold hold);
 
 // The organ's frequency response for an axis (0..2 fx fy fz: otoliths, 3..5
 // p q r: canals) at omega (rad/s).

@@ -59,7 +59,6 @@ class SimulatorCue {
 
 // Whole trajectory, one cue per pose; the end samples (no neighbour) repeat
 // their neighbour's cue. Empty for fewer than 3 poses.
-std::vector<SimCue> CueTrajectory(const std::vector<washout::Pose>& poses, const Eigen::Vector3d& point,
-                                  double dt);
+std::vector<SimCue> CueTrajectory(const std::vector<washout::Pose>& poses, const Eigen::Vector3d& point, double dt);
 
 }  // namespace cybercue::cueing

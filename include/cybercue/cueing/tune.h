@@ -75,7 +75,7 @@ struct TuneParameter {
 struct ClosedLoopSource {
   std::string experiment_file;  // resolved; default the shipped roll-tracking.yaml
   std::string condition;
-  std::string pilot_file;       // resolved; default the config's pilot for the condition
+  std::string pilot_file;  // resolved; default the config's pilot for the condition
   int runs = 1;
   uint64_t seed = 1;
 };
@@ -110,8 +110,8 @@ struct TuneObjective {
 struct TuneSearch {
   int global_evals = 150;
   int local_evals = 60;
-  int pareto_points = 6;          // budgets, the last is s_max
-  double pareto_min_stroke = 0.2; // the smallest budget
+  int pareto_points = 6;           // budgets, the last is s_max
+  double pareto_min_stroke = 0.2;  // the smallest budget
 };
 
 struct TuneSpec {
@@ -181,19 +181,19 @@ double ParameterValue(const washout::ChainSpec& chain, const std::string& path);
 struct RecordUse {
   std::string name;
   int64_t ticks = 0;
-  double stroke = 0.0;          // max LengthUsage of the request's legs
-  double speed = 0.0;           // max leg speed of the request / leg_speed_max
-  int64_t limited_ticks = 0;    // ticks the limiter changed the request
+  double stroke = 0.0;                // max LengthUsage of the request's legs
+  double speed = 0.0;                 // max leg speed of the request / leg_speed_max
+  int64_t limited_ticks = 0;          // ticks the limiter changed the request
   int64_t washout_limited_ticks = 0;  // ticks a washout limit acted (information)
 };
 RecordUse MeasureRecord(const washout::ChainSpec& chain, const platform::PlatformConfig& platform,
                         const MotionRecord& record, double dt);
 
 struct ChannelPoint {
-  std::string label;            // "p", "p->p_sim@1" (omct) or "p@1" (perceived)
+  std::string label;                   // "p", "p->p_sim@1" (omct) or "p@1" (perceived)
   double gain = 0.0, phase_deg = 0.0;  // of the channel's own output
-  double distance = 0.0;        // d_c (or the OMCT point's term, square-rooted; perceived: d_cw)
-  std::string region;           // Schroeder region (rotational channels), else ""
+  double distance = 0.0;               // d_c (or the OMCT point's term, square-rooted; perceived: d_cw)
+  std::string region;                  // Schroeder region (rotational channels), else ""
 };
 
 // F(chain) and its per-channel points (see the header comment).
@@ -201,14 +201,14 @@ double FidelityCost(const TuneObjective& objective, const washout::ChainSpec& ch
                     const platform::PlatformConfig& platform, std::vector<ChannelPoint>* points = nullptr);
 
 struct Evaluation {
-  std::vector<double> x;        // natural units
-  double cost = 0.0;            // F
+  std::vector<double> x;  // natural units
+  double cost = 0.0;      // F
   std::vector<ChannelPoint> points;
   double stroke = 0.0, speed = 0.0;
   int64_t limited_ticks = 0, washout_limited_ticks = 0;
   std::vector<RecordUse> records;
-  bool feasible = false;        // S <= budget, V <= knee, limiter idle
-  double budget = 0.0;          // the stroke budget it was found for
+  bool feasible = false;  // S <= budget, V <= knee, limiter idle
+  double budget = 0.0;    // the stroke budget it was found for
 };
 
 // Evaluates x against a stroke budget (and the knee for speed); the records
@@ -217,11 +217,11 @@ Evaluation EvaluateCandidate(const TuneSpec& spec, const std::vector<MotionRecor
                              const std::vector<double>& x, double budget, int threads = 1);
 
 struct TuneResult {
-  Evaluation best;               // lowest F that meets s_max, rounded (see RoundParameters)
-  Evaluation start;              // the chain as given
-  std::vector<Evaluation> sweep; // one per budget, in budget order (best feasible found)
-  std::vector<size_t> front;     // indices into sweep: feasible, mutually non-dominated, by stroke
-  double stroke_limit = 0.0;     // s_max
+  Evaluation best;                // lowest F that meets s_max, rounded (see RoundParameters)
+  Evaluation start;               // the chain as given
+  std::vector<Evaluation> sweep;  // one per budget, in budget order (best feasible found)
+  std::vector<size_t> front;      // indices into sweep: feasible, mutually non-dominated, by stroke
+  double stroke_limit = 0.0;      // s_max
   double knee = 0.0;
   int64_t evaluations = 0;
   double seconds = 0.0;
@@ -232,8 +232,7 @@ struct TuneResult {
 TuneResult RunTune(const TuneSpec& spec, const std::vector<MotionRecord>& records, int threads = 0);
 
 // x rounded to `digits` significant digits, clamped to the bounds.
-std::vector<double> RoundParameters(const std::vector<TuneParameter>& params, const std::vector<double>& x,
-                                    int digits);
+std::vector<double> RoundParameters(const std::vector<TuneParameter>& params, const std::vector<double>& x, int digits);
 
 // True when a dominates b in (stroke, cost): no worse in both, better in one.
 bool Dominates(const Evaluation& a, const Evaluation& b);

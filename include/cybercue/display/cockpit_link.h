@@ -71,15 +71,15 @@ struct LinkSnapshot {
   StateSample state;
   bool has_setpoints = false;
   int64_t setpoints_arrival_ns = 0;
-  int32_t status = 0;      // newest setpoints status bits
-  int32_t fault_code = 0;  // newest setpoints fault code (host::FaultCode; 0 none)
-  bool running = false;   // a run is going, or the session says RUNNING (fresh)
-  bool tracking = false;  // the host steps the run (the RUN cue)
+  int32_t status = 0;         // newest setpoints status bits
+  int32_t fault_code = 0;     // newest setpoints fault code (host::FaultCode; 0 none)
+  bool running = false;       // a run is going, or the session says RUNNING (fresh)
+  bool tracking = false;      // the host steps the run (the RUN cue)
   bool state_in_run = false;  // the newest state belongs to the run being tracked
-  bool engaging = false;  // a run is about to start: the session's RUNNING before tracking, or ENGAGING setpoints
-  bool run_over = false;  // the session's RUNNING, and the host parks (after tracking, or an abort in the engage)
+  bool engaging = false;      // a run is about to start: the session's RUNNING before tracking, or ENGAGING setpoints
+  bool run_over = false;      // the session's RUNNING, and the host parks (after tracking, or an abort in the engage)
   bool stale = false, fault = false;
-  int64_t session_starts = 0;  // new session processes seen (each clears an earlier fault)
+  int64_t session_starts = 0;    // new session processes seen (each clears an earlier fault)
   int64_t state_gap_max_ns = 0;  // the longest silence during a run so far (see above)
   bool has_session = false;
   SessionView session;
@@ -103,7 +103,7 @@ class CockpitLink {
     bool session_running = false;
     int64_t session_running_since_ns = 0;
     int64_t state_gap_max_ns = 0;
-    int64_t park_seen_ns = INT64_MIN;     // the newest setpoints with park or fault bits
+    int64_t park_seen_ns = INT64_MIN;       // the newest setpoints with park or fault bits
     int64_t session_prerun_ns = INT64_MIN;  // the newest session message not RUNNING
     int64_t session_starts = 0;
   };
@@ -116,7 +116,7 @@ class CockpitLink {
   bool have_session_seq_ = false;
   int64_t last_session_seq_ = 0;
   int64_t last_session_id_ = 0;  // 0: none seen, or a session that sends none
-  bool score_ok_ = false;  // the session's score belongs to the run that just ended
+  bool score_ok_ = false;        // the session's score belongs to the run that just ended
   LatestValue<StateSample> state_;
   LatestValue<Flags> flags_;
   LatestValue<SessionView> session_;

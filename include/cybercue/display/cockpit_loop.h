@@ -56,9 +56,8 @@ struct CockpitLoopStats {
 
 // Runs frames until `stop` is non-zero, SDL_QUIT, or the options' end.
 // `fault_names` names the host's fault codes on the warning box.
-CockpitLoopStats RunCockpitLoop(Window& win, CockpitLink& link, FaultNameFn fault_names,
-                                const CockpitLoopOptions& o, const CockpitLoopHooks& hooks,
-                                const std::atomic<int>& stop);
+CockpitLoopStats RunCockpitLoop(Window& win, CockpitLink& link, FaultNameFn fault_names, const CockpitLoopOptions& o,
+                                const CockpitLoopHooks& hooks, const std::atomic<int>& stop);
 
 // The one-line timing summary the cockpit prints at exit (`extra` appended,
 // e.g. the stick's event->publish figures).

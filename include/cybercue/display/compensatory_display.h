@@ -71,11 +71,11 @@ struct DisplayModel {
   bool stale = false;      // a run is going and the state stopped (see cockpit_link.h)
   // The line is live (white, rotated by e) only when has_state && running &&
   // !stale; otherwise it is neutral (level, kTargetLineIdle).
-  bool engaging = false;   // a run is about to start (engage ramp): "GET READY" holds
-  bool run_over = false;   // the session's run is on, the host's tracking has ended (parking)
-  int64_t state_seq = -1;  // tick of the state the live line shows; -1 none
-  double state_t = 0.0;    // s, its task time
-  bool fault = false;      // the host reports a fault
+  bool engaging = false;                // a run is about to start (engage ramp): "GET READY" holds
+  bool run_over = false;                // the session's run is on, the host's tracking has ended (parking)
+  int64_t state_seq = -1;               // tick of the state the live line shows; -1 none
+  double state_t = 0.0;                 // s, its task time
+  bool fault = false;                   // the host reports a fault
   char fault_text[kModelTextMax] = {};  // short reason, shown under "HOST FAULT"
   // The session (cybercue session over CYBERCUE_SESSION); has_session false:
   // none seen, nothing of it drawn.
@@ -103,13 +103,13 @@ struct Point {
   double x = 0, y = 0;  // screen pixels, x right, y down
 };
 struct Layout {
-  double cx = 0, cy = 0;    // centre of rotation = centre of the aircraft symbol
-  double unit = 0;          // min(width, height)
-  double line_half_len = 0; // target line: centre to each end
-  double line_half_w = 0;   // half its thickness
+  double cx = 0, cy = 0;                  // centre of rotation = centre of the aircraft symbol
+  double unit = 0;                        // min(width, height)
+  double line_half_len = 0;               // target line: centre to each end
+  double line_half_w = 0;                 // half its thickness
   double wing_inner = 0, wing_outer = 0;  // aircraft wings span |x - cx| in [inner, outer]
-  double wing_half_h = 0;   // half the wings' thickness
-  double dot_radius = 0;    // the centre dot
+  double wing_half_h = 0;                 // half the wings' thickness
+  double dot_radius = 0;                  // the centre dot
 };
 Layout MakeLayout(int width, int height) noexcept;
 
@@ -144,7 +144,7 @@ enum class TextRole : uint8_t {
 struct TextItem {
   TextRole role = TextRole::kStatus;
   Rgb colour{0, 0, 0};
-  int x = 0, y = 0;   // top-left, or top-centre when centred
+  int x = 0, y = 0;  // top-left, or top-centre when centred
   int scale = 1;
   bool centred = false;
   char text[2 * kModelTextMax] = {};

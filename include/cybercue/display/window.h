@@ -10,12 +10,12 @@ struct SDL_Renderer;
 namespace cybercue::display {
 
 struct WindowOptions {
-  bool fullscreen = false;  // SDL_WINDOW_FULLSCREEN_DESKTOP on the chosen display
-  int display = -1;         // SDL display index; -1: SDL's default placement
+  bool fullscreen = false;          // SDL_WINDOW_FULLSCREEN_DESKTOP on the chosen display
+  int display = -1;                 // SDL display index; -1: SDL's default placement
   int width = 1280, height = 1024;  // windowed size, pixels
   std::string title = "cybercue cockpit";
-  bool software = false;    // skip the accelerated renderer (benchmarks, tests) and
-                            // draw into the window's own framebuffer
+  bool software = false;  // skip the accelerated renderer (benchmarks, tests) and
+                          // draw into the window's own framebuffer
 };
 
 class Window {

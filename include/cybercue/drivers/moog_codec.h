@@ -81,8 +81,8 @@ struct CommandPacket {
 };
 
 struct FeedbackPacket {
-  uint32_t fault = 0;     // latched fault word
-  uint32_t io = 0;        // discrete-IO word
+  uint32_t fault = 0;  // latched fault word
+  uint32_t io = 0;     // discrete-IO word
   uint32_t state_word = 0;
   Dof dof;
   State state() const { return static_cast<State>(state_word & kStateMask); }

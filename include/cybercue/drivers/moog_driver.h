@@ -37,7 +37,15 @@
 namespace cybercue::drivers {
 
 enum class DriverState : int32_t {
-  kIdle, kModeSelect, kEngaging, kEngaged, kParking, kParked, kFault, kResetting, kDisabled
+  kIdle,
+  kModeSelect,
+  kEngaging,
+  kEngaged,
+  kParking,
+  kParked,
+  kFault,
+  kResetting,
+  kDisabled
 };
 const char* DriverStateName(DriverState s);
 
@@ -49,11 +57,11 @@ enum class Request : int32_t { kNone, kEngage, kPark, kReset, kEmergencyDisable 
 
 struct DriverParams {
   moog::Heave heave = moog::Heave::kE16;
-  platform::PoseLimits limits;       // needs the envelope and velocity_max
-  double dt = 0.01;                  // s, tick period
-  double engage_timeout_s = 20.0;    // s, engage request -> ENGAGED (the real base takes ~11 s)
-  double park_timeout_s = 30.0;      // s, PARK -> IDLE before giving up waiting
-  double feedback_timeout_s = 0.5;   // s without feedback while commanding -> platform_feedback_lost
+  platform::PoseLimits limits;      // needs the envelope and velocity_max
+  double dt = 0.01;                 // s, tick period
+  double engage_timeout_s = 20.0;   // s, engage request -> ENGAGED (the real base takes ~11 s)
+  double park_timeout_s = 30.0;     // s, PARK -> IDLE before giving up waiting
+  double feedback_timeout_s = 0.5;  // s without feedback while commanding -> platform_feedback_lost
   // Throws InputError naming the field (and RequireDriverLimits' message).
   void Validate(const std::string& source) const;
 };
@@ -118,9 +126,9 @@ class MoogDriver {
 struct LinkParams {
   std::string addr = "127.0.0.1";
   uint16_t port = moog::kBasePort;
-  uint16_t bind_port = 0;      // local port (0: any)
+  uint16_t bind_port = 0;  // local port (0: any)
   double send_hz = 60.0;
-  double tick_dt = 0.01;       // s, the resampling delay (one tick)
+  double tick_dt = 0.01;  // s, the resampling delay (one tick)
   moog::Heave heave = moog::Heave::kE16;
   platform::PoseLimits limits;
 };

@@ -36,14 +36,14 @@ namespace cybercue::drivers {
 struct EmulatorParams {
   uint16_t port = moog::kBasePort;
   moog::Heave heave = moog::Heave::kE16;
-  platform::PoseLimits limits;        // envelope and velocity_max
-  double engage_time_s = 2.0;         // s, STANDBY -> ENGAGED (the real base: about 11 s)
-  double command_timeout_s = 0.2;     // s, assumed
-  double fault_at_s = -1.0;           // s after ENGAGED; < 0: never
-  double silence_at_s = -1.0;         // s after ENGAGED; < 0: never
-  double step_tolerance = 0.05;       // -, relative slack of the velocity-step check
-  double duration_s = -1.0;           // s, exit after this long; < 0: until stopped
-  std::string log_file;               // CSV of every command; empty: none
+  platform::PoseLimits limits;     // envelope and velocity_max
+  double engage_time_s = 2.0;      // s, STANDBY -> ENGAGED (the real base: about 11 s)
+  double command_timeout_s = 0.2;  // s, assumed
+  double fault_at_s = -1.0;        // s after ENGAGED; < 0: never
+  double silence_at_s = -1.0;      // s after ENGAGED; < 0: never
+  double step_tolerance = 0.05;    // -, relative slack of the velocity-step check
+  double duration_s = -1.0;        // s, exit after this long; < 0: until stopped
+  std::string log_file;            // CSV of every command; empty: none
   void Validate() const;
 };
 

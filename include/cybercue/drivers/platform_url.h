@@ -15,14 +15,14 @@ namespace cybercue::drivers {
 
 struct PlatformUrl {
   enum class Kind { kMoog, kSerial, kUdp } kind = Kind::kMoog;
-  std::string text;           // as given
-  std::string addr;           // moog, udp: IPv4 address
+  std::string text;  // as given
+  std::string addr;  // moog, udp: IPv4 address
   uint16_t port = 0;
-  uint16_t bind_port = 0;     // moog: local port (0 = any)
+  uint16_t bind_port = 0;  // moog: local port (0 = any)
   moog::Heave heave = moog::Heave::kE16;
-  std::string device;         // serial
-  int baud = 0;               // serial: 0 = the template's
-  std::string format;         // serial, udp: template file (resolved)
+  std::string device;  // serial
+  int baud = 0;        // serial: 0 = the template's
+  std::string format;  // serial, udp: template file (resolved)
 };
 
 PlatformUrl ParsePlatformUrl(const std::string& url);

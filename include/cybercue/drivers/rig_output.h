@@ -18,7 +18,7 @@
 namespace cybercue::drivers {
 
 struct RigSample {
-  int64_t t_ns = 0;  // CLOCK_MONOTONIC of the tick
+  int64_t t_ns = 0;                     // CLOCK_MONOTONIC of the tick
   double legs[6] = {0, 0, 0, 0, 0, 0};  // m
   double pose[6] = {0, 0, 0, 0, 0, 0};  // m, rad
 };

@@ -35,15 +35,15 @@ namespace cybercue::drivers {
 
 struct RigItem {
   enum class Kind { kBytes, kField, kChecksum } kind = Kind::kBytes;
-  std::vector<uint8_t> literal;       // kBytes
+  std::vector<uint8_t> literal;  // kBytes
   // kField: source 0..5 legs, 6..11 pose (x y z roll pitch yaw), 12 const.
   int source = 0;
   int bits = 8, width = 1;
   double lo = 0, hi = 1;
   int64_t code_lo = 0, code_hi = 255;
   uint32_t const_code = 0;
-  bool xor_sum = true;                // kChecksum: xor8 (true) or sum8
-  int from = 0, to = -1;              // kChecksum byte range [from, to)
+  bool xor_sum = true;    // kChecksum: xor8 (true) or sum8
+  int from = 0, to = -1;  // kChecksum byte range [from, to)
 };
 
 struct RigTemplate {
@@ -63,8 +63,7 @@ RigTemplate LoadRigTemplate(const std::string& file, const platform::PlatformCon
 
 // One frame for legs l (m) and pose q (m, rad). Returns the bytes written
 // (frame_bytes), 0 if cap is too small. No allocation, no locks.
-size_t EncodeRigFrame(const RigTemplate& t, const double* legs, const double* pose, uint8_t* out,
-                      size_t cap) noexcept;
+size_t EncodeRigFrame(const RigTemplate& t, const double* legs, const double* pose, uint8_t* out, size_t cap) noexcept;
 
 // The code of field item i (as encoded) and the value it stands for:
 // for tests and for reading a frame back.

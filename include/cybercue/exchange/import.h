@@ -36,18 +36,18 @@ struct ColumnSource {
   std::string column;    // run-file column name (t, ft, ..., limited)
   std::string variable;  // variable path with '{run}'; empty: `constant`
   double constant = 0.0;
-  bool degrees = true;   // angle columns: the file holds degrees (else rad)
-  int line = 0;          // line in the mapping file
+  bool degrees = true;  // angle columns: the file holds degrees (else rad)
+  int line = 0;         // line in the mapping file
 };
 
 struct Mapping {
-  std::string file;                    // the mapping file, for messages
-  std::vector<ColumnSource> columns;   // in run-file order (t first when mapped)
-  double sample_rate_hz = 0.0;         // > 0 when t is not mapped
-  double t0 = 0.0;                     // s, with sample_rate_hz
-  std::vector<std::string> runs;       // '{run}' values; empty: one run (or one per matrix column/row)
+  std::string file;                   // the mapping file, for messages
+  std::vector<ColumnSource> columns;  // in run-file order (t first when mapped)
+  double sample_rate_hz = 0.0;        // > 0 when t is not mapped
+  double t0 = 0.0;                    // s, with sample_rate_hz
+  std::vector<std::string> runs;      // '{run}' values; empty: one run (or one per matrix column/row)
   enum class Along { kNone, kColumns, kRows } along = Along::kNone;
-  std::string output = "{file}";       // '{file}' = data file stem, '{run}' = run label
+  std::string output = "{file}";  // '{file}' = data file stem, '{run}' = run label
 };
 
 // The run-file columns a mapping may name, in file order; angle columns

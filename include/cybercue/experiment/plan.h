@@ -60,8 +60,8 @@ namespace cybercue::experiment {
 //                       (its pilot file's K_v is per displayed error)
 // Unknown keys are errors, each with its file and line.
 struct ConditionSettings {
-  task::TaskParams task;       // the config's task with the condition's element and forcing
-  double display_gain = 1.0;   // -, displayed error per tracking error
+  task::TaskParams task;      // the config's task with the condition's element and forcing
+  double display_gain = 1.0;  // -, displayed error per tracking error
   bool controlled_element = false, forcing = false, display = false;  // given in the plan
   // The element as a transfer function, e.g. "2 / s", "1 / (0.01 s + 1)", for the report.
   std::string ElementText() const;
@@ -83,8 +83,8 @@ struct Unit {
   // and the remnant. Null: the seed's Fig. 4 pilot `pilot`.
   std::shared_ptr<const pilot::ModelStructure> pilot_model;
   std::vector<double> pilot_values;
-  std::vector<std::string> files;           // recorded runs, sorted by name
-  std::string washout_file;                 // the plan's washouts entry ("" = Eq. (1))
+  std::vector<std::string> files;  // recorded runs, sorted by name
+  std::string washout_file;        // the plan's washouts entry ("" = Eq. (1))
 };
 
 struct Plan {
@@ -92,13 +92,13 @@ struct Plan {
   std::vector<washout::Condition> conditions;  // plan order
   int repetitions = 0;                         // 0: recorded, not fixed
   uint64_t seed = 1;
-  std::vector<std::string> subjects;           // plan (or folder name) order
+  std::vector<std::string> subjects;  // plan (or folder name) order
   bool recorded = false;
-  std::string data_dir;                        // resolved, recorded only
-  std::map<std::string, std::string> washouts; // condition -> chain file (resolved)
+  std::string data_dir;                         // resolved, recorded only
+  std::map<std::string, std::string> washouts;  // condition -> chain file (resolved)
   // condition -> its settings, for the conditions the plan gives as maps
   std::map<std::string, std::shared_ptr<const ConditionSettings>> settings;
-  std::vector<Unit> units;                     // subject-major, condition order
+  std::vector<Unit> units;  // subject-major, condition order
 };
 
 // Loads and validates a plan against an experiment config (for the
@@ -108,14 +108,11 @@ Plan LoadPlan(const std::string& file, const config::TaskConfig& cfg);
 // Per-run remnant seed and per-unit identifier seed, derived from the master
 // seed: a 64-bit FNV-1a hash of "<seed>/<subject>/<condition>/<rep>" mixed by
 // splitmix64. Independent of --jobs and of the order units run in.
-uint64_t RunSeed(uint64_t master, const std::string& subject, const std::string& condition,
-                 int repetition);
+uint64_t RunSeed(uint64_t master, const std::string& subject, const std::string& condition, int repetition);
 uint64_t IdentifySeed(uint64_t master, const std::string& subject, const std::string& condition);
 
 // 64-bit FNV-1a, for seeds and the staleness hash of a unit's inputs.
 uint64_t Fnv1a(const void* data, size_t size, uint64_t h = 0xcbf29ce484222325ull);
-inline uint64_t Fnv1a(const std::string& s, uint64_t h = 0xcbf29ce484222325ull) {
-  return Fnv1a(s.data(), s.size(), h);
-}
+inline uint64_t Fnv1a(const std::string& s, uint64_t h = 0xcbf29ce484222325ull) { return Fnv1a(s.data(), s.size(), h); }
 
 }  // namespace cybercue::experiment

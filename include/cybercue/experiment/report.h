@@ -50,13 +50,12 @@ std::vector<std::string> ModelParamColumns(const std::vector<UnitSummary>& units
 void WriteStatsJson(const std::string& path, const Plan& plan, const std::vector<UnitSummary>& units,
                     const std::vector<ParameterStats>& stats, const std::vector<ParameterStats>& other,
                     bool exclude_flagged);
-void WriteCriterionJson(const std::string& path, const config::TaskConfig& cfg,
-                        const Plan& plan);
+void WriteCriterionJson(const std::string& path, const config::TaskConfig& cfg, const Plan& plan);
 // report.md; stats is the default set (ExperimentOptions::exclude_flagged),
 // other the other one (shown when a unit is flagged).
-void WriteReport(const std::string& path, const ExperimentOptions& options,
-                 const ExperimentResult& result, const std::vector<ParameterStats>& stats,
-                 const std::vector<ParameterStats>& other, const std::vector<std::string>& figures);
+void WriteReport(const std::string& path, const ExperimentOptions& options, const ExperimentResult& result,
+                 const std::vector<ParameterStats>& stats, const std::vector<ParameterStats>& other,
+                 const std::vector<std::string>& figures);
 
 // JSON text: the one writer (io/json.h).
 using io::JsonNumber;

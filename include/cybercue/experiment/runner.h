@@ -27,10 +27,20 @@ namespace cybercue::experiment {
 // Summary columns after subject and condition, in this order.
 // vaf_visual, vaf_motion: the channel alone; *_partial: what the channel adds
 // to the other (ident::Vaf, docs/identification.md).
-inline constexpr std::array<const char*, 14> kSummaryColumns = {
-    "K_v", "T_L", "tau_v", "K_m", "tau_m", "omega_nm", "zeta_nm",
-    "vaf_total", "vaf_visual", "vaf_motion", "vaf_visual_partial", "vaf_motion_partial",
-    "rms_e", "rms_u"};
+inline constexpr std::array<const char*, 14> kSummaryColumns = {"K_v",
+                                                                "T_L",
+                                                                "tau_v",
+                                                                "K_m",
+                                                                "tau_m",
+                                                                "omega_nm",
+                                                                "zeta_nm",
+                                                                "vaf_total",
+                                                                "vaf_visual",
+                                                                "vaf_motion",
+                                                                "vaf_visual_partial",
+                                                                "vaf_motion_partial",
+                                                                "rms_e",
+                                                                "rms_u"};
 
 // Columns of summary.csv after the values: flags (the codes, ';'-separated;
 // UnitSummary::flags), error (a failed unit's, CSV-quoted) and flagged (0/1;
@@ -42,9 +52,9 @@ inline constexpr std::array<const char*, 3> kSummaryQualityColumns = {"flags", "
 struct UnitSummary {
   std::string subject, condition;
   std::array<double, kSummaryColumns.size()> values{};
-  std::string model;      // "multimodal" | "visual"
-  bool reused = false;    // finished earlier with the same inputs
-  double seconds = 0;     // wall time of this unit (0 if reused)
+  std::string model;    // "multimodal" | "visual"
+  bool reused = false;  // finished earlier with the same inputs
+  double seconds = 0;   // wall time of this unit (0 if reused)
   int runs = 0;
   double true_vaf_single_run = 0;  // simulated only: mean over runs of 1 - var(n)/var(u), %
   // Quality flags (QualityFlags, docs/experiment.md "Quality"): why this
@@ -117,15 +127,15 @@ struct ExperimentResult {
   Plan plan;
   std::vector<UnitSummary> units;  // plan order
   int reused = 0;
-  double seconds = 0;              // wall time of the batch (units only)
-  double total_seconds = 0;        // including statistics, figures, report
+  double seconds = 0;        // wall time of the batch (units only)
+  double total_seconds = 0;  // including statistics, figures, report
   bool figures_written = false;
-  std::string figures_note;        // why not, if not
-  SessionCheck sessions;           // what the session manifests said (recorded data)
-  int failed = 0;                  // units that failed (their error in UnitSummary::error)
-  double window_start = 0;         // s, the identification's (and rms_e's) measurement window
-  double window_seconds = 0;       // s
-  std::string axis = "roll";       // the experiment config's `axis`
+  std::string figures_note;   // why not, if not
+  SessionCheck sessions;      // what the session manifests said (recorded data)
+  int failed = 0;             // units that failed (their error in UnitSummary::error)
+  double window_start = 0;    // s, the identification's (and rms_e's) measurement window
+  double window_seconds = 0;  // s
+  std::string axis = "roll";  // the experiment config's `axis`
 };
 
 // Runs everything; throws InputError for bad input (before any work for plan

@@ -39,12 +39,12 @@ struct SessionRun {
 
 // What the experiment needs of one subject's manifest.
 struct SessionRecord {
-  std::string manifest;        // path, for messages
-  std::string mode;            // "human" | "pilot"
-  bool complete = false;       // the session flew its whole protocol
-  bool in_progress = false;    // a run was being flown when the manifest was last written
-  std::string config_file;     // the experiment config it was flown with, as recorded
-  std::string config_hash;     // "fnv1a64:<16 hex digits>" of that file's bytes
+  std::string manifest;                 // path, for messages
+  std::string mode;                     // "human" | "pilot"
+  bool complete = false;                // the session flew its whole protocol
+  bool in_progress = false;             // a run was being flown when the manifest was last written
+  std::string config_file;              // the experiment config it was flown with, as recorded
+  std::string config_hash;              // "fnv1a64:<16 hex digits>" of that file's bytes
   std::vector<SessionRun> measurement;  // completed measurement runs, in the order flown
   // Quality flags the session recorded for a condition's data
   // (kFlagSyntheticStick, kFlagTrainingWithoutAsymptote); empty when the
@@ -62,8 +62,8 @@ std::string HashFileFnv1a64(const std::string& file);
 
 // The result of checking a data folder against its manifests.
 struct SessionCheck {
-  int sessions = 0;         // subjects with a manifest
-  std::string config_file;  // the experiment config to use ("" when no subject has a manifest)
+  int sessions = 0;                // subjects with a manifest
+  std::string config_file;         // the experiment config to use ("" when no subject has a manifest)
   std::vector<std::string> notes;  // for the report (incomplete sessions allowed, subjects without one)
   // (subject, condition) -> the session's flags for that unit.
   std::map<std::pair<std::string, std::string>, std::vector<std::string>> flags;
@@ -77,8 +77,8 @@ struct SessionCheck {
 // into) must be exactly the files of the manifest's measurement runs.
 // Subjects without a manifest are left to the plan's rules (noted). Throws
 // InputError, one line naming the manifest and every missing or extra file.
-SessionCheck CheckSessions(const std::string& data_dir, const SessionReader& read,
-                           const std::string& config_file, bool allow_incomplete);
+SessionCheck CheckSessions(const std::string& data_dir, const SessionReader& read, const std::string& config_file,
+                           bool allow_incomplete);
 
 // The `data` folder of a plan file, resolved against the plan's folder; ""
 // when the plan has none or cannot be parsed (LoadPlan then says why).

@@ -47,11 +47,11 @@ struct UnitSetup {
   }
   // u's task: its condition's settings (controlled element, forcing), else the config's.
   const task::TaskParams& TaskFor(const Unit& u) const { return u.settings ? u.settings->task : cfg->task; }
-  uint64_t seed = 1;                          // the plan's master seed
-  int repetitions = 0;                        // the plan's (simulated subjects)
-  ident::Options identify;                    // base options (UnitIdentifyOptions)
-  std::string config_bytes;                   // experiment config and platform file bytes (hash)
-  RunFileReader read_host_log;                // .lcm runs; empty: refused
+  uint64_t seed = 1;            // the plan's master seed
+  int repetitions = 0;          // the plan's (simulated subjects)
+  ident::Options identify;      // base options (UnitIdentifyOptions)
+  std::string config_bytes;     // experiment config and platform file bytes (hash)
+  RunFileReader read_host_log;  // .lcm runs; empty: refused
 };
 
 // A unit's flag codes from the identifier's quality flags (ident/quality.h):
@@ -78,7 +78,7 @@ Repetition SimulateRepetition(const UnitSetup& setup, const Unit& u, int repetit
 // A unit's runs analysed. names: for messages (one per run).
 struct UnitAnalysis {
   io::RunData average;
-  ident::Data data;     // the identifier's input (the average)
+  ident::Data data;  // the identifier's input (the average)
   ident::Result result;
   std::vector<ident::FrfPoint> frf;
   UnitSummary summary;  // values, model, runs (true_vaf_single_run NaN, seconds 0)

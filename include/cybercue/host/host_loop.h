@@ -87,23 +87,23 @@ const char* StateName(HostState s);
 // (setpoints and state messages, timing JSON); keep them stable.
 enum class FaultCode : int32_t {
   kNone = 0,
-  kTaskNonFinite = 1,   // a non-finite value in the task (aircraft, washout, pilot)
-  kIntegrator = 2,      // the aircraft integrator failed a step
-  kKinematics = 3,      // IK/FK failure in the motion system
-  kLimiterGate = 4,     // the limiter's final gate held the setpoint
-  kSetpointRange = 5,   // a setpoint out of stroke or speed about to be published
-  kStickLost = 6,       // stick invalid/stale/unplugged beyond the configured time
-  kSecondStick = 7,     // another stick publisher persisted
-  kOverruns = 8,        // N consecutive overruns
-  kWriterQueue = 9,     // the writer queue was full
-  kPublish = 10,        // LCM/DDS publish errors for longer than the allowed time
-  kParkRamp = 11,       // the safe park ramp could not be planned: setpoint held
-  kMotionLost = 12,     // live motion stale beyond the fade + loss time, or none within the wait
+  kTaskNonFinite = 1,  // a non-finite value in the task (aircraft, washout, pilot)
+  kIntegrator = 2,     // the aircraft integrator failed a step
+  kKinematics = 3,     // IK/FK failure in the motion system
+  kLimiterGate = 4,    // the limiter's final gate held the setpoint
+  kSetpointRange = 5,  // a setpoint out of stroke or speed about to be published
+  kStickLost = 6,      // stick invalid/stale/unplugged beyond the configured time
+  kSecondStick = 7,    // another stick publisher persisted
+  kOverruns = 8,       // N consecutive overruns
+  kWriterQueue = 9,    // the writer queue was full
+  kPublish = 10,       // LCM/DDS publish errors for longer than the allowed time
+  kParkRamp = 11,      // the safe park ramp could not be planned: setpoint held
+  kMotionLost = 12,    // live motion stale beyond the fade + loss time, or none within the wait
   // --platform-out moog6dof2000e:// (platform_outputs.h):
   kPlatformFault = 13,          // the base reports FAULT_1/2/3 or a latched fault word (or an operator DISABLE)
   kPlatformFeedbackLost = 14,   // no feedback from the base for the configured time while commanding
   kPlatformEngageTimeout = 15,  // the base did not report ENGAGED within the engage timeout
-  kWashoutPlanner = 16,  // the washout's planner stage faulted: an MPC chain's fallback persisted
+  kWashoutPlanner = 16,         // the washout's planner stage faulted: an MPC chain's fallback persisted
 };
 const char* FaultName(FaultCode f);
 
@@ -127,23 +127,23 @@ struct MotionParams {
 // Constant parameters, checked once by Validate() (InputError naming the
 // field).
 struct HostParams {
-  int64_t run_ticks = 0;        // ticks of tracking run, >= 1
-  bool platform_on = true;      // false: no ramps, setpoints published as zero + no-platform bit
-  bool fast_clock = false;      // no sleeping between ticks: tests and dry runs only; with
-                                // platform_on only when no setpoint can reach a platform
-                                // (no DDS, LCM bus absent or memq:// / file://). A full
-                                // writer queue then makes the tick wait for the writer (up to
-                                // fast_clock_writer_wait_s) instead of faulting writer_queue_full
+  int64_t run_ticks = 0;                   // ticks of tracking run, >= 1
+  bool platform_on = true;                 // false: no ramps, setpoints published as zero + no-platform bit
+  bool fast_clock = false;                 // no sleeping between ticks: tests and dry runs only; with
+                                           // platform_on only when no setpoint can reach a platform
+                                           // (no DDS, LCM bus absent or memq:// / file://). A full
+                                           // writer queue then makes the tick wait for the writer (up to
+                                           // fast_clock_writer_wait_s) instead of faulting writer_queue_full
   double fast_clock_writer_wait_s = 10.0;  // fast clock: s a tick waits for room in the writer's
                                            // queue before the record is dropped (a fault); 0: at once
-  rt::StickGuardParams stick_guard;       // live stick: stale timeout and fade
+  rt::StickGuardParams stick_guard;        // live stick: stale timeout and fade
   StickLossAction stick_loss = StickLossAction::kPark;
-  double stick_loss_s = 2.0;    // s stale/invalid after the fade before stick_loss acts
-  double second_stick_s = 0.5;  // s a foreign stick stream may persist before it faults
-  int overrun_fault_count = 10; // consecutive overruns that fault (>= 1)
-  double publish_error_s = 0.1; // s of continuous publish errors that fault
-  bool keep_rows = true;        // keep every run row in the result (run CSV)
-  MotionParams motion;          // with HostIo::motion
+  double stick_loss_s = 2.0;     // s stale/invalid after the fade before stick_loss acts
+  double second_stick_s = 0.5;   // s a foreign stick stream may persist before it faults
+  int overrun_fault_count = 10;  // consecutive overruns that fault (>= 1)
+  double publish_error_s = 0.1;  // s of continuous publish errors that fault
+  bool keep_rows = true;         // keep every run row in the result (run CSV)
+  MotionParams motion;           // with HostIo::motion
   // Scheduling of the loop thread (SCHED_FIFO, mlock, CPU) and, one priority
   // below, of the writer and receiver; null: leave the scheduling alone.
   const rt::RtSettings* rt = nullptr;
@@ -153,8 +153,8 @@ struct HostParams {
 // One run tick of a --motion run: the motion as the chain used it and the
 // setpoint flown.
 struct MotionRow {
-  double t = 0.0;                   // s, run tick * dt (0 at the first valid sample)
-  double m[6] = {0, 0, 0, 0, 0, 0}; // fx fy fz (m/s^2, total) p q r (rad/s), faded when stale
+  double t = 0.0;                       // s, run tick * dt (0 at the first valid sample)
+  double m[6] = {0, 0, 0, 0, 0, 0};     // fx fy fz (m/s^2, total) p q r (rad/s), faded when stale
   double pose[6] = {0, 0, 0, 0, 0, 0};  // m, rad
   double legs[6] = {0, 0, 0, 0, 0, 0};  // m
   bool limited = false;
@@ -211,21 +211,21 @@ struct StickCounts {
 };
 
 struct HostResult {
-  int64_t run_ticks = 0;        // run ticks stepped
-  bool completed = false;       // every run tick ran
-  bool interrupted = false;     // *stop ended the run
-  int stop_value = 0;           // the value *stop had
+  int64_t run_ticks = 0;     // run ticks stepped
+  bool completed = false;    // every run tick ran
+  bool interrupted = false;  // *stop ended the run
+  int stop_value = 0;        // the value *stop had
   FaultCode fault = FaultCode::kNone;
-  int64_t fault_tick = -1;      // host tick at which the fault was detected
+  int64_t fault_tick = -1;  // host tick at which the fault was detected
   HostState final_state = HostState::kParked;
   std::vector<task::RunRow> rows;  // run rows (keep_rows), tick 0 .. run_ticks-1
-  double rms_e = 0.0;           // rad, RMS of e over the run rows stepped
+  double rms_e = 0.0;              // rad, RMS of e over the run rows stepped
   rt::TimingSummary timing;
-  std::string timing_extra;     // further JSON members for rt::TimingJson
+  std::string timing_extra;  // further JSON members for rt::TimingJson
   StickCounts stick;
   int64_t dropped = 0, publish_errors = 0, dds_errors = 0;
-  int64_t writer_waits = 0;     // fast clock: ticks that waited for room in the writer's queue
-  int64_t limited_ticks = 0;    // run ticks whose setpoint the limiter changed (timing JSON limited_ticks)
+  int64_t writer_waits = 0;       // fast clock: ticks that waited for room in the writer's queue
+  int64_t limited_ticks = 0;      // run ticks whose setpoint the limiter changed (timing JSON limited_ticks)
   int64_t washout_fallbacks = 0;  // run ticks an MPC chain fell back to its shifted plan (washout_fallbacks)
   bool fifo = false;
   std::vector<std::string> warnings;  // scheduling settings refused (one line each)

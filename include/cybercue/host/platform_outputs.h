@@ -59,8 +59,8 @@ struct PlatformOutputParams {
 // One run row's view of a base (run CSV columns base_state, base_fault,
 // base_x .. base_yaw).
 struct BaseRow {
-  int32_t state = -1;     // machine state (low nibble); -1: no feedback yet
-  uint32_t fault = 0;     // latched fault word
+  int32_t state = -1;                   // machine state (low nibble); -1: no feedback yet
+  uint32_t fault = 0;                   // latched fault word
   double pose[6] = {0, 0, 0, 0, 0, 0};  // m, rad (cybercue frame, from neutral)
 };
 
@@ -80,7 +80,7 @@ class PlatformOutputs {
   // below its loop, beside the writer), so load cannot pause the base's
   // command stream. Returns one line per refused setting.
   std::vector<std::string> SetThreadsFifo(int priority);
-  void Stop();   // joins them (the last command sent is the last one handed over)
+  void Stop();  // joins them (the last command sent is the last one handed over)
   // Keep one BaseRow per kept run row, up to n (the tick never grows it).
   void ReserveRows(size_t n);
 
@@ -91,8 +91,8 @@ class PlatformOutputs {
   // pose/legs the setpoint published (m, rad, m), row_kept whether this tick
   // produced a kept run row. Returns a new fault (kNone most ticks) and
   // leaves the feedback taken this tick in feedback(0 .. feedback_count()-1).
-  FaultCode Tick(int64_t now_ns, int64_t utime, int64_t seq, HostState state, const double* pose,
-                 const double* legs, bool row_kept) noexcept;
+  FaultCode Tick(int64_t now_ns, int64_t utime, int64_t seq, HostState state, const double* pose, const double* legs,
+                 bool row_kept) noexcept;
   int feedback_count() const noexcept { return n_fb_; }
   const transport::PlatformFeedbackMsg& feedback(int i) const noexcept { return fb_[i]; }
 

@@ -24,12 +24,12 @@ struct RunSetup {
 // condition: a name of the config or k<K>-w<omega>; platform, washout: files
 // ("" = the config's platform and the condition's Eq. (1) chain). Throws
 // InputError naming the file and key.
-RunSetup ResolveRun(const std::string& config, const std::string& condition,
-                    const std::string& platform = {}, const std::string& washout = {});
+RunSetup ResolveRun(const std::string& config, const std::string& condition, const std::string& platform = {},
+                    const std::string& washout = {});
 
 // The simulated pilot of `file` (a pilot YAML or an identify result JSON; ""
 // = the config's pilot for the condition), with remnant seed `seed`.
-std::unique_ptr<pilot::SimulatedPilot> MakePilot(const RunSetup& s, const std::string& file,
-                                                 uint64_t seed, bool remnant_on);
+std::unique_ptr<pilot::SimulatedPilot> MakePilot(const RunSetup& s, const std::string& file, uint64_t seed,
+                                                 bool remnant_on);
 
 }  // namespace cybercue::host

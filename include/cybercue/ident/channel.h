@@ -35,16 +35,13 @@ struct CubicHoldDiscretization {
   Eigen::MatrixXd Phi;
   std::array<Eigen::MatrixXd, 3> W;  // n x 4 each: [start, interior, end]
 };
-CubicHoldDiscretization DiscretizeCubicHold(const Eigen::MatrixXd& A, const Eigen::VectorXd& B,
-                                            double dt);
+CubicHoldDiscretization DiscretizeCubicHold(const Eigen::MatrixXd& A, const Eigen::VectorXd& B, double dt);
 
 // y[k] = (H x)(t_k) for every sample of x, H proper, from rest at t_0.
-std::vector<double> FilterCubicHold(const signal::TransferFunction& tf, double dt,
-                                    const std::vector<double>& x);
+std::vector<double> FilterCubicHold(const signal::TransferFunction& tf, double dt, const std::vector<double>& x);
 
 // z(t_k - tau) for k in [begin, end) written to out[k - begin]; tau >= 0 s.
-void DelaySamples(const double* z, size_t n, double tau, double dt, size_t begin, size_t end,
-                  double* out);
+void DelaySamples(const double* z, size_t n, double tau, double dt, size_t begin, size_t end, double* out);
 std::vector<double> DelaySamples(const std::vector<double>& z, double tau, double dt);
 
 // y = H(s) e^(-tau s) x evaluated as above (filter, then delay).

@@ -28,8 +28,8 @@
 namespace cybercue::ident {
 
 struct FrfPoint {
-  double omega = 0;    // rad/s
-  bool target = true;  // a target (else disturbance) frequency
+  double omega = 0;               // rad/s
+  bool target = true;             // a target (else disturbance) frequency
   std::complex<double> hpv, hpm;  // NaN where not estimable
 };
 
@@ -45,8 +45,8 @@ struct FrfPoint {
 // window variance at the target (disturbance) frequencies (flown with
 // another forcing table).
 inline constexpr size_t kFrfMinSamples = 1024;
-inline constexpr double kFrfPeriodTol = 1e-3;      // periods
-inline constexpr double kFrfForcingShare = 0.99;   // of var(ft), var(fd) over the window
+inline constexpr double kFrfPeriodTol = 1e-3;     // periods
+inline constexpr double kFrfForcingShare = 0.99;  // of var(ft), var(fd) over the window
 std::vector<FrfPoint> EstimateFrf(const Data& data, const std::vector<double>& target_omega,
                                   const std::vector<double>& disturbance_omega,
                                   const std::string& window_key = "window start");

@@ -54,7 +54,7 @@ enum class InitialState {
               // cost window: when fewer precede the window, the window's first
               // samples are discarded until they have (stated in the result)
 };
-std::string ToString(InitialState s);               // "auto" | "rest" | "estimate"
+std::string ToString(InitialState s);                  // "auto" | "rest" | "estimate"
 InitialState ParseInitialState(const std::string& s);  // InputError naming --initial-state
 
 inline constexpr double kSettlingSeconds = 3.0;  // s, settling of the fast modes (kEstimate)
@@ -86,11 +86,11 @@ struct Options {
   uint64_t seed = 1;                   // NLopt's RNG (nlopt::srand)
   Bounds bounds;
   InitialState initial_state = InitialState::kAuto;
-  bool global_search = true;           // false: local search from `initial`
+  bool global_search = true;                  // false: local search from `initial`
   std::optional<pilot::PilotParams> initial;  // start for the local search
   GlobalMethod global_method = GlobalMethod::kMlsl;
-  int max_global_evaluations = 1000;   // budget of the global stage
-  int min_window_samples = 1024;       // "too few samples" below this
+  int max_global_evaluations = 1000;  // budget of the global stage
+  int min_window_samples = 1024;      // "too few samples" below this
   // Noise model of the likelihood: 0 = white (plain output error); p > 0 =
   // AR(p) residual, estimated from the white fit's residual (Yule-Walker),
   // then u and the model are prewhitened by A(q) and the fit repeated (local
@@ -130,18 +130,18 @@ void ApplyTaskForcing(Options* o, const task::TaskParams& task);
 
 // Validated, averaged input to the identifier. Build it with PrepareData().
 struct Data {
-  double dt = 0.01;                       // s
-  double t0 = 0.0;                        // s, time of the first sample
-  std::vector<double> e, phi_w, u;        // rad, averaged over runs, whole run
-  std::vector<double> phi;                // rad, averaged, when every run has it (else empty)
-  std::vector<double> ft, fd;             // rad, forcing functions (first run; may be empty)
-  size_t window_begin = 0;                // first sample of the window
+  double dt = 0.01;                 // s
+  double t0 = 0.0;                  // s, time of the first sample
+  std::vector<double> e, phi_w, u;  // rad, averaged over runs, whole run
+  std::vector<double> phi;          // rad, averaged, when every run has it (else empty)
+  std::vector<double> ft, fd;       // rad, forcing functions (first run; may be empty)
+  size_t window_begin = 0;          // first sample of the window
   int runs = 1;
-  std::vector<std::string> files;         // for messages
+  std::vector<std::string> files;  // for messages
   // Eq. (1) washout fitted to each run's phi and phi_w (empty when the runs
   // carry no phi); the runs agree within SameWashout().
   std::vector<WashoutEstimate> washouts;
-  bool motion_present() const;            // phi_w not identically zero
+  bool motion_present() const;  // phi_w not identically zero
   size_t window_samples() const { return e.size() - window_begin; }
 };
 
@@ -188,13 +188,12 @@ double ForcingCommonPeriod(const std::vector<double>& omega);
 //   visual_partial = 1 - var(u - u_hat)/var(u - u_hat_motion)  (what the visual
 //   motion_partial = 1 - var(u - u_hat)/var(u - u_hat_visual)   channel adds to the other)
 struct Vaf {
-  double total = 0, visual = 0, motion = 0;  // %
+  double total = 0, visual = 0, motion = 0;       // %
   double visual_partial = 0, motion_partial = 0;  // %
 };
 // The five VAFs above (unclipped) of u for channel outputs visual and motion
 // (u_hat = visual + motion; equal lengths).
-Vaf ComputeVafs(const std::vector<double>& u, const std::vector<double>& visual,
-                const std::vector<double>& motion);
+Vaf ComputeVafs(const std::vector<double>& u, const std::vector<double>& visual, const std::vector<double>& motion);
 
 // The remnant as the simulated pilot models it (pilot/simulated_pilot.h),
 // n = K_n/(1 + T_n s) w, w unit white noise, fitted to the residual u - u_hat
@@ -208,16 +207,15 @@ Vaf ComputeVafs(const std::vector<double>& u, const std::vector<double>& visual,
 // runs' remnants: K_n is that of the data identified; K_n_single_run =
 // K_n sqrt(runs) assumes independent remnants per run.
 struct RemnantEstimate {
-  double K_n = 0, T_n = 0;            // rad s^0.5, s (of the data identified)
-  double se_K_n = 0, se_T_n = 0;      // standard errors, same units
-  double K_n_single_run = 0;          // rad s^0.5, K_n sqrt(runs)
-  double variance = 0;                // rad^2, K_n^2/(2 T_n) (the model's stationary variance)
-  double share_of_var_u = 0;          // %, var(residual)/var(u) over the window
-  bool valid = false;                 // false: residual not positively correlated (no T_n)
+  double K_n = 0, T_n = 0;        // rad s^0.5, s (of the data identified)
+  double se_K_n = 0, se_T_n = 0;  // standard errors, same units
+  double K_n_single_run = 0;      // rad s^0.5, K_n sqrt(runs)
+  double variance = 0;            // rad^2, K_n^2/(2 T_n) (the model's stationary variance)
+  double share_of_var_u = 0;      // %, var(residual)/var(u) over the window
+  bool valid = false;             // false: residual not positively correlated (no T_n)
 };
 // Fits the remnant model to a residual sampled at dt (s); var_u in rad^2.
-RemnantEstimate EstimateRemnant(const std::vector<double>& residual, double dt, double var_u,
-                                int runs = 1);
+RemnantEstimate EstimateRemnant(const std::vector<double>& residual, double dt, double var_u, int runs = 1);
 
 // The noise model as fitted and chosen (the JSON's "noise_model"). The AR(p)
 // fit is refused as degenerate when its largest root reaches
@@ -237,7 +235,7 @@ RemnantEstimate EstimateRemnant(const std::vector<double>& residual, double dt, 
 // with a truly slow remnant (simulated T_n = 3 s: AR 78 %, output error 87 %
 // VAF) output error's higher VAF comes with K_v biased by -50 %.
 inline constexpr double kUnitRootTimeConstant = 0.5;  // s
-struct FitSummary {  // a fit that was not chosen
+struct FitSummary {                                   // a fit that was not chosen
   pilot::PilotParams params;
   std::array<double, kNumParams> std_errors{};
   Vaf vaf_unclipped;
@@ -257,7 +255,7 @@ struct NoiseModelChoice {
   // Median relative describing-function error of each fit (NaN: not computed).
   double df_error_ar = std::numeric_limits<double>::quiet_NaN();
   double df_error_output_error = std::numeric_limits<double>::quiet_NaN();
-  std::string chosen;                // "ar" | "output_error"
+  std::string chosen;  // "ar" | "output_error"
   std::string reason;
   std::optional<FitSummary> alternative;  // the fit not chosen (near a unit root only)
 };
@@ -267,13 +265,13 @@ double LargestArRoot(const std::vector<double>& a);
 // How the record's start was judged and handled (the JSON's "record_start").
 struct RecordStart {
   bool at_rest = true;
-  std::string signal;       // tested signal(s): "phi", "ft - e" or "u", "+ phi_w" with motion
-  double ratio = 0.0;       // largest |x[0]|/rms(x) of the tested signals
-  double slope_ratio = 0.0; // largest |x[1] - x[0]|/rms(first differences)
+  std::string signal;                                // tested signal(s): "phi", "ft - e" or "u", "+ phi_w" with motion
+  double ratio = 0.0;                                // largest |x[0]|/rms(x) of the tested signals
+  double slope_ratio = 0.0;                          // largest |x[1] - x[0]|/rms(first differences)
   InitialState initial_state = InitialState::kRest;  // as resolved (kRest or kEstimate)
-  std::string handling;     // "rest" | "settled_before_window" | "transient_discarded"
-  double discarded_seconds = 0.0;  // s of the requested window not used (transient_discarded)
-  std::string reason;       // one sentence: what was found and what was done
+  std::string handling;                              // "rest" | "settled_before_window" | "transient_discarded"
+  double discarded_seconds = 0.0;                    // s of the requested window not used (transient_discarded)
+  std::string reason;                                // one sentence: what was found and what was done
 };
 // The at-rest test above on the averaged data (at_rest, signal, ratio; a
 // first sample at t != 0 is never at rest).
@@ -281,31 +279,31 @@ RecordStart CheckRecordStart(const Data& d);
 
 struct Result {
   ModelKind model = ModelKind::kMultimodal;
-  pilot::PilotParams params;                      // K_m = tau_m = 0 for visual
-  std::array<double, kNumParams> std_errors{};    // NaN: not estimated
+  pilot::PilotParams params;                          // K_m = tau_m = 0 for visual
+  std::array<double, kNumParams> std_errors{};        // NaN: not estimated
   std::array<double, kNumParams> std_errors_white{};  // white-residual CRB
-  Vaf vaf;                       // clipped at 0
-  Vaf vaf_unclipped;             // the same before clipping at 0
-  double residual_variance = 0;  // rad^2, RSS / N over the window
+  Vaf vaf;                                            // clipped at 0
+  Vaf vaf_unclipped;                                  // the same before clipping at 0
+  double residual_variance = 0;                       // rad^2, RSS / N over the window
   double log_likelihood = 0;
   double aic = 0, bic = 0;
-  int num_estimated = 0;         // parameters counted in AIC/BIC (incl. sigma^2)
+  int num_estimated = 0;  // parameters counted in AIC/BIC (incl. sigma^2)
   std::vector<std::string> at_bound;
-  long evaluations = 0;          // model simulations, all stages
-  double seconds = 0;            // wall time of Identify()
+  long evaluations = 0;  // model simulations, all stages
+  double seconds = 0;    // wall time of Identify()
   int runs = 0;
-  size_t samples = 0;            // window samples
+  size_t samples = 0;  // window samples
   bool canal_state_estimated = false;
   uint64_t seed = 0;
-  double window_start = 0;       // s, time of the window's first sample
-  double window_seconds = 0;     // s, samples * dt
+  double window_start = 0;                // s, time of the window's first sample
+  double window_seconds = 0;              // s, samples * dt
   std::vector<WashoutEstimate> washouts;  // per run (Data::washouts)
-  int hac_lag = 0;               // lags used in the coloured-residual correction
-  std::vector<double> noise_ar;  // AR coefficients a_1..a_p of the noise model (empty: white)
-  RemnantEstimate remnant;       // remnant model fitted to the final residual
-  Quality quality;               // flags of a suspect estimate (quality.h)
-  RecordStart record_start;      // at rest or not, and what was done about it
-  NoiseModelChoice noise_model;  // the noise model fitted, chosen, and why
+  int hac_lag = 0;                        // lags used in the coloured-residual correction
+  std::vector<double> noise_ar;           // AR coefficients a_1..a_p of the noise model (empty: white)
+  RemnantEstimate remnant;                // remnant model fitted to the final residual
+  Quality quality;                        // flags of a suspect estimate (quality.h)
+  RecordStart record_start;               // at rest or not, and what was done about it
+  NoiseModelChoice noise_model;           // the noise model fitted, chosen, and why
   // --model given as a structure: its source ("built-in" or the file), and
   // notes on what was done with it (a motion channel dropped).
   std::string model_source;

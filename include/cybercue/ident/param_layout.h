@@ -24,8 +24,8 @@
 namespace cybercue::ident {
 
 inline constexpr int kNumParams = 7;
-inline constexpr std::array<const char*, kNumParams> kParamNames = {
-    "K_v", "T_L", "tau_v", "K_m", "tau_m", "omega_nm", "zeta_nm"};
+inline constexpr std::array<const char*, kNumParams> kParamNames = {"K_v",   "T_L",      "tau_v",  "K_m",
+                                                                    "tau_m", "omega_nm", "zeta_nm"};
 inline constexpr std::array<const char*, kNumParams> kParamUnits = {"-", "s", "s", "-", "s", "rad/s", "-"};
 enum ParamIndex { kKv = 0, kTL, kTauV, kKm, kTauM, kOmegaNm, kZetaNm };
 

@@ -37,8 +37,8 @@ struct Quality {
 
 // The inputs of the flags, in the canonical parameter order (ParamIndex).
 struct QualityInputs {
-  ParamLayout layout{true};                 // which parameters are free
-  std::array<double, kNumParams> value{};   // estimates
+  ParamLayout layout{true};                   // which parameters are free
+  std::array<double, kNumParams> value{};     // estimates
   std::array<double, kNumParams> lo{}, hi{};  // bounds
   // Width of the near-bound band per parameter: the largest first step of
   // the polishes of the full parameter vector (0: no band).

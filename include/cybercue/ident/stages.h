@@ -41,8 +41,7 @@ struct GlobalSearchOptions {
 // BOBYQA local searches (xtol_rel 1e-4, ftol_rel 1e-7, 400 evaluations
 // each); kCrs2 stops at ftol_rel 1e-9. Returns the best point found,
 // clamped into the box.
-std::vector<double> GlobalSearch(const Objective& f, const SearchBox& box,
-                                 const GlobalSearchOptions& options);
+std::vector<double> GlobalSearch(const Objective& f, const SearchBox& box, const GlobalSearchOptions& options);
 
 // Stage 2: a bounded BOBYQA from x with initial steps `step`, xtol_rel 1e-9,
 // ftol_rel 1e-13, at most max_evaluations cost evaluations. x is clamped
@@ -70,8 +69,7 @@ struct Covariance {
   int hac_lag = 0;  // L
   bool valid = false;
 };
-Covariance EstimateCovariance(const Eigen::MatrixXd& J, const std::vector<double>& residual,
-                              double residual_variance);
+Covariance EstimateCovariance(const Eigen::MatrixXd& J, const std::vector<double>& residual, double residual_variance);
 
 // Stage 5 (with ComputeVafs): every VAF clipped at 0 % from below.
 Vaf ClipAtZero(const Vaf& v);

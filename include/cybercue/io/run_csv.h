@@ -22,8 +22,7 @@ struct ExtraColumns {
 };
 
 // Writes atomically: either the whole file appears or none of it.
-void WriteRunCsv(const std::string& path, const std::vector<task::RunRow>& rows,
-                 const ExtraColumns* extra = nullptr);
+void WriteRunCsv(const std::string& path, const std::vector<task::RunRow>& rows, const ExtraColumns* extra = nullptr);
 
 // Loads u[k] for k = 0..ticks-1 from a t,u file sampled at dt. Rejects a
 // missing or non-monotonic t column, fewer than `ticks` rows, a sample rate

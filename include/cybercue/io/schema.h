@@ -44,8 +44,8 @@ template <class T>
 class Schema {
  public:
   template <class Num>
-  Schema& Number(std::string key, std::function<Num&(T&)> ref, std::string unit, std::optional<double> def,
-                 Range range, std::string help) {
+  Schema& Number(std::string key, std::function<Num&(T&)> ref, std::string unit, std::optional<double> def, Range range,
+                 std::string help) {
     Add({std::move(key), "number", std::move(unit), def ? SchemaNumber(*def) : "required", SchemaRange(range),
          std::move(help)},
         [ref, def, range](YamlMap& m, const std::string& leaf, T& out) {

@@ -40,10 +40,8 @@ class YamlMap {
   // Required when def is empty. Non-finite values are rejected unless the
   // range allows infinity; NaN is always rejected.
   double Number(const std::string& key, std::optional<double> def = {}, Range range = {});
-  long long Integer(const std::string& key, std::optional<long long> def = {},
-                    Range range = {});
-  std::vector<double> Numbers(const std::string& key, size_t expected_size = 0,
-                              Range range = {});
+  long long Integer(const std::string& key, std::optional<long long> def = {}, Range range = {});
+  std::vector<double> Numbers(const std::string& key, size_t expected_size = 0, Range range = {});
   // A list of fixed-size numeric rows, e.g. 6 x [x, y, z].
   std::vector<std::vector<double>> NumberRows(const std::string& key, size_t rows, size_t cols);
   std::string String(const std::string& key, std::optional<std::string> def = {});

@@ -85,9 +85,9 @@
 
 namespace cybercue::mpc {
 
-inline constexpr int kDofs = 6;     // x y z roll pitch yaw
-inline constexpr int kInputs = 8;   // the 6 DOFs, roll_t, pitch_t
-inline constexpr int kAxes = 6;     // perceived fx fy fz p q r
+inline constexpr int kDofs = 6;    // x y z roll pitch yaw
+inline constexpr int kInputs = 8;  // the 6 DOFs, roll_t, pitch_t
+inline constexpr int kAxes = 6;    // perceived fx fy fz p q r
 
 enum class Reference { kHeld, kDecay, kOracle };
 
@@ -97,13 +97,13 @@ struct MpcSpec {
   // model on fx fy fz.
   signal::TransferFunction canal, otolith;
   // Platform: leg range and speed, and the IK Jacobian at neutral (dl/dq).
-  double leg_min = 0.0, leg_max = 0.0, leg_speed_max = 0.0;   // m, m/s
+  double leg_min = 0.0, leg_max = 0.0, leg_speed_max = 0.0;  // m, m/s
   Eigen::Matrix<double, 6, 1> neutral_legs = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, 6> jacobian = Eigen::Matrix<double, 6, 6>::Zero();
-  int steps = 10;        // N
-  double step_s = 0.1;   // s, a multiple of the chain's dt
+  int steps = 10;       // N
+  double step_s = 0.1;  // s, a multiple of the chain's dt
   Reference reference = Reference::kHeld;
-  double tau_s = 1.0;    // s, decay
+  double tau_s = 1.0;  // s, decay
   // oracle: the aircraft input (fx fy fz minus level 1 g, p q r; SI) of every
   // row of the recorded file, one column per row, sampled at oracle_dt.
   std::string oracle_file;
@@ -114,17 +114,17 @@ struct MpcSpec {
   std::array<double, kDofs> w_velocity{0.1, 0.1, 0.1, 0.1, 0.1, 0.1};
   std::array<double, kInputs> w_input{1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3};
   std::array<double, kInputs> w_input_rate{1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4};
-  std::array<double, kDofs> position{0.4, 0.4, 0.3, 0.3, 0.3, 0.4};   // m, rad
-  std::array<double, kDofs> velocity{0.8, 0.8, 0.6, 0.5, 0.5, 0.5};   // m/s, rad/s
+  std::array<double, kDofs> position{0.4, 0.4, 0.3, 0.3, 0.3, 0.4};      // m, rad
+  std::array<double, kDofs> velocity{0.8, 0.8, 0.6, 0.5, 0.5, 0.5};      // m/s, rad/s
   std::array<double, kInputs> acceleration{5, 5, 5, 3, 3, 3, 0.5, 0.5};  // m/s^2, rad/s^2
-  double tilt_angle = 0.3;       // rad
-  double tilt_rate = 0.8 * 2.0 * 3.14159265358979323846 / 180.0;  // rad/s (1.6 deg/s)
+  double tilt_angle = 0.3;                                               // rad
+  double tilt_rate = 0.8 * 2.0 * 3.14159265358979323846 / 180.0;         // rad/s (1.6 deg/s)
   // rad/s: the lower of the perception file's roll and pitch rotation
   // thresholds; tilt_rate must be below it. 0: unchecked (a spec built in
   // code without a perception file; the YAML loader always sets it).
   double rotation_threshold = 0.0;
-  double leg_margin = 0.05;      // m
-  double leg_speed_margin = 0.1; // m/s
+  double leg_margin = 0.05;       // m
+  double leg_speed_margin = 0.1;  // m/s
   int max_iter = 40;
   double eps_abs = 1e-5;
   int fault_ticks = 50;
@@ -137,11 +137,11 @@ struct MpcCounters {
   std::uint64_t ticks = 0;
   std::uint64_t solves_ok = 0;
   std::uint64_t infeasible_solves = 0;  // solved as the closest feasible problem
-  std::uint64_t fallbacks = 0;        // ticks that used the shifted previous plan
+  std::uint64_t fallbacks = 0;          // ticks that used the shifted previous plan
   std::uint64_t consecutive_fallbacks = 0;
-  std::uint64_t max_iterations = 0;   // largest iteration count of a solve
+  std::uint64_t max_iterations = 0;     // largest iteration count of a solve
   std::uint64_t oracle_mismatches = 0;  // oracle ticks whose input was not the file's row
-  bool fault = false;                 // fault_ticks consecutive fallbacks (latched)
+  bool fault = false;                   // fault_ticks consecutive fallbacks (latched)
 };
 
 class MpcPlanner final : public washout::PoseStage {

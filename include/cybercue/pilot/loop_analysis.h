@@ -41,39 +41,38 @@
 namespace cybercue::pilot {
 
 struct LoopOptions {
-  double w_min = 1e-3;            // rad/s, start of the grid
-  double w_max = 1e3;             // rad/s, end of the grid (extended if needed)
-  int points_per_decade = 400;    // grid density before refinement
-  double hold_dt = 0.0;           // s, stick zero-order hold; 0 = continuous
+  double w_min = 1e-3;          // rad/s, start of the grid
+  double w_max = 1e3;           // rad/s, end of the grid (extended if needed)
+  int points_per_decade = 400;  // grid density before refinement
+  double hold_dt = 0.0;         // s, stick zero-order hold; 0 = continuous
 };
 
 struct LoopMargins {
-  double crossover = 0.0;          // rad/s, highest |H_ol| = 1 crossing; NaN if none
-  double phase_margin_deg = 0.0;   // deg, at `crossover`; NaN if none
-  double phase_crossover = 0.0;    // rad/s, first unwrapped -180 deg; +inf if none
-  double gain_margin_db = 0.0;     // dB at `phase_crossover`; +inf if none
-  std::vector<double> crossings;   // rad/s, every |H_ol| = 1 crossing, ascending
+  double crossover = 0.0;         // rad/s, highest |H_ol| = 1 crossing; NaN if none
+  double phase_margin_deg = 0.0;  // deg, at `crossover`; NaN if none
+  double phase_crossover = 0.0;   // rad/s, first unwrapped -180 deg; +inf if none
+  double gain_margin_db = 0.0;    // dB at `phase_crossover`; +inf if none
+  std::vector<double> crossings;  // rad/s, every |H_ol| = 1 crossing, ascending
 };
 
 struct LoopFigures {
-  LoopMargins disturbance;  // H_ol,d
-  LoopMargins target;       // H_ol,t
+  LoopMargins disturbance;        // H_ol,d
+  LoopMargins target;             // H_ol,t
   int rhp_closed_loop_poles = 0;  // Z from the Nyquist count
   bool stable = false;            // Z == 0
 };
 
 // H_ol,d(jw) and H_ol,t(jw) as defined above.
 std::complex<double> DisturbanceOpenLoop(const PilotParams& p, const signal::TransferFunction& hc,
-                                         const washout::Condition& c, double w,
-                                         double hold_dt = 0.0);
+                                         const washout::Condition& c, double w, double hold_dt = 0.0);
 std::complex<double> TargetOpenLoop(const PilotParams& p, const signal::TransferFunction& hc,
                                     const washout::Condition& c, double w, double hold_dt = 0.0);
 
 // hc: aircraft stick-to-roll transfer function (include the stick gain, e.g.
 // signal::Scale(tf, Ks)). Throws std::invalid_argument for an invalid hc or
 // open-loop poles on the imaginary axis away from s = 0.
-LoopFigures AnalyzeLoop(const PilotParams& p, const signal::TransferFunction& hc,
-                        const washout::Condition& c, const LoopOptions& opt = {});
+LoopFigures AnalyzeLoop(const PilotParams& p, const signal::TransferFunction& hc, const washout::Condition& c,
+                        const LoopOptions& opt = {});
 // The same for a pilot-model structure at values v (model_structure.h): Hpv
 // its error channel, Hpm its motion channel (0 without one). Throws
 // std::invalid_argument for an invalid structure.

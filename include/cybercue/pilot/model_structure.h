@@ -30,18 +30,18 @@ namespace cybercue::pilot {
 enum class ChannelInput { kError, kAttitude, kRate, kAcceleration };
 enum class Equalisation { kGain, kLead, kLagLead, kDoubleLead };
 enum class Vestibular { kNone, kCanals, kOtoliths };
-std::string ToString(ChannelInput v);   // "error" | "attitude" | "rate" | "acceleration"
-std::string ToString(Equalisation v);   // "gain" | "lead" | "lag-lead" | "double-lead"
-std::string ToString(Vestibular v);     // "none" | "canals" | "otoliths"
+std::string ToString(ChannelInput v);  // "error" | "attitude" | "rate" | "acceleration"
+std::string ToString(Equalisation v);  // "gain" | "lead" | "lag-lead" | "double-lead"
+std::string ToString(Vestibular v);    // "none" | "canals" | "otoliths"
 
 // What a parameter is in its block (its role); the name is the file's.
 enum class ParamRole { kGain, kLead, kLead2, kLag, kDelay, kOmegaNm, kZetaNm };
 const char* RoleUnit(ParamRole r);  // "-", "s" or "rad/s"
 
 struct ModelParam {
-  std::string name;     // as in the model file, e.g. "T_I"
+  std::string name;  // as in the model file, e.g. "T_I"
   ParamRole role = ParamRole::kGain;
-  int channel = -1;     // owning channel, -1 for the shared neuromuscular block
+  int channel = -1;                  // owning channel, -1 for the shared neuromuscular block
   double lo = 0, hi = 0, start = 0;  // bounds of the identifier, start of its local search
 };
 
@@ -88,8 +88,7 @@ std::string Describe(const ModelStructure& m);
 signal::TransferFunction ChannelTf(const ModelStructure& m, int c, const std::vector<double>& v);
 double ChannelDelay(const ModelStructure& m, int c, const std::vector<double>& v);  // s
 // H_c(j omega) e^(-j omega tau_c) (no sign: motion channels enter u negated).
-std::complex<double> ChannelResponse(const ModelStructure& m, int c, const std::vector<double>& v,
-                                     double omega);
+std::complex<double> ChannelResponse(const ModelStructure& m, int c, const std::vector<double>& v, double omega);
 // The vestibular blocks (fixed).
 signal::TransferFunction VestibularTf(Vestibular v);
 // The slow vestibular time constant, s (0 for none): the mode whose initial

@@ -22,13 +22,13 @@ struct RemnantParams {
 };
 
 struct PilotParams {
-  double K_v = 1.5;       // -, visual gain
-  double T_L = 0.4;       // s, visual lead
-  double tau_v = 0.28;    // s, visual delay
-  double K_m = 0.0;       // -, motion gain
-  double tau_m = 0.18;    // s, motion delay
-  double omega_nm = 10.0; // rad/s
-  double zeta_nm = 0.25;  // -
+  double K_v = 1.5;        // -, visual gain
+  double T_L = 0.4;        // s, visual lead
+  double tau_v = 0.28;     // s, visual delay
+  double K_m = 0.0;        // -, motion gain
+  double tau_m = 0.18;     // s, motion delay
+  double omega_nm = 10.0;  // rad/s
+  double zeta_nm = 0.25;   // -
   RemnantParams remnant;
 };
 

@@ -36,7 +36,6 @@
 
 namespace cybercue::pilot {
 
-
 // Deterministic Gaussian generator: xoshiro256** seeded through splitmix64,
 // Box-Muller on 53-bit uniforms in (0, 1]. Same seed -> same sequence on
 // every run and compiler (no std:: distributions, whose algorithms differ
@@ -49,7 +48,7 @@ class GaussianNoise {
   uint64_t NextU64() noexcept;
   double Uniform() noexcept;  // in (0, 1]
   // Runs in the tick: no allocation, no locks.
-  double Next() noexcept;     // N(0, 1)
+  double Next() noexcept;  // N(0, 1)
 
  private:
   uint64_t s_[4] = {0, 0, 0, 0};

@@ -36,7 +36,7 @@ class ActuatorModel {
     Eigen::Vector2d g0, g1;
   };
   Foh full_, first_, second_;  // dt; f dt and (1-f) dt for a fractional delay
-  int delay_int_ = 0;    // whole ticks of delay
+  int delay_int_ = 0;          // whole ticks of delay
   double delay_frac_ = 0.0;
   std::vector<Legs> ring_;  // last delay_int_ + 2 commands, preallocated
   size_t head_ = 0;         // index of the newest command

@@ -45,7 +45,7 @@ enum class Phase { kParked, kEngaging, kRunning, kParking };
 const char* PhaseName(Phase p);
 
 struct MotionOutput {
-  int64_t k = 0;                     // ticks since Reset()
+  int64_t k = 0;  // ticks since Reset()
   Phase phase = Phase::kRunning;
   Pose washout_pose = Pose::Zero();  // the chain's request (0 outside running), m / rad
   Pose pose = Pose::Zero();          // pose setpoint after limiting: x,y,z m; roll,pitch,yaw rad
@@ -67,8 +67,7 @@ class MotionSystem {
   // geometry, limiter, ramp or model parameter, or dt <= 0.
   MotionSystem(const washout::ChainSpec& chain, const PlatformConfig& platform, double dt);
   // The seed's Eq. (1) as a one-block chain (washout::Eq1ChainSpec).
-  static MotionSystem ForCondition(const washout::Condition& c, const PlatformConfig& platform,
-                                   double dt);
+  static MotionSystem ForCondition(const washout::Condition& c, const PlatformConfig& platform, double dt);
   MotionSystem(const MotionSystem&) = delete;
   MotionSystem& operator=(const MotionSystem&) = delete;
 

@@ -37,7 +37,7 @@ using Legs = Eigen::Matrix<double, 6, 1>;      // leg lengths l1..l6, m
 using Jacobian = Eigen::Matrix<double, 6, 6>;  // dl/dq
 
 struct StewartGeometry {
-  std::string source;  // file name, for messages
+  std::string source;                              // file name, for messages
   std::array<Eigen::Vector3d, 6> base_joints;      // m, base frame
   std::array<Eigen::Vector3d, 6> platform_joints;  // m, platform frame
   double neutral_height = 0.0;                     // m

@@ -9,11 +9,11 @@
 namespace cybercue::rt {
 
 struct StickSample {
-  int64_t seq = -1;         // sender's sequence number; -1 = nothing received yet
-  int64_t utime = 0;        // sender's timestamp, us since the Unix epoch
-  int64_t arrival_ns = 0;   // CLOCK_MONOTONIC when the receiver got it
-  double u = 0.0;           // as sent (rad), may be NaN/Inf: the tick rejects those
-  int64_t count = 0;        // messages received so far (a new message changes it)
+  int64_t seq = -1;        // sender's sequence number; -1 = nothing received yet
+  int64_t utime = 0;       // sender's timestamp, us since the Unix epoch
+  int64_t arrival_ns = 0;  // CLOCK_MONOTONIC when the receiver got it
+  double u = 0.0;          // as sent (rad), may be NaN/Inf: the tick rejects those
+  int64_t count = 0;       // messages received so far (a new message changes it)
 };
 
 class LatestSample {
@@ -60,8 +60,8 @@ class LatestSample {
 // The latest live aircraft motion sample (host --motion), handed from the
 // motion receiver to the tick the same way: a single-writer seqlock.
 struct MotionSlotSample {
-  int64_t count = 0;       // valid samples written so far (a new sample changes it)
-  int64_t arrival_ns = 0;  // CLOCK_MONOTONIC when the receiver got it
+  int64_t count = 0;                 // valid samples written so far (a new sample changes it)
+  int64_t arrival_ns = 0;            // CLOCK_MONOTONIC when the receiver got it
   double m[6] = {0, 0, 0, 0, 0, 0};  // fx fy fz (m/s^2, total) p q r (rad/s)
 };
 

@@ -30,7 +30,7 @@ inline int64_t RealtimeUs() noexcept {
 }
 
 struct RtSettings {
-  int fifo_priority = 80;  // SCHED_FIFO priority of the loop thread; 0 = leave SCHED_OTHER
+  int fifo_priority = 80;   // SCHED_FIFO priority of the loop thread; 0 = leave SCHED_OTHER
   bool lock_memory = true;  // mlockall(MCL_CURRENT | MCL_FUTURE)
   int cpu = -1;             // pin the loop thread to this CPU; -1 = no pinning
   size_t prefault_stack_bytes = 256 * 1024;

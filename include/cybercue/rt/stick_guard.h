@@ -16,11 +16,11 @@ struct StickGuardParams {
 };
 
 struct StickGuardCounts {
-  int64_t received = 0;        // new samples seen by the tick
-  int64_t rejected = 0;        // NaN/Inf samples rejected
-  int64_t stale_events = 0;    // times the stick went stale
-  int64_t stale_ticks = 0;     // ticks spent stale
-  int64_t missed_reads = 0;    // seqlock reads that gave up (writer busy)
+  int64_t received = 0;      // new samples seen by the tick
+  int64_t rejected = 0;      // NaN/Inf samples rejected
+  int64_t stale_events = 0;  // times the stick went stale
+  int64_t stale_ticks = 0;   // ticks spent stale
+  int64_t missed_reads = 0;  // seqlock reads that gave up (writer busy)
 };
 
 class StickGuard {

@@ -22,19 +22,19 @@ struct StickProvenance {
   std::string source;        // "device" | "synthetic" | "unknown" | "none" | "simulated_pilot"
   int64_t publisher_id = 0;  // stick_t publisher_id the run's samples came from (most of them)
   int64_t session_nonce = 0;
-  std::string publisher;     // "cybercue cockpit 0.1.0"
+  std::string publisher;  // "cybercue cockpit 0.1.0"
   std::string device_name, device_guid;
-  std::string profile_file, profile_hash;  // the cockpit's profile and its fnv1a64 hash
+  std::string profile_file, profile_hash;        // the cockpit's profile and its fnv1a64 hash
   std::optional<bool> profile_matches_protocol;  // its hash == the protocol's stick_profile's
-  int64_t samples = 0;       // valid samples of that publisher the session saw during the run
-  int64_t synthetic_samples = 0;  // of them, flagged stick_t FLAG_SYNTHETIC
-  int other_publishers = 0;  // further publisher ids seen during the run
+  int64_t samples = 0;                           // valid samples of that publisher the session saw during the run
+  int64_t synthetic_samples = 0;                 // of them, flagged stick_t FLAG_SYNTHETIC
+  int other_publishers = 0;                      // further publisher ids seen during the run
 };
 
 struct RunRecord {
   std::string condition;
-  std::string kind;   // kTraining | kMeasurement
-  int index = 0;      // 1-based within the condition's training or measurement block
+  std::string kind;  // kTraining | kMeasurement
+  int index = 0;     // 1-based within the condition's training or measurement block
   // deg, RMS of e over the WHOLE run (every tick flown), the number shown to
   // the pilot; written as both "score" and "score_rms_e_run". Not the
   // report's rms_e, which covers the measurement window only.
@@ -42,7 +42,7 @@ struct RunRecord {
   std::string start_utc, end_utc;
   std::optional<uint64_t> seed;  // remnant seed (simulated pilot only)
   bool platform_on = false;
-  std::vector<std::string> files;  // relative to the subject folder
+  std::vector<std::string> files;        // relative to the subject folder
   std::optional<StickProvenance> stick;  // unset in manifests written before it was recorded
   // Human session, and the run's stick was not verified as a cockpit's
   // device (generated, unidentified or absent): never a subject's data.
@@ -50,10 +50,10 @@ struct RunRecord {
 };
 
 struct AbortRecord {
-  RunRecord run;         // score unset (NaN) unless the run got one
-  std::string reason;    // "operator abort" | "interrupted" | "fault" | "files missing"
-  std::string detail;    // e.g. the signal or fault name
-  int64_t ticks = -1;    // run ticks flown before the abort; -1 unknown
+  RunRecord run;       // score unset (NaN) unless the run got one
+  std::string reason;  // "operator abort" | "interrupted" | "fault" | "files missing"
+  std::string detail;  // e.g. the signal or fault name
+  int64_t ticks = -1;  // run ticks flown before the abort; -1 unknown
 };
 
 // How a condition's training ended (derived from runs and the protocol's
@@ -70,9 +70,9 @@ struct TrainingEnd {
 };
 
 struct InputHash {
-  std::string role;   // protocol, config, platform, pilot, stick_profile
-  std::string file;   // as used (absolute or as given)
-  std::string hash;   // "fnv1a64:<16 hex digits>" of the file's bytes
+  std::string role;  // protocol, config, platform, pilot, stick_profile
+  std::string file;  // as used (absolute or as given)
+  std::string hash;  // "fnv1a64:<16 hex digits>" of the file's bytes
 };
 
 struct Manifest {
@@ -85,12 +85,12 @@ struct Manifest {
   std::string mode;  // "human" | "pilot"
   uint64_t seed = 1;
   std::vector<InputHash> inputs;
-  std::vector<RunRecord> runs;       // completed runs, in the order flown
-  std::vector<AbortRecord> aborted;  // aborted and interrupted runs
+  std::vector<RunRecord> runs;           // completed runs, in the order flown
+  std::vector<AbortRecord> aborted;      // aborted and interrupted runs
   std::optional<RunRecord> in_progress;  // written before a run starts
-  bool blind = false;                  // the protocol's blind
-  bool allow_synthetic_stick = false;  // --allow-synthetic-stick (last start or resume)
-  std::vector<TrainingEnd> training;   // by condition, in order
+  bool blind = false;                    // the protocol's blind
+  bool allow_synthetic_stick = false;    // --allow-synthetic-stick (last start or resume)
+  std::vector<TrainingEnd> training;     // by condition, in order
   bool complete = false;
   std::string created_utc, updated_utc;
 };

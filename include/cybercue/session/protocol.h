@@ -34,10 +34,10 @@ struct Protocol {
   std::optional<int> subject_index;
   TrainingRule training;
   int measurement_runs = 0;
-  double run_length_s = 0;  // s
-  double break_s = 0;       // s
-  double countdown_s = 5;   // s
-  double score_s = 5;       // s
+  double run_length_s = 0;    // s
+  double break_s = 0;         // s
+  double countdown_s = 5;     // s
+  double score_s = 5;         // s
   std::string stick_profile;  // resolved path; "" when not given
   std::string config;         // resolved path; "" = the shipped config
   std::string platform;       // resolved path; "" = the config's platform
@@ -46,9 +46,9 @@ struct Protocol {
 };
 
 struct ProtocolOptions {
-  bool pilot = false;       // --pilot given: stick_profile not needed
-  std::string config;       // --config: overrides the protocol's `config`
-  std::string platform;     // --platform: overrides the protocol's `platform`
+  bool pilot = false;    // --pilot given: stick_profile not needed
+  std::string config;    // --config: overrides the protocol's `config`
+  std::string platform;  // --platform: overrides the protocol's `platform`
 };
 
 // Loads and checks a protocol: keys, ranges, that each condition resolves in
@@ -61,10 +61,10 @@ const io::Schema<Protocol>& ProtocolSchema();
 
 // One experiment config's window as `experiment` applies it to a run.
 struct AnalysisWindow {
-  double run_length_s = 0;  // s
-  double dt = 0;            // s
-  double duration_s = 0;    // the config's run (duration_s)
-  double window_s = 0;      // the config's measurement_window_s
+  double run_length_s = 0;    // s
+  double dt = 0;              // s
+  double duration_s = 0;      // the config's run (duration_s)
+  double window_s = 0;        // the config's measurement_window_s
   std::vector<double> omega;  // rad/s, target and disturbance sines
   int min_window_samples = 0;
   std::string config_file;  // named in the reason

@@ -27,8 +27,8 @@ struct SessionOptions {
   std::string data;      // --data DIR
   std::string pilot;     // --pilot FILE: the simulated pilot flies; "" = a human in the cockpit
   std::string lcm_url = kDefaultLcmUrl;
-  std::string config;    // --config: overrides the protocol's config
-  std::string platform;  // --platform: overrides the protocol's platform
+  std::string config;        // --config: overrides the protocol's config
+  std::string platform;      // --platform: overrides the protocol's platform
   bool no_platform = false;  // --no-platform
   bool fast_clock = false;   // --fast-clock: tests and dry runs only (needs pilot and no_platform)
   // --allow-synthetic-stick: a human session may fly a stick that is not a
@@ -37,7 +37,7 @@ struct SessionOptions {
   // refused (docs/session.md, "Provenance").
   bool allow_synthetic_stick = false;
   const rt::RtSettings* rt = nullptr;  // scheduling of the host loop; null: leave alone
-  int input_fd = 0;          // operator keys; -1: none
+  int input_fd = 0;                    // operator keys; -1: none
   std::FILE* console = stderr;
 };
 

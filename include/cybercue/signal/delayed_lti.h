@@ -53,7 +53,6 @@ class DelayedLti {
 };
 
 // Batch form for offline use (identifier): y[k] for every x[k].
-std::vector<double> SimulateDelayedLti(const TransferFunction& tf, double tau, double dt,
-                                       const std::vector<double>& x);
+std::vector<double> SimulateDelayedLti(const TransferFunction& tf, double tau, double dt, const std::vector<double>& x);
 
 }  // namespace cybercue::signal

@@ -26,13 +26,13 @@
 namespace cybercue::stick {
 
 struct CalibrationOptions {
-  std::string device;          // as StickProfile::device; "" = first joystick
-  int axis = -1;               // -1: the axis with the largest excursion
-  double gain_deg = 10.0;      // written to the profile; > 0
-  double deadband = 0.0;       // written to the profile; [0, 1)
-  int64_t sample_period_ns = 1'000'000;   // polling while waiting for Enter
-  int64_t centre_window_ns = 300'000'000; // centre averaging after Enter
-  int min_excursion = 4096;    // raw units each end must reach from centre (1/8 of the half-range)
+  std::string device;                      // as StickProfile::device; "" = first joystick
+  int axis = -1;                           // -1: the axis with the largest excursion
+  double gain_deg = 10.0;                  // written to the profile; > 0
+  double deadband = 0.0;                   // written to the profile; [0, 1)
+  int64_t sample_period_ns = 1'000'000;    // polling while waiting for Enter
+  int64_t centre_window_ns = 300'000'000;  // centre averaging after Enter
+  int min_excursion = 4096;                // raw units each end must reach from centre (1/8 of the half-range)
 };
 
 // Runs the three steps and returns the profile (profile.file = "", device =
@@ -43,7 +43,7 @@ StickProfile Calibrate(const CalibrationOptions& options, std::istream& in, std:
 // Calibrate, then WriteStickProfile(out_path, ...) atomically, and a last line
 // on `out` naming the file. What the cockpit's --calibrate calls:
 //   stick::CalibrateToFile(opts, out_path, std::cin, stdout);
-StickProfile CalibrateToFile(const CalibrationOptions& options, const std::string& out_path,
-                             std::istream& in, std::FILE* out);
+StickProfile CalibrateToFile(const CalibrationOptions& options, const std::string& out_path, std::istream& in,
+                             std::FILE* out);
 
 }  // namespace cybercue::stick

@@ -40,15 +40,15 @@ inline constexpr int kRawMax = 32767;   // SDL_JOYSTICK_AXIS_MAX
 inline constexpr int kMaxAxis = 255;
 
 struct StickProfile {
-  std::string device;      // see above; "" = first joystick
-  int axis = 0;            // SDL axis index
+  std::string device;  // see above; "" = first joystick
+  int axis = 0;        // SDL axis index
   bool invert = false;
-  double gain_deg = 0.0;   // deg of u per full deflection; > 0 (required in files)
-  double deadband = 0.0;   // fraction of the half-range, [0, 1)
-  int centre = 0;          // raw SDL units
+  double gain_deg = 0.0;  // deg of u per full deflection; > 0 (required in files)
+  double deadband = 0.0;  // fraction of the half-range, [0, 1)
+  int centre = 0;         // raw SDL units
   int min = kRawMin;
   int max = kRawMax;
-  std::string file;        // where it was loaded from (for messages; not written)
+  std::string file;  // where it was loaded from (for messages; not written)
 };
 
 // One row per profile key, in file order: what LoadStickProfile accepts and

@@ -37,8 +37,7 @@ std::string PublisherName(const std::string& program);
 transport::StickInfoMsg CockpitStickInfo(const StickReader& r, const std::string& profile_hash);
 
 // A generated stick (`cybercue stick`): description says what generates it.
-transport::StickInfoMsg SyntheticStickInfo(int64_t publisher_id, int64_t session_nonce,
-                                           const std::string& description);
+transport::StickInfoMsg SyntheticStickInfo(int64_t publisher_id, int64_t session_nonce, const std::string& description);
 
 // Sends make() through send() at 2 Hz (period_ms), and within poll_ms when
 // the content changes, from its own thread; the first at once. make() and

@@ -56,9 +56,9 @@ namespace cybercue::stick {
 int64_t ProcessPublisherId();
 
 struct StickReaderOptions {
-  int64_t poll_period_ns = 500'000;    // (0, 2 ms]: at least 500 Hz
-  int64_t heartbeat_ns = 5'000'000;    // (0, 10 ms]: a message at least this often
-  int fifo_priority = 0;               // > 0: SCHED_FIFO priority for the thread (warning if refused)
+  int64_t poll_period_ns = 500'000;  // (0, 2 ms]: at least 500 Hz
+  int64_t heartbeat_ns = 5'000'000;  // (0, 10 ms]: a message at least this often
+  int fifo_priority = 0;             // > 0: SCHED_FIFO priority for the thread (warning if refused)
 };
 
 enum class StickState : int32_t {
@@ -81,8 +81,8 @@ struct StickStatus {
   int64_t invalid_published = 0;  // of which with kInvalid
   int64_t events = 0;             // value changes, plugs and unplugs
   int64_t unplugs = 0, replugs = 0;
-  int raw = 0;                    // last raw axis value
-  double u_deg = 0.0;             // last published u
+  int raw = 0;         // last raw axis value
+  double u_deg = 0.0;  // last published u
   // One line for the display and console: "stick 'Name': connected (axis 0, u +1.23 deg)",
   // "stick 'Name': UNPLUGGED -- plug it back in", "stick: stopped".
   std::string Text() const;
@@ -138,8 +138,7 @@ class StickReader {
   // Status: counters as relaxed atomics (per sample), strings under mu_ (per plug).
   std::atomic<int32_t> state_{static_cast<int32_t>(StickState::kStopped)};
   std::atomic<int64_t> first_deadline_{0}, last_deadline_{0};
-  std::atomic<int64_t> polls_{0}, skipped_{0}, published_{0}, invalid_{0}, events_{0},
-      unplugs_{0}, replugs_{0};
+  std::atomic<int64_t> polls_{0}, skipped_{0}, published_{0}, invalid_{0}, events_{0}, unplugs_{0}, replugs_{0};
   std::atomic<int> raw_{0};
   std::atomic<double> u_deg_{0.0};
   mutable std::mutex mu_;

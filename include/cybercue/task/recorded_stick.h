@@ -18,8 +18,7 @@ class RecordedStick final : public StickSource {
   void Reset() override {}
   // Runs in the tick: no allocation, no locks, no blocking.
   double Next(const Observation& obs) noexcept override {
-    return (obs.k >= 0 && static_cast<size_t>(obs.k) < u_.size()) ? u_[static_cast<size_t>(obs.k)]
-                                                                    : 0.0;
+    return (obs.k >= 0 && static_cast<size_t>(obs.k) < u_.size()) ? u_[static_cast<size_t>(obs.k)] : 0.0;
   }
   size_t size() const noexcept { return u_.size(); }
 

@@ -29,17 +29,17 @@
 namespace cybercue::task {
 
 struct TaskParams {
-  double dt = 0.01;           // s
-  double duration = 90.0;     // s
-  double window = 81.92;      // s, measurement window at the end of the run
+  double dt = 0.01;               // s
+  double duration = 90.0;         // s
+  double window = 81.92;          // s, measurement window at the end of the run
   signal::Multisine target;       // ft, rad
   signal::Multisine disturbance;  // fd, rad, roll-equivalent (Table 1)
   signal::TransferFunction aircraft_tf;
   double stick_gain = 1.0;
   aircraft::IntegratorParams integrator;
 
-  int64_t ticks() const;         // duration / dt
-  int64_t window_ticks() const;  // window / dt
+  int64_t ticks() const;                               // duration / dt
+  int64_t window_ticks() const;                        // window / dt
   aircraft::AircraftParams AircraftParamsFor() const;  // pre-shapes fd
 };
 
@@ -53,8 +53,7 @@ struct MotionSetup {
 
 class RollTrackingTask {
  public:
-  RollTrackingTask(const TaskParams& params, const washout::Condition& condition,
-                   const MotionSetup& motion);
+  RollTrackingTask(const TaskParams& params, const washout::Condition& condition, const MotionSetup& motion);
   RollTrackingTask(const RollTrackingTask&) = delete;
   RollTrackingTask& operator=(const RollTrackingTask&) = delete;
 

@@ -39,7 +39,7 @@ class LcmBus final : public StickInput {
   int Publish(const StateMsg& m);
   int Publish(const SetpointsMsg& m);
   int Publish(const TimingMsg& m);
-  int Publish(const SessionMsg& m);  // on CYBERCUE_SESSION
+  int Publish(const SessionMsg& m);    // on CYBERCUE_SESSION
   int Publish(const StickInfoMsg& m);  // on CYBERCUE_STICK_INFO
   // Publishes already-encoded bytes.
   int PublishRaw(const char* channel, const void* data, int size);

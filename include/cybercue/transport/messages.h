@@ -37,11 +37,12 @@ inline constexpr int32_t kStickRejected = 32;
 inline constexpr int32_t kOverrun = 64;
 inline constexpr int32_t kParked = 128;
 inline constexpr int32_t kNoPlatform = 256;
-inline constexpr int32_t kFault = 512;     // a fault was detected: safe park under way
-inline constexpr int32_t kFaulted = 1024;  // safe park done (or setpoint held): latched
+inline constexpr int32_t kFault = 512;          // a fault was detected: safe park under way
+inline constexpr int32_t kFaulted = 1024;       // safe park done (or setpoint held): latched
 inline constexpr int32_t kStickInvalid = 2048;  // the stick publisher reports no device
 inline constexpr int32_t kStickForeign = 4096;  // samples of another publisher were rejected this tick
-inline constexpr int32_t kMotionStale = 8192;     // live motion (host --motion) stale or not yet received: fading to neutral
+inline constexpr int32_t kMotionStale =
+    8192;  // live motion (host --motion) stale or not yet received: fading to neutral
 inline constexpr int32_t kMotionRejected = 16384;  // a live motion sample was rejected this tick
 }  // namespace status
 
@@ -53,7 +54,7 @@ inline constexpr int32_t kSynthetic = 2;  // generated (cybercue stick), not rea
 
 struct StickMsg {
   int64_t utime = 0, seq = 0;
-  double u = 0;  // deg
+  double u = 0;               // deg
   int64_t publisher_id = 0;   // random per publishing process; 0: unidentified
   int64_t session_nonce = 0;  // random per sample stream
   int32_t flags = 0;          // stick_flags::*
@@ -73,7 +74,7 @@ struct StickInfoMsg {
   int64_t utime = 0;
   int64_t publisher_id = 0, session_nonce = 0;  // as in the StickMsg samples described
   int32_t source = stick_source::kUnknown;
-  int32_t flags = 0;  // stick_info_flags::*
+  int32_t flags = 0;         // stick_info_flags::*
   std::string publisher;     // "cybercue cockpit 0.1.0"
   std::string device_name;   // SDL's name, or what generates synthetic samples
   std::string device_guid;   // 32 hex digits; "" when synthetic
@@ -85,15 +86,14 @@ struct StickInfoMsg {
 struct StateMsg {
   int64_t utime = 0, seq = 0;
   double t = 0, ft = 0, fd = 0, phi = 0, e = 0, phi_w = 0, u = 0;  // s, deg
-  int32_t status = 0, fault = 0;  // as in SetpointsMsg
+  int32_t status = 0, fault = 0;                                   // as in SetpointsMsg
   bool operator==(const StateMsg&) const = default;
 };
 
 // The state message of one logged tick: seq = k, t, and the row's angles and
 // u (rad) in the message's degrees. Runs in the host's writer thread: no
 // allocation, no locks.
-inline StateMsg ToStateMsg(const task::RunRow& w, int64_t utime, int32_t status,
-                           int32_t fault) noexcept {
+inline StateMsg ToStateMsg(const task::RunRow& w, int64_t utime, int32_t status, int32_t fault) noexcept {
   StateMsg m;
   m.utime = utime;
   m.seq = w.k;

@@ -29,7 +29,7 @@ namespace cybercue::transport {
 class LcmBus;
 
 inline constexpr const char* kAircraftMotionChannel = "CYBERCUE_AIRCRAFT_MOTION";  // flight model -> host
-inline constexpr const char* kMotionChannel = "CYBERCUE_MOTION";  // host log: the motion as the chain used it
+inline constexpr const char* kMotionChannel = "CYBERCUE_MOTION";         // host log: the motion as the chain used it
 inline constexpr const char* kMotionSimChannel = "CYBERCUE_MOTION_SIM";  // host log: what the simulator pilot feels
 
 // aircraft_motion_t.flags
@@ -40,11 +40,11 @@ inline constexpr int32_t kAttitude = 1;
 // One aircraft motion sample. Body axes x forward, y right, z down, at the
 // pilot's eye (the point the source reports).
 struct MotionSample {
-  int64_t seq = -1;   // the source's sequence number (-1: the source has none)
+  int64_t seq = -1;                                     // the source's sequence number (-1: the source has none)
   double t = std::numeric_limits<double>::quiet_NaN();  // s, source simulation time (NaN: none)
-  double fx = 0.0, fy = 0.0, fz = 0.0;  // m/s^2, specific force, TOTAL convention (fz ~ -g level)
-  double p = 0.0, q = 0.0, r = 0.0;     // rad/s, body rates
-  double phi = 0.0, theta = 0.0, psi = 0.0;  // rad, valid when has_attitude
+  double fx = 0.0, fy = 0.0, fz = 0.0;                  // m/s^2, specific force, TOTAL convention (fz ~ -g level)
+  double p = 0.0, q = 0.0, r = 0.0;                     // rad/s, body rates
+  double phi = 0.0, theta = 0.0, psi = 0.0;             // rad, valid when has_attitude
   bool has_attitude = false;
 };
 
@@ -126,8 +126,8 @@ SampleCheck CheckSample(const MotionSample& s, const MotionSample& last) noexcep
 
 // A live source, read by the host's receiver thread.
 struct MotionCounts {
-  int64_t packets = 0;     // datagrams / messages received
-  int64_t accepted = 0;    // samples handed to the tick
+  int64_t packets = 0;   // datagrams / messages received
+  int64_t accepted = 0;  // samples handed to the tick
   int64_t bad_version = 0, bad_size = 0, not_mine = 0;
   int64_t nonfinite = 0, out_of_range = 0, out_of_order = 0;
   uint32_t last_bad_version = 0;

@@ -14,8 +14,8 @@ struct PlatformFeedbackMsg {
   int32_t output = 0;
   int32_t state = 0;
   uint32_t state_word = 0, fault_word = 0, io_word = 0;  // int32 on the wire, bit for bit
-  double pose[6] = {0, 0, 0, 0, 0, 0};  // m, deg (cybercue frame)
-  double dof[6] = {0, 0, 0, 0, 0, 0};   // rad, m (the base's order and frame)
+  double pose[6] = {0, 0, 0, 0, 0, 0};                   // m, deg (cybercue frame)
+  double dof[6] = {0, 0, 0, 0, 0, 0};                    // rad, m (the base's order and frame)
   int32_t driver_state = 0, driver_fault = 0;
   bool operator==(const PlatformFeedbackMsg&) const = default;
 };

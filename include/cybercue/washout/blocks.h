@@ -178,8 +178,7 @@ class LinearFilter {
 };
 
 // One block of a channel. std::visit dispatch: no virtual calls, no allocation.
-using Block =
-    std::variant<Gain, HighPass, LowPass, Integrator, RateLimit, MagnitudeLimit, LinearFilter>;
+using Block = std::variant<Gain, HighPass, LowPass, Integrator, RateLimit, MagnitudeLimit, LinearFilter>;
 
 // Runs in the tick: no allocation, no locks.
 inline double StepBlock(Block& b, double u) noexcept {

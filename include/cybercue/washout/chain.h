@@ -75,9 +75,31 @@
 namespace cybercue::washout {
 
 enum class Input {
-  kFx, kFy, kFz, kP, kQ, kR, kPDot, kQDot, kRDot, kPhi, kTheta, kPsi,
+  kFx,
+  kFy,
+  kFz,
+  kP,
+  kQ,
+  kR,
+  kPDot,
+  kQDot,
+  kRDot,
+  kPhi,
+  kTheta,
+  kPsi,
   // derived (see the header comment)
-  kFxS, kFyS, kFzS, kPS, kQS, kRS, kPhiDot, kThetaDot, kPsiDot, kAx, kAy, kAz
+  kFxS,
+  kFyS,
+  kFzS,
+  kPS,
+  kQS,
+  kRS,
+  kPhiDot,
+  kThetaDot,
+  kPsiDot,
+  kAx,
+  kAy,
+  kAz
 };
 inline constexpr int kInputCount = 24;
 inline bool IsRotational(PoseIndex o) { return o >= kRoll; }
@@ -85,13 +107,13 @@ inline bool IsRotational(PoseIndex o) { return o >= kRoll; }
 struct BlockSpec {
   enum class Type { kGain, kHighPass, kLowPass, kIntegrator, kRateLimit, kMagnitudeLimit };
   Type type = Type::kGain;
-  double k = 1.0;         // gain, high_pass, low_pass
-  int order = 1;          // high_pass, low_pass
-  double omega = 1.0;     // rad/s
-  double zeta = 1.0;      // -
-  double omega_b = 0.0;   // rad/s, high_pass order 3
-  double rate = 1.0;      // rate_limit, [u]/s
-  double limit = 1.0;     // magnitude_limit, [u]
+  double k = 1.0;        // gain, high_pass, low_pass
+  int order = 1;         // high_pass, low_pass
+  double omega = 1.0;    // rad/s
+  double zeta = 1.0;     // -
+  double omega_b = 0.0;  // rad/s, high_pass order 3
+  double rate = 1.0;     // rate_limit, [u]/s
+  double limit = 1.0;    // magnitude_limit, [u]
   // Throws std::invalid_argument for bad parameters.
   Block Build(double dt, Hold hold = Hold::kLinear) const;
   bool IsLinear() const { return type != Type::kRateLimit && type != Type::kMagnitudeLimit; }
@@ -138,7 +160,7 @@ class PoseStageFactory {
 
 // Scaling and limiting of (fx, fy, fz, p, q, r), in that order.
 struct InputShaping {
-  std::array<double, 6> scale{1, 1, 1, 1, 1, 1};  // -
+  std::array<double, 6> scale{1, 1, 1, 1, 1, 1};                                            // -
   std::array<double, 6> limit{kNoLimit, kNoLimit, kNoLimit, kNoLimit, kNoLimit, kNoLimit};  // SI
   static constexpr double kNoLimit = std::numeric_limits<double>::infinity();
 };
@@ -158,7 +180,6 @@ struct ChainSpec {
   // unused): the chain file's `type: mpc`.
   std::shared_ptr<const PoseStageFactory> stage;
 };
-
 
 // The seed's Eq. (1) as a one-block chain phi -> roll:
 //   no motion (K = 0 or omega = inf):  gain 0
@@ -213,10 +234,10 @@ class WashoutChain {
   double dt_;
   std::vector<Channel> channels_;
   std::unique_ptr<PoseStage> stage_;
-  bool shaping_ = false;      // any scale != 1 or finite limit
-  bool needs_derived_ = false;  // some channel reads a derived input
-  bool needs_accel_ = false;    // some channel reads ax/ay/az
-  bool transfer_ = false;     // aircraft_point != 0
+  bool shaping_ = false;                 // any scale != 1 or finite limit
+  bool needs_derived_ = false;           // some channel reads a derived input
+  bool needs_accel_ = false;             // some channel reads ax/ay/az
+  bool transfer_ = false;                // aircraft_point != 0
   std::array<double, kInputCount> v_{};  // this tick's inputs
   // sin and cos of the chain's roll and pitch of the last tick (Euler-rate
   // transform; computed once per tick with the specific-force rotation).
