@@ -1,5 +1,5 @@
 #pragma once
-// The identifier's stages as functions of their own, in the order
+// The identifier's stages as functions of their own (src/ident/stages.cpp), in the order
 // Identify() (identifier.h) runs them:
 //   1. GlobalSearch   NLopt global search of a bounded box (the variable-
 //                     projection space of the nonlinear parameters);
