@@ -12,6 +12,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <thread>
 
 #include "cybercue/config/chain_file.h"
@@ -178,19 +179,28 @@ washout::ChainSpec MpcChain(bool capped) {
   return c;
 }
 
+// Runs the host on the fast clock (no bus: nothing can reach a platform) for
+// `ticks` run ticks with the counting hook, the simulated pilot of `s` (seed
+// 5) unless io already has a motion source.
+HostResult RunCounted(const RunSetup& s, HostIo io, int64_t ticks, Counter* c) {
+  std::unique_ptr<pilot::SimulatedPilot> pilot;
+  if (!io.motion) {
+    pilot = MakePilot(s, "", 5, true);
+    io.source = pilot.get();
+  }
+  HostParams p;
+  p.run_ticks = ticks;
+  p.fast_clock = true;
+  io.inject = Count;
+  io.inject_ctx = c;
+  return RunHost(s, p, io);
+}
+
 TEST(TickAlloc, MpcChainRunAllocatesNothing) {
   RunSetup s = ResolveRun("", "one-to-one");
   s.motion.chain = MpcChain(false);
-  auto pilot = MakePilot(s, "", 5, true);
-  HostParams p;
-  p.run_ticks = 500;
-  p.fast_clock = true;
-  HostIo io;
-  io.source = pilot.get();
   Counter c;
-  io.inject = Count;
-  io.inject_ctx = &c;
-  const HostResult r = RunHost(s, p, io);
+  const HostResult r = RunCounted(s, HostIo{}, 500, &c);
   ASSERT_TRUE(r.completed) << FaultName(r.fault);
   EXPECT_EQ(c.states_seen[static_cast<int>(HostState::kRunning)], 500);
   EXPECT_EQ(c.allocating_ticks, 0) << "of " << c.ticks << " ticks";
@@ -201,16 +211,11 @@ TEST(TickAlloc, MpcLiveMotionAllocatesNothing) {
   RunSetup s = ResolveRun("", "one-to-one");
   const washout::ChainSpec chain = MpcChain(false);
   FakeMotion src;
-  HostParams p;
-  p.run_ticks = 400;
-  p.fast_clock = true;
   HostIo io;
   io.motion = &src;
   io.motion_chain = &chain;
   Counter c;
-  io.inject = Count;
-  io.inject_ctx = &c;
-  const HostResult r = RunHost(s, p, io);
+  const HostResult r = RunCounted(s, io, 400, &c);
   ASSERT_TRUE(r.completed) << FaultName(r.fault);
   EXPECT_EQ(r.motion_rows.size(), 400u);
   EXPECT_EQ(c.allocating_ticks, 0) << "of " << c.ticks << " ticks";
@@ -220,16 +225,8 @@ TEST(TickAlloc, MpcLiveMotionAllocatesNothing) {
 TEST(TickAlloc, MpcFallbackFaultAndSafeParkAllocateNothing) {
   RunSetup s = ResolveRun("", "one-to-one");
   s.motion.chain = MpcChain(true);
-  auto pilot = MakePilot(s, "", 5, true);
-  HostParams p;
-  p.run_ticks = 500;
-  p.fast_clock = true;
-  HostIo io;
-  io.source = pilot.get();
   Counter c;
-  io.inject = Count;
-  io.inject_ctx = &c;
-  const HostResult r = RunHost(s, p, io);
+  const HostResult r = RunCounted(s, HostIo{}, 500, &c);
   ASSERT_EQ(r.fault, FaultCode::kWashoutPlanner) << FaultName(r.fault);
   EXPECT_GT(c.states_seen[static_cast<int>(HostState::kFault)], 10);
   EXPECT_EQ(c.allocating_ticks, 0) << "of " << c.ticks << " ticks";
