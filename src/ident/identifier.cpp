@@ -884,33 +884,26 @@ std::vector<double> PolishAll(Fit& fit, const Options& o, const std::vector<doub
 // optimum the search started from). Returns the AR coefficients (empty:
 // white) and leaves the evaluator prewhitened by them.
 std::vector<double> FitNoiseModel(Fit& fit, const Options& o, std::vector<double>* xf) {
-  std::vector<double> ar;
-  if (o.noise_ar_order <= 0) return ar;
-  const ParamLayout& lay = fit.lay;
-  const SearchBox box{lay.Lower(o.bounds), lay.Upper(o.bounds)};
-  const int nf = lay.size();
-  const int q = std::min(o.noise_ar_order, 10);
-  for (int iter = 0; iter < 4; ++iter) {
-    // Yule-Walker on the unwhitened residual at the current parameters.
-    fit.ev.SetWhitening({});
+  const SearchBox box{fit.lay.Lower(o.bounds), fit.lay.Upper(o.bounds)};
+  ArRefit refit;
+  refit.residual = [&] {
     fit.ComputeFull(*xf);
     fit.ev.RssFixed(fit.theta);
     std::vector<double> rr;
     fit.ev.Residual(fit.theta, &rr);
-    const std::vector<double> next = EstimateArNoise(rr, q);
-    double change = 0.0;
-    for (int i = 0; i < q; ++i)
-      change =
-          std::max(change, std::abs(next[static_cast<size_t>(i)] - (ar.empty() ? 0.0 : ar[static_cast<size_t>(i)])));
-    ar = next;
+    return rr;
+  };
+  refit.whiten = [&](const std::vector<double>& ar) {
     fit.ev.SetWhitening(ar);
-    fit.scale = 1.0 / std::max(fit.ev.uu(), 1e-300);
-    if (iter > 0 && change < 1e-5) break;
-    std::vector<double> step(nf);
-    for (int i = 0; i < nf; ++i) step[i] = (iter == 0 ? kNoisePolishFirstStep : 0.001) * (box.hi[i] - box.lo[i]);
+    if (!ar.empty()) fit.scale = 1.0 / std::max(fit.ev.uu(), 1e-300);
+  };
+  refit.refit = [&](int round) {
+    std::vector<double> step(box.lo.size());
+    for (size_t i = 0; i < step.size(); ++i)
+      step[i] = (round == 0 ? kNoisePolishFirstStep : 0.001) * (box.hi[i] - box.lo[i]);
     *xf = Polish(fit.FullObjective(), box, *xf, step, 3000);
-  }
-  return ar;
+  };
+  return FitArNoise(o.noise_ar_order, refit);
 }
 
 // Stage 4: the Jacobian at the optimum (analytic in the gains, central
@@ -1053,44 +1046,6 @@ void EvaluateFit(Fit& fit, const ModelChoice& model, const Options& o, const Dat
   res.quality = AssessQuality(QualityInputsFor(lay, o, xf, full_step, res));
 }
 
-FitSummary Summarize(const Result& r) {
-  FitSummary s;
-  s.params = r.params;
-  s.std_errors = r.std_errors;
-  s.vaf_unclipped = r.vaf_unclipped;
-  s.residual_variance = r.residual_variance;
-  s.log_likelihood = r.log_likelihood;
-  s.aic = r.aic;
-  s.bic = r.bic;
-  s.noise_ar = r.noise_ar;
-  return s;
-}
-
-// Median over the forcing frequencies of |H_model - H_frf|/|H_frf| for Hpv
-// and, with motion, Hpm (points where the estimate is not finite or zero are
-// skipped); NaN without any point.
-double DescribingFunctionError(const std::vector<FrfPoint>& pts, const pilot::PilotParams& p, bool motion) {
-  std::vector<double> err;
-  auto add = [&](std::complex<double> est, std::complex<double> model) {
-    if (std::isfinite(est.real()) && std::isfinite(est.imag()) && std::abs(est) > 0.0)
-      err.push_back(std::abs(model - est) / std::abs(est));
-  };
-  for (const FrfPoint& q : pts) {
-    add(q.hpv, pilot::Hpv(p, q.omega));
-    if (motion) add(q.hpm, pilot::Hpm(p, q.omega));
-  }
-  if (err.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(err.begin(), err.end());
-  const size_t m = err.size() / 2;
-  return err.size() % 2 ? err[m] : 0.5 * (err[m - 1] + err[m]);
-}
-
-std::string Pct(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f %%", v);
-  return buf;
-}
-
 }  // namespace
 
 double LargestArRoot(const std::vector<double>& a) {
@@ -1144,68 +1099,18 @@ Result Identify(const Data& data, const Options& o) {
   res.window_seconds = static_cast<double>(ev.nw()) * data.dt;
   res.washouts = data.washouts;
 
-  NoiseModelChoice nm;
-  nm.order = o.noise_ar_order;
-  nm.ar = ar;
-  nm.largest_root = LargestArRoot(ar);
-  nm.unit_root_threshold = std::exp(-data.dt / kUnitRootTimeConstant);
-  nm.unit_root = !ar.empty() && nm.largest_root >= nm.unit_root_threshold;
-  if (ar.empty()) {
-    EvaluateFit(fit, model, o, data, xf, ar, full_step, &res);
-    nm.chosen = "output_error";
-    nm.reason = "noise model order 0: white residual (plain output error)";
-  } else if (!nm.unit_root) {
-    EvaluateFit(fit, model, o, data, xf, ar, full_step, &res);
-    nm.chosen = "ar";
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "AR(%zu) largest root %.4f < %.4f (no unit root): prewhitened ML", ar.size(),
-                  nm.largest_root, nm.unit_root_threshold);
-    nm.reason = buf;
-  } else {
-    // Near a unit root: plain output error as well, and the one closer to
-    // the describing functions at the forcing frequencies.
-    Result white = res;
-    EvaluateFit(fit, model, o, data, xf, ar, full_step, &res);
-    EvaluateFit(fit, model, o, data, xf_white, {}, full_step, &white);
-    const double va = res.vaf_unclipped.total, vw = white.vaf_unclipped.total;
-    std::string check;
-    try {
-      const std::vector<FrfPoint> pts = EstimateFrf(data, o.target_omega, o.disturbance_omega);
-      nm.df_error_ar = DescribingFunctionError(pts, res.params, model.motion);
-      nm.df_error_output_error = DescribingFunctionError(pts, white.params, model.motion);
-    } catch (const InputError& e) {
-      check = std::string("no describing function to compare with (") + e.what() + ")";
-    }
-    const bool compared = std::isfinite(nm.df_error_ar) && std::isfinite(nm.df_error_output_error);
-    if (!compared && check.empty()) check = "no describing function to compare with";
-    const bool keep_ar = !(compared && nm.df_error_output_error < nm.df_error_ar);
-    char buf[600];
-    if (compared)
-      std::snprintf(buf, sizeof buf,
-                    "AR(%zu) largest root %.4f >= %.4f (a remnant pole slower than %g s, near a unit root): "
-                    "plain output error fitted too; median describing-function error at the forcing "
-                    "frequencies %.3g (AR) vs %.3g (output error), total VAF %s vs %s; chosen: %s (the smaller "
-                    "describing-function error)",
-                    ar.size(), nm.largest_root, nm.unit_root_threshold, kUnitRootTimeConstant, nm.df_error_ar,
-                    nm.df_error_output_error, Pct(va).c_str(), Pct(vw).c_str(), keep_ar ? "AR" : "output error");
-    else
-      std::snprintf(buf, sizeof buf,
-                    "AR(%zu) largest root %.4f >= %.4f (a remnant pole slower than %g s, near a unit root): "
-                    "plain output error fitted too; total VAF %s (AR) vs %s (output error); %s, so the AR "
-                    "fit (maximum likelihood) is kept",
-                    ar.size(), nm.largest_root, nm.unit_root_threshold, kUnitRootTimeConstant, Pct(va).c_str(),
-                    Pct(vw).c_str(), check.c_str());
-    nm.reason = buf;
-    if (keep_ar) {
-      nm.chosen = "ar";
-      nm.alternative = Summarize(white);
-    } else {
-      nm.chosen = "output_error";
-      nm.alternative = Summarize(res);
-      res = white;
-    }
-  }
-  res.noise_model = nm;
+  NoiseModelFits fits;
+  fits.evaluate = [&](bool white, Result* r) {
+    EvaluateFit(fit, model, o, data, white ? xf_white : xf, white ? std::vector<double>{} : ar, full_step, r);
+  };
+  fits.df_error = [&](const std::vector<FrfPoint>& pts, const Result& r, bool) {
+    const pilot::PilotParams& p = r.params;
+    Response hpm;
+    if (model.motion) hpm = [&](double w) { return pilot::Hpm(p, w); };
+    return DescribingFunctionError(
+        pts, [&](double w) { return pilot::Hpv(p, w); }, hpm);
+  };
+  ChooseNoiseModel(ar, data, o, fits, &res);
   res.evaluations = ev.evaluations();
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return res;

@@ -1,16 +1,22 @@
 // The identifier's stages (ident/stages.h): the global search, the local
-// polish, the AR noise model, the covariance and the VAF clip, as free
+// polish, the AR noise model, the covariance, the VAF clip and the noise
+// model's choice, as free
 // functions over an objective and a box, shared by the seed model's fit
 // (identifier.cpp) and a pilot-model structure's (structure_fit.cpp).
 #include "cybercue/ident/stages.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <limits>
+#include <string>
 #include <vector>
 
 #include <Eigen/Dense>
 #include <nlopt.hpp>
+
+#include "cybercue/error.h"
 
 namespace cybercue::ident {
 namespace {
@@ -147,6 +153,138 @@ Vaf ClipAtZero(const Vaf& v) {
   c.visual_partial = std::max(0.0, v.visual_partial);
   c.motion_partial = std::max(0.0, v.motion_partial);
   return c;
+}
+
+std::vector<double> FitArNoise(int order, const ArRefit& fit) {
+  std::vector<double> ar;
+  if (order <= 0) return ar;
+  const int q = std::min(order, 10);
+  for (int round = 0; round < 4; ++round) {
+    fit.whiten({});
+    const std::vector<double> next = EstimateArNoise(fit.residual(), q);
+    double change = 0.0;
+    for (size_t i = 0; i < next.size(); ++i) change = std::max(change, std::abs(next[i] - (ar.empty() ? 0.0 : ar[i])));
+    ar = next;
+    fit.whiten(ar);
+    if (round > 0 && change < 1e-5) break;
+    fit.refit(round);
+  }
+  return ar;
+}
+
+double DescribingFunctionError(const std::vector<FrfPoint>& pts, const Response& hpv, const Response& hpm) {
+  std::vector<double> err;
+  auto add = [&](std::complex<double> est, std::complex<double> model) {
+    if (std::isfinite(est.real()) && std::isfinite(est.imag()) && std::abs(est) > 0.0)
+      err.push_back(std::abs(model - est) / std::abs(est));
+  };
+  for (const FrfPoint& q : pts) {
+    add(q.hpv, hpv(q.omega));
+    if (hpm) add(q.hpm, hpm(q.omega));
+  }
+  if (err.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(err.begin(), err.end());
+  const size_t m = err.size() / 2;
+  return err.size() % 2 ? err[m] : 0.5 * (err[m - 1] + err[m]);
+}
+
+FitSummary Summarize(const Result& r) {
+  FitSummary s;
+  s.params = r.params;
+  s.std_errors = r.std_errors;
+  s.vaf_unclipped = r.vaf_unclipped;
+  s.residual_variance = r.residual_variance;
+  s.log_likelihood = r.log_likelihood;
+  s.aic = r.aic;
+  s.bic = r.bic;
+  s.noise_ar = r.noise_ar;
+  if (r.structure) {
+    s.names = r.structure->model.Names();
+    s.values = r.structure->values;
+    s.value_std_errors = r.structure->std_errors;
+  }
+  return s;
+}
+
+namespace {
+
+std::string Pct(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f %%", v);
+  return buf;
+}
+
+// Near a unit root: plain output error as well, and the one closer to the
+// describing functions at the forcing frequencies.
+void ChooseNearUnitRoot(const Data& data, const Options& o, const NoiseModelFits& fits, NoiseModelChoice* nm,
+                        Result* res) {
+  Result white = *res;
+  fits.evaluate(false, res);
+  fits.evaluate(true, &white);
+  std::string check;
+  try {
+    const std::vector<FrfPoint> pts = EstimateFrf(data, o.target_omega, o.disturbance_omega);
+    nm->df_error_ar = fits.df_error(pts, *res, false);
+    nm->df_error_output_error = fits.df_error(pts, white, true);
+  } catch (const InputError& e) {
+    check = std::string("no describing function to compare with (") + e.what() + ")";
+  }
+  const bool compared = std::isfinite(nm->df_error_ar) && std::isfinite(nm->df_error_output_error);
+  if (!compared && check.empty()) check = "no describing function to compare with";
+  const bool keep_ar = !(compared && nm->df_error_output_error < nm->df_error_ar);
+  const std::string va = Pct(res->vaf_unclipped.total), vw = Pct(white.vaf_unclipped.total);
+  char buf[600];
+  if (compared)
+    std::snprintf(buf, sizeof buf,
+                  "AR(%zu) largest root %.4f >= %.4f (a remnant pole slower than %g s, near a unit root): "
+                  "plain output error fitted too; median describing-function error at the forcing "
+                  "frequencies %.3g (AR) vs %.3g (output error), total VAF %s vs %s; chosen: %s (the smaller "
+                  "describing-function error)",
+                  nm->ar.size(), nm->largest_root, nm->unit_root_threshold, kUnitRootTimeConstant, nm->df_error_ar,
+                  nm->df_error_output_error, va.c_str(), vw.c_str(), keep_ar ? "AR" : "output error");
+  else
+    std::snprintf(buf, sizeof buf,
+                  "AR(%zu) largest root %.4f >= %.4f (a remnant pole slower than %g s, near a unit root): "
+                  "plain output error fitted too; total VAF %s (AR) vs %s (output error); %s, so the AR "
+                  "fit (maximum likelihood) is kept",
+                  nm->ar.size(), nm->largest_root, nm->unit_root_threshold, kUnitRootTimeConstant, va.c_str(),
+                  vw.c_str(), check.c_str());
+  nm->reason = buf;
+  if (keep_ar) {
+    nm->chosen = "ar";
+    nm->alternative = Summarize(white);
+  } else {
+    nm->chosen = "output_error";
+    nm->alternative = Summarize(*res);
+    *res = white;
+  }
+}
+
+}  // namespace
+
+void ChooseNoiseModel(const std::vector<double>& ar, const Data& data, const Options& o, const NoiseModelFits& fits,
+                      Result* res) {
+  NoiseModelChoice nm;
+  nm.order = o.noise_ar_order;
+  nm.ar = ar;
+  nm.largest_root = LargestArRoot(ar);
+  nm.unit_root_threshold = std::exp(-data.dt / kUnitRootTimeConstant);
+  nm.unit_root = !ar.empty() && nm.largest_root >= nm.unit_root_threshold;
+  if (ar.empty()) {
+    fits.evaluate(false, res);
+    nm.chosen = "output_error";
+    nm.reason = "noise model order 0: white residual (plain output error)";
+  } else if (!nm.unit_root) {
+    fits.evaluate(false, res);
+    nm.chosen = "ar";
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "AR(%zu) largest root %.4f < %.4f (no unit root): prewhitened ML", ar.size(),
+                  nm.largest_root, nm.unit_root_threshold);
+    nm.reason = buf;
+  } else {
+    ChooseNearUnitRoot(data, o, fits, &nm, res);
+  }
+  res->noise_model = nm;
 }
 
 }  // namespace cybercue::ident

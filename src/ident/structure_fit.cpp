@@ -754,33 +754,28 @@ std::vector<double> FitWhite(StructureFit& fit, const Options& o, std::vector<do
 }
 
 std::vector<double> FitNoise(StructureFit& fit, const Options& o, std::vector<double>* v) {
-  std::vector<double> ar;
-  if (o.noise_ar_order <= 0) return ar;
   const SearchBox box = FullBox(fit.model);
-  const int q = std::min(o.noise_ar_order, 10);
-  for (int iter = 0; iter < 4; ++iter) {
-    fit.ev.SetWhitening({});
+  ArRefit refit;
+  refit.residual = [&] {
     fit.FullCost(*v);
     std::vector<double> rr;
     fit.ev.Residual(fit.theta.data(), &rr);
-    const std::vector<double> next = EstimateArNoise(rr, q);
-    double change = 0.0;
-    for (int i = 0; i < q; ++i)
-      change =
-          std::max(change, std::abs(next[static_cast<size_t>(i)] - (ar.empty() ? 0.0 : ar[static_cast<size_t>(i)])));
-    ar = next;
+    return rr;
+  };
+  refit.whiten = [&](const std::vector<double>& ar) {
     fit.ev.SetWhitening(ar);
-    fit.scale = 1.0 / std::max(fit.ev.uu(), 1e-300);
-    if (iter > 0 && change < 1e-5) break;
+    if (!ar.empty()) fit.scale = 1.0 / std::max(fit.ev.uu(), 1e-300);
+  };
+  refit.refit = [&](int round) {
     std::vector<double> step(v->size());
     for (size_t i = 0; i < v->size(); ++i) {
       const double range = box.hi[i] - box.lo[i];
-      step[i] = std::min((iter == 0 ? kNoisePolishFirstStep : 0.001) * range,
+      step[i] = std::min((round == 0 ? kNoisePolishFirstStep : 0.001) * range,
                          kNoisePolishRelStep * std::max(std::abs((*v)[i]), 0.01 * range));
     }
     *v = Polish(fit.FullObjective(), box, *v, step, 3000);
-  }
-  return ar;
+  };
+  return FitArNoise(o.noise_ar_order, refit);
 }
 
 // Likelihood, standard errors, VAFs, remnant and quality of the fit v under
@@ -896,26 +891,11 @@ void Evaluate(StructureFit& fit, const Options& o, const Data& data, const std::
 }
 
 double DfError(const std::vector<FrfPoint>& pts, const ModelStructure& m, const std::vector<double>& v) {
-  std::vector<double> err;
   const int vc = m.visual_channel(), mc = m.motion_channel();
-  auto add = [&](std::complex<double> est, std::complex<double> model) {
-    if (std::isfinite(est.real()) && std::isfinite(est.imag()) && std::abs(est) > 0.0)
-      err.push_back(std::abs(model - est) / std::abs(est));
-  };
-  for (const FrfPoint& q : pts) {
-    add(q.hpv, pilot::ChannelResponse(m, vc, v, q.omega));
-    if (mc >= 0) add(q.hpm, pilot::ChannelResponse(m, mc, v, q.omega));
-  }
-  if (err.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(err.begin(), err.end());
-  const size_t k = err.size() / 2;
-  return err.size() % 2 ? err[k] : 0.5 * (err[k - 1] + err[k]);
-}
-
-std::string Pct(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f %%", v);
-  return buf;
+  Response hpm;
+  if (mc >= 0) hpm = [&](double w) { return pilot::ChannelResponse(m, mc, v, w); };
+  return DescribingFunctionError(
+      pts, [&](double w) { return pilot::ChannelResponse(m, vc, v, w); }, hpm);
 }
 
 }  // namespace
@@ -955,81 +935,14 @@ Result IdentifyStructure(const Data& data, const Options& o, const ModelStructur
   res.washouts = data.washouts;
   res.model_source = model.source;
 
-  NoiseModelChoice nm;
-  nm.order = o.noise_ar_order;
-  nm.ar = ar;
-  nm.largest_root = LargestArRoot(ar);
-  nm.unit_root_threshold = std::exp(-data.dt / kUnitRootTimeConstant);
-  nm.unit_root = !ar.empty() && nm.largest_root >= nm.unit_root_threshold;
-  if (ar.empty()) {
-    Evaluate(fit, o, data, v, ar, first_step, &res);
-    nm.chosen = "output_error";
-    nm.reason = "noise model order 0: white residual (plain output error)";
-  } else if (!nm.unit_root) {
-    Evaluate(fit, o, data, v, ar, first_step, &res);
-    nm.chosen = "ar";
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "AR(%zu) largest root %.4f < %.4f (no unit root): prewhitened ML", ar.size(),
-                  nm.largest_root, nm.unit_root_threshold);
-    nm.reason = buf;
-  } else {
-    Result white = res;
-    Evaluate(fit, o, data, v, ar, first_step, &res);
-    Evaluate(fit, o, data, v_white, {}, first_step, &white);
-    std::string check;
-    try {
-      const std::vector<FrfPoint> pts = EstimateFrf(data, o.target_omega, o.disturbance_omega);
-      nm.df_error_ar = DfError(pts, model, v);
-      nm.df_error_output_error = DfError(pts, model, v_white);
-    } catch (const InputError& e) {
-      check = std::string("no describing function to compare with (") + e.what() + ")";
-    }
-    const bool compared = std::isfinite(nm.df_error_ar) && std::isfinite(nm.df_error_output_error);
-    if (!compared && check.empty()) check = "no describing function to compare with";
-    const bool keep_ar = !(compared && nm.df_error_output_error < nm.df_error_ar);
-    char buf[600];
-    if (compared)
-      std::snprintf(buf, sizeof buf,
-                    "AR(%zu) largest root %.4f >= %.4f (a remnant pole slower than %g s, near a unit root): "
-                    "plain output error fitted too; median describing-function error at the forcing "
-                    "frequencies %.3g (AR) vs %.3g (output error), total VAF %s vs %s; chosen: %s (the smaller "
-                    "describing-function error)",
-                    ar.size(), nm.largest_root, nm.unit_root_threshold, kUnitRootTimeConstant, nm.df_error_ar,
-                    nm.df_error_output_error, Pct(res.vaf_unclipped.total).c_str(),
-                    Pct(white.vaf_unclipped.total).c_str(), keep_ar ? "AR" : "output error");
-    else
-      std::snprintf(buf, sizeof buf,
-                    "AR(%zu) largest root %.4f >= %.4f (a remnant pole slower than %g s, near a unit root): "
-                    "plain output error fitted too; total VAF %s (AR) vs %s (output error); %s, so the AR "
-                    "fit (maximum likelihood) is kept",
-                    ar.size(), nm.largest_root, nm.unit_root_threshold, kUnitRootTimeConstant,
-                    Pct(res.vaf_unclipped.total).c_str(), Pct(white.vaf_unclipped.total).c_str(), check.c_str());
-    nm.reason = buf;
-    auto summarize = [](const Result& r) {
-      FitSummary s;
-      s.params = r.params;
-      s.std_errors = r.std_errors;
-      s.vaf_unclipped = r.vaf_unclipped;
-      s.residual_variance = r.residual_variance;
-      s.log_likelihood = r.log_likelihood;
-      s.aic = r.aic;
-      s.bic = r.bic;
-      s.noise_ar = r.noise_ar;
-      s.names = r.structure->model.Names();
-      s.values = r.structure->values;
-      s.value_std_errors = r.structure->std_errors;
-      return s;
-    };
-    if (keep_ar) {
-      nm.chosen = "ar";
-      nm.alternative = summarize(white);
-    } else {
-      nm.chosen = "output_error";
-      nm.alternative = summarize(res);
-      res = white;
-    }
-  }
-  res.noise_model = nm;
+  NoiseModelFits fits;
+  fits.evaluate = [&](bool white, Result* r) {
+    Evaluate(fit, o, data, white ? v_white : v, white ? std::vector<double>{} : ar, first_step, r);
+  };
+  fits.df_error = [&](const std::vector<FrfPoint>& pts, const Result&, bool white) {
+    return DfError(pts, model, white ? v_white : v);
+  };
+  ChooseNoiseModel(ar, data, o, fits, &res);
   res.evaluations = ev.evaluations();
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return res;

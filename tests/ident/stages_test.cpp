@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -119,6 +121,73 @@ TEST(EstimateArNoise, RecoversAr1AndAr2Coefficients) {
   EXPECT_NEAR(a2[1], -0.3, tol);
   // White noise: no correlation to model.
   EXPECT_NEAR(EstimateArNoise(ArProcess({}, kN, 13), 1)[0], 0.0, tol);
+}
+
+// The iteration around EstimateArNoise: a residual that the refit changes
+// once (AR(1) 0.5, then 0.9) settles after two refits on the second
+// process's coefficient; a residual the refit does not change stops after one.
+TEST(FitArNoise, IteratesToTheFixedPointOfTheRefit) {
+  constexpr size_t kN = 200000;
+  const double tol = 4.0 / std::sqrt(static_cast<double>(kN));
+  const std::vector<double> first = ArProcess({0.5}, kN, 21), second = ArProcess({0.9}, kN, 22);
+  int refits = 0, whitened = 0;
+  std::vector<double> last_whitening;
+  ArRefit fit;
+  fit.residual = [&] { return refits == 0 ? first : second; };
+  fit.whiten = [&](const std::vector<double>& ar) {
+    ++whitened;
+    last_whitening = ar;
+  };
+  fit.refit = [&](int round) {
+    EXPECT_EQ(round, refits);
+    ++refits;
+  };
+  const std::vector<double> ar = FitArNoise(1, fit);
+  ASSERT_EQ(ar.size(), 1u);
+  EXPECT_NEAR(ar[0], 0.9, tol);
+  EXPECT_EQ(refits, 2);
+  EXPECT_EQ(last_whitening, ar);  // the evaluator is left whitened by the result
+  EXPECT_EQ(whitened, 6);         // unwhitened and whitened in each of three rounds
+
+  refits = 0;
+  fit.residual = [&] { return second; };
+  EXPECT_NEAR(FitArNoise(1, fit)[0], 0.9, tol);
+  EXPECT_EQ(refits, 1);
+}
+
+TEST(FitArNoise, OrderZeroIsWhiteWithoutACallAndTheOrderIsCappedAtTen) {
+  int calls = 0;
+  ArRefit fit;
+  fit.residual = [&] {
+    ++calls;
+    return ArProcess({0.7}, 20000, 23);
+  };
+  fit.whiten = [&](const std::vector<double>&) { ++calls; };
+  fit.refit = [&](int) { ++calls; };
+  EXPECT_TRUE(FitArNoise(0, fit).empty());
+  EXPECT_EQ(calls, 0);
+  EXPECT_EQ(FitArNoise(15, fit).size(), 10u);
+}
+
+// Median relative error by hand: estimates 1, 2, NaN and 0 against a model
+// of 1.1 give 0.1 and 0.45 (NaN and 0 skipped), median 0.275; with a motion
+// channel of estimate 1 against 1.5 four errors of 0.5 join them, median 0.5.
+TEST(DescribingFunctionError, MedianOfTheRelativeErrorsSkippingUnusablePoints) {
+  constexpr double kTol = 1e-12;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<FrfPoint> pts;
+  for (double est : {1.0, 2.0, nan, 0.0}) {
+    FrfPoint q;
+    q.omega = 1.0 + static_cast<double>(pts.size());
+    q.hpv = {est, 0.0};
+    q.hpm = {1.0, 0.0};
+    pts.push_back(q);
+  }
+  const Response model = [](double) { return std::complex<double>(1.1, 0.0); };
+  EXPECT_NEAR(DescribingFunctionError(pts, model, {}), 0.275, kTol);
+  const Response hpm = [](double) { return std::complex<double>(1.5, 0.0); };
+  EXPECT_NEAR(DescribingFunctionError(pts, model, hpm), 0.5, kTol);
+  EXPECT_TRUE(std::isnan(DescribingFunctionError({}, model, hpm)));
 }
 
 // Least squares y = J b + r with orthogonal regressors: the cost

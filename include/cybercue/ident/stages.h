@@ -11,15 +11,20 @@
 //                     (identifier.h) fits the remnant model to the final one;
 //   4. EstimateCovariance  Cramer-Rao bound and its sandwich correction for
 //                     coloured residuals, from the Jacobian at the optimum;
-//   5. ComputeVafs (identifier.h) and ClipAtZero: the VAFs over the window.
+//   5. ComputeVafs (identifier.h) and ClipAtZero: the VAFs over the window;
+//   6. ChooseNoiseModel  AR(p) or plain output error near a unit root, by the
+//                     describing functions (DescribingFunctionError).
+// FitArNoise iterates stage 3 with refits until the coefficients settle.
 // Each works on plain vectors and matrices, so each can be tested alone.
 // Offline only (allocates).
+#include <complex>
 #include <cstdint>
 #include <functional>
 #include <vector>
 
 #include <Eigen/Dense>
 
+#include "cybercue/ident/frf.h"
 #include "cybercue/ident/identifier.h"
 
 namespace cybercue::ident {
@@ -57,6 +62,20 @@ std::vector<double> Polish(const Objective& f, const SearchBox& box, std::vector
 // r[k] - sum_i a_i r[k-i] is closest to white. order >= 1, r.size() > order.
 std::vector<double> EstimateArNoise(const std::vector<double>& residual, int order);
 
+// Stage 3 iterated (Options::noise_ar_order > 0): AR(order) from the
+// unwhitened residual of the current fit, prewhitening by it, a refit, until
+// no coefficient changes by more than 1e-5 (at most 4 rounds; a fixed point,
+// so the result does not depend on which white-noise optimum the search
+// started from). order is capped at 10; order <= 0 returns {} (white) and
+// calls nothing. Returns the coefficients and leaves the evaluator whitened
+// by them.
+struct ArRefit {
+  std::function<std::vector<double>()> residual;              // unwhitened, at the current fit
+  std::function<void(const std::vector<double>& ar)> whiten;  // prewhiten the evaluator by ar
+  std::function<void(int round)> refit;                       // polish under the current whitening
+};
+std::vector<double> FitArNoise(int order, const ArRefit& fit);
+
 // Stage 4: parameter covariance of a least-squares fit whose Jacobian (model
 // output per parameter, rows = samples) at the optimum is J and residual r:
 //   white    = sigma^2 (J'J)^-1                     (Cramer-Rao bound, white residual)
@@ -73,5 +92,30 @@ Covariance EstimateCovariance(const Eigen::MatrixXd& J, const std::vector<double
 
 // Stage 5 (with ComputeVafs): every VAF clipped at 0 % from below.
 Vaf ClipAtZero(const Vaf& v);
+
+// A model's frequency response at omega (rad/s).
+using Response = std::function<std::complex<double>(double omega)>;
+// Median over the forcing frequencies of |H_model - H_frf|/|H_frf| for Hpv
+// and, when hpm is set, Hpm (points where the estimate is not finite or zero
+// are skipped); NaN without any point.
+double DescribingFunctionError(const std::vector<FrfPoint>& pts, const Response& hpv, const Response& hpm);
+
+// A fit's summary as NoiseModelChoice::alternative (with the structure's
+// names and values when the fit has a structure).
+FitSummary Summarize(const Result& r);
+
+// Stage 6: the noise model chosen, by the rule of NoiseModelChoice
+// (identifier.h). ar: the AR fit's coefficients (empty: order 0, white).
+// evaluate(white, res) evaluates the fit under ar (white false) or the plain
+// output-error fit (white true) into *res; df_error(pts, fit, white) is the
+// median describing-function error (DescribingFunctionError) of that fit,
+// evaluated as `fit`. Writes res->noise_model and,
+// when output error is chosen, that fit into *res.
+struct NoiseModelFits {
+  std::function<void(bool white, Result* res)> evaluate;
+  std::function<double(const std::vector<FrfPoint>& pts, const Result& fit, bool white)> df_error;
+};
+void ChooseNoiseModel(const std::vector<double>& ar, const Data& data, const Options& o, const NoiseModelFits& fits,
+                      Result* res);
 
 }  // namespace cybercue::ident
