@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "common.h"
 #include "config_objects.h"
 #include "cue_binding.h"
 #include "cybercue/error.h"
@@ -58,30 +59,6 @@ namespace py = pybind11;
 namespace cybercue::python {
 namespace {
 
-// The same constants as io/run_csv.cpp and apps/cybercue/ik.cpp, so the
-// conversions round identically.
-
-// The run file's columns, in the order io::WriteRunCsv writes them.
-constexpr std::array<const char*, 20> kRunColumns = {"t",  "ft", "fd", "phi",  "e",     "phi_w",  "u",
-                                                     "x",  "y",  "z",  "roll", "pitch", "yaw",    "l1",
-                                                     "l2", "l3", "l4", "l5",   "l6",    "limited"};
-
-// Arguments that take a config object or a file (None: the default).
-config::TaskConfig ConfigArg(const py::object& o) {
-  if (py::isinstance<Config>(o)) return o.cast<const Config&>().cfg;
-  return LoadConfig(o)->cfg;
-}
-// None: the config's `platform` if given one, else the shipped platform.
-platform::PlatformConfig PlatformArg(const py::object& o, const config::TaskConfig* cfg = nullptr) {
-  if (py::isinstance<Platform>(o)) return o.cast<const Platform&>().cfg;
-  if (o.is_none() && cfg && !cfg->platform_file.empty()) return config::LoadPlatformConfig(cfg->platform_file);
-  return LoadPlatform(o)->cfg;
-}
-std::string PlatformFileArg(const py::object& o) {
-  if (py::isinstance<Platform>(o)) return o.cast<const Platform&>().file;
-  const std::string f = PathArg(o);
-  return f.empty() ? DefaultPlatformFile() : f;
-}
 // None: no chain (the condition's Eq. (1)).
 std::optional<washout::ChainSpec> WashoutArg(const py::object& o) {
   if (o.is_none()) return std::nullopt;
@@ -564,13 +541,7 @@ PYBIND11_MODULE(_cybercue, m) {
   for (size_t i = 0; i < kRunColumns.size(); ++i) cols[i] = kRunColumns[i];
   m.attr("RUN_COLUMNS") = cols;
 
-  py::register_exception_translator([](std::exception_ptr p) {
-    try {
-      if (p) std::rethrow_exception(p);
-    } catch (const cybercue::InputError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    }
-  });
+  TranslateInputError();
 
   BindConfigObjects(m);
 

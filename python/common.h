@@ -1,0 +1,32 @@
+#pragma once
+// What the extension's source files share: the run file's column names, the
+// resolvers of the config and platform arguments (a config object, a file, or
+// None for the default) and the translation of cybercue::InputError to
+// ValueError.
+#include <pybind11/pybind11.h>
+
+#include <array>
+#include <string>
+
+#include "config_objects.h"
+#include "cybercue/config/task_config.h"
+#include "cybercue/platform/platform_config.h"
+
+namespace cybercue::python {
+
+// The run file's columns, in the order io::WriteRunCsv writes them.
+inline constexpr std::array<const char*, 20> kRunColumns = {"t",  "ft", "fd", "phi",  "e",     "phi_w",  "u",
+                                                            "x",  "y",  "z",  "roll", "pitch", "yaw",    "l1",
+                                                            "l2", "l3", "l4", "l5",   "l6",    "limited"};
+
+// Arguments that take a config object or a file (None: the default).
+config::TaskConfig ConfigArg(const py::object& o);
+// None: the config's `platform` if given one, else the shipped platform.
+platform::PlatformConfig PlatformArg(const py::object& o, const config::TaskConfig* cfg = nullptr);
+// The platform's file: a Platform's own, the path given, or the shipped one.
+std::string PlatformFileArg(const py::object& o);
+
+// cybercue::InputError raises ValueError with its one-line message.
+void TranslateInputError();
+
+}  // namespace cybercue::python
