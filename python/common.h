@@ -1,8 +1,8 @@
 #pragma once
 // What the extension's source files share: the run file's column names, the
 // resolvers of the config and platform arguments (a config object, a file, or
-// None for the default) and the translation of cybercue::InputError to
-// ValueError.
+// None for the default), the translation of cybercue::InputError to
+// ValueError, and the Expose function of each area, which module.cpp calls.
 #include <pybind11/pybind11.h>
 
 #include <array>
@@ -28,5 +28,8 @@ std::string PlatformFileArg(const py::object& o);
 
 // cybercue::InputError raises ValueError with its one-line message.
 void TranslateInputError();
+
+// The functions of each area, bound into the module.
+void ExposePlatform(py::module_& m);  // ik, fk (expose_platform.cpp)
 
 }  // namespace cybercue::python
