@@ -170,31 +170,6 @@ py::dict Replay(const std::string& condition, const py::object& stick, const py:
   return RunToDict(rows);
 }
 
-// {"conditions": [{name, K, omega, gain, phase_deg, region}]}: `criterion
-// --json` with full doubles (the CLI prints 10 significant digits, and
-// "inf" for an infinite omega where Python gets float('inf')).
-py::dict Criterion(const py::object& config) {
-  const auto cfg = ConfigArg(config);
-  const auto crit = config::LoadSchroederCriterion(cfg.criterion_file);
-  py::list conds;
-  for (const auto& c : cfg.conditions) {
-    const auto p = fidelity::Evaluate(crit, c);
-    py::dict d;
-    d["name"] = c.name;
-    d["K"] = c.K;
-    d["omega"] = c.omega;
-    d["gain"] = p.gain;
-    d["phase_deg"] = p.phase_deg;
-    d["region"] = p.region;
-    conds.append(d);
-  }
-  py::dict out;
-  out["conditions"] = conds;
-  out["frequency"] = crit.frequency;
-  out["criterion_file"] = cfg.criterion_file;
-  return out;
-}
-
 // A run given as a dict of arrays in the run file's units (what simulate and
 // replay return): converted to rad as io::ReadRunCsv converts a file.
 io::RunData RunFromDict(const py::dict& d, const std::string& name) {
@@ -443,6 +418,7 @@ PYBIND11_MODULE(_cybercue, m) {
 
   BindConfigObjects(m);
   ExposePlatform(m);
+  ExposeFidelity(m);
 
   m.def("simulate", &Simulate, py::arg("condition"), py::arg("pilot") = py::none(), py::arg("seed") = 1,
         py::arg("remnant") = true, py::arg("config") = py::none(), py::arg("platform") = py::none(),
@@ -460,9 +436,6 @@ PYBIND11_MODULE(_cybercue, m) {
         "The tracking loop driven by a recorded stick, as `cybercue replay`.\n\n"
         "stick: a t,u CSV path, or a 1-D array of u in deg with at least one sample per tick;\n"
         "config, platform, washout as simulate(). Returns the same dict as simulate().");
-  m.def("criterion", &Criterion, py::arg("config") = py::none(),
-        "Schroeder's rotational fidelity figures per condition, as `cybercue criterion --json`:\n"
-        "{'conditions': [{name, K, omega, gain, phase_deg, region}], 'frequency', 'criterion_file'}.");
   m.def("read_run", &ReadRun, py::arg("path"),
         "A run CSV (as simulate/replay/host --csv write it) as {column: numpy array}, every column in\n"
         "file order and units; `limited` as bool. The dict simulate() returns for the same run.");
