@@ -32,5 +32,6 @@ void TranslateInputError();
 // The functions of each area, bound into the module.
 void ExposePlatform(py::module_& m);  // ik, fk (expose_platform.cpp)
 void ExposeFidelity(py::module_& m);  // criterion (expose_fidelity.cpp)
+void ExposeIdent(py::module_& m);     // identify, frf (expose_ident.cpp)
 
 }  // namespace cybercue::python
