@@ -77,7 +77,7 @@ target_compile_options(cybercue_mpc_pic PRIVATE -Wall -Wextra -Wpedantic)
 target_include_directories(cybercue_mpc_pic SYSTEM PRIVATE ${CYBERCUE_PROXSUITE_INCLUDE_DIR})
 target_link_libraries(cybercue_mpc_pic PUBLIC cybercue_cue_pic cybercue_core_pic)
 
-pybind11_add_module(cybercue_python NO_EXTRAS module.cpp common.cpp config_objects.cpp cue_binding.cpp expose_fidelity.cpp expose_ident.cpp expose_platform.cpp)
+pybind11_add_module(cybercue_python NO_EXTRAS module.cpp common.cpp config_objects.cpp cue_binding.cpp expose_fidelity.cpp expose_ident.cpp expose_platform.cpp expose_sim.cpp)
 set_target_properties(cybercue_python PROPERTIES
   OUTPUT_NAME _cybercue
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/cybercue)

@@ -30,6 +30,7 @@ std::string PlatformFileArg(const py::object& o);
 void TranslateInputError();
 
 // The functions of each area, bound into the module.
+void ExposeSim(py::module_& m);       // simulate, replay, read_run, loop (expose_sim.cpp)
 void ExposePlatform(py::module_& m);  // ik, fk (expose_platform.cpp)
 void ExposeFidelity(py::module_& m);  // criterion (expose_fidelity.cpp)
 void ExposeIdent(py::module_& m);     // identify, frf (expose_ident.cpp)
