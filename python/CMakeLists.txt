@@ -1,6 +1,13 @@
-# The Python package `cybercue`: simulate, replay, ik, fk,
-# criterion, identify, frf and loop as functions returning numpy arrays and
-# dicts, and the config objects, built from the same library code as the CLI.
+# The Python package `cybercue`: simulate, replay, read_run, ik, fk,
+# criterion, identify, frf, loop and cue as functions returning numpy arrays
+# and dicts, and the config objects, built from the same library code as the CLI.
+# The extension's sources, one file an area: module.cpp (the module: its doc,
+# version and constants, and a call of each area's Expose function),
+# expose_sim.cpp (simulate, replay, read_run, loop), expose_platform.cpp
+# (ik, fk), expose_fidelity.cpp (criterion), expose_ident.cpp (identify, frf),
+# config_objects.cpp (the config objects and their loaders), cue_binding.cpp
+# (cue), and common.cpp (what they share: argument resolvers, RUN_COLUMNS,
+# the InputError -> ValueError translation).
 # Built when pybind11 is found (Debian: pybind11-dev, python3-dev). The
 # package is python/cybercue/__init__.py plus the extension _cybercue; both
 # land in ${CMAKE_BINARY_DIR}/python/cybercue, so
@@ -77,7 +84,8 @@ target_compile_options(cybercue_mpc_pic PRIVATE -Wall -Wextra -Wpedantic)
 target_include_directories(cybercue_mpc_pic SYSTEM PRIVATE ${CYBERCUE_PROXSUITE_INCLUDE_DIR})
 target_link_libraries(cybercue_mpc_pic PUBLIC cybercue_cue_pic cybercue_core_pic)
 
-pybind11_add_module(cybercue_python NO_EXTRAS module.cpp common.cpp config_objects.cpp cue_binding.cpp expose_fidelity.cpp expose_ident.cpp expose_platform.cpp expose_sim.cpp)
+pybind11_add_module(cybercue_python NO_EXTRAS module.cpp common.cpp config_objects.cpp cue_binding.cpp
+                    expose_fidelity.cpp expose_ident.cpp expose_platform.cpp expose_sim.cpp)
 set_target_properties(cybercue_python PROPERTIES
   OUTPUT_NAME _cybercue
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/cybercue)

@@ -2,7 +2,7 @@
 // The Python module's config objects (Config, Platform, Washout, Pilot): what
 // the library's loaders read, read-only, accepted wherever a file is; their
 // bindings; and the conversions to numpy and dicts the module's functions
-// share. The functions themselves are bound in module.cpp, cue_binding.cpp.
+// share. The functions themselves are bound in expose_*.cpp, cue_binding.cpp.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 

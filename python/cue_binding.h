@@ -1,7 +1,7 @@
 #pragma once
-// cybercue.cue(): the binding of cueing::Cue (cueing/cue.h), kept apart from
-// module.cpp. module.cpp hands it the argument resolvers it shares with the
-// other functions (shipped names, config objects, the bundled config dir).
+// cybercue.cue(): the binding of cueing::Cue (cueing/cue.h). module.cpp hands
+// it the argument resolvers the other functions use (common.h,
+// config_objects.h: shipped names, config objects, the bundled config dir).
 #include <pybind11/pybind11.h>
 
 #include <functional>
