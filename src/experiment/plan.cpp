@@ -12,6 +12,7 @@
 #include "cybercue/ident/structure.h"
 #include "cybercue/io/csv.h"
 #include "cybercue/io/number.h"
+#include "cybercue/io/schema.h"
 #include "cybercue/io/yaml_reader.h"
 #include "cybercue/pilot/simulated_pilot.h"
 
@@ -152,7 +153,7 @@ std::vector<std::string> LoadConditions(io::YamlMap& root, const std::string& fi
     }
     if (m.Has("display")) {
       io::YamlMap d = m.Map("display");
-      st->display_gain = d.Number("gain", 1.0, io::Range::Positive());
+      PlanSchema().Read(d, "conditions[].display.", *st);
       d.Finish();
       st->display = true;
     }
@@ -232,6 +233,63 @@ uint64_t IdentifySeed(uint64_t master, const std::string& subject, const std::st
   return SplitMix64(Fnv1a(std::to_string(master) + "/" + subject + "/" + condition + "/identify"));
 }
 
+const io::Schema<Plan, ConditionSettings>& PlanSchema() {
+  using C = ConditionSettings;
+  static const io::Schema<Plan, ConditionSettings> s = [] {
+    io::Schema<Plan, ConditionSettings> x;
+    x.Declared({"conditions", "list of names or maps", "", "required", ">= 1, each once",
+                "in the order of the figures: a condition name of the experiment config or `k<K>-w<omega>` (a "
+                "washout), or a map of the `conditions[]` keys below (see *Conditions*)"});
+    x.Declared({"conditions[].name", "string", "", "required", "a folder name, each once",
+                "the condition's name: its folder, its rows in summary.csv and stats.json, the figures"});
+    x.Declared({"conditions[].washout", "condition name", "", "required",
+                "a condition of the experiment config, or `k<K>-w<omega>`",
+                "its Eq. (1) K and omega (the plan's `washouts` may still fly a chain file in the condition)"});
+    x.Declared({"conditions[].controlled_element", "map", "", "the config's `aircraft`", "proper, at least one state",
+                "the experiment config's `aircraft` block (`num`, `den` in descending powers of s, `integrator`, "
+                "default the config's): the element the subject controls. At least one state: the task integrates "
+                "the element and gives the motion its rate and acceleration, so a gain K is given as K/(τ s + 1) "
+                "with τ well below the forcing's periods (`den: [0.01, 1]`)"});
+    x.Declared({"conditions[].forcing", "map", "", "the config's `forcing`", "",
+                "the experiment config's `forcing` block (`base_period_s`, `target`, `disturbance`; the "
+                "disturbance is pre-shaped through the condition's element): the forcing flown, and the "
+                "frequencies identification (the unit-root rule, the window's common period) and the describing "
+                "functions use"});
+    x.Number<double, C>(
+        "conditions[].display.gain", [](C& c) -> double& { return c.display_gain; }, "", 1.0, io::Range::Positive(),
+        "G: the compensatory display shows G·e. A simulated subject perceives G·e, so its pilot file's K_v is per "
+        "displayed error and the K_v identified on the recorded e is G·K_v");
+    x.Integer<int>(
+         "repetitions", [](Plan& p) -> int& { return p.repetitions; }, {}, io::Range::Closed(1, 1000),
+         "runs per subject and condition; with `data`, when given, every condition folder must hold exactly that "
+         "many runs")
+        .DefaultWords("required with `subjects`; none with `data`");
+    x.Integer<uint64_t>(
+        "seed", [](Plan& p) -> uint64_t& { return p.seed; }, 1, io::Range::NonNegative(),
+        "master seed (unsigned 64-bit): every run's remnant seed and every unit's identifier seed derive from it "
+        "(see *Seeds*)");
+    x.Declared({"subjects.<subject>.<condition>", "pilot", "", "required for each condition",
+                "conditions of the plan only",
+                "simulated subjects, in the plan's order (exactly one of `subjects` and `data`): a pilot file's "
+                "keys (`K_v, T_L, tau_v, K_m, tau_m, omega_nm, zeta_nm, remnant: {K_n, T_n}`, docs/pilot.md), or "
+                "a pilot of a pilot-model file (`model`)"});
+    x.Declared({"subjects.<subject>.<condition>.model", "path", "", "none: the Fig. 4 pilot",
+                "an existing pilot-model file",
+                "a pilot of that structure (config/models/), flown by `pilot::StructuredPilot`: the map then holds "
+                "exactly the file's parameters by name, each within the file's bounds, and `remnant: {K_n, T_n}` "
+                "(see *Simulated subjects of any structure*)"});
+    x.Declared({"data", "path", "", "none", "a folder; exactly one of `subjects` and `data`",
+                "recorded runs: `DIR/<subject>/<condition>/*.csv` (or `*.lcm`), the subjects the sub-folders of "
+                "DIR sorted by name, the repetitions each folder's runs sorted by name"});
+    x.Declared({"washouts.<condition>", "path", "", "none: the condition's Eq. (1) chain",
+                "an existing chain file; a condition of the plan; simulated subjects only",
+                "a washout chain file (config/washout/ format) flown in the condition in place of its Eq. (1) "
+                "chain, as `simulate --washout`; the condition keeps its name, K and omega (see *Washout chains*)"});
+    return x;
+  }();
+  return s;
+}
+
 Plan LoadPlan(const std::string& file, const config::TaskConfig& cfg) {
   io::YamlMap root = io::YamlMap::LoadFile(file);
   Plan plan;
@@ -257,9 +315,8 @@ Plan LoadPlan(const std::string& file, const config::TaskConfig& cfg) {
   if (has_subjects == has_data)
     throw InputError(file + ": give exactly one of 'subjects' (simulated) and 'data' (recorded)");
   plan.recorded = has_data;
-  plan.seed = static_cast<uint64_t>(root.Integer("seed", 1, io::Range::NonNegative()));
-  if (!plan.recorded || root.Has("repetitions"))
-    plan.repetitions = static_cast<int>(root.Integer("repetitions", {}, io::Range::Closed(1, 1000)));
+  PlanSchema().ReadKey(root, "seed", plan);
+  if (!plan.recorded || root.Has("repetitions")) PlanSchema().ReadKey(root, "repetitions", plan);
 
   if (!plan.recorded) {
     io::YamlMap subjects = root.Map("subjects");

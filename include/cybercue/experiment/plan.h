@@ -1,35 +1,19 @@
 #pragma once
 // An experiment plan (cybercue experiment --plan PLAN.yaml), see
-// docs/experiment.md. YAML with exactly these top-level keys:
-//   conditions:  [entries]     in the order of the figures; each entry is
-//                              either a condition name of the experiment
-//                              config (or k<K>-w<omega>), or a map
-//                              {name, washout, controlled_element, forcing,
-//                              display} (ConditionSettings below)
-//   repetitions: N             runs per subject and condition (>= 1)
-//   seed:        S             master seed (unsigned 64-bit), default 1
-//   subjects:    {S1: {<condition>: <pilot>, ...}, ...}   simulated subjects;
-//                <pilot> has exactly the keys of a pilot file (K_v, T_L,
-//                tau_v, K_m, tau_m, omega_nm, zeta_nm, remnant: {K_n, T_n}),
-//                or {model: FILE, <each of the model file's parameters>,
-//                remnant: {K_n, T_n}}: a pilot of that structure
-//                (config/models/, relative to the plan unless absolute),
-//                flown by pilot::StructuredPilot
-//   data:        DIR           instead of subjects: recorded runs as
-//                              DIR/<subject>/<condition>/*.csv (relative to
-//                              the plan file unless absolute)
-//   washouts:    {<condition>: FILE}   optional, simulated subjects only: a
-//                              washout chain file (config/washout/ format,
-//                              relative to the plan file unless absolute)
-//                              flown in that condition in place of its
-//                              Eq. (1) chain, as `simulate --washout FILE`;
-//                              the condition keeps its name (and its K, omega
-//                              for the criterion figures)
-// Exactly one of subjects and data. With data, repetitions is optional; when
-// given, every folder must hold exactly that many runs. Everything is checked
-// here, before any work: unknown keys, unknown conditions, a subject missing a
-// condition or having an extra one, empty or missing folders, LCM logs (not
-// readable yet). Errors are one line: <file>:<line>: key '<path>': <problem>.
+// docs/experiment.md. Strict YAML; its keys, types, defaults, ranges and
+// meanings are declared once, in PlanSchema() (docs/experiment.md's key table
+// is generated from it and checked by a test): the conditions (names, or maps
+// that also set the controlled element, forcing and display; ConditionSettings
+// below), repetitions, the master seed, and exactly one of `subjects`
+// (simulated: a pilot per subject and condition, a pilot file's keys or a
+// pilot-model file's) and `data` (recorded: DIR/<subject>/<condition>/*.csv),
+// and `washouts` (chain files flown in place of a condition's Eq. (1) chain,
+// simulated subjects only). With data, repetitions is optional; when given,
+// every folder must hold exactly that many runs. Everything is checked here,
+// before any work: unknown keys, unknown conditions, a subject missing a
+// condition or having an extra one, empty or missing folders, an unpaired mix
+// of run CSVs and LCM logs. Errors are one line:
+// <file>:<line>: key '<path>': <problem>.
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -38,27 +22,16 @@
 #include <vector>
 
 #include "cybercue/config/task_config.h"
+#include "cybercue/io/schema.h"
 #include "cybercue/pilot/model_structure.h"
 #include "cybercue/pilot/pilot_model.h"
 #include "cybercue/washout/roll_washout.h"
 
 namespace cybercue::experiment {
 
-// What a condition given as a map changes besides the washout:
-//   name:               the condition's name (folders, figures, statistics)
-//   washout:            required: a condition name of the experiment config or
-//                       k<K>-w<omega> (its Eq. (1) K and omega; the plan's
-//                       `washouts` may still fly a chain file in it)
-//   controlled_element: optional, the experiment config's `aircraft` block
-//                       (num, den, integrator; integrator default: the
-//                       config's): the element the subject controls
-//   forcing:            optional, the config's `forcing` block (base_period_s,
-//                       target, disturbance): the forcing flown, and the
-//                       frequencies identification and describing functions use
-//   display:            optional {gain: G} (default 1, > 0): the compensatory
-//                       display shows G e; a simulated subject perceives G e
-//                       (its pilot file's K_v is per displayed error)
-// Unknown keys are errors, each with its file and line.
+// What a condition given as a map changes besides the washout: its
+// controlled element, forcing and display (the `conditions[]` keys of
+// PlanSchema()).
 struct ConditionSettings {
   task::TaskParams task;      // the config's task with the condition's element and forcing
   double display_gain = 1.0;  // -, displayed error per tracking error
@@ -104,6 +77,11 @@ struct Plan {
 // Loads and validates a plan against an experiment config (for the
 // conditions). Throws InputError.
 Plan LoadPlan(const std::string& file, const config::TaskConfig& cfg);
+
+// Every key of a plan file: what LoadPlan reads and docs/experiment.md lists.
+// Its typed fields land in the Plan, or in the ConditionSettings of a
+// condition given as a map (`conditions[].display.gain`).
+const io::Schema<Plan, ConditionSettings>& PlanSchema();
 
 // Per-run remnant seed and per-unit identifier seed, derived from the master
 // seed: a 64-bit FNV-1a hash of "<seed>/<subject>/<condition>/<rep>" mixed by
