@@ -34,6 +34,9 @@ function(cybercue_area area)
   set_target_properties(${tgt} PROPERTIES EXPORT_NAME ${area})
   set_property(GLOBAL APPEND PROPERTY CYBERCUE_AREA_LIBS ${tgt})
   target_compile_options(${tgt} PRIVATE ${CYBERCUE_WARNINGS})
+  if(CYBERCUE_UNITY_BUILD)
+    set_target_properties(${tgt} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
   set(dep_targets cybercue::base)
   foreach(d IN LISTS A_DEPS)
     list(APPEND dep_targets cybercue::${d})
@@ -104,7 +107,7 @@ cybercue_area(experiment DEPS config fidelity ident io pilot task washout
   PUBLIC_LIBS Threads::Threads)
 
 # --- the simulator pilot's cue, the chain's linear response, OMCT ---
-cybercue_area(cueing DEPS config fidelity io pilot platform task washout
+cybercue_area(cueing DEPS config fidelity io pilot platform signal task washout
   PRIVATE_LIBS NLopt::nlopt Threads::Threads)
 
 # --- mpc: the model-predictive cueing block, a chain stage (`type: mpc`)
@@ -120,6 +123,9 @@ cybercue_area(host DEPS config cueing drivers io pilot platform rt task transpor
 # --- drivers: platform outputs (Moog 6DOF2000E Ethernet, serial/UDP rig
 # templates) and the emulated base the tests drive ---
 cybercue_area(drivers DEPS config io platform rt washout PUBLIC_LIBS Threads::Threads)
+# <asm/termbits.h> (termios2, any baud rate) clashes with <termios.h>, which
+# the other serial files include: this file stays out of the unity batch.
+set_source_files_properties(drivers/serial_baud.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # --- stick: joystick profiles and the SDL2 device reader of the cockpit ---
 cybercue_area(stick DEPS io rt transport PUBLIC_LIBS SDL2::SDL2 Threads::Threads)

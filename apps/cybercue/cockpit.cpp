@@ -321,7 +321,7 @@ int RunCockpit(const CockpitOptions& o) {
   return 0;
 }
 
-Registrar reg{
+Registrar cockpit_command{
     "cockpit",
     "The pilot station: the compensatory display (Fig. 5) from CYBERCUE_STATE in an SDL2 window, and the "
     "stick published on CYBERCUE_STICK",

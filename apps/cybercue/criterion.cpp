@@ -49,7 +49,7 @@ int RunCriterion(const CriterionOptions& o) {
   return 0;
 }
 
-Registrar reg{
+Registrar criterion_command{
     "criterion", "Print Schroeder's rotational fidelity figures (gain, phase at 1 rad/s, region) per condition",
     [](CLI::App& sub) -> Action {
       auto o = std::make_shared<CriterionOptions>();

@@ -22,6 +22,7 @@
 #include "cybercue/config/task_config.h"
 #include "cybercue/cueing/cue.h"
 #include "cybercue/error.h"
+#include "cybercue/io/text.h"
 #include "cybercue/washout/chain.h"
 #include "washout_arg.h"
 
@@ -36,12 +37,6 @@ struct CueCliOptions {
   CLI::Option* rate_opt = nullptr;
   bool no_actuator = false, no_figures = false;
 };
-
-std::string Quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 int RunCue(const CueCliOptions& o) {
   // Everything is read and computed before anything is written.
@@ -77,7 +72,7 @@ int RunCue(const CueCliOptions& o) {
     const std::string python = py && *py ? py : (fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3");
     const std::string script =
         (fs::path(CYBERCUE_SOURCE_CONFIG_DIR).parent_path() / "scripts" / "plot_cue.py").string();
-    const std::string cmd = Quote(python) + " " + Quote(script) + " " + Quote(o.out);
+    const std::string cmd = io::ShellQuote(python) + " " + io::ShellQuote(script) + " " + io::ShellQuote(o.out);
     std::fflush(stdout);
     if (std::system(cmd.c_str()) != 0)
       std::fprintf(stderr, "cue: warning: plotting failed (%s); the CSV and JSON are complete\n", cmd.c_str());
@@ -85,7 +80,7 @@ int RunCue(const CueCliOptions& o) {
   return 0;
 }
 
-Registrar reg{
+Registrar cue_command{
     "cue",
     "Cue an aircraft motion file through the complete chain (washout, limiter, IK, actuator model, FK): "
     "the platform's pose, legs and what the simulator pilot feels",

@@ -67,16 +67,16 @@ int RunDemo(const DemoOptions& o) {
   return 0;
 }
 
-Registrar reg{"demo", "Fly every configured condition with the simulated pilot and print a summary table",
-              [](CLI::App& sub) -> Action {
-                auto o = std::make_shared<DemoOptions>();
-                sub.add_option("--config", o->config, "Task file (default: shipped config/roll-tracking.yaml)");
-                sub.add_option("--out-dir", o->out_dir, "Where the run CSVs go")->capture_default_str();
-                sub.add_option("--seed", o->seed, "Remnant seed")->capture_default_str();
-                sub.add_option("--platform", o->platform,
-                               "Platform file (default: the config's, config/platform/simona.yaml)");
-                return [o] { return RunDemo(*o); };
-              }};
+Registrar demo_command{
+    "demo", "Fly every configured condition with the simulated pilot and print a summary table",
+    [](CLI::App& sub) -> Action {
+      auto o = std::make_shared<DemoOptions>();
+      sub.add_option("--config", o->config, "Task file (default: shipped config/roll-tracking.yaml)");
+      sub.add_option("--out-dir", o->out_dir, "Where the run CSVs go")->capture_default_str();
+      sub.add_option("--seed", o->seed, "Remnant seed")->capture_default_str();
+      sub.add_option("--platform", o->platform, "Platform file (default: the config's, config/platform/simona.yaml)");
+      return [o] { return RunDemo(*o); };
+    }};
 
 }  // namespace
 }  // namespace cybercue::app

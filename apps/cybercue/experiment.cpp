@@ -21,6 +21,7 @@
 #include "cybercue/experiment/runner.h"
 #include "ident_inputs.h"
 #ifdef HAVE_CYBERCUE_TRANSPORT
+#include "cybercue/io/text.h"
 #include "cybercue/transport/host_log.h"
 #endif
 #ifdef HAVE_CYBERCUE_SESSION
@@ -125,17 +126,6 @@ class Progress {
   Clock::time_point start_;
 };
 
-std::string Quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'')
-      q += "'\\''";
-    else
-      q += c;
-  }
-  return q + "'";
-}
-
 std::string DefaultPython() {
   if (const char* e = std::getenv("CYBERCUE_PYTHON"); e && *e) return e;
   if (fs::exists("/usr/bin/python3")) return "/usr/bin/python3";  // Debian's, with matplotlib
@@ -160,7 +150,7 @@ experiment::FiguresOutcome PlotFigures(const ExperimentCommand& c, const std::st
     f.note = "plot script not found: " + script;
     return f;
   }
-  const std::string cmd = Quote(py) + " " + Quote(script) + " " + Quote(out_dir);
+  const std::string cmd = io::ShellQuote(py) + " " + io::ShellQuote(script) + " " + io::ShellQuote(out_dir);
   const int rc = std::system(cmd.c_str());
   if (rc != 0)
     f.note = "plot script failed (exit " + std::to_string(rc) + "): " + cmd;
@@ -237,7 +227,7 @@ int RunExperimentCommand(const ExperimentCommand& c) {
   return 0;
 }
 
-Registrar reg{
+Registrar experiment_command{
     "experiment", "Run an experiment plan: simulate or read runs, average, identify, statistics, figures, report",
     [](CLI::App& sub) -> Action {
       auto o = std::make_shared<ExperimentCommand>();

@@ -65,7 +65,7 @@ int RunExport(const ExportArgs& a) {
   return 0;
 }
 
-Registrar reg{
+Registrar export_command{
     "export", "Write runs and identification results as a MATLAB .mat (v5, v7.3) or HDF5 file",
     [](CLI::App& sub) -> Action {
       auto o = std::make_shared<ExportArgs>();

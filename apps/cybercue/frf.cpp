@@ -53,7 +53,7 @@ int RunFrf(const FrfArgs& a) {
   return 0;
 }
 
-Registrar reg{
+Registrar frf_command{
     "frf", "Describing-function estimates of Hpv and Hpm at the forcing frequencies (CSV)",
     [](CLI::App& sub) -> Action {
       auto o = std::make_shared<FrfArgs>();

@@ -482,7 +482,7 @@ int RunHostCommand(const HostOptions& o) {
   return ExitCode(r);
 }
 
-Registrar reg{
+Registrar host_command{
     "host",
     "Run the tracking loop in real time: stick from LCM, a file or the pilot; state and setpoints "
     "out over LCM (and Fast DDS)",

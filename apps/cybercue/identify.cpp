@@ -61,22 +61,22 @@ int RunIdentify(const IdentifyOptions& a) {
   return 0;
 }
 
-Registrar reg{"identify", "Identify the multimodal pilot model (maximum likelihood, NLopt) from run CSVs",
-              [](CLI::App& sub) -> Action {
-                auto o = std::make_shared<IdentifyOptions>();
-                o->ident.AddOptions(sub, false);
-                sub.add_option("--config", o->config,
-                               "Task file giving the run length, window and forcing (default: "
-                               "shipped config/roll-tracking.yaml)");
-                sub.add_option("--out", o->out, "Result JSON");
-                sub.add_option("--seed", o->seed, "Seed of the global search (default 1)");
-                sub.add_option("--frf", o->frf,
-                               "Also write describing-function estimates beside the fitted model (CSV)");
-                sub.add_option("--mapping", o->mapping,
-                               "Read the runs from .mat/HDF5 files by this mapping file (docs/data-exchange.md)");
-                sub.add_option("runs", o->runs, "Run CSVs of one condition (averaged sample by sample)")->required();
-                return [o] { return RunIdentify(*o); };
-              }};
+Registrar identify_command{
+    "identify", "Identify the multimodal pilot model (maximum likelihood, NLopt) from run CSVs",
+    [](CLI::App& sub) -> Action {
+      auto o = std::make_shared<IdentifyOptions>();
+      o->ident.AddOptions(sub, false);
+      sub.add_option("--config", o->config,
+                     "Task file giving the run length, window and forcing (default: "
+                     "shipped config/roll-tracking.yaml)");
+      sub.add_option("--out", o->out, "Result JSON");
+      sub.add_option("--seed", o->seed, "Seed of the global search (default 1)");
+      sub.add_option("--frf", o->frf, "Also write describing-function estimates beside the fitted model (CSV)");
+      sub.add_option("--mapping", o->mapping,
+                     "Read the runs from .mat/HDF5 files by this mapping file (docs/data-exchange.md)");
+      sub.add_option("runs", o->runs, "Run CSVs of one condition (averaged sample by sample)")->required();
+      return [o] { return RunIdentify(*o); };
+    }};
 
 }  // namespace
 }  // namespace cybercue::app

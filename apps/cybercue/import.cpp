@@ -48,18 +48,18 @@ int RunImport(const ImportArgs& a) {
   return 0;
 }
 
-Registrar reg{"import",
-              "Write run CSVs from MATLAB .mat (v5, v7.3) or HDF5 files, by a mapping file naming the variables",
-              [](CLI::App& sub) -> Action {
-                auto o = std::make_shared<ImportArgs>();
-                sub.add_option("--mapping", o->mapping,
-                               "Mapping file (YAML): columns, units, time or sample rate, runs "
-                               "(docs/data-exchange.md)")
-                    ->required();
-                sub.add_option("--out", o->out, "Folder for the run CSVs (<output>.csv each)")->required();
-                sub.add_option("files", o->files, ".mat or HDF5 files")->required();
-                return [o] { return RunImport(*o); };
-              }};
+Registrar import_command{
+    "import", "Write run CSVs from MATLAB .mat (v5, v7.3) or HDF5 files, by a mapping file naming the variables",
+    [](CLI::App& sub) -> Action {
+      auto o = std::make_shared<ImportArgs>();
+      sub.add_option("--mapping", o->mapping,
+                     "Mapping file (YAML): columns, units, time or sample rate, runs "
+                     "(docs/data-exchange.md)")
+          ->required();
+      sub.add_option("--out", o->out, "Folder for the run CSVs (<output>.csv each)")->required();
+      sub.add_option("files", o->files, ".mat or HDF5 files")->required();
+      return [o] { return RunImport(*o); };
+    }};
 
 }  // namespace
 }  // namespace cybercue::app

@@ -93,7 +93,7 @@ int RunLoop(const LoopCmdOptions& o) {
   return 0;
 }
 
-Registrar reg{
+Registrar loop_command{
     "loop", "Crossover frequencies, margins and stability of the pilot-aircraft loops", [](CLI::App& sub) -> Action {
       auto o = std::make_shared<LoopCmdOptions>();
       sub.add_option("--config", o->config, "Task file (default: shipped config/roll-tracking.yaml)");

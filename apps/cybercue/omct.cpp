@@ -27,6 +27,7 @@
 #include "cybercue/error.h"
 #include "cybercue/config/task_config.h"
 #include "cybercue/io/number.h"
+#include "cybercue/io/text.h"
 #include "cybercue/platform/platform_config.h"
 #include "cybercue/washout/chain.h"
 
@@ -39,12 +40,6 @@ struct OmctOptions {
   std::string platform, washout, tests, out, perception;
   bool no_actuator = false, no_plots = false;
 };
-
-std::string Quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 using io::JsonString;
 
@@ -168,7 +163,7 @@ int RunOmctCommand(const OmctOptions& o) {
     const std::string python = py && *py ? py : (fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3");
     const std::string script =
         (fs::path(CYBERCUE_SOURCE_CONFIG_DIR).parent_path() / "scripts" / "plot_omct.py").string();
-    const std::string cmd = Quote(python) + " " + Quote(script) + " " + Quote(o.out);
+    const std::string cmd = io::ShellQuote(python) + " " + io::ShellQuote(script) + " " + io::ShellQuote(o.out);
     std::fflush(stdout);
     if (std::system(cmd.c_str()) != 0)
       std::fprintf(stderr, "omct: warning: plotting failed (%s); the CSV and JSON are complete\n", cmd.c_str());
@@ -176,26 +171,27 @@ int RunOmctCommand(const OmctOptions& o) {
   return 0;
 }
 
-Registrar reg{"omct",
-              "OMCT-style frequency response of the complete cueing chain (washout, limiter, actuator model, "
-              "pilot's specific force and rates)",
-              [](CLI::App& sub) -> Action {
-                auto o = std::make_shared<OmctOptions>();
-                sub.add_option("--platform", o->platform, "Platform file (default: config/platform/simona.yaml)");
-                sub.add_option("--washout", o->washout,
-                               "Washout chain file (config/washout/*.yaml) or a condition name for Eq. (1)")
-                    ->required();
-                sub.add_option("--tests", o->tests, "Test definitions (default: config/omct/icao-9625.yaml)");
-                sub.add_flag("--no-actuator", o->no_actuator,
-                             "Drive the platform by its setpoints (no actuator model); by default the platform "
-                             "file's motion_model parameters are used even if it is not enabled there");
-                sub.add_flag("--no-plots", o->no_plots, "Do not run scripts/plot_omct.py");
-                sub.add_option("--perception", o->perception,
-                               "Perception models (config/perception/*.yaml): add each point's perceived error and "
-                               "whether it is noticeable at the test's amplitude");
-                sub.add_option("--out", o->out, "Output directory")->required();
-                return [o] { return RunOmctCommand(*o); };
-              }};
+Registrar omct_command{
+    "omct",
+    "OMCT-style frequency response of the complete cueing chain (washout, limiter, actuator model, "
+    "pilot's specific force and rates)",
+    [](CLI::App& sub) -> Action {
+      auto o = std::make_shared<OmctOptions>();
+      sub.add_option("--platform", o->platform, "Platform file (default: config/platform/simona.yaml)");
+      sub.add_option("--washout", o->washout,
+                     "Washout chain file (config/washout/*.yaml) or a condition name for Eq. (1)")
+          ->required();
+      sub.add_option("--tests", o->tests, "Test definitions (default: config/omct/icao-9625.yaml)");
+      sub.add_flag("--no-actuator", o->no_actuator,
+                   "Drive the platform by its setpoints (no actuator model); by default the platform "
+                   "file's motion_model parameters are used even if it is not enabled there");
+      sub.add_flag("--no-plots", o->no_plots, "Do not run scripts/plot_omct.py");
+      sub.add_option("--perception", o->perception,
+                     "Perception models (config/perception/*.yaml): add each point's perceived error and "
+                     "whether it is noticeable at the test's amplitude");
+      sub.add_option("--out", o->out, "Output directory")->required();
+      return [o] { return RunOmctCommand(*o); };
+    }};
 
 }  // namespace
 }  // namespace cybercue::app

@@ -52,24 +52,24 @@ int RunEmulatorCommand(const EmulatorOpts& o) {
   return drivers::RunMoogEmulator(p, &g_stop);
 }
 
-Registrar reg{"platform-emulator",
-              "An emulated motion base (Moog 6DOF2000E class) on a UDP port, for rehearsals and tests",
-              [](CLI::App& sub) {
-                auto o = std::make_shared<EmulatorOpts>();
-                sub.add_option("--kind", o->kind, "Platform kind: moog6dof2000e")->required();
-                sub.add_option("--port", o->port, "UDP port to serve (the base's: 991)");
-                sub.add_option("--fault-at", o->fault_at, "Fault (FAULT_2, ESTOP) this many s after ENGAGED");
-                sub.add_option("--log", o->log, "CSV of every command received");
-                sub.add_option("--platform", o->platform,
-                               "Platform file with envelope and velocity_max (default: moog-6dof2000e.yaml)");
-                sub.add_option("--heave", o->heave, "Heave convention of the emulated firmware: e11 or e16");
-                sub.add_option("--engage-time", o->engage_time, "s from ENGAGE to ENGAGED (real base: ~11)");
-                sub.add_option("--command-timeout", o->command_timeout,
-                               "s without a command from ENGAGE on before a COMM fault (assumed; not public)");
-                sub.add_option("--silence-at", o->silence_at, "Stop sending feedback this many s after ENGAGED");
-                sub.add_option("--duration", o->duration, "Exit after this many s (default: until a signal)");
-                return [o]() -> int { return RunEmulatorCommand(*o); };
-              }};
+Registrar platform_emulator_command{
+    "platform-emulator", "An emulated motion base (Moog 6DOF2000E class) on a UDP port, for rehearsals and tests",
+    [](CLI::App& sub) {
+      auto o = std::make_shared<EmulatorOpts>();
+      sub.add_option("--kind", o->kind, "Platform kind: moog6dof2000e")->required();
+      sub.add_option("--port", o->port, "UDP port to serve (the base's: 991)");
+      sub.add_option("--fault-at", o->fault_at, "Fault (FAULT_2, ESTOP) this many s after ENGAGED");
+      sub.add_option("--log", o->log, "CSV of every command received");
+      sub.add_option("--platform", o->platform,
+                     "Platform file with envelope and velocity_max (default: moog-6dof2000e.yaml)");
+      sub.add_option("--heave", o->heave, "Heave convention of the emulated firmware: e11 or e16");
+      sub.add_option("--engage-time", o->engage_time, "s from ENGAGE to ENGAGED (real base: ~11)");
+      sub.add_option("--command-timeout", o->command_timeout,
+                     "s without a command from ENGAGE on before a COMM fault (assumed; not public)");
+      sub.add_option("--silence-at", o->silence_at, "Stop sending feedback this many s after ENGAGED");
+      sub.add_option("--duration", o->duration, "Exit after this many s (default: until a signal)");
+      return [o]() -> int { return RunEmulatorCommand(*o); };
+    }};
 
 }  // namespace
 }  // namespace cybercue::app

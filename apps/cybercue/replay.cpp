@@ -29,15 +29,15 @@ int RunReplay(const ReplayOptions& o) {
   return 0;
 }
 
-Registrar reg{"replay", "Run the tracking loop driven by a recorded stick (CSV with columns t,u)",
-              [](CLI::App& sub) -> Action {
-                auto o = std::make_shared<ReplayOptions>();
-                o->run.AddOptions(sub);
-                sub.add_option("--stick", o->stick, "Recorded stick CSV, columns t,u, one row per tick")->required();
-                AddSimCueFlag(sub, &o->sim_cue);
-                sub.add_option("--out", o->out, "Output run CSV")->required();
-                return [o] { return RunReplay(*o); };
-              }};
+Registrar replay_command{
+    "replay", "Run the tracking loop driven by a recorded stick (CSV with columns t,u)", [](CLI::App& sub) -> Action {
+      auto o = std::make_shared<ReplayOptions>();
+      o->run.AddOptions(sub);
+      sub.add_option("--stick", o->stick, "Recorded stick CSV, columns t,u, one row per tick")->required();
+      AddSimCueFlag(sub, &o->sim_cue);
+      sub.add_option("--out", o->out, "Output run CSV")->required();
+      return [o] { return RunReplay(*o); };
+    }};
 
 }  // namespace
 }  // namespace cybercue::app

@@ -36,15 +36,16 @@ int RunProbe(const ProbeOptions& o) {
   return 0;
 }
 
-Registrar reg{"rt-probe", "Measure this machine's wake latency with a bare real-time loop (like cyclictest)",
-              [](CLI::App& sub) -> Action {
-                auto o = std::make_shared<ProbeOptions>();
-                sub.add_option("--rate", o->rate, "Loop rate, Hz, up to 1000 (default 100)");
-                sub.add_option("--duration", o->duration, "Seconds to run (default 10)");
-                sub.add_option("--timing-out", o->timing_out, "Write the timing JSON here too");
-                AddRtFlags(sub, o->rt);
-                return [o] { return RunProbe(*o); };
-              }};
+Registrar rt_probe_command{"rt-probe",
+                           "Measure this machine's wake latency with a bare real-time loop (like cyclictest)",
+                           [](CLI::App& sub) -> Action {
+                             auto o = std::make_shared<ProbeOptions>();
+                             sub.add_option("--rate", o->rate, "Loop rate, Hz, up to 1000 (default 100)");
+                             sub.add_option("--duration", o->duration, "Seconds to run (default 10)");
+                             sub.add_option("--timing-out", o->timing_out, "Write the timing JSON here too");
+                             AddRtFlags(sub, o->rt);
+                             return [o] { return RunProbe(*o); };
+                           }};
 
 }  // namespace
 }  // namespace cybercue::app

@@ -16,7 +16,7 @@ struct Options {
   rt::RtSettings rt;
 };
 
-Registrar reg{
+Registrar session_command{
     "session",
     "Run (or resume) one subject's experiment session: training and measurement runs per condition "
     "in a Latin-square order, with the cockpit over LCM (or --pilot)",

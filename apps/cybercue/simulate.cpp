@@ -41,7 +41,7 @@ int RunSimulate(const SimulateOptions& o) {
   return 0;
 }
 
-Registrar reg{
+Registrar simulate_command{
     "simulate", "Run the tracking loop closed by the simulated pilot model (seed Fig. 4)", [](CLI::App& sub) -> Action {
       auto o = std::make_shared<SimulateOptions>();
       o->run.AddOptions(sub);

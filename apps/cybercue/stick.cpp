@@ -130,7 +130,7 @@ int RunStick(const StickOptions& o) {
   return 0;
 }
 
-Registrar reg{
+Registrar stick_command{
     "stick", "Publish a stick (CSV t,u in degrees, or a sine) on CYBERCUE_STICK", [](CLI::App& sub) -> Action {
       auto o = std::make_shared<StickOptions>();
       sub.add_option("--file", o->file, "Stick CSV with columns t,u (degrees), played in real time");

@@ -28,6 +28,7 @@
 #include "cybercue/config/task_config.h"
 #include "cybercue/io/json.h"
 #include "cybercue/io/number.h"
+#include "cybercue/io/text.h"
 #include "cybercue/pilot/simulated_pilot.h"
 
 namespace cybercue::app {
@@ -48,11 +49,6 @@ std::string F(double v, int prec = 4) {
   return buf;
 }
 using io::JsonString;
-std::string Quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 std::string Abs(const std::string& p) { return fs::absolute(p).lexically_normal().string(); }
 
 std::string JsonEval(const cueing::TuneSpec& spec, const cueing::Evaluation& e, bool records) {
@@ -354,7 +350,7 @@ void RunPlots(const TuneOptions& o) {
   const char* py = std::getenv("CYBERCUE_PYTHON");
   const std::string python = py && *py ? py : (fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3");
   const std::string script = (fs::path(CYBERCUE_SOURCE_CONFIG_DIR).parent_path() / "scripts" / "plot_tune.py").string();
-  const std::string cmd = Quote(python) + " " + Quote(script) + " " + Quote(o.out);
+  const std::string cmd = io::ShellQuote(python) + " " + io::ShellQuote(script) + " " + io::ShellQuote(o.out);
   std::fflush(stdout);
   if (std::system(cmd.c_str()) != 0)
     std::fprintf(stderr, "tune: warning: plotting failed (%s); the CSV, JSON and report are complete\n", cmd.c_str());
@@ -402,17 +398,18 @@ int RunTuneCommand(const TuneOptions& o) {
   return 0;
 }
 
-Registrar reg{"tune",
-              "Tune a washout chain for a platform and a motion set: best Schroeder/OMCT fidelity with the limiter "
-              "idle and a stroke margin; Pareto front, report",
-              [](CLI::App& sub) -> Action {
-                auto o = std::make_shared<TuneOptions>();
-                sub.add_option("--spec", o->spec, "Tune spec (config/tune/*.yaml)")->required();
-                sub.add_option("--out", o->out, "Output directory")->required();
-                sub.add_option("--jobs", o->jobs, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
-                sub.add_flag("--no-plots", o->no_plots, "Do not run scripts/plot_tune.py");
-                return [o] { return RunTuneCommand(*o); };
-              }};
+Registrar tune_command{
+    "tune",
+    "Tune a washout chain for a platform and a motion set: best Schroeder/OMCT fidelity with the limiter "
+    "idle and a stroke margin; Pareto front, report",
+    [](CLI::App& sub) -> Action {
+      auto o = std::make_shared<TuneOptions>();
+      sub.add_option("--spec", o->spec, "Tune spec (config/tune/*.yaml)")->required();
+      sub.add_option("--out", o->out, "Output directory")->required();
+      sub.add_option("--jobs", o->jobs, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+      sub.add_flag("--no-plots", o->no_plots, "Do not run scripts/plot_tune.py");
+      return [o] { return RunTuneCommand(*o); };
+    }};
 
 }  // namespace
 }  // namespace cybercue::app

@@ -17,6 +17,7 @@
 #include "cybercue/io/number.h"
 #include "cybercue/platform/motion_system.h"
 #include "cybercue/platform/stewart.h"
+#include "cybercue/signal/difference.h"
 #include "cybercue/units.h"
 
 namespace cybercue::cueing {
@@ -36,17 +37,6 @@ std::string Trim(const std::string& s) {
 std::string Where(const MotionSeries& m, size_t row) {
   if (row < m.line_of_row.size()) return m.source + ":" + std::to_string(m.line_of_row[row]) + ": ";
   return m.source + ": row " + std::to_string(row) + ": ";
-}
-
-// Central differences (one-sided at the ends), per dt.
-Vec Diff(const Vec& x, double dt) {
-  const size_t n = x.size();
-  Vec d(n, 0.0);
-  if (n < 2) return d;
-  d[0] = (x[1] - x[0]) / dt;
-  d[n - 1] = (x[n - 1] - x[n - 2]) / dt;
-  for (size_t k = 1; k + 1 < n; ++k) d[k] = (x[k + 1] - x[k - 1]) / (2.0 * dt);
-  return d;
 }
 
 // Samples of x (on t0 + j dt_in) at t0 + k dt_out under the hold.
@@ -273,7 +263,8 @@ CueTable CueTableOf(const std::vector<double>& t, const std::array<std::vector<d
   Vec fz_inc(m);
   for (size_t k = 0; k < m; ++k) fz_inc[k] = u[2][k] + g_off;
   const Vec &p = u[3], &q = u[4], &r = u[5];
-  const Vec pd = Diff(p, dt), qd = Diff(q, dt), rd = Diff(r, dt);
+  const Vec pd = signal::CentralDifference(p, dt), qd = signal::CentralDifference(q, dt),
+            rd = signal::CentralDifference(r, dt);
   const auto sim = CueTrajectory(cue_poses, cabin_point, dt);
 
   // ---- aircraft at the pilot reference point, and perception -------------
@@ -464,9 +455,9 @@ CueInputs InputsOf(const MotionSeries& mo, const CueGrid& g, SpecificForce sf, w
     in.th = std::move(e.theta);
     in.psi = std::move(e.psi);
   }
-  in.pd = Diff(p, dt);
-  in.qd = Diff(q, dt);
-  in.rd = Diff(r, dt);
+  in.pd = signal::CentralDifference(p, dt);
+  in.qd = signal::CentralDifference(q, dt);
+  in.rd = signal::CentralDifference(r, dt);
   return in;
 }
 

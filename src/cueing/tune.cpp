@@ -31,6 +31,7 @@
 #include "cybercue/io/yaml_reader.h"
 #include "cybercue/pilot/simulated_pilot.h"
 #include "cybercue/platform/motion_system.h"
+#include "cybercue/signal/difference.h"
 #include "cybercue/task/run_loop.h"
 #include "cybercue/units.h"
 
@@ -181,15 +182,6 @@ void CheckTime(const std::vector<double>& t, double dt, const std::string& file)
     if (std::abs(t[k] - static_cast<double>(k) * dt) > 1e-6 + 1e-9 * std::abs(t[k]))
       throw InputError(file + ": column 't' must start at 0 with step " + io::FormatNumber(dt) + " s (row " +
                        std::to_string(k + 1) + " has t = " + io::FormatNumber(t[k]) + ")");
-}
-
-std::vector<double> Diff(const std::vector<double>& x, double dt) {
-  const size_t n = x.size();
-  std::vector<double> d(n);
-  for (size_t k = 1; k + 1 < n; ++k) d[k] = (x[k + 1] - x[k - 1]) / (2 * dt);
-  d[0] = (x[1] - x[0]) / dt;
-  d[n - 1] = (x[n - 1] - x[n - 2]) / dt;
-  return d;
 }
 
 // --- objective --------------------------------------------------------------
@@ -517,7 +509,8 @@ MotionRecord ReadAircraftMotionCsv(const std::string& file, double dt) {
     th = std::move(e.theta);
     psi = std::move(e.psi);
   }
-  const auto pd = Diff(p, dt), qd = Diff(q, dt), rd = Diff(r, dt);
+  const auto pd = signal::CentralDifference(p, dt), qd = signal::CentralDifference(q, dt),
+             rd = signal::CentralDifference(r, dt);
   MotionRecord rec;
   rec.name = fs::path(file).filename().string();
   rec.motion.resize(n);
@@ -534,8 +527,8 @@ MotionRecord ReadAircraftMotionCsv(const std::string& file, double dt) {
 MotionRecord ReadRunMotion(const std::string& file, double dt) {
   const auto run = io::ReadRunCsv(file);
   CheckTime(run.t, dt, file);
-  const auto p = Diff(run.phi, dt);
-  const auto pd = Diff(p, dt);
+  const auto p = signal::CentralDifference(run.phi, dt);
+  const auto pd = signal::CentralDifference(p, dt);
   MotionRecord rec;
   rec.name = fs::path(file).filename().string();
   rec.motion.resize(run.size());

@@ -24,7 +24,6 @@ namespace cybercue::exchange {
 namespace {
 
 namespace fs = std::filesystem;
-const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string UnitOf(const std::string& column) {
   static const std::set<std::string> angle = {"ft", "fd", "phi", "e", "phi_w", "u", "roll", "pitch", "yaw"};

@@ -11,20 +11,14 @@
 #include "cybercue/experiment/report.h"
 #include "cybercue/io/csv.h"
 #include "cybercue/io/number.h"
+#include "cybercue/io/text.h"
 #include "cybercue/io/yaml_reader.h"
+#include "cybercue/units.h"
 
 namespace cybercue::experiment {
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string Hex(uint64_t h) {
-  char buf[20];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
 
 using io::ReadFileBytes;
 
@@ -119,7 +113,7 @@ std::optional<UnitSummary> LoadFinishedUnit(const std::string& marker, uint64_t 
   io::YamlMap& m = *parsed;
   // Another format (an older cybercue) or other inputs: stale, redo.
   if (!m.Has("format") || !m.node()["format"].IsScalar() || m.String("format") != kUnitFormat) return std::nullopt;
-  if (m.String("input_hash") != Hex(hash)) return std::nullopt;
+  if (m.String("input_hash") != io::Hex64(hash)) return std::nullopt;
   // The current format with the current hash: everything as written, strictly.
   UnitSummary s;
   s.subject = m.String("subject");
@@ -158,7 +152,7 @@ std::optional<UnitSummary> LoadFinishedUnit(const std::string& marker, uint64_t 
 void WriteUnitMarker(const std::string& marker, uint64_t hash, const Unit& u, const UnitSummary& s,
                      const std::vector<std::string>& runs, const std::vector<uint64_t>& seeds, uint64_t ident_seed) {
   std::ostringstream os;
-  os << "{\n  \"format\": " << JsonString(kUnitFormat) << ",\n  \"input_hash\": " << JsonString(Hex(hash))
+  os << "{\n  \"format\": " << JsonString(kUnitFormat) << ",\n  \"input_hash\": " << JsonString(io::Hex64(hash))
      << ",\n  \"subject\": " << JsonString(u.subject) << ",\n  \"condition\": " << JsonString(u.condition.name)
      << ",\n  \"model\": " << JsonString(s.model) << ",\n  \"runs\": " << s.runs << ",\n  \"run_files\": [";
   for (size_t i = 0; i < runs.size(); ++i) os << (i ? ", " : "") << JsonString(runs[i]);

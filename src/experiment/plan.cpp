@@ -12,6 +12,7 @@
 #include "cybercue/ident/structure.h"
 #include "cybercue/io/csv.h"
 #include "cybercue/io/number.h"
+#include "cybercue/io/text.h"
 #include "cybercue/io/schema.h"
 #include "cybercue/io/yaml_reader.h"
 #include "cybercue/pilot/simulated_pilot.h"
@@ -26,12 +27,6 @@ uint64_t SplitMix64(uint64_t z) {
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   return z ^ (z >> 31);
-}
-
-std::string Join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
 }
 
 // Run files of one folder, sorted: run CSVs or host LCM logs. A folder may
@@ -119,7 +114,7 @@ std::vector<std::string> LoadConditions(io::YamlMap& root, const std::string& fi
     } catch (const InputError&) {
       std::vector<std::string> known;
       for (const auto& c : cfg.conditions) known.push_back(c.name);
-      fail("unknown condition '" + n + "' (configured in " + cfg.file + ": " + Join(known) +
+      fail("unknown condition '" + n + "' (configured in " + cfg.file + ": " + io::Join(known) +
            "; or a pair k<K>-w<omega>)");
     }
     return washout::Condition{};
@@ -301,7 +296,7 @@ Plan LoadPlan(const std::string& file, const config::TaskConfig& cfg) {
   if (root.Has("washouts")) {
     io::YamlMap w = root.Map("washouts");
     for (const auto& k : w.Keys()) {
-      if (!seen.count(k)) w.Fail(k, "condition '" + k + "' is not in conditions [" + Join(names) + "]");
+      if (!seen.count(k)) w.Fail(k, "condition '" + k + "' is not in conditions [" + io::Join(names) + "]");
       const std::string f = io::ResolveRelative(w.String(k), file);
       if (!fs::is_regular_file(f)) w.Fail(k, "no such washout file " + f);
       (void)config::LoadChainSpec(f);  // a bad chain fails here, naming its own file and key
@@ -326,7 +321,7 @@ Plan LoadPlan(const std::string& file, const config::TaskConfig& cfg) {
       io::YamlMap sm = subjects.Map(s);
       std::vector<std::string> keys = sm.Keys();
       for (const auto& k : keys)
-        if (!seen.count(k)) sm.Fail(k, "condition '" + k + "' is not in conditions [" + Join(names) + "]");
+        if (!seen.count(k)) sm.Fail(k, "condition '" + k + "' is not in conditions [" + io::Join(names) + "]");
       for (const auto& c : plan.conditions) {
         if (!sm.Has(c.name)) subjects.Fail(s, "subject '" + s + "' has no pilot for condition '" + c.name + "'");
         Unit u;
@@ -352,7 +347,7 @@ Plan LoadPlan(const std::string& file, const config::TaskConfig& cfg) {
       for (const auto& e : fs::directory_iterator(sdir))
         if (e.is_directory() && !seen.count(e.path().filename().string()))
           throw InputError(where + ": subject '" + s + "' has a folder for condition '" + e.path().filename().string() +
-                           "', which is not in conditions [" + Join(names) + "]");
+                           "', which is not in conditions [" + io::Join(names) + "]");
       for (const auto& c : plan.conditions) {
         if (!fs::is_directory(sdir / c.name))
           throw InputError(where + ": subject '" + s + "' has no folder for condition '" + c.name + "' (" +

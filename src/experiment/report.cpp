@@ -12,11 +12,10 @@
 #include "cybercue/fidelity/schroeder.h"
 #include "cybercue/io/csv.h"
 #include "cybercue/io/number.h"
+#include "cybercue/units.h"
 
 namespace cybercue::experiment {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The report's tables and text write a missing or non-finite number as a dash.
 constexpr const char* kDash = "–";

@@ -10,6 +10,7 @@
 #include "cybercue/error.h"
 #include "cybercue/experiment/plan.h"
 #include "cybercue/io/csv.h"
+#include "cybercue/io/text.h"
 #include "cybercue/io/yaml_reader.h"
 
 namespace cybercue::experiment {
@@ -17,25 +18,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string Hex(uint64_t h) {
-  char buf[20];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
 bool IsRunFile(const fs::path& p) { return p.extension() == ".csv" || p.extension() == ".lcm"; }
-
-std::string Join(const std::vector<std::string>& v, const char* sep = "; ") {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
-  return s;
-}
 
 }  // namespace
 
 std::string HashFileFnv1a64(const std::string& file) {
   if (!fs::is_regular_file(file)) throw InputError(file + ": cannot read (no such file)");
-  return "fnv1a64:" + Hex(Fnv1a(io::ReadFileBytes(file)));
+  return "fnv1a64:" + io::Hex64(Fnv1a(io::ReadFileBytes(file)));
 }
 
 std::string PlanDataDir(const std::string& plan_file) {
@@ -69,7 +58,7 @@ SessionCheck CheckSessions(const std::string& data_dir, const SessionReader& rea
   out.sessions = static_cast<int>(records.size());
   if (records.empty()) return out;
   if (!without.empty())
-    out.notes.push_back("subject(s) " + Join(without, ", ") + " have no " + kSessionManifest +
+    out.notes.push_back("subject(s) " + io::Join(without) + " have no " + kSessionManifest +
                         ": their runs are not checked against a session");
 
   // One experiment config, the one the sessions were flown with.
@@ -136,8 +125,8 @@ SessionCheck CheckSessions(const std::string& data_dir, const SessionReader& rea
     }
     if (!missing.empty() || !extra.empty()) {
       std::string msg = r.manifest + ": the run files do not match the manifest's measurement runs:";
-      if (!missing.empty()) msg += " missing " + Join(missing, ", ");
-      if (!extra.empty()) msg += std::string(missing.empty() ? "" : ";") + " not in the manifest " + Join(extra, ", ");
+      if (!missing.empty()) msg += " missing " + io::Join(missing);
+      if (!extra.empty()) msg += std::string(missing.empty() ? "" : ";") + " not in the manifest " + io::Join(extra);
       throw InputError(msg);
     }
     for (const auto& [condition, flags] : r.flags)

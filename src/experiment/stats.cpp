@@ -5,10 +5,10 @@
 #include <limits>
 #include <stdexcept>
 
+#include "cybercue/units.h"
+
 namespace cybercue::experiment {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Continued fraction for I_x(a, b) (Numerical Recipes 6.4, modified Lentz).
 double BetaContinuedFraction(double a, double b, double x) {

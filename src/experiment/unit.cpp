@@ -22,8 +22,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
 using Clock = std::chrono::steady_clock;
 
 bool HasMotion(const washout::Condition& c) { return !washout::IsNoMotion(c); }

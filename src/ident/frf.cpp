@@ -11,12 +11,12 @@
 
 #include "cybercue/error.h"
 #include "cybercue/io/number.h"
+#include "cybercue/units.h"
 
 namespace cybercue::ident {
 namespace {
 
 using C = std::complex<double>;
-const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 C Fourier(const std::vector<double>& x, size_t begin, double dt, double omega) {
   C acc = 0.0;

@@ -351,9 +351,8 @@ class StructureEvaluator {
   long evaluations() const { return evaluations_; }
 
   // Columns over the window at parameter values v (full vector; only the
-  // nonlinear entries are read). full_record: also keep the undelayed,
-  // unwhitened linear columns over the whole record (SimulateStructure).
-  void Compute(const std::vector<double>& v, bool full_record = false) {
+  // nonlinear entries are read).
+  void Compute(const std::vector<double>& v) {
     ++evaluations_;
     const double w = v[static_cast<size_t>(m_.omega_nm)], z = v[static_cast<size_t>(m_.zeta_nm)];
     for (const ChannelPlan& p : plans_) {
@@ -950,7 +949,7 @@ Result IdentifyStructure(const Data& data, const Options& o, const ModelStructur
 
 ModelOutput SimulateStructure(const Data& data, const ModelStructure& model, const std::vector<double>& v) {
   StructureEvaluator ev(data, model, false, data.window_begin);
-  ev.Compute(v, true);
+  ev.Compute(v);
   StructureFit fit(ev, model);
   fit.LinearFrom(v);
   const size_t n = data.e.size();

@@ -1,4 +1,3 @@
-#include "cybercue/io/number.h"
 #include "cybercue/session/manifest.h"
 
 #include <chrono>
@@ -13,6 +12,8 @@
 #include "cybercue/error.h"
 #include "cybercue/io/csv.h"
 #include "cybercue/io/json.h"
+#include "cybercue/io/number.h"
+#include "cybercue/io/text.h"
 
 #ifndef CYBERCUE_VERSION
 // Keep equal to project(cybercue VERSION ...) in CMakeLists.txt and main.cpp's
@@ -26,18 +27,11 @@ namespace {
 // JSON strings through the one writer (io/json.h).
 std::string Quote(const std::string& s) { return io::JsonString(s); }
 
-// int64 ids as 16 hex digits: JSON readers (python, JavaScript) lose a
-// 64-bit integer's low bits in a double.
-std::string Hex64(int64_t v) {
-  char b[24];
-  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
-  return b;
-}
-
+// int64 ids as 16 hex digits (io::Hex64).
 std::string StickJson(const StickProvenance& p) {
   std::ostringstream o;
-  o << "{\"source\": " << Quote(p.source) << ", \"publisher_id\": " << Quote(Hex64(p.publisher_id))
-    << ", \"session_nonce\": " << Quote(Hex64(p.session_nonce)) << ", \"publisher\": " << Quote(p.publisher)
+  o << "{\"source\": " << Quote(p.source) << ", \"publisher_id\": " << Quote(io::Hex64(p.publisher_id))
+    << ", \"session_nonce\": " << Quote(io::Hex64(p.session_nonce)) << ", \"publisher\": " << Quote(p.publisher)
     << ", \"device_name\": " << Quote(p.device_name) << ", \"device_guid\": " << Quote(p.device_guid)
     << ", \"profile_file\": " << Quote(p.profile_file) << ", \"profile_hash\": " << Quote(p.profile_hash)
     << ", \"profile_matches_protocol\": "

@@ -1,4 +1,3 @@
-#include "cybercue/io/number.h"
 #include "cybercue/session/protocol.h"
 
 #include <cmath>
@@ -7,24 +6,17 @@
 #include <filesystem>
 #include <set>
 
+#include "cybercue/config/task_config.h"
 #include "cybercue/error.h"
 #include "cybercue/host/run_setup.h"
-#include "cybercue/config/task_config.h"
 #include "cybercue/ident/identifier.h"
+#include "cybercue/io/number.h"
 #include "cybercue/io/schema.h"
+#include "cybercue/io/text.h"
 #include "cybercue/io/yaml_reader.h"
 #include "cybercue/stick/stick_profile.h"
 
 namespace cybercue::session {
-namespace {
-
-std::string Join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
-}
-
-}  // namespace
 
 std::string WhyNotAnalysable(const AnalysisWindow& w) {
   const std::string cfg = w.config_file;
@@ -154,7 +146,7 @@ Protocol LoadProtocol(const std::string& file, const ProtocolOptions& o) {
     } catch (const InputError&) {
       std::vector<std::string> known;
       for (const auto& c : cfg.conditions) known.push_back(c.name);
-      root.Fail("conditions", "unknown condition '" + n + "' (configured in " + cfg.file + ": " + Join(known) +
+      root.Fail("conditions", "unknown condition '" + n + "' (configured in " + cfg.file + ": " + io::Join(known) +
                                   "; or a pair k<K>-w<omega>)");
     }
   }
@@ -166,18 +158,18 @@ Protocol LoadProtocol(const std::string& file, const ProtocolOptions& o) {
     std::set<std::string> in_order;
     for (const auto& n : p.order) {
       if (!seen.count(n))
-        root.Fail("order", "'" + n + "' is not in conditions [" + Join(p.conditions) +
+        root.Fail("order", "'" + n + "' is not in conditions [" + io::Join(p.conditions) +
                                "]; order must be a permutation of conditions");
       if (!in_order.insert(n).second)
-        root.Fail("order",
-                  "'" + n + "' listed twice; order must be a permutation of conditions [" + Join(p.conditions) + "]");
+        root.Fail("order", "'" + n + "' listed twice; order must be a permutation of conditions [" +
+                               io::Join(p.conditions) + "]");
     }
     if (p.order.size() != p.conditions.size()) {
       std::vector<std::string> missing;
       for (const auto& n : p.conditions)
         if (!in_order.count(n)) missing.push_back(n);
-      root.Fail("order", "missing " + Join(missing) + "; order must be a permutation of conditions [" +
-                             Join(p.conditions) + "]");
+      root.Fail("order", "missing " + io::Join(missing) + "; order must be a permutation of conditions [" +
+                             io::Join(p.conditions) + "]");
     }
   }
   if (root.Has("subject_index"))

@@ -32,6 +32,7 @@
 #include "cybercue/host/run_setup.h"
 #include "cybercue/io/csv.h"
 #include "cybercue/io/run_csv.h"
+#include "cybercue/io/text.h"
 #include "cybercue/pilot/simulated_pilot.h"
 #include "cybercue/platform/platform_config.h"
 #include "cybercue/session/asymptote.h"
@@ -61,12 +62,6 @@ std::atomic<int> g_run_stop{0};
 extern "C" void OnStopSignal(int sig) {
   g_signal.store(sig, std::memory_order_relaxed);
   g_run_stop.store(sig, std::memory_order_relaxed);
-}
-
-std::string Join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
 }
 
 void CheckSubjectName(const std::string& s) {
@@ -305,12 +300,6 @@ int64_t RandomNonzero64() {
   }
 }
 
-std::string Hex(int64_t v) {
-  char b[24];
-  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
-  return b;
-}
-
 std::string InputFile(const std::vector<InputHash>& v, const std::string& role) {
   for (const auto& h : v)
     if (h.role == role) return h.hash;
@@ -538,7 +527,7 @@ void Session::Prepare() {
     std::sort(sorted_was.begin(), sorted_was.end());
     std::sort(sorted_now.begin(), sorted_now.end());
     if (sorted_was != sorted_now)
-      throw InputError(mf + ": order [" + Join(m_.order) + "] does not match the protocol's conditions");
+      throw InputError(mf + ": order [" + io::Join(m_.order) + "] does not match the protocol's conditions");
     m_.inputs = inputs;
     m_.blind = p_.blind;
   } else {
@@ -597,7 +586,7 @@ void Session::Recover() {
     AbortRecord a;
     a.run = r;
     a.reason = "files missing";
-    a.detail = "missing " + Join(missing) + "; the run is flown again";
+    a.detail = "missing " + io::Join(missing) + "; the run is flown again";
     const int serial = AbortSerial();
     a.run.files.clear();
     for (const auto& f : present) a.run.files.push_back(MoveToAborted(subject_dir_, f, r.condition, serial));
@@ -911,7 +900,7 @@ int Session::AbortRun(const RunRecord& rec, const host::HostResult& res, const R
   } else if (res.completed && refused) {
     a.reason = "synthetic stick";
     a.detail = "the run's stick was not a cockpit's device (" + a.run.stick->source + ", publisher " +
-               Hex(a.run.stick->publisher_id) + "); --allow-synthetic-stick to rehearse with it";
+               io::Hex64(a.run.stick->publisher_id) + "); --allow-synthetic-stick to rehearse with it";
   } else if (res.stop_value == kOperatorAbort) {
     a.reason = "operator abort";
     a.detail = "";
@@ -1000,13 +989,13 @@ bool Session::StickAllowsStart() {
       Say("refused: the stick on %s (publisher %s) is not a cockpit's device: %s. A human session needs "
           "`cybercue cockpit` with its stick; --allow-synthetic-stick rehearses with this one (its runs are "
           "marked synthetic_stick)",
-          transport::kStickChannel, Hex(id).c_str(), v.why.c_str());
+          transport::kStickChannel, io::Hex64(id).c_str(), v.why.c_str());
       return false;
     }
-    if (said_.insert("synthetic/" + Hex(id)).second)
+    if (said_.insert("synthetic/" + io::Hex64(id)).second)
       Say("rehearsal (--allow-synthetic-stick): the stick (publisher %s) is not a cockpit's device: %s; its runs "
           "are marked synthetic_stick in the manifest",
-          Hex(id).c_str(), v.why.c_str());
+          io::Hex64(id).c_str(), v.why.c_str());
   }
   // The cockpit's profile against the protocol's: said before the run (a
   // recalibration is legitimate; the run records the cockpit's).
@@ -1081,7 +1070,7 @@ int Session::Run() {
   }
   in_ = std::make_unique<OperatorInput>(o_.input_fd, o_.console);
 
-  Say("subject %s (index %d), order %s (%s)%s%s", o_.subject.c_str(), m_.subject_index, Join(m_.order).c_str(),
+  Say("subject %s (index %d), order %s (%s)%s%s", o_.subject.c_str(), m_.subject_index, io::Join(m_.order).c_str(),
       m_.order_source == "protocol" ? "protocol" : "Latin square", pilot_ ? ", simulated pilot" : "",
       o_.fast_clock ? ", fast clock: no countdowns, score displays or breaks" : "");
   if (!m_.runs.empty() || !m_.aborted.empty())

@@ -12,8 +12,8 @@ namespace {
 // The one QoS of the topic, its reader and its writer: best effort, keep-last
 // 16, volatile (dds_motion.h says why). Data sharing off on both sides: every
 // sample through the transport (no /dev/shm segments).
-constexpr dds_endpoint::TopicQos kQos{false, 16};
-constexpr bool kOwnPath = true;
+constexpr dds_endpoint::TopicQos kMotionQos{false, 16};
+constexpr bool kMotionOwnPath = true;
 
 dds_endpoint::ParticipantOptions Options(const DdsMotionOptions& o) {
   dds_endpoint::ParticipantOptions p;
@@ -22,7 +22,8 @@ dds_endpoint::ParticipantOptions Options(const DdsMotionOptions& o) {
   p.loopback_only = o.loopback_only;
   return p;
 }
-constexpr dds_endpoint::OneTopicOptions kEndpoint{.topic = kDdsAircraftMotionTopic, .qos = kQos, .own_path = kOwnPath};
+constexpr dds_endpoint::OneTopicOptions kEndpoint{
+    .topic = kDdsAircraftMotionTopic, .qos = kMotionQos, .own_path = kMotionOwnPath};
 
 class DdsMotionSource final : public MotionSource {
  public:

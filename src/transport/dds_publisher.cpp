@@ -21,7 +21,7 @@ namespace {
 // Keep-last never blocks the writer. The one QoS of both topics, their
 // writers and their readers.
 constexpr int kHistoryDepth = 10;
-constexpr dds_endpoint::TopicQos kQos{true, kHistoryDepth};
+constexpr dds_endpoint::TopicQos kStateQos{true, kHistoryDepth};
 
 dds_endpoint::ParticipantOptions Options(const DdsOptions& o) {
   dds_endpoint::ParticipantOptions p;
@@ -35,8 +35,8 @@ dds_endpoint::ParticipantOptions Options(const DdsOptions& o) {
 // The participant and both topics: shared by the publisher and subscriber.
 struct Endpoint {
   Endpoint(const DdsOptions& o, const char* name) : p(Options(o), name) {
-    state = p.MakeTopic<cybercue::msg::TrackingStatePubSubType>(kDdsStateTopic, kQos);
-    setpoints = p.MakeTopic<cybercue::msg::ActuatorSetpointsPubSubType>(kDdsSetpointsTopic, kQos);
+    state = p.MakeTopic<cybercue::msg::TrackingStatePubSubType>(kDdsStateTopic, kStateQos);
+    setpoints = p.MakeTopic<cybercue::msg::ActuatorSetpointsPubSubType>(kDdsSetpointsTopic, kStateQos);
   }
   dds_endpoint::Participant p;
   dds::Topic* state = nullptr;
@@ -50,8 +50,8 @@ struct DdsPublisher::Impl {
     // Secured: every sample through the crypto plugin. A transport of the
     // caller's: every sample through it (data sharing would pass it by).
     const bool own_path = !o.properties.empty() || o.transport;
-    state_w = ep.p.MakeWriter(ep.state, kQos, own_path, &state_l);
-    setpoints_w = ep.p.MakeWriter(ep.setpoints, kQos, own_path, &setpoints_l);
+    state_w = ep.p.MakeWriter(ep.state, kStateQos, own_path, &state_l);
+    setpoints_w = ep.p.MakeWriter(ep.setpoints, kStateQos, own_path, &setpoints_l);
   }
   ~Impl() {
     // Reliable: let matched readers acknowledge the last samples (the final
@@ -109,8 +109,8 @@ struct DdsSubscriber::Impl {
   Impl(const DdsOptions& o, std::function<void(const StateMsg&)> a, std::function<void(const SetpointsMsg&)> b)
       : state_f(std::move(a)), setpoints_f(std::move(b)), ep(o, "cybercue_reader") {
     const bool own_path = o.transport != nullptr;
-    ep.p.MakeReader(ep.state, kQos, own_path, &state_f);
-    ep.p.MakeReader(ep.setpoints, kQos, own_path, &setpoints_f);
+    ep.p.MakeReader(ep.state, kStateQos, own_path, &state_f);
+    ep.p.MakeReader(ep.setpoints, kStateQos, own_path, &setpoints_f);
   }
   ~Impl() { ep.p.Teardown(); }  // readers go before their listeners
   Forwarder<cybercue::msg::TrackingState, StateMsg> state_f;

@@ -52,13 +52,13 @@ namespace {
 
 // Best effort, keep-last 16, volatile on the topic, the reader and the writer
 // (dds_stick.h says why).
-constexpr dds_endpoint::TopicQos kQos{false, 16};
+constexpr dds_endpoint::TopicQos kStickQos{false, 16};
 // Data sharing off on both sides: Fast DDS's default (AUTO) would hand the
 // samples of a writer and reader on one host through /dev/shm, past the
 // transport, and so past the crypto plugin. Every stick sample takes the same
 // authenticated, encrypted path, on one host or across machines
 // (tests/transport/dds_security_test.cpp captures it on the wire).
-constexpr bool kOwnPath = true;
+constexpr bool kStickOwnPath = true;
 
 // A participant secured unless the options say insecure: the domain is
 // checked first, then the security files, then Fast DDS is asked.
@@ -83,13 +83,13 @@ dds_endpoint::ParticipantOptions Options(const DdsStickOptions& o) {
 // Fast DDS's refusals of the topic or an endpoint point at the permissions
 // (governance or permissions documents that deny them).
 constexpr dds_endpoint::OneTopicOptions kReader{.topic = kDdsStickTopic,
-                                                .qos = kQos,
-                                                .own_path = kOwnPath,
+                                                .qos = kStickQos,
+                                                .own_path = kStickOwnPath,
                                                 .topic_hint = " (not permitted?)",
                                                 .endpoint_hint = " (not permitted?)"};
 constexpr dds_endpoint::OneTopicOptions kWriter{.topic = kDdsStickTopic,
-                                                .qos = kQos,
-                                                .own_path = kOwnPath,
+                                                .qos = kStickQos,
+                                                .own_path = kStickOwnPath,
                                                 .topic_hint = " (not permitted?)",
                                                 .endpoint_hint = " (this identity's permissions do not grant it?)"};
 
