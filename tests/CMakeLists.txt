@@ -136,6 +136,12 @@ add_test(NAME layers.check_catches_bad_graphs
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py --self-test)
 set_tests_properties(layers.include_graph layers.check_catches_bad_graphs PROPERTIES LABELS "unit;layers")
 
+# scripts/compare_cueing.py's arithmetic (combined error against a published
+# row, the equal-stroke bisection, the leg-violation count).
+add_test(NAME scripts.compare_cueing_self_test
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/compare_cueing.py --self-test)
+set_tests_properties(scripts.compare_cueing_self_test PROPERTIES LABELS "unit;mpc")
+
 # The C++ sources are formatted as .clang-format says (clang-format 14), and
 # the check fails on a file that is not (a generated one).
 add_test(NAME format.clang_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
