@@ -369,7 +369,7 @@ INSTANTIATE_TEST_SUITE_P(
     Cases, MpcBadInput,
     testing::Values(BadCase{"zero_horizon", "steps: 10", "steps: 0", "steps"},
                     BadCase{"long_horizon", "steps: 10", "steps: 400", "steps"},
-                    BadCase{"negative_weight", "p: 10.0", "p: -10.0", "p"},
+                    BadCase{"negative_weight", "p: 2.95", "p: -2.95", "p"},
                     BadCase{"infeasible_neutral", "leg_margin: 0.12", "leg_margin: 0.7", "leg_margin"},
                     BadCase{"no_perception", "perception: ../perception/telban-cardullo-2005.yaml", "", "perception"},
                     BadCase{"unknown_key", "solver:", "solverx:", "solverx"},
