@@ -8,7 +8,8 @@ per axis the perceived RMS error / perceived correlation (cue.json's
 (the RMS over the six axes of error / threshold, cue.json's `threshold`), the
 peak stroke (the largest `legs.stroke_used`), the limiter's ticks
 (`limited_ticks`) and the leg violations (ticks of cue.csv whose leg setpoint
-is outside [leg_min, leg_max] or moves faster than leg_speed_max).
+is outside [leg_min, leg_max] or moves faster than leg_speed_max). A third
+chain, no motion at all by default (--reference), is shown for scale.
 
 Equal stroke (the default): the MPC chain is also run at the scale s of its
 limits whose peak stroke equals the classical chain's within --stroke-tol
@@ -253,7 +254,9 @@ def verdict(motion, perc, c, m):
     for key, what in (("limited", "limiter ticks"), ("violations", "leg violations")):
         if m[key] > 0:
             fails.append("%d %s" % (m[key], what))
-    return "%s, %s: %s; %s" % (motion, perc, ", ".join(parts), "meets" if not fails else "not met: " + ", ".join(fails))
+    stroke = "stroke %.2f against %.2f" % (m["stroke"], c["stroke"])
+    return "%s, %s (%s): %s; %s" % (motion, perc, stroke, ", ".join(parts),
+                                    "meets" if not fails else "not met: " + ", ".join(fails))
 
 
 def main():
@@ -263,6 +266,8 @@ def main():
     ap.add_argument("--classical", default=os.path.join(ROOT, "config/washout/classical-tuned.yaml"))
     ap.add_argument("--motion", action="append", help="NAME=FILE (default: the motion set)")
     ap.add_argument("--perception", action="append", help="perception file (default: both shipped)")
+    ap.add_argument("--reference", default=os.path.join(ROOT, "config/washout/eq1-no-motion.yaml"),
+                    help="a third chain shown for scale (default: no motion at all; '' for none)")
     ap.add_argument("--no-equal-stroke", action="store_true", help="skip the equal-stroke MPC variant")
     ap.add_argument("--stroke-tol", type=float, default=0.02, help="relative (default 0.02)")
     ap.add_argument("--work", help="folder for cue's outputs and the scaled chains (default: a temp folder)")
@@ -306,9 +311,13 @@ def main():
             pname = os.path.basename(perc).split("-")[0]
             c = c0 if perc == percs[0] else cue.run(mfile, args.classical, perc)
             m = cue.run(mfile, args.mpc, perc)
+            rec = {"motion": name, "perception": pname, "classical": c, "mpc": m}
+            if args.reference:
+                z = cue.run(mfile, args.reference, perc)
+                lines.append(table_row(name, pname, os.path.splitext(os.path.basename(args.reference))[0], z))
+                rec["reference"] = z
             lines.append(table_row(name, pname, "classical-tuned", c))
             lines.append(table_row(name, pname, "mpc", m))
-            rec = {"motion": name, "perception": pname, "classical": c, "mpc": m}
             if scaled:
                 ms = cue.run(mfile, scaled[1], perc)
                 lines.append(table_row(name, pname, "mpc × %.3f" % scaled[0], ms))
