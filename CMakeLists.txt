@@ -12,6 +12,12 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(CYBERCUE_BUILD_BENCH "Build the Google Benchmark targets in bench/" ON)
+# Unity batches for the area libraries and the cybercue executable: their files
+# share most headers (Eigen, yaml-cpp, the area's own), which a batch parses
+# once. A clean build (scripts/test.sh, scripts/demo.sh, the ASan stage) turns
+# it on; off by default, so an edit recompiles one file and a file that misses
+# an include of its own fails to build.
+option(CYBERCUE_UNITY_BUILD "Compile the area libraries and the cybercue executable in unity batches" OFF)
 include(CTest)
 
 # Hardening builds (docs/hardening.md), applied to every target below:

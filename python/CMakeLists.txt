@@ -35,54 +35,14 @@ if(NOT pybind11_FOUND)
   return()
 endif()
 
-# The project's libraries are static and compiled as PIE (not PIC), which a
-# shared Python extension cannot link. Until the project builds them with
-# POSITION_INDEPENDENT_CODE, compile PIC copies of the ones the module needs
-# from the same source lists, flags and dependencies.
-function(cybercue_pic_copy lib)
-  set(copy ${lib}_pic)
-  get_target_property(pic ${lib} POSITION_INDEPENDENT_CODE)
-  if(pic OR CMAKE_POSITION_INDEPENDENT_CODE)
-    add_library(${copy} ALIAS ${lib})
-    return()
-  endif()
-  get_target_property(srcs ${lib} SOURCES)
-  add_library(${copy} STATIC EXCLUDE_FROM_ALL ${srcs})
-  set_target_properties(${copy} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  target_include_directories(${copy} PUBLIC $<TARGET_PROPERTY:${lib},INCLUDE_DIRECTORIES>)
-  target_compile_definitions(${copy} PUBLIC $<TARGET_PROPERTY:${lib},COMPILE_DEFINITIONS>)
-  target_compile_options(${copy} PRIVATE $<TARGET_PROPERTY:${lib},COMPILE_OPTIONS>)
-  target_compile_features(${copy} PUBLIC cxx_std_20)
-  target_link_libraries(${copy} PUBLIC ${ARGN})
-endfunction()
-
-cybercue_pic_copy(cybercue_core Eigen3::Eigen yaml-cpp SUNDIALS::cvode SUNDIALS::arkode
-                  SUNDIALS::nvecserial SUNDIALS::sunnonlinsolfixedpoint)
-cybercue_pic_copy(cybercue_ident cybercue_core_pic NLopt::nlopt)
-
-# host::ResolveRun / MakePilot (src/host/run_setup.cpp) without the real-time
-# host loop, which would pull in the transports.
-add_library(cybercue_run_setup_pic STATIC EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/src/host/run_setup.cpp)
-set_target_properties(cybercue_run_setup_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_compile_options(cybercue_run_setup_pic PRIVATE -Wall -Wextra -Wpedantic)
-target_link_libraries(cybercue_run_setup_pic PUBLIC cybercue_core_pic)
-
-# cueing::Cue and what it uses of src/cueing/ (cybercue.cue, cue_binding.cpp),
-# without the tuner and OMCT, which would pull in NLopt.
-add_library(cybercue_cue_pic STATIC EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/src/cueing/cue.cpp
-            ${PROJECT_SOURCE_DIR}/src/cueing/euler.cpp ${PROJECT_SOURCE_DIR}/src/cueing/perception.cpp
-            ${PROJECT_SOURCE_DIR}/src/cueing/simulator_cue.cpp)
-set_target_properties(cybercue_cue_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_compile_options(cybercue_cue_pic PRIVATE -Wall -Wextra -Wpedantic)
-target_link_libraries(cybercue_cue_pic PUBLIC cybercue_core_pic)
-
-# The MPC chain stage (`type: mpc`, src/mpc/), with ProxQP's headers private
-# as in the mpc area.
-add_library(cybercue_mpc_pic STATIC EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/src/mpc/mpc.cpp)
-set_target_properties(cybercue_mpc_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_compile_options(cybercue_mpc_pic PRIVATE -Wall -Wextra -Wpedantic)
-target_include_directories(cybercue_mpc_pic SYSTEM PRIVATE ${CYBERCUE_PROXSUITE_INCLUDE_DIR})
-target_link_libraries(cybercue_mpc_pic PUBLIC cybercue_cue_pic cybercue_core_pic)
+# The project's static libraries are position-independent
+# (CMAKE_POSITION_INDEPENDENT_CODE in CMakeLists.txt), so the extension links
+# the same ones as the cybercue command. host::ResolveRun / MakePilot
+# (src/host/run_setup.cpp) come from a library of that one file: the host
+# area's library would put the transports' LCM and Fast DDS on the link line.
+add_library(cybercue_python_run_setup STATIC EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/src/host/run_setup.cpp)
+target_compile_options(cybercue_python_run_setup PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(cybercue_python_run_setup PUBLIC cybercue::core)
 
 pybind11_add_module(cybercue_python NO_EXTRAS module.cpp common.cpp config_objects.cpp cue_binding.cpp
                     expose_fidelity.cpp expose_ident.cpp expose_platform.cpp expose_sim.cpp)
@@ -90,8 +50,8 @@ set_target_properties(cybercue_python PROPERTIES
   OUTPUT_NAME _cybercue
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/cybercue)
 target_compile_options(cybercue_python PRIVATE -Wall -Wextra)
-target_link_libraries(cybercue_python PRIVATE cybercue_mpc_pic cybercue_run_setup_pic cybercue_cue_pic cybercue_ident_pic
-                      cybercue_core_pic)
+target_link_libraries(cybercue_python PRIVATE cybercue::mpc cybercue_python_run_setup cybercue::cueing cybercue::ident
+                      cybercue::core)
 # The package's Python part beside the extension (re-copied when it changes).
 configure_file(cybercue/__init__.py ${CMAKE_BINARY_DIR}/python/cybercue/__init__.py COPYONLY)
 

@@ -59,9 +59,9 @@ kind_targets() {  # kind...: the test executables of these kinds, and the cyberc
   done
   echo "${targets[@]}"
 }
-configure() {  # dir sanitizers [checks left out]
+configure() {  # dir sanitizers [checks left out] [unity ON|OFF]
   rm -rf "$1"
-  cmake -S . -B "$1" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  cmake -S . -B "$1" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCYBERCUE_UNITY_BUILD="${4:-OFF}" \
     -DCMAKE_C_FLAGS_RELWITHDEBINFO="$FLAGS" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$FLAGS" \
     -DCYBERCUE_SANITIZE_SKIP="${3:-}" \
     -DCYBERCUE_SANITIZE="$2" -DCYBERCUE_BUILD_BENCH=OFF -DCYBERCUE_BUILD_PYTHON=OFF
@@ -77,7 +77,10 @@ build_asan() {
   # CYBERCUE_UBSAN_FULL=1: every UBSan check.
   local skip=null,alignment
   if [ "${CYBERCUE_UBSAN_FULL:-0}" = 1 ]; then skip=; fi
-  configure build-asan address,undefined "$skip"
+  # Unity batches (CMakeLists.txt): this build is on CI's critical path; the
+  # TSan build stays file by file, so CI also compiles the libraries it
+  # needs one file at a time (a missing include fails there).
+  configure build-asan address,undefined "$skip" ON
   # Only the cybercue executable and the unit and integration tests: the scale
   # tests repeat their code for statistics, and the peer tests add foreign
   # processes (Cyclone DDS, LCM's tools, JSBSim, the cockpit) around the same

@@ -28,7 +28,9 @@
 #
 # Every test target compiles with the same flags, so one precompiled header
 # serves them all: GoogleTest/gmock and the standard headers were ~3 s of a
-# test's ~5.5 s compile (measured: a TU with only these includes, -O3).
+# test's ~5.5 s compile (measured: a TU with only these includes, -O3), and
+# Eigen/Dense, which most tests include through the areas' headers, another
+# ~1.4 s of signal/lti_test's 13 s.
 set(CYBERCUE_TEST_DEFINITIONS
   CYBERCUE_BIN="$<TARGET_FILE:cybercue>"
   CYBERCUE_VECTORS_DIR="${PROJECT_SOURCE_DIR}/tests/data"
@@ -36,7 +38,7 @@ set(CYBERCUE_TEST_DEFINITIONS
   # SDL2's targets define _REENTRANT (a no-op for glibc); every test defines it,
   # so the one PCH stays valid for the tests that link SDL and those that don't.
   _REENTRANT)
-set(CYBERCUE_TEST_LIBS cybercue::base GTest::gtest_main GTest::gmock Threads::Threads)
+set(CYBERCUE_TEST_LIBS cybercue::base Eigen3::Eigen GTest::gtest_main GTest::gmock Threads::Threads)
 # An executable like the tests (a library would compile -fPIC where the tests
 # compile -fPIE, and GCC refuses a PCH made with the other setting).
 add_executable(cybercue_test_pch common/test_pch.cpp)
@@ -48,7 +50,7 @@ target_precompile_headers(cybercue_test_pch PRIVATE
   <gtest/gtest.h> <gmock/gmock.h>
   <algorithm> <array> <chrono> <cmath> <complex> <cstdint> <cstdio> <cstdlib> <filesystem>
   <fstream> <functional> <map> <memory> <numeric> <optional> <set> <sstream> <string>
-  <thread> <utility> <vector>)
+  <thread> <utility> <vector> <Eigen/Dense>)
 
 set_property(GLOBAL PROPERTY CYBERCUE_TEST_TARGETS "")
 function(cybercue_test name)

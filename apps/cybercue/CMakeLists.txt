@@ -16,4 +16,7 @@ target_link_libraries(cybercue PRIVATE CLI11::CLI11 Threads::Threads)
 # only <CLI/CLI.hpp>, -O3); parsed once here instead of 17 times.
 target_precompile_headers(cybercue PRIVATE <CLI/CLI.hpp> <cmath> <cstdio> <cstdlib> <filesystem>
   <functional> <memory> <string> <vector>)
+if(CYBERCUE_UNITY_BUILD)
+  set_target_properties(cybercue PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+endif()
 cybercue_declare_area(apps ${CYBERCUE_APP_AREAS})
