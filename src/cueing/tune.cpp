@@ -16,6 +16,7 @@
 
 #include <nlopt.hpp>
 
+#include "cybercue/cueing/cue.h"
 #include "cybercue/cueing/euler.h"
 #include "cybercue/config/chain_file.h"
 #include "cybercue/config/criterion_file.h"
@@ -416,7 +417,8 @@ const io::Schema<TuneSpec>& TuneSpecSchema() {
     declared("motion.runs", "list of paths", "none", "existing files",
              "recorded run CSVs (phi; p, p_dot by central differences)");
     declared("motion.aircraft", "list of paths", "none", "existing files",
-             "aircraft motion CSVs (`t fx fy fz p q r`, optional `phi theta psi`); with closed_loop and runs, at "
+             "aircraft motion CSVs as `cue --motion` reads them (`t fx fy fz p q r`, optional `phi theta psi`; fz "
+             "minus level 1 g unless the header declares `# specific_force: total`); with closed_loop and runs, at "
              "least one record in total");
     declared("objective.type", "`schroeder` \\| `perceived` \\| `omct`", "schroeder", "", "the cost (see *Objective*)");
     declared("objective.channels", "list of fx fy fz p q r", "[p]", ">= 1", "schroeder, perceived: aircraft channels");
@@ -487,22 +489,21 @@ TuneSpec LoadTuneSpec(const std::string& file) {
 // --- records ----------------------------------------------------------------
 
 MotionRecord ReadAircraftMotionCsv(const std::string& file, double dt) {
-  const auto tab = io::ReadCsv(file);
-  const auto& t = tab.Column("t");
+  // cue's reader: header comments, the declared convention, errors by line.
+  const MotionSeries mo = ReadMotionCsv(file);
+  const std::vector<double>& t = mo.t;
   CheckTime(t, dt, file);
   const size_t n = t.size();
-  const auto& fx = tab.Column("fx");
-  const auto& fy = tab.Column("fy");
-  const auto& fz = tab.Column("fz");
-  const auto& p = tab.Column("p");
-  const auto& q = tab.Column("q");
-  const auto& r = tab.Column("r");
+  const std::vector<double>&fx = mo.fx, &fy = mo.fy, &p = mo.p, &q = mo.q, &r = mo.r;
+  // Undeclared: minus level 1 g, the format above; total: 1 g added back.
+  std::vector<double> fz = mo.fz;
+  if (mo.declared == SpecificForce::kTotal)
+    for (double& v : fz) v += kGravity;
   std::vector<double> phi(n), th(n), psi(n);
-  const bool att = tab.Find("phi") >= 0 || tab.Find("theta") >= 0 || tab.Find("psi") >= 0;
-  if (att) {
-    phi = tab.Column("phi");
-    th = tab.Column("theta");
-    psi = tab.Column("psi");
+  if (!mo.phi.empty()) {
+    phi = mo.phi;
+    th = mo.theta;
+    psi = mo.psi;
   } else {
     auto e = IntegrateEulerAngles(p, q, r, dt);  // rates only: attitude from the Euler kinematics
     phi = std::move(e.phi);

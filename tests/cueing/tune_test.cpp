@@ -8,6 +8,7 @@
 #include "cybercue/cueing/tune.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -27,6 +28,7 @@
 #include "cybercue/pilot/simulated_pilot.h"
 #include "cybercue/platform/motion_system.h"
 #include "cybercue/task/run_loop.h"
+#include "cybercue/units.h"
 
 namespace cybercue::cueing {
 namespace {
@@ -251,6 +253,39 @@ TEST(TuneMotion, AircraftFileIntegratesEulerRatesWhenNoAttitude) {
   EXPECT_NEAR(rec.motion[100].p_dot, 0.0, 1e-12);
   testing::WriteFile(t / "bad.csv", "t,fx,fy,fz,p,q,r\n0,0,0,0,0,0,0\n0.02,0,0,0,0,0,0\n0.04,0,0,0,0,0,0\n");
   EXPECT_THROW(ReadAircraftMotionCsv(t / "bad.csv", 0.01), InputError);
+}
+
+// The format cue reads: header comments, and a declared total convention
+// (JSBSim's accelerometer, fz about -g level) gives the same record as the
+// same motion minus level 1 g without a declaration.
+TEST(TuneMotion, AircraftFileReadsTheCueFormatAndTheTotalConvention) {
+  constexpr double kFzTol = 1e-12;  // one addition of g, rounded
+  testing::TempDir t;
+  std::string total = "# a recording\n# specific_force: total\nt,fx,fy,fz,p,q,r\n", incremental = "t,fx,fy,fz,p,q,r\n";
+  for (int k = 0; k <= 200; ++k) {
+    const double dfz = 0.5 * std::sin(0.05 * k), tk = k * 0.01;
+    char row[160];
+    std::snprintf(row, sizeof row, "%.2f,0.1,0,%.17g,0,0,0\n", tk, dfz - kGravity);
+    total += row;
+    std::snprintf(row, sizeof row, "%.2f,0.1,0,%.17g,0,0,0\n", tk, dfz);
+    incremental += row;
+  }
+  testing::WriteFile(t / "total.csv", total);
+  testing::WriteFile(t / "incremental.csv", incremental);
+  const auto a = ReadAircraftMotionCsv(t / "total.csv", 0.01), b = ReadAircraftMotionCsv(t / "incremental.csv", 0.01);
+  ASSERT_EQ(a.motion.size(), b.motion.size());
+  for (size_t k = 0; k < a.motion.size(); ++k) {
+    EXPECT_NEAR(a.motion[k].fz, b.motion[k].fz, kFzTol) << k;
+    EXPECT_EQ(a.motion[k].fx, 0.1);
+  }
+  // A bad cell is named by file, line and column.
+  testing::WriteFile(t / "cell.csv", "# c\nt,fx,fy,fz,p,q,r\n0,0,0,0,0,0,0\n0.01,0,x,0,0,0,0\n");
+  try {
+    ReadAircraftMotionCsv(t / "cell.csv", 0.01);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cell.csv:4: column 'fy'"), std::string::npos) << e.what();
+  }
 }
 
 // --- the search -------------------------------------------------------------------

@@ -157,11 +157,14 @@ struct MotionRecord {
   std::vector<washout::AircraftMotion> motion;
 };
 
-// Aircraft motion CSV: columns t (s; from 0, uniform at dt), fx, fy, fz
-// (m/s^2, specific force minus level 1 g, body axes), p, q, r (rad/s), and
-// optionally phi, theta, psi (rad; otherwise integrated from the body rates
-// through the Euler kinematics, trapezoid, from 0). p_dot, q_dot, r_dot by
-// central differences (one-sided at the ends). Other columns are ignored.
+// Aircraft motion CSV, the format `cue --motion` reads (ReadMotionCsv, cue.h:
+// '#' header comments, errors by line): columns t (s; from 0, uniform at
+// dt), fx, fy, fz (m/s^2, body axes; specific force minus level 1 g unless
+// the header comment declares `specific_force: total`, when 1 g is added to
+// fz), p, q, r (rad/s), and optionally phi, theta, psi (rad; otherwise
+// integrated from the body rates through the Euler kinematics, trapezoid,
+// from 0). p_dot, q_dot, r_dot by central differences (one-sided at the
+// ends). Other columns are ignored.
 MotionRecord ReadAircraftMotionCsv(const std::string& file, double dt);
 // A run CSV: the aircraft's roll phi (deg in the file); p and p_dot by
 // central differences (the roll task's aircraft rolls only, so p = phi_dot).
