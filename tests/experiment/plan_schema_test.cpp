@@ -8,7 +8,9 @@
 #include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <filesystem>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -187,6 +189,7 @@ TEST(PlanSchema, RepetitionsAreRequiredWithSubjectsOnly) {
 struct Bound {
   std::string key, from, to, named;
 };
+void PrintTo(const Bound& b, std::ostream* os) { *os << b.to; }
 
 class OutOfBound : public ::testing::TestWithParam<Bound> {};
 
@@ -214,7 +217,11 @@ INSTANTIATE_TEST_SUITE_P(Plan, OutOfBound,
                                            Bound{"seed", "seed: 7", "seed: -1", "seed"},
                                            Bound{"conditions[].display.gain", "gain: 2", "gain: 0",
                                                  "conditions[1].display.gain"}),
-                         [](const auto& i) { return std::to_string(i.index); });
+                         [](const auto& i) {
+                           std::string n;  // "repetitions_0", "gain_0": the value set, as a test name
+                           for (char c : i.param.to) n += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+                           return n + "_" + std::to_string(i.index);
+                         });
 
 }  // namespace
 }  // namespace cybercue::experiment

@@ -8,12 +8,13 @@
 
 namespace cybercue::io {
 
-// items joined with sep between them ("a, b, c"); "" for none.
+// items joined with sep between them ("a, b, c"; an empty item keeps its
+// place: ", b"); "" for none.
 inline std::string Join(const std::vector<std::string>& items, std::string_view sep = ", ") {
   std::string s;
-  for (const auto& x : items) {
-    if (!s.empty()) s += sep;
-    s += x;
+  for (size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) s += sep;
+    s += items[i];
   }
   return s;
 }
