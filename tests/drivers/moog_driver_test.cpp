@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common/cli.h"
 #include "cybercue/config/platform_file.h"
 #include "cybercue/drivers/moog_driver.h"
 #include "cybercue/drivers/moog_emulator.h"
@@ -328,7 +329,8 @@ TEST(PlatformLimits, BadEnvelopeOrVelocityIsAOneLineErrorNamingTheKey) {
     const size_t at = text.find(edit.first);
     ASSERT_NE(at, std::string::npos) << edit.first;
     text.replace(at, edit.first.size(), edit.second);
-    const std::string f = ::testing::TempDir() + "/moog-bad.yaml";
+    const testing::TempDir dir;  // removed with the file after the case
+    const std::string f = dir / "moog-bad.yaml";
     { std::ofstream(f) << text; }
     try {
       config::LoadPlatformConfig(f);

@@ -10,8 +10,8 @@
 #include <string>
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
+#include "common/cli.h"
 #include "cybercue/config/platform_file.h"
 #include "cybercue/io/csv.h"
 #include "cybercue/platform/platform_config.h"
@@ -29,7 +29,8 @@ struct CliRun {
 };
 
 CliRun Cli(const std::string& args) {
-  const std::string err_file = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "-cli.err";
+  const testing::TempDir dir;  // removed with the file on return
+  const std::string err_file = dir / "cli.err";
   const std::string cmd = std::string(CYBERCUE_BIN) + " " + args + " 2>" + err_file;
   CliRun r{};
   FILE* p = popen(cmd.c_str(), "r");
@@ -81,8 +82,8 @@ TEST(CliTest, FkInvertsIk) {
 }
 
 TEST(CliTest, BatchIkWritesAllRows) {
-  const std::string in = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "-poses.csv",
-                    out = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "-legs.csv";
+  const testing::TempDir dir;
+  const std::string in = dir / "poses.csv", out = dir / "legs.csv";
   std::ofstream(in) << "x,y,z,roll,pitch,yaw\n0,0,0,0,0,0\n0.1,0,0,0,0,10\n0,0.05,-0.1,3,2,1\n";
   std::filesystem::remove(out);
   const CliRun r = Cli("ik --poses " + in + " --out " + out);
@@ -98,8 +99,8 @@ TEST(CliTest, BatchIkWritesAllRows) {
 }
 
 TEST(CliTest, BadInputIsOneLineNonZeroAndNoFile) {
-  const std::string in = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "-bad-poses.csv",
-                    out = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "-bad-legs.csv";
+  const testing::TempDir dir;
+  const std::string in = dir / "bad-poses.csv", out = dir / "bad-legs.csv";
   std::ofstream(in) << "x,y,z,roll,pitch\n0,0,0,0,0\n";
   std::filesystem::remove(out);
   for (const std::string& args :

@@ -1,6 +1,7 @@
 // Stewart kinematics: IK against an independent formulation, Jacobian against
 // finite differences, IK <-> FK round trip, loud FK failure, and geometry
 // validation errors naming file and key.
+#include "common/cli.h"
 #include "cybercue/platform/stewart.h"
 
 #include <cmath>
@@ -12,7 +13,6 @@
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include "cybercue/config/platform_file.h"
 #include "cybercue/platform/platform_config.h"
@@ -150,7 +150,8 @@ std::string SimonaText() {
 }
 
 std::string ErrorFor(const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "-bad-platform.yaml";
+  const testing::TempDir dir;  // removed with the file on return
+  const std::string path = dir / "bad-platform.yaml";
   std::ofstream(path) << text;
   try {
     config::LoadPlatformConfig(path);

@@ -12,8 +12,8 @@
 #include <string>
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
+#include "common/cli.h"
 #include "cybercue/config/chain_file.h"
 #include "cybercue/config/task_config.h"
 #include "cybercue/io/csv.h"
@@ -86,7 +86,8 @@ TEST(ChainYamlTest, ShippedEq1FileEqualsFactory) {
 }
 
 std::string WriteTemp(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "-" + name;
+  static const testing::TempDir dir;  // removed with its files when the test program exits
+  const std::string path = dir / name;
   std::ofstream(path) << text;
   return path;
 }
