@@ -44,9 +44,11 @@ def main(out):
             label = "%s -> %s%s" % (t["input"], oname, "" if o["main"] else " (cross)")
             style = "o-" if o["main"] else "s--"
             ag.loglog(w, [max(x, 1e-12) for x in g], style, color=color, label=label, ms=4)
-            ag.loglog(w, [max(x, 1e-12) for x in ga], "-", color=color, lw=0.6, alpha=0.7)
+            if all(x is not None for x in ga):  # null: a planner, no linear description
+                ag.loglog(w, [max(x, 1e-12) for x in ga], "-", color=color, lw=0.6, alpha=0.7)
             ap.semilogx(w, ph, style, color=color, ms=4)
-            ap.semilogx(w, pa, "-", color=color, lw=0.6, alpha=0.7)
+            if all(x is not None for x in pa):
+                ap.semilogx(w, pa, "-", color=color, lw=0.6, alpha=0.7)
             lim = [p for p in pts if p["limited"]]
             if lim:
                 ag.loglog([p["omega"] for p in lim], [max(p["gain"], 1e-12) for p in lim], "x", color="red", ms=9,

@@ -80,6 +80,7 @@ int RunOmctCommand(const OmctOptions& o) {
 
   const auto t0 = std::chrono::steady_clock::now();
   const auto points = cueing::RunOmct(def, chain, pcfg, actuator);
+  const bool linear = cueing::HasLinearResponse(chain);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::vector<double> perr(points.size(), 0.0);
   std::vector<bool> noticed(points.size(), false);
@@ -114,7 +115,8 @@ int RunOmctCommand(const OmctOptions& o) {
   {
     std::ofstream js(dir / "omct.json");
     js << "{\n  \"platform\": " << JsonString(pfile) << ",\n  \"washout\": " << JsonString(wlabel)
-       << ",\n  \"tests_file\": " << JsonString(tfile) << ",\n  \"actuator\": " << (actuator ? "true" : "false");
+       << ",\n  \"tests_file\": " << JsonString(tfile) << ",\n  \"actuator\": " << (actuator ? "true" : "false")
+       << ",\n  \"linear_description\": " << (linear ? "true" : "false");
     if (actuator)
       js << ",\n  \"actuator_model\": {\"bandwidth_hz\": "
          << io::FormatNumber(pcfg.motion_model.bandwidth_hz, io::General(10))
@@ -132,9 +134,11 @@ int RunOmctCommand(const OmctOptions& o) {
          << ", \"omega\": " << io::FormatNumber(p.omega, io::General(10))
          << ", \"gain\": " << io::FormatNumber(p.gain, io::General(10))
          << ", \"phase_deg\": " << io::FormatNumber(p.phase_deg, io::General(10))
-         << ", \"limited\": " << (p.limited ? "true" : "false")
-         << ", \"analytic_gain\": " << io::FormatNumber(std::abs(p.analytic), io::General(10))
-         << ", \"analytic_phase_deg\": " << io::FormatNumber(std::arg(p.analytic) * 180.0 / M_PI, io::General(10));
+         << ", \"limited\": " << (p.limited ? "true" : "false") << ", \"amplitude\": "
+         << io::FormatNumber(p.amplitude, io::General(10)) << ", \"analytic_gain\": "
+         << (p.linear ? io::FormatNumber(std::abs(p.analytic), io::General(10)) : "null")
+         << ", \"analytic_phase_deg\": "
+         << (p.linear ? io::FormatNumber(std::arg(p.analytic) * 180.0 / M_PI, io::General(10)) : "null");
       if (perc)
         js << ", \"perceived_error\": " << io::FormatNumber(perr[i], io::General(10))
            << ", \"noticeable\": " << (noticed[i] ? "true" : "false");
@@ -154,6 +158,11 @@ int RunOmctCommand(const OmctOptions& o) {
   std::printf("omct: %zu tests x %zu frequencies (%s, %s, actuator model %s) in %.2f s\n", def.tests.size(),
               def.frequencies.size(), pfile.c_str(), wlabel.c_str(), actuator ? "on" : "off", secs);
   std::printf("omct: %d of %d test points limited (marked in omct.csv)\n", limited, mains);
+  if (!linear)
+    std::printf(
+        "omct: %s is a planner (type: mpc) with no linear description: every point is a describing function at "
+        "its test's amplitude (omct.json's amplitude); analytic_gain and analytic_phase_deg are null\n",
+        wlabel.c_str());
   if (perc)
     std::printf("omct: %d of %zu points noticeable at the test amplitudes (%s)\n", noticeable, points.size(),
                 perc->name.c_str());

@@ -6,6 +6,7 @@
 type: mpc
 platform: ../platform/simona.yaml
 perception: ../perception/telban-cardullo-2005.yaml   # canals and otoliths of the cost
+pilot_reference_point: {cabin: [0, 0, -1]}   # m, the pilot's head from the platform origin (z down), as classical.yaml
 horizon: {steps: 10, step_s: 0.1}     # N control steps of step_s (s)
 reference: {mode: held}               # the aircraft input held over the horizon
 weights:

@@ -77,6 +77,20 @@ void RegisterChainType(const std::string& type, ChainTypeLoader loader) {
   ChainTypes().push_back({type, loader});
 }
 
+void ReadPilotReferencePoint(io::YamlMap& map, ChainSpec* spec) {
+  if (!map.Has("pilot_reference_point")) return;
+  auto rp = map.Map("pilot_reference_point");
+  if (rp.Has("aircraft")) {
+    const auto v = rp.Numbers("aircraft", 3);
+    spec->aircraft_point = {v[0], v[1], v[2]};
+  }
+  if (rp.Has("cabin")) {
+    const auto v = rp.Numbers("cabin", 3);
+    spec->cabin_point = {v[0], v[1], v[2]};
+  }
+  rp.Finish();
+}
+
 ChainSpec ChainSpecFromYaml(io::YamlMap& map) {
   if (map.Has("type")) {
     const std::string type = map.String("type");
@@ -91,18 +105,7 @@ ChainSpec ChainSpecFromYaml(io::YamlMap& map) {
   }
   ChainSpec spec;
   spec.source = map.file();
-  if (map.Has("pilot_reference_point")) {
-    auto rp = map.Map("pilot_reference_point");
-    if (rp.Has("aircraft")) {
-      const auto v = rp.Numbers("aircraft", 3);
-      spec.aircraft_point = {v[0], v[1], v[2]};
-    }
-    if (rp.Has("cabin")) {
-      const auto v = rp.Numbers("cabin", 3);
-      spec.cabin_point = {v[0], v[1], v[2]};
-    }
-    rp.Finish();
-  }
+  ReadPilotReferencePoint(map, &spec);
   if (map.Has("scale")) {
     auto sc = map.Map("scale");
     for (int i = 0; i < 6; ++i) spec.shaping.scale[static_cast<size_t>(i)] = sc.Number(kShaped[i], 1.0);

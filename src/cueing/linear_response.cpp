@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "cybercue/error.h"
+
 namespace cybercue::cueing {
 namespace {
 constexpr const char* kChannels[] = {"fx", "fy", "fz", "p", "q", "r"};
@@ -39,7 +41,11 @@ Complex ActuatorResponse(const platform::MotionModelParams* m, double omega) {
   return wn * wn * std::exp(-s * m->delay_s) / (s * s + 2.0 * m->damping * wn * s + wn * wn);
 }
 
+bool HasLinearResponse(const washout::ChainSpec& chain) { return chain.stage == nullptr; }
+
 Response6 LinearPoseResponse(const washout::ChainSpec& chain, Channel input, double omega) {
+  if (!HasLinearResponse(chain))
+    throw InputError(chain.source + ": a planner chain (type: mpc) has no linear frequency response");
   const Complex s(0.0, omega);
   // Aircraft motion amplitudes: f (3), w (3), w_dot (3), attitude (3).
   Complex f[3] = {}, w[3] = {}, wd[3] = {}, att[3] = {};

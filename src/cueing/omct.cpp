@@ -11,6 +11,7 @@
 #include "cybercue/config/task_config.h"
 #include "cybercue/io/yaml_reader.h"
 #include "cybercue/platform/motion_system.h"
+#include "cybercue/units.h"
 
 namespace cybercue::cueing {
 namespace {
@@ -157,7 +158,12 @@ std::vector<OmctPoint> RunOmct(const OmctDefinition& def, const washout::ChainSp
                                        def.window_s, dt))
                  .first;
       const SineRun& run = it->second;
-      const Response6 lin = LinearCueResponse(chain, model, test.input, w);
+      // A planner has no transfer function to compare with: its points are
+      // describing functions at the test's amplitude.
+      const bool linear = HasLinearResponse(chain);
+      Response6 lin;
+      lin.fill(Complex(kNaN, kNaN));
+      if (linear) lin = LinearCueResponse(chain, model, test.input, w);
       std::vector<int> outs{test.output};
       outs.insert(outs.end(), test.cross.begin(), test.cross.end());
       for (size_t i = 0; i < outs.size(); ++i) {
@@ -171,7 +177,9 @@ std::vector<OmctPoint> RunOmct(const OmctDefinition& def, const washout::ChainSp
         p.gain = std::abs(p.response);
         p.phase_deg = std::arg(p.response) * 180.0 / M_PI;
         p.limited = run.limited;
+        p.amplitude = test.amplitude;
         p.analytic = lin[static_cast<size_t>(outs[i])];
+        p.linear = linear;
         out.push_back(p);
       }
     }

@@ -464,6 +464,12 @@ TuneSpec LoadTuneSpec(const std::string& file) {
   s.platform = config::LoadPlatformConfig(s.platform_file);
   s.chain_file = io::ResolveRelative(root.String("chain"), file);
   s.chain = config::LoadChainSpec(s.chain_file);
+  // Every objective is the chain's linear frequency response and every
+  // parameter a path into its channels: a planner has neither.
+  if (!HasLinearResponse(s.chain))
+    root.Fail("chain", "'" + s.chain_file +
+                           "' is a planner chain (type: mpc), with no linear response or channel parameters to tune; "
+                           "tune a classical chain (compare a planner with scripts/compare_cueing.py)");
 
   LoadParameters(root, s);
   LoadMotionSet(root, file, s);

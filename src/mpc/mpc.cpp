@@ -276,8 +276,12 @@ int MpcPlanner::BuildModel() {
     pose(4) += (*xn)(13);
     vel(3) += (*xn)(14);
     vel(4) += (*xn)(15);
+    // Rotational acceleration at the pilot's point: alpha x r (the centripetal
+    // part is second order, dropped with the rest of the linearisation).
+    const Eigen::Vector3d alpha(u(3) + u(6), u(4) + u(7), u(5));
+    const Eigen::Vector3d lever = alpha.cross(spec.cabin_point);
     VectorXd s(kAxes);
-    s << u(0) + g * pose(4), u(1) - g * pose(3), u(2), vel(3), vel(4), vel(5);
+    s << u(0) + lever(0) + g * pose(4), u(1) + lever(1) - g * pose(3), u(2) + lever(2), vel(3), vel(4), vel(5);
     const VectorXd zp = x.segment(kPerc, np);
     const VectorXd zn = I.Ap * zp + I.Bp * s;
     xn->segment(kPerc, np) = zn;
@@ -703,6 +707,18 @@ MpcSpec MpcSpecFromYaml(io::YamlMap& map) {
   // below what the pilot notices there.
   s.rotation_threshold = std::min(perc.rotation_threshold[0], perc.rotation_threshold[1]);
   s.tilt_rate = 0.8 * s.rotation_threshold;
+  {
+    // The same key as a classical chain's. The planner takes the aircraft
+    // motion as given (its oracle rows too), so it must already be the
+    // motion at the pilot's point.
+    washout::ChainSpec points;
+    config::ReadPilotReferencePoint(map, &points);
+    if (!points.aircraft_point.isZero())
+      map.Fail("pilot_reference_point.aircraft",
+               "a type: mpc chain takes the aircraft motion at the pilot's point; give [0, 0, 0] "
+               "and transfer the motion before (the cabin point is supported)");
+    s.cabin_point = points.cabin_point;
+  }
   const io::Range nonneg = io::Range::NonNegative(), pos = io::Range::Positive();
   if (map.Has("horizon")) {
     auto h = map.Map("horizon");
@@ -800,7 +816,9 @@ MpcSpec MpcSpecFromYaml(io::YamlMap& map) {
 washout::ChainSpec MpcChainFromYaml(io::YamlMap& map) {
   washout::ChainSpec c;
   c.source = map.file();
-  c.stage = std::make_shared<MpcFactory>(MpcSpecFromYaml(map));
+  const MpcSpec s = MpcSpecFromYaml(map);
+  c.cabin_point = s.cabin_point;  // where cue and omct evaluate the cue
+  c.stage = std::make_shared<MpcFactory>(s);
   return c;
 }
 

@@ -21,4 +21,10 @@ void RegisterChainType(const std::string& type, ChainTypeLoader loader);
 washout::ChainSpec LoadChainSpec(const std::string& file);
 washout::ChainSpec ChainSpecFromYaml(io::YamlMap& map);
 
+// The optional `pilot_reference_point: {aircraft: [x, y, z], cabin: [x, y, z]}`
+// (m; the aircraft one from the c.g. in body axes, the cabin one from the
+// platform origin in platform axes) of a chain file, into `spec` (a missing
+// key leaves its point as it is). Every chain type reads it here.
+void ReadPilotReferencePoint(io::YamlMap& map, washout::ChainSpec* spec);
+
 }  // namespace cybercue::config

@@ -38,7 +38,13 @@ bool ParseSimOutput(const std::string& s, int* out);
 // Actuator response A(j omega) (1 when `model` is null).
 Complex ActuatorResponse(const platform::MotionModelParams* model, double omega);
 
+// True when the chain is channels of linear filters with a frequency
+// response; false for a planner (`type: mpc`, ChainSpec::stage), whose
+// response is a describing function that depends on the amplitude.
+bool HasLinearResponse(const washout::ChainSpec& chain);
+
 // Complex pose amplitudes (x, y, z m; roll, pitch, yaw rad) per unit input.
+// Both functions throw InputError for a chain without a linear response.
 Response6 LinearPoseResponse(const washout::ChainSpec& chain, Channel input, double omega);
 // Complex simulator-cue amplitudes (f_x_sim..r_sim) per unit input, with the
 // actuator model when `model` is not null.

@@ -10,8 +10,11 @@
 //   each DOF (x, y, z, roll, pitch, yaw) and two tilt
 //   DOFs (roll_t, pitch_t):  q+ = q + dt v + dt^2/2 a,  v+ = v + dt a
 //   pose      = (x, y, z, roll + roll_t, pitch + pitch_t, yaw)
-//   simulator specific force (minus level 1 g, linearised about level):
-//     f_x = a_x + g (pitch + pitch_t),  f_y = a_y - g (roll + roll_t),  f_z = a_z
+//   simulator specific force at the pilot reference point r (platform frame,
+//   `pilot_reference_point.cabin`; minus level 1 g, linearised about level
+//   and rest, alpha the rotational accelerations (roll + roll_t, pitch +
+//   pitch_t, yaw)''):
+//     f = a + alpha x r + g (pitch + pitch_t, -(roll + roll_t), 0)
 //   simulator angular velocity  w = (roll + roll_t, pitch + pitch_t, yaw)'
 //   perceived motion: the canal model H_c on w and the otolith model H_o on f,
 //   per axis (cueing/perception.h), discretised exactly for a zero-order hold,
@@ -58,6 +61,8 @@
 //   type: mpc
 //   platform: ../platform/simona.yaml
 //   perception: ../perception/telban-cardullo-2005.yaml
+//   pilot_reference_point: {cabin: [0, 0, -1]}   # m; `aircraft` must be 0 (the
+//                                      #   input is the motion at the pilot's point)
 //   horizon: {steps: 10, step_s: 0.1}
 //   reference: {mode: held}            # held | decay (+ tau_s) | oracle (+ file,
 //                                      #   specific_force: total|incremental when
@@ -100,6 +105,10 @@ struct MpcSpec {
   double leg_min = 0.0, leg_max = 0.0, leg_speed_max = 0.0;  // m, m/s
   Eigen::Matrix<double, 6, 1> neutral_legs = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, 6> jacobian = Eigen::Matrix<double, 6, 6>::Zero();
+  // m, platform frame: the pilot's head from the platform origin, where the
+  // simulator's specific force is modelled (the chain file's
+  // pilot_reference_point.cabin; `cue` and `omct` evaluate it there too).
+  Eigen::Vector3d cabin_point = Eigen::Vector3d::Zero();
   int steps = 10;       // N
   double step_s = 0.1;  // s, a multiple of the chain's dt
   Reference reference = Reference::kHeld;
