@@ -134,9 +134,9 @@ int RunOmctCommand(const OmctOptions& o) {
          << ", \"omega\": " << io::FormatNumber(p.omega, io::General(10))
          << ", \"gain\": " << io::FormatNumber(p.gain, io::General(10))
          << ", \"phase_deg\": " << io::FormatNumber(p.phase_deg, io::General(10))
-         << ", \"limited\": " << (p.limited ? "true" : "false") << ", \"amplitude\": "
-         << io::FormatNumber(p.amplitude, io::General(10)) << ", \"analytic_gain\": "
-         << (p.linear ? io::FormatNumber(std::abs(p.analytic), io::General(10)) : "null")
+         << ", \"limited\": " << (p.limited ? "true" : "false")
+         << ", \"amplitude\": " << io::FormatNumber(p.amplitude, io::General(10))
+         << ", \"analytic_gain\": " << (p.linear ? io::FormatNumber(std::abs(p.analytic), io::General(10)) : "null")
          << ", \"analytic_phase_deg\": "
          << (p.linear ? io::FormatNumber(std::arg(p.analytic) * 180.0 / M_PI, io::General(10)) : "null");
       if (perc)
