@@ -1,6 +1,7 @@
 # The classical chain (config/washout/classical.yaml) tuned for
 # config/platform/simona.yaml on the MPC comparison's motion set (the roll
-# task, bank-to-bank, surge steps): the baseline of docs/cueing-mpc.md.
+# task, bank-to-bank, surge steps, the JSBSim c172 flight): the baseline of
+# docs/cueing-mpc.md.
 #   cybercue tune --spec config/tune/classical-simona.yaml --out DIR --jobs 2
 # DIR/washout.yaml is shipped as config/washout/classical-tuned.yaml.
 platform: ../platform/simona.yaml
@@ -22,7 +23,7 @@ parameters:
 motion:
   closed_loop:
     - {condition: one-to-one, runs: 1, seed: 1}
-  aircraft: [bank-to-bank.csv, surge-steps.csv]
+  aircraft: [bank-to-bank.csv, surge-steps.csv, jsbsim-c172-manoeuvres.csv]
 objective:
   type: schroeder
   channels: [p, fx]

@@ -1,13 +1,14 @@
 # The classical chain tuned for config/platform/simona.yaml on the MPC comparison motion set,
 # written by: cybercue tune --spec config/tune/classical-simona.yaml --out DIR --jobs 1 (DIR/washout.yaml)
+# Written by cybercue tune from config/tune/classical-simona.yaml
 # base chain config/washout/classical.yaml, platform config/platform/simona.yaml
-# tuned: scale.p = 0.7475, roll.blocks[0].omega = 0.4108, sway.blocks[0].omega = 4.73, scale.fx = 0.9538
-# stroke used 0.7989 (limit 0.800), leg speed used 0.3108 (knee 0.800), limiter idle on 3 records
-# fidelity cost 1.8568344905505936: p 0.691 / 22.3 deg (high); fx 0.992 / -25.2 deg
+# tuned: scale.p = 0.3977, roll.blocks[0].omega = 0.08776, sway.blocks[0].omega = 4.683, scale.fx = 0.951
+# stroke used 0.7957 (limit 0.800), leg speed used 0.3614 (knee 0.800), limiter idle on 4 records
+# fidelity cost 3.0146355606245523: p 0.396 / 5.0 deg (medium); fx 0.989 / -25.2 deg
 pilot_reference_point:
   aircraft: [0, 0, 0]   # m
   cabin: [0, 0, -1]      # m
-scale: {fx: 0.9538, fy: 0.6, fz: 0.6, p: 0.7475, q: 0.6, r: 0.6}
+scale: {fx: 0.951, fy: 0.6, fz: 0.6, p: 0.3977, q: 0.6, r: 0.6}
 limit: {fx: 10, fy: 10, fz: 10, p: 1, q: 1, r: 1}   # m/s^2, rad/s
 channels:
   - name: surge
@@ -21,7 +22,7 @@ channels:
     input: ay
     output: y
     blocks:
-      - {type: high_pass, order: 3, omega: 4.73, zeta: 1, omega_b: 0.25, k: 1}
+      - {type: high_pass, order: 3, omega: 4.683, zeta: 1, omega_b: 0.25, k: 1}
       - {type: integrator}
       - {type: integrator}
   - name: heave
@@ -35,7 +36,7 @@ channels:
     input: phi_dot
     output: roll
     blocks:
-      - {type: high_pass, order: 1, omega: 0.4108, k: 1}
+      - {type: high_pass, order: 1, omega: 0.08776, k: 1}
       - {type: integrator}
   - name: pitch
     input: theta_dot
