@@ -114,9 +114,12 @@ def self_test():
     assert abs(v - 0.49) <= 0.02 * 0.49 and abs(s - 0.7) < 0.02, (s, v)
     s, v, ev = bisect_scale(lambda s: 0.5 * s, 0.8, 0.1, 1.0, 0.02)  # out of reach: the closest end
     assert s == 1.0 and v == 0.5
+    # infinite past 0.6 (the limiter acts): the largest finite scale below the target
+    s, v, ev = bisect_scale(lambda s: s if s < 0.6 else math.inf, 0.8, 0.05, 1.2, 0.02)
+    assert 0.59 < s < 0.6 and v == s, (s, v)
     legs = [[1.0] * 6, [1.0] * 5 + [1.02], [1.0] * 5 + [1.2], [0.5] * 6]
     assert count_leg_violations(legs, 0.8, 1.15, 3.0, 0.01) == 2  # 1.2 out; the drop to 0.5 too fast
-    print("compare_cueing self-test: 7 passed, 0 failed")
+    print("compare_cueing self-test: 8 passed, 0 failed")
 
 
 # --- files ------------------------------------------------------------------
@@ -301,9 +304,11 @@ def main():
             cache = {}
 
             def stroke(s):
+                # A scale whose run drives the limiter is past what the MPC
+                # may use (its target is 0 limiter ticks): beyond any stroke.
                 path = os.path.join(work, "mpc-%s-s%.4f.yaml" % (name.replace(" ", "_"), s))
                 cache[s] = cue.run(mfile, scaled_mpc_chain(args.mpc, s, h, path), percs[0])
-                return cache[s]["stroke"]
+                return cache[s]["stroke"] if cache[s]["limited"] == 0 else math.inf
 
             s, v, evals = bisect_scale(stroke, c0["stroke"], 0.05, 1.2, args.stroke_tol)
             scaled = (s, os.path.join(work, "mpc-%s-s%.4f.yaml" % (name.replace(" ", "_"), s)), evals)

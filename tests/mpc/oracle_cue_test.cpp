@@ -55,7 +55,7 @@ std::string WriteRecording() {
 TEST(MpcOracleCue, PerceivedErrorLowerThanHeldOnARecording) {
   // The oracle is better on the axis it previews (fx, the steps) and in the
   // combined error; at least this much (measured: docs/cueing-mpc.md).
-  constexpr double kMinGain = 0.15;  // relative reduction of the fx perceived RMS error (31 % measured)
+  constexpr double kMinGain = 0.15;  // relative reduction of the fx perceived RMS error (44 % measured)
   RegisterMpcChainType();
   const std::string rec = WriteRecording();
   const auto motion = cueing::ReadMotionCsv(rec);
