@@ -360,12 +360,26 @@ double CheckMotion(const MotionSeries& mo, bool att) {
   return dt_in;
 }
 
+}  // namespace
+
+void CheckIncrementalFz(const MotionSeries& mo, const std::string& remedy) {
+  if (mo.t.empty() || mo.fz.empty()) return;
+  const double t0 = mo.t[0];
+  double s = 0.0;
+  size_t cnt = 0;
+  for (size_t k = 0; k < mo.t.size() && (cnt == 0 || mo.t[k] - t0 < 1.0); ++k, ++cnt) s += mo.fz[k];
+  const double mean = s / static_cast<double>(cnt);
+  if (std::abs(std::abs(mean) - kGravity) < 0.3 * kGravity)
+    throw InputError(mo.source + ": fz looks like it includes gravity (mean " + io::FormatNumber(mean, io::Fixed(2)) +
+                     " m/s^2 over the first 1 s): " + remedy);
+}
+
+namespace {
+
 // The specific-force convention: the option's or the file's (they must
 // agree when both are given; one of them must be). An incremental fz whose
 // first second averages near +-1 g is refused: it includes gravity.
 SpecificForce ResolveSpecificForce(const MotionSeries& mo, SpecificForce sf) {
-  const size_t n = mo.t.size();
-  const double t0 = mo.t[0];
   if (sf != SpecificForce::kUndeclared && mo.declared != SpecificForce::kUndeclared && sf != mo.declared)
     throw InputError(mo.source + ":" + std::to_string(mo.declared_line) + ": the file declares specific_force: " +
                      SpecificForceName(mo.declared) + ", the option says " + SpecificForceName(sf));
@@ -374,15 +388,7 @@ SpecificForce ResolveSpecificForce(const MotionSeries& mo, SpecificForce sf) {
     throw InputError(mo.source +
                      ": the specific-force convention is undeclared: pass --specific-force total|incremental "
                      "or add the header comment '# specific_force: total|incremental'");
-  if (sf == SpecificForce::kIncremental) {
-    double s = 0.0;
-    size_t cnt = 0;
-    for (size_t k = 0; k < n && (cnt == 0 || mo.t[k] - t0 < 1.0); ++k, ++cnt) s += mo.fz[k];
-    const double mean = s / static_cast<double>(cnt);
-    if (std::abs(std::abs(mean) - kGravity) < 0.3 * kGravity)
-      throw InputError(mo.source + ": fz looks like it includes gravity (mean " + io::FormatNumber(mean, io::Fixed(2)) +
-                       " m/s^2 over the first 1 s): pass --specific-force total");
-  }
+  if (sf == SpecificForce::kIncremental) CheckIncrementalFz(mo, "pass --specific-force total");
   return sf;
 }
 

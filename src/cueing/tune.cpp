@@ -418,8 +418,9 @@ const io::Schema<TuneSpec>& TuneSpecSchema() {
              "recorded run CSVs (phi; p, p_dot by central differences)");
     declared("motion.aircraft", "list of paths", "none", "existing files",
              "aircraft motion CSVs as `cue --motion` reads them (`t fx fy fz p q r`, optional `phi theta psi`; fz "
-             "minus level 1 g unless the header declares `# specific_force: total`); with closed_loop and runs, at "
-             "least one record in total");
+             "minus level 1 g unless the header declares `# specific_force: total`; an undeclared file whose fz "
+             "averages within 30 % of 1 g over its first second is refused); with closed_loop and runs, at least one "
+             "record in total");
     declared("objective.type", "`schroeder` \\| `perceived` \\| `omct`", "schroeder", "", "the cost (see *Objective*)");
     declared("objective.channels", "list of fx fy fz p q r", "[p]", ">= 1", "schroeder, perceived: aircraft channels");
     declared("objective.frequency_rad_s", "number, rad/s", "1", "> 0", "schroeder: the frequency of G_c and phi_c");
@@ -497,6 +498,9 @@ TuneSpec LoadTuneSpec(const std::string& file) {
 MotionRecord ReadAircraftMotionCsv(const std::string& file, double dt) {
   // cue's reader: header comments, the declared convention, errors by line.
   const MotionSeries mo = ReadMotionCsv(file);
+  // Undeclared is read as incremental: refuse one that is not.
+  if (mo.declared != SpecificForce::kTotal)
+    CheckIncrementalFz(mo, "declare it with the header comment '# specific_force: total'");
   const std::vector<double>& t = mo.t;
   CheckTime(t, dt, file);
   const size_t n = t.size();

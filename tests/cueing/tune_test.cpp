@@ -286,6 +286,17 @@ TEST(TuneMotion, AircraftFileReadsTheCueFormatAndTheTotalConvention) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("cell.csv:4: column 'fy'"), std::string::npos) << e.what();
   }
+  // The total file without its declaration is read as incremental: its fz
+  // (about -g) is refused, naming the file and the header comment to add.
+  testing::WriteFile(t / "undeclared.csv", total.substr(total.find("t,fx")));
+  try {
+    ReadAircraftMotionCsv(t / "undeclared.csv", 0.01);
+    FAIL() << "an undeclared total-convention file was read as incremental";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("undeclared.csv: fz looks like it includes gravity"), std::string::npos) << m;
+    EXPECT_NE(m.find("# specific_force: total"), std::string::npos) << m;
+  }
 }
 
 // --- the search -------------------------------------------------------------------

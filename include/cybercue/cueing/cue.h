@@ -69,6 +69,12 @@ struct MotionSeries {
 // specific_force comment. The time axis is checked by Cue().
 MotionSeries ReadMotionCsv(const std::string& file);
 
+// Refuses motion read as incremental whose fz averages within 30 % of 1 g
+// (either sign) over its first second: it includes gravity. InputError
+// "<file>: fz looks like it includes gravity (mean M m/s^2 over the first
+// 1 s): <remedy>".
+void CheckIncrementalFz(const MotionSeries& mo, const std::string& remedy);
+
 struct CueOptions {
   // The convention of fx, fy, fz. kUndeclared: the file's header comment must
   // state it (and must agree when both do).
