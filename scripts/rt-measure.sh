@@ -13,8 +13,9 @@
 # STICK_RATE_FACTOR (default 1) sets the stick's rate relative to the host's:
 # at 1 the two loops lock at one arbitrary phase, so one run sees one wait; at
 # e.g. 0.97 the arrival phase sweeps the whole period, which bounds the worst
-# case.
-#   [STICK_RATE_FACTOR=0.97] scripts/rt-measure.sh BUILD_BIN_DIR OUT_DIR [DURATION_S] [RATES...]
+# case. HOST_ARGS (default "--condition k1-w0.5") are the host's motion
+# arguments, e.g. HOST_ARGS="--condition k1-w0.5 --washout config/washout/mpc.yaml".
+#   [STICK_RATE_FACTOR=0.97] [HOST_ARGS=...] scripts/rt-measure.sh BUILD_BIN_DIR OUT_DIR [DURATION_S] [RATES...]
 set -euo pipefail
 BIN=${1:?bin dir}/cybercue
 OUT=${2:?out dir}
@@ -24,12 +25,13 @@ RATES=${*:-100 500}
 mkdir -p "$OUT"
 HERE=$(cd "$(dirname "$0")" && pwd)
 FACTOR=${STICK_RATE_FACTOR:-1}
+HOST_ARGS=${HOST_ARGS:---condition k1-w0.5}
 for R in $RATES; do
   SR=$(awk -v r="$R" -v f="$FACTOR" 'BEGIN { printf "%g", r * f }')
   "$HERE/netns-run.sh" "
     taskset -c 1 sh -c 'while :; do :; done' & HOG=\$!
     $BIN rt-probe --rate $R --duration $DUR --cpu 0 --timing-out $OUT/probe-$R.json > /dev/null 2> $OUT/probe-$R.err & P=\$!
-    $BIN host --condition k1-w0.5 --stick lcm --rate $R --duration $DUR --cpu 0 --no-platform \
+    $BIN host $HOST_ARGS --stick lcm --rate $R --duration $DUR --cpu 0 --no-platform \
         --timing-out $OUT/host-$R.json > /dev/null 2> $OUT/host-$R.err & H=\$!
     sleep 0.5
     $BIN stick --sine-amp 5 --sine-freq 0.5 --rate $SR --duration $((DUR - 1)) 2> /dev/null
