@@ -109,14 +109,26 @@ def main(mode, path):
         out.append("#   KN_SEED_SUBJECT: " + ", ".join(f"{k} {v:.3f}" for k, v in KN_SEED_SUBJECT.items()) + ",")
         out.append("#   calibrated for an averaged-data (5 runs) VAF near 80% as in the seed's Fig. 7(f)")
         out.append("#   (single-run VAF near 45%); seed-roll-low-remnant.yaml is the same plan at ~1/3 the K_n.")
+    if mode == "mpc":
+        out.append("# A fifth condition, mpc, flies config/washout/mpc.yaml (the model-predictive chain) with")
+        out.append("# each subject's one-to-one pilot: the simulated pilot's use of the MPC's motion is that")
+        out.append("# model assumption, not a prediction of how people respond (docs/cueing-mpc.md).")
     out.append("# Every closed loop is stable (tests/experiment/experiment_test.cpp, pilot::AnalyzeLoop).")
-    out.append("conditions: [" + ", ".join(c[0] for c in CONDITIONS) + "]")
+    if mode == "mpc":
+        out.append("conditions: [" + ", ".join(c[0] for c in CONDITIONS) + ", {name: mpc, washout: one-to-one}]")
+        out.append("washouts: {mpc: ../washout/mpc.yaml}")
+    else:
+        out.append("conditions: [" + ", ".join(c[0] for c in CONDITIONS) + "]")
     out.append("repetitions: 5")
     out.append("seed: 1")
     out.append("subjects:")
     for s, f in SUBJECTS.items():
         out.append(f"  {s}:")
-        for j, (name, K, w) in enumerate(CONDITIONS):
+        rows = list(enumerate(CONDITIONS))
+        if mode == "mpc":  # the one-to-one pilot, jitter and remnant, flown with the MPC chain
+            j1 = [c[0] for c in CONDITIONS].index("one-to-one")
+            rows.append((j1, ("mpc",) + tuple(CONDITIONS[j1][1:])))
+        for j, (name, K, w) in rows:
             g = gain_at_1(K, w)
             jk, jt = JITTER[s][j]
             kv = BASE["K_v"] * (0.8 + 0.2 * g) * f[0] * (1 + jk)
@@ -126,7 +138,8 @@ def main(mode, path):
             tm = BASE["tau_m"] + f[4]
             out.append(f"    {name + ':':<11} {{K_v: {kv:.3f}, T_L: {tl:.3f}, tau_v: {tv:.3f}, K_m: {km:.3f}, "
                        f"tau_m: {tm:.3f}, omega_nm: {f[5]:.1f}, zeta_nm: {f[6]:.2f}, "
-                       f"remnant: {{K_n: {remnant_gain(mode, s, f[7], name):.4f}, T_n: 0.2}}}}   # g = {g:.3f}")
+                       f"remnant: {{K_n: {remnant_gain(mode, s, f[7], 'one-to-one' if name == 'mpc' else name):.4f}, "
+                       f"T_n: 0.2}}}}   # g = {g:.3f}")
     with open(path, "w") as fh:
         fh.write("\n".join(out) + "\n")
 
@@ -135,7 +148,8 @@ if __name__ == "__main__":
     if len(sys.argv) == 1:
         main("seed", "config/experiments/seed-roll.yaml")
         main("low", "config/experiments/seed-roll-low-remnant.yaml")
-    elif len(sys.argv) == 3 and sys.argv[1] in ("seed", "low"):
+        main("mpc", "config/experiments/seed-roll-mpc.yaml")
+    elif len(sys.argv) == 3 and sys.argv[1] in ("seed", "low", "mpc"):
         main(sys.argv[1], sys.argv[2])
     else:
-        sys.exit("usage: gen_seed_plan.py [seed|low PATH]")
+        sys.exit("usage: gen_seed_plan.py [seed|low|mpc PATH]")

@@ -25,6 +25,7 @@ struct IdentifyOptions {
   std::string frf;
   std::string mapping;  // .mat/HDF5 runs by a mapping file
   uint64_t seed = 1;
+  bool one_washout = false;  // --one-washout
   std::vector<std::string> runs;
 };
 
@@ -36,6 +37,7 @@ int RunIdentify(const IdentifyOptions& a) {
   o.run_ticks = static_cast<long>(cfg.task.ticks());
   ident::ApplyTaskForcing(&o, cfg.task);
   o.seed = a.seed;
+  o.check_same_washout = !a.one_washout;
   const std::vector<io::RunData> runs = exchange::ReadRuns(a.runs, a.mapping);  // CSVs, or by --mapping
   // A run that holds just the window (or starts mid-flight, cut from a longer
   // one) is identified over its last measurement_window_s.
@@ -74,6 +76,9 @@ Registrar identify_command{
       sub.add_option("--frf", o->frf, "Also write describing-function estimates beside the fitted model (CSV)");
       sub.add_option("--mapping", o->mapping,
                      "Read the runs from .mat/HDF5 files by this mapping file (docs/data-exchange.md)");
+      sub.add_flag("--one-washout", o->one_washout,
+                   "The runs were flown with one washout chain that Eq. (1) does not describe (a type: mpc "
+                   "chain): average them without the Eq. (1) consistency check (the fits are still reported)");
       sub.add_option("runs", o->runs, "Run CSVs of one condition (averaged sample by sample)")->required();
       return [o] { return RunIdentify(*o); };
     }};

@@ -197,7 +197,11 @@ UnitAnalysis AnalyzeUnit(const UnitSetup& setup, const Unit& u, const std::vecto
                        std::to_string(task.ticks()) + " of the experiment config's run (a truncated run?)");
     washouts.push_back(ident::EstimateWashout(r.phi, r.phi_w, task.dt));
   }
-  ident::CheckSameWashout(files, washouts);
+  // A condition flown with a chain file of the plan: the experiment flew
+  // every run with that file, and Eq. (1) is not its signature (a planner's
+  // fit differs from run to run), so the check is the provenance itself.
+  iopt.check_same_washout = u.washout_file.empty();
+  if (iopt.check_same_washout) ident::CheckSameWashout(files, washouts);
 
   UnitAnalysis a;
   // Average sample by sample (the identifier's one averaging).

@@ -684,7 +684,7 @@ Data PrepareData(const std::vector<RunSignals>& runs, const Options& o) {
   for (const auto& r : runs) all_phi = all_phi && !r.phi.empty();
   if (all_phi) {
     for (const auto& r : runs) d.washouts.push_back(EstimateWashout(r.phi, r.phi_w, d.dt));
-    CheckSameWashout(d.files, d.washouts);
+    if (o.check_same_washout) CheckSameWashout(d.files, d.washouts);
   }
   d.t0 = r0.t[0];
   {

@@ -683,6 +683,19 @@ void ReadAxes(io::YamlMap& parent, const char* key, const char* const (&names)[N
   m.Finish();
 }
 
+// pilot_reference_point, the same key as a classical chain's. The planner
+// takes the aircraft motion as given (its oracle rows too), so it must
+// already be the motion at the pilot's point: only the cabin point is free.
+Eigen::Vector3d ReadCabinPoint(io::YamlMap& map) {
+  washout::ChainSpec points;
+  config::ReadPilotReferencePoint(map, &points);
+  if (!points.aircraft_point.isZero())
+    map.Fail("pilot_reference_point.aircraft",
+             "a type: mpc chain takes the aircraft motion at the pilot's point; give [0, 0, 0] "
+             "and transfer the motion before (the cabin point is supported)");
+  return points.cabin_point;
+}
+
 }  // namespace
 
 MpcSpec MpcSpecFromYaml(io::YamlMap& map) {
@@ -707,18 +720,7 @@ MpcSpec MpcSpecFromYaml(io::YamlMap& map) {
   // below what the pilot notices there.
   s.rotation_threshold = std::min(perc.rotation_threshold[0], perc.rotation_threshold[1]);
   s.tilt_rate = 0.8 * s.rotation_threshold;
-  {
-    // The same key as a classical chain's. The planner takes the aircraft
-    // motion as given (its oracle rows too), so it must already be the
-    // motion at the pilot's point.
-    washout::ChainSpec points;
-    config::ReadPilotReferencePoint(map, &points);
-    if (!points.aircraft_point.isZero())
-      map.Fail("pilot_reference_point.aircraft",
-               "a type: mpc chain takes the aircraft motion at the pilot's point; give [0, 0, 0] "
-               "and transfer the motion before (the cabin point is supported)");
-    s.cabin_point = points.cabin_point;
-  }
+  s.cabin_point = ReadCabinPoint(map);
   const io::Range nonneg = io::Range::NonNegative(), pos = io::Range::Positive();
   if (map.Has("horizon")) {
     auto h = map.Map("horizon");

@@ -3,7 +3,7 @@
 cybercue_test(cache_test KIND integration CLI DEPS config experiment)
 cybercue_test(experiment_test KIND integration SLOW COSTLY CLI DEPS config experiment io pilot signal)
 cybercue_test(plan_test KIND integration CLI DEPS base)
-cybercue_test(plan_schema_test KIND unit DEPS config experiment io)
+cybercue_test(plan_schema_test KIND unit DEPS config experiment io mpc)
 cybercue_test(scheduler_test KIND unit DEPS experiment)
 cybercue_test(stats_test KIND unit DEPS experiment)
 cybercue_test(unit_test KIND integration CLI DEPS config experiment io)

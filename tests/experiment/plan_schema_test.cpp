@@ -20,6 +20,7 @@
 #include "cybercue/error.h"
 #include "cybercue/experiment/plan.h"
 #include "cybercue/io/yaml_reader.h"
+#include "cybercue/mpc/mpc.h"
 
 namespace cybercue::experiment {
 namespace {
@@ -99,6 +100,7 @@ TEST(PlanSchema, AnUndeclaredKeyIsFound) {
 }
 
 TEST(PlanSchema, EveryKeyOfTheShippedPlansIsDeclaredAndTheyLoad) {
+  mpc::RegisterMpcChainType();  // seed-roll-mpc.yaml flies a type: mpc chain, as the cybercue command loads it
   int plans = 0;
   for (const auto& e : fs::directory_iterator(kConfig + "/experiments")) {
     if (e.path().extension() != ".yaml") continue;

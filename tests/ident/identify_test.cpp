@@ -291,6 +291,22 @@ TEST_F(Cli, MixedWashoutsRefused) {
                                                               " (K 1, omega 0 rad/s) were flown "
                                                               "with different washouts");
 }
+// --one-washout: the caller vouches that one (non-Eq. (1)) chain flew them,
+// so the same two runs are averaged, and the JSON still reports each run's
+// Eq. (1) fit (the two different washouts seen above).
+TEST_F(Cli, OneWashoutFlagAveragesWithoutTheEq1Check) {
+  constexpr double kFitTol = 1e-4;  // rad/s: the trapezoidal fit of a discretised Eq. (1) run (1e-6 measured)
+  std::string out, err;
+  const std::string json = Path("one-washout.json");
+  ASSERT_EQ(Run("identify --one-washout --out " + json + " " + Path("k1w05.csv") + " " + Path("good.csv"), &out, &err),
+            0)
+      << err;
+  const YAML::Node j = YAML::LoadFile(json);
+  ASSERT_EQ(j["washout"]["per_run"].size(), 2u);
+  EXPECT_NEAR(j["washout"]["per_run"][0]["omega"].as<double>(), 0.5, kFitTol);
+  EXPECT_NEAR(j["washout"]["per_run"][1]["omega"].as<double>(), 0.0, kFitTol);
+  EXPECT_EQ(j["runs"].as<int>(), 2);
+}
 TEST_F(Cli, DifferentLengths) { ExpectError(Path("good.csv") + " " + Path("shorter.csv"), "different lengths"); }
 TEST_F(Cli, DifferentForcing) {
   ExpectError(Path("good.csv") + " " + Path("otherforcing.csv"), "different forcing functions");

@@ -11,6 +11,7 @@
 #include "common/cli.h"
 #include "cybercue/experiment/runner.h"
 #include "cybercue/io/run_csv.h"
+#include "cybercue/ident/washout_fit.h"
 #include "cybercue/mpc/mpc.h"
 
 namespace cybercue::mpc {
@@ -33,7 +34,7 @@ TEST(MpcExperiment, ConditionFliesTheMpcChainAndIsIdentified) {
                      "conditions:\n"
                      "  - one-to-one\n"
                      "  - {name: mpc, washout: one-to-one}\n"
-                     "repetitions: 1\n"
+                     "repetitions: 2\n"
                      "seed: 1\n"
                      "subjects:\n"
                      "  S1:\n"
@@ -51,6 +52,9 @@ TEST(MpcExperiment, ConditionFliesTheMpcChainAndIsIdentified) {
   o.config_file = kConfig + "/rehearsal-roll.yaml";
   o.jobs = 1;
   const auto r = experiment::RunExperiment(o);
+  // Two repetitions are averaged: the MPC's runs differ in their Eq. (1)
+  // fits (below), and the unit is still identified, the plan's chain file
+  // being their one washout.
   ASSERT_EQ(r.failed, 0);
   ASSERT_EQ(r.units.size(), 2u);
   for (const auto& u : r.units) {
@@ -69,10 +73,16 @@ TEST(MpcExperiment, ConditionFliesTheMpcChainAndIsIdentified) {
     const double rms_deg = std::sqrt(s / static_cast<double>(run.phi.size())) * 180.0 / M_PI;
     std::printf("%s: K_v %.3f T_L %.3f vaf_motion_partial %.1f %%; rms(phi - phi_w) %.4f deg; %.1f s\n",
                 u.condition.c_str(), K_v, T_L, u.values[11], rms_deg, u.seconds);
-    if (u.condition == "mpc")
+    const auto run2 = io::ReadRunCsv(tmp / ("out/units/S1/" + u.condition + "/rep2.csv"));
+    const bool same = ident::SameWashout(ident::EstimateWashout(run.phi, run.phi_w, 0.01),
+                                         ident::EstimateWashout(run2.phi, run2.phi_w, 0.01));
+    if (u.condition == "mpc") {
       EXPECT_GT(rms_deg, kMinWashoutDeg);
-    else
+      EXPECT_FALSE(same) << "the runs' Eq. (1) fits agree: the test no longer covers the check it skips";
+    } else {
       EXPECT_LT(rms_deg, kOneToOneDeg);
+      EXPECT_TRUE(same);
+    }
   }
 }
 

@@ -122,6 +122,12 @@ struct Options {
   // The general evaluator even for the seed's structure (a second method
   // for the tests).
   bool general_evaluator = false;
+  // Runs to average must share one washout, checked by Eq. (1) fitted to
+  // each run's phi and phi_w (CheckSameWashout). false: the caller knows they
+  // do and that Eq. (1) does not describe it (a nonlinear chain such as
+  // `type: mpc`, whose Eq. (1) fit differs from run to run); the fits are
+  // still reported (Data::washouts).
+  bool check_same_washout = true;
 };
 
 // Sets the options that come from the task's forcing: target_omega,
