@@ -124,11 +124,13 @@ def main(mode, path):
     out.append("subjects:")
     for s, f in SUBJECTS.items():
         out.append(f"  {s}:")
-        rows = list(enumerate(CONDITIONS))
-        if mode == "mpc":  # the one-to-one pilot, jitter and remnant, flown with the MPC chain
-            j1 = [c[0] for c in CONDITIONS].index("one-to-one")
-            rows.append((j1, ("mpc",) + tuple(CONDITIONS[j1][1:])))
-        for j, (name, K, w) in rows:
+        # (row name, index of the condition whose pilot it is); mpc: the
+        # one-to-one pilot, jitter and remnant, flown with the MPC chain
+        rows = [(c[0], j) for j, c in enumerate(CONDITIONS)]
+        if mode == "mpc":
+            rows.append(("mpc", [c[0] for c in CONDITIONS].index("one-to-one")))
+        for name, j in rows:
+            cond, K, w = CONDITIONS[j]
             g = gain_at_1(K, w)
             jk, jt = JITTER[s][j]
             kv = BASE["K_v"] * (0.8 + 0.2 * g) * f[0] * (1 + jk)
@@ -138,8 +140,7 @@ def main(mode, path):
             tm = BASE["tau_m"] + f[4]
             out.append(f"    {name + ':':<11} {{K_v: {kv:.3f}, T_L: {tl:.3f}, tau_v: {tv:.3f}, K_m: {km:.3f}, "
                        f"tau_m: {tm:.3f}, omega_nm: {f[5]:.1f}, zeta_nm: {f[6]:.2f}, "
-                       f"remnant: {{K_n: {remnant_gain(mode, s, f[7], 'one-to-one' if name == 'mpc' else name):.4f}, "
-                       f"T_n: 0.2}}}}   # g = {g:.3f}")
+                       f"remnant: {{K_n: {remnant_gain(mode, s, f[7], cond):.4f}, T_n: 0.2}}}}   # g = {g:.3f}")
     with open(path, "w") as fh:
         fh.write("\n".join(out) + "\n")
 

@@ -136,9 +136,9 @@ int RunOmctCommand(const OmctOptions& o) {
          << ", \"phase_deg\": " << io::FormatNumber(p.phase_deg, io::General(10))
          << ", \"limited\": " << (p.limited ? "true" : "false")
          << ", \"amplitude\": " << io::FormatNumber(p.amplitude, io::General(10))
-         << ", \"analytic_gain\": " << (p.linear ? io::FormatNumber(std::abs(p.analytic), io::General(10)) : "null")
+         << ", \"analytic_gain\": " << (linear ? io::FormatNumber(std::abs(p.analytic), io::General(10)) : "null")
          << ", \"analytic_phase_deg\": "
-         << (p.linear ? io::FormatNumber(std::arg(p.analytic) * 180.0 / M_PI, io::General(10)) : "null");
+         << (linear ? io::FormatNumber(std::arg(p.analytic) * 180.0 / M_PI, io::General(10)) : "null");
       if (perc)
         js << ", \"perceived_error\": " << io::FormatNumber(perr[i], io::General(10))
            << ", \"noticeable\": " << (noticed[i] ? "true" : "false");

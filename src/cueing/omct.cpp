@@ -147,6 +147,9 @@ std::vector<OmctPoint> RunOmct(const OmctDefinition& def, const washout::ChainSp
                                const platform::PlatformConfig& platform, bool actuator, double dt) {
   std::vector<OmctPoint> out;
   std::map<std::tuple<int, double, double>, SineRun> cache;
+  // A planner has no transfer function to compare with: its points are
+  // describing functions at the test's amplitude.
+  const bool linear = HasLinearResponse(chain);
   const platform::MotionModelParams* model = actuator ? &platform.motion_model : nullptr;
   for (const auto& test : def.tests) {
     for (double w : def.frequencies) {
@@ -158,9 +161,6 @@ std::vector<OmctPoint> RunOmct(const OmctDefinition& def, const washout::ChainSp
                                        def.window_s, dt))
                  .first;
       const SineRun& run = it->second;
-      // A planner has no transfer function to compare with: its points are
-      // describing functions at the test's amplitude.
-      const bool linear = HasLinearResponse(chain);
       Response6 lin;
       lin.fill(Complex(kNaN, kNaN));
       if (linear) lin = LinearCueResponse(chain, model, test.input, w);
@@ -179,7 +179,6 @@ std::vector<OmctPoint> RunOmct(const OmctDefinition& def, const washout::ChainSp
         p.limited = run.limited;
         p.amplitude = test.amplitude;
         p.analytic = lin[static_cast<size_t>(outs[i])];
-        p.linear = linear;
         out.push_back(p);
       }
     }

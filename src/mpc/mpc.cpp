@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -818,9 +819,9 @@ MpcSpec MpcSpecFromYaml(io::YamlMap& map) {
 washout::ChainSpec MpcChainFromYaml(io::YamlMap& map) {
   washout::ChainSpec c;
   c.source = map.file();
-  const MpcSpec s = MpcSpecFromYaml(map);
+  MpcSpec s = MpcSpecFromYaml(map);
   c.cabin_point = s.cabin_point;  // where cue and omct evaluate the cue
-  c.stage = std::make_shared<MpcFactory>(s);
+  c.stage = std::make_shared<MpcFactory>(std::move(s));
   return c;
 }
 

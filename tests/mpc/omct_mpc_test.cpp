@@ -105,7 +105,6 @@ TEST(MpcOmct, PointsHaveNoAnalyticResponse) {
   const auto points = cueing::RunOmct(def, f.chain, f.platform, /*actuator=*/false);
   ASSERT_EQ(points.size(), 2u);
   for (const auto& p : points) {
-    EXPECT_FALSE(p.linear);
     EXPECT_TRUE(std::isnan(p.analytic.real()));
     EXPECT_EQ(p.amplitude, 0.03);
     EXPECT_TRUE(std::isfinite(p.gain));

@@ -14,8 +14,7 @@
 // limit) acted, or the FK of the modelled legs failed: its value is then not
 // the chain's linear response, and it is marked, not mixed in.
 // A planner chain (`type: mpc`) has no linear response: its points are
-// describing functions at the test's amplitude (`linear` false, `analytic`
-// NaN), amplitude-free while no constraint binds (the unconstrained MPC law
+// describing functions at the test's amplitude (`analytic` NaN), amplitude-free while no constraint binds (the unconstrained MPC law
 // is linear) and `limited` where one did (PoseStage::Active()).
 //
 // Test file (config/omct/*.yaml; unknown keys are errors):
@@ -83,10 +82,10 @@ struct OmctPoint {
   double gain = 0.0, phase_deg = 0.0;  // |response|, arg(response) in deg (-180, 180]
   bool limited = false;
   double amplitude = 0.0;  // the test's input amplitude (m/s^2 or rad/s)
-  // LinearCueResponse, for comparison; NaN when the chain has none (a
-  // planner: `response` is then a describing function at `amplitude`).
+  // LinearCueResponse, for comparison; NaN when the chain has none
+  // (!HasLinearResponse: `response` is then a describing function at
+  // `amplitude`).
   Complex analytic;
-  bool linear = true;  // HasLinearResponse(chain)
 };
 
 // Every test at every frequency. Runs sharing input and amplitude at one
